@@ -1,0 +1,347 @@
+//! The Extended Kalman Filter of the paper's eqs. (1)–(5), used as an
+//! estimator of a stationary state over the samples of one contact.
+//!
+//! Notation (Gelb's, as the paper uses it): `x` state, `P` error covariance,
+//! `z` measurement, `h(x)` measurement model, `H = ∂h/∂x`, `R` measurement
+//! noise covariance, `S = H P Hᵀ + R`, `K = P Hᵀ S⁻¹`. There is no process
+//! model: the uncertainties do not change within a contact.
+//!
+//! Per sample the model is linearised once at the current estimate, then
+//!
+//! ```text
+//! x ← x + K (z − h(x))                              (eq. 2)
+//! P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ               (Joseph form, default)
+//! P ← (I − K H) P                                   (eq. 5, selectable)
+//! ```
+//!
+//! [`Ekf::update_batch`] is that literal 6×6 form with a Cholesky solve of
+//! `S`. [`ContactFilter`] is the form that runs, equal to it in exact
+//! arithmetic (tests and the benchmark hold the two within 1e-9 relative):
+//!
+//! - the model depends on `x` only through `w = A x = (F, θ, y, z)`, so the
+//!   filter runs on `w` with `P_w = A P Aᵀ`, and lifts back at the end:
+//!   `x = x₀ + B (w − w₀)`, `P = P₀ − B (P_w₀ − P_w) Bᵀ`, `B = P₀ Aᵀ P_w₀⁻¹`
+//!   (every EKF correction lies in the span of `P Aᵀ = B P_w`);
+//! - with a diagonal `R` the informative channels `Fy, Fz, Mx` are taken one
+//!   scalar at a time with the sample's one linearisation; the other channels
+//!   have zero rows in `H` and change nothing.
+#![allow(non_snake_case)]
+
+use crate::model::{
+    measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W,
+};
+use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
+use nalgebra::SMatrix;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// How `P` is updated after each sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CovarianceUpdate {
+    /// `(I − K H) P (I − K H)ᵀ + K R Kᵀ`: keeps `P` positive semi-definite
+    /// under rounding.
+    #[default]
+    Joseph,
+    /// `(I − K H) P`: the paper's eq. (5).
+    Standard,
+}
+
+/// A sample the filter could not take; the filter is left as it was.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EkfError {
+    /// `S` (or one channel's innovation variance) is not positive definite.
+    NotPositiveDefinite { channel: Option<usize>, value: f64 },
+    /// The update produced a NaN or an infinity.
+    NotFinite,
+}
+
+impl fmt::Display for EkfError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EkfError::NotPositiveDefinite {
+                channel: Some(c),
+                value,
+            } => write!(
+                f,
+                "the innovation variance of channel {} is {value:e}, not positive: check R and P",
+                CHANNELS[*c]
+            ),
+            EkfError::NotPositiveDefinite { channel: None, .. } => {
+                write!(
+                    f,
+                    "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed"
+                )
+            }
+            EkfError::NotFinite => write!(f, "the update produced a NaN or an infinite value"),
+        }
+    }
+}
+
+impl std::error::Error for EkfError {}
+
+/// Estimate and covariance, with the covariance update form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ekf {
+    pub x: State,
+    pub P: Covariance,
+    pub form: CovarianceUpdate,
+}
+
+impl Ekf {
+    /// The same sample through the literal 6×6 equations with a Cholesky
+    /// solve of `S`: the reference the fast form is checked against.
+    pub fn update_batch(
+        &mut self,
+        z: &Wrench,
+        r: &Wrench,
+        s: f64,
+        g: &Geometry,
+    ) -> Result<(), EkfError> {
+        let (h, H) = measure_with_jacobian(&self.x, s, g);
+        let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(r);
+        let S = H * self.P * H.transpose() + R;
+        let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite {
+            channel: None,
+            value: f64::NAN,
+        })?;
+        // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ, P and S being symmetric.
+        let K = chol.solve(&(H * self.P)).transpose();
+        let x = self.x + K * (z - h);
+        let A = Covariance::identity() - K * H;
+        let P = match self.form {
+            CovarianceUpdate::Joseph => A * self.P * A.transpose() + K * R * K.transpose(),
+            CovarianceUpdate::Standard => A * self.P,
+        };
+        let P = (P + P.transpose()) * 0.5;
+        if !x.iter().chain(P.iter()).all(|v| v.is_finite()) {
+            return Err(EkfError::NotFinite);
+        }
+        self.x = x;
+        self.P = P;
+        Ok(())
+    }
+}
+
+/// `P_w`, the covariance of the reduced state.
+type ReducedCovariance = SMatrix<f64, W, W>;
+
+/// The filter over one contact's samples, on the reduced state `w`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactFilter {
+    prior: Ekf,
+    /// `B = P₀ Aᵀ P_w₀⁻¹`.
+    B: SMatrix<f64, N, W>,
+    w0: Reduced,
+    pw0: ReducedCovariance,
+    w: Reduced,
+    pw: ReducedCovariance,
+}
+
+impl ContactFilter {
+    /// Start a contact from the estimate and covariance carried into it.
+    pub fn new(prior: &Ekf) -> Result<Self, EkfError> {
+        let A = reduction();
+        let G0 = prior.P * A.transpose();
+        let pw0 = A * G0;
+        let pw0 = (pw0 + pw0.transpose()) * 0.5;
+        let chol = pw0.cholesky().ok_or(EkfError::NotPositiveDefinite {
+            channel: None,
+            value: f64::NAN,
+        })?;
+        let B = chol.solve(&G0.transpose()).transpose();
+        let w0 = reduce(&prior.x);
+        Ok(ContactFilter {
+            prior: *prior,
+            B,
+            w0,
+            pw0,
+            w: w0,
+            pw: pw0,
+        })
+    }
+
+    /// Filter one sample `z` with measurement variances `r` (the diagonal of
+    /// `R`) and turn sign `s`. On error the filter is left as it was.
+    pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
+        let start = self.w;
+        let (h, H) = measure_reduced(&start, s, g);
+        let mut w = start;
+        let mut P = self.pw;
+        for (k, &c) in INFORMATIVE.iter().enumerate() {
+            let Hc = &H[k];
+            // Innovation against the sample's one linearisation, so that the
+            // scalar steps add up to the batch update.
+            let mut predicted = h[k];
+            for j in 0..W {
+                predicted += Hc[j] * (w[j] - start[j]);
+            }
+            let nu = z[c] - predicted;
+            let mut u = [0.0; W];
+            for (i, ui) in u.iter_mut().enumerate() {
+                *ui = P[(i, 0)] * Hc[0] + P[(i, 1)] * Hc[1] + P[(i, 2)] * Hc[2] + P[(i, 3)] * Hc[3];
+            }
+            let s_c = r[c] + Hc[0] * u[0] + Hc[1] * u[1] + Hc[2] * u[2] + Hc[3] * u[3];
+            if !(s_c > 0.0 && s_c.is_finite()) {
+                return Err(EkfError::NotPositiveDefinite {
+                    channel: Some(c),
+                    value: s_c,
+                });
+            }
+            let k: [f64; W] = std::array::from_fn(|i| u[i] / s_c);
+            for i in 0..W {
+                w[i] += k[i] * nu;
+            }
+            for i in 0..W {
+                for j in i..W {
+                    let d = match self.prior.form {
+                        CovarianceUpdate::Joseph => k[i] * u[j] + u[i] * k[j] - s_c * k[i] * k[j],
+                        CovarianceUpdate::Standard => k[i] * u[j],
+                    };
+                    let v = P[(i, j)] - d;
+                    P[(i, j)] = v;
+                    P[(j, i)] = v;
+                }
+            }
+        }
+        if !w.iter().chain(P.iter()).all(|v| v.is_finite()) {
+            return Err(EkfError::NotFinite);
+        }
+        self.w = w;
+        self.pw = P;
+        Ok(())
+    }
+
+    /// The current estimate `x₀ + B (w − w₀)`.
+    pub fn x(&self) -> State {
+        self.prior.x + self.B * (self.w - self.w0)
+    }
+
+    /// The current standard deviations, without forming all of `P`.
+    pub fn sd(&self) -> State {
+        let D = self.pw0 - self.pw;
+        State::from_fn(|i, _| {
+            let b = self.B.row(i);
+            let v = self.prior.P[(i, i)] - (b * D * b.transpose())[(0, 0)];
+            v.max(0.0).sqrt()
+        })
+    }
+
+    /// The current estimate and covariance `P₀ − B (P_w₀ − P_w) Bᵀ`.
+    pub fn ekf(&self) -> Ekf {
+        let P = self.prior.P - self.B * (self.pw0 - self.pw) * self.B.transpose();
+        Ekf {
+            x: self.x(),
+            P: (P + P.transpose()) * 0.5,
+            form: self.prior.form,
+        }
+    }
+}
+
+/// The smallest variance R takes from data, so that a channel that happens
+/// to be constant cannot make `S` singular.
+pub const R_FLOOR: f64 = 1e-12;
+
+/// `R` from a contact's own samples (paper §4, "having gathered the force
+/// data, work out R"): the per-channel sample variance, floored at
+/// [`R_FLOOR`]. Needs at least two samples.
+pub fn variance_from_samples(samples: &[Wrench]) -> Option<Wrench> {
+    if samples.len() < 2 {
+        return None;
+    }
+    let n = samples.len() as f64;
+    let mean = samples.iter().fold(Wrench::zeros(), |acc, z| acc + z) / n;
+    let mut var = Wrench::zeros();
+    for z in samples {
+        let d = z - mean;
+        var += d.component_mul(&d);
+    }
+    var /= n - 1.0;
+    Some(var.map(|v| v.max(R_FLOOR)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::measure;
+
+    fn prior() -> Ekf {
+        let deg = std::f64::consts::PI / 180.0;
+        Ekf {
+            x: State::from([4.0, 36.0 * deg, 5.0 * deg, 3.0 * deg, 0.0, 0.0]),
+            P: Covariance::from_diagonal(&State::from([1.0, 0.0305, 0.0305, 0.0305, 1e-4, 1e-4])),
+            form: CovarianceUpdate::Joseph,
+        }
+    }
+
+    #[test]
+    fn sequential_update_equals_the_batch_equations() {
+        let g = Geometry::default();
+        let deg = std::f64::consts::PI / 180.0;
+        let truth = State::from([5.0, 38.0 * deg, 7.0 * deg, 3.0 * deg, 0.0093, 0.0074]);
+        let r = Wrench::from([0.04, 0.04, 0.04, 1e-4, 1e-4, 1e-4]);
+        for form in [CovarianceUpdate::Joseph, CovarianceUpdate::Standard] {
+            let mut batch = Ekf { form, ..prior() };
+            let mut fast = ContactFilter::new(&batch).unwrap();
+            for k in 0..200 {
+                let wobble = ((k * 7919) % 13) as f64 / 13.0 - 0.5;
+                let z = measure(&truth, 1.0, &g)
+                    + Wrench::from([0.1, 0.2, -0.2, 0.01, 0.0, -0.01]) * wobble;
+                fast.update(&z, &r, 1.0, &g).unwrap();
+                batch.update_batch(&z, &r, 1.0, &g).unwrap();
+            }
+            let fast_sd = fast.sd();
+            let fast = fast.ekf();
+            let dx = (fast.x - batch.x).norm() / batch.x.norm();
+            let dp = (fast.P - batch.P).norm() / batch.P.norm();
+            for i in 0..N {
+                assert!((fast_sd[i] - fast.P[(i, i)].sqrt()).abs() <= 1e-12 * fast_sd[i]);
+            }
+            assert!(
+                dx < 1e-9 && dp < 1e-9,
+                "{form:?}: relative difference x {dx:e}, P {dp:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_failed_update_leaves_the_filter_as_it_was() {
+        let g = Geometry::default();
+        let mut ekf = prior();
+        let z = measure(&ekf.x, 1.0, &g);
+        let mut filter = ContactFilter::new(&ekf).unwrap();
+        let before = filter;
+        let bad_r = Wrench::repeat(-1e3);
+        assert!(matches!(
+            filter.update(&z, &bad_r, 1.0, &g),
+            Err(EkfError::NotPositiveDefinite {
+                channel: Some(1),
+                ..
+            })
+        ));
+        assert_eq!(filter, before);
+        ekf.P[(0, 0)] = -10.0;
+        let before = ekf;
+        assert!(matches!(
+            ContactFilter::new(&ekf),
+            Err(EkfError::NotPositiveDefinite { .. })
+        ));
+        assert!(matches!(
+            ekf.update_batch(&z, &Wrench::repeat(1e-4), 1.0, &g),
+            Err(EkfError::NotPositiveDefinite { .. })
+        ));
+        assert_eq!(ekf, before);
+    }
+
+    #[test]
+    fn variance_from_samples_is_the_sample_variance_floored() {
+        let samples = [
+            Wrench::from([1.0, 2.0, 0.0, 0.0, 0.0, 0.0]),
+            Wrench::from([3.0, 2.0, 0.0, 0.0, 0.0, 0.0]),
+        ];
+        let v = variance_from_samples(&samples).unwrap();
+        assert_eq!(v[0], 2.0);
+        assert_eq!(v[1], R_FLOOR);
+        assert!(variance_from_samples(&samples[..1]).is_none());
+    }
+}

@@ -1,0 +1,34 @@
+//! contact-ekf: identifying how a grasped peg sits and touches a surface from
+//! wrist force/torque readings alone, with an Extended Kalman Filter and a
+//! random sequence of contacts (Chua et al., "Random execution of a set of
+//! contacts to solve the grasping and contact uncertainties in robotic tasks",
+//! Robotica 19, 2001).
+//!
+//! The core (everything but `wasm`) is plain Rust and never touches
+//! JavaScript:
+//!
+//! - [`state`]: the six uncertainties `F, α, β, γ, y, z` and their units;
+//! - [`model`]: the measurement model of eqs. (14)/(16) and its Jacobian;
+//! - [`ekf`]: the filter of eqs. (1)–(5);
+//! - [`moves`]: Turn, Tilt, Reverse and the map between contacts (eq. 9);
+//! - [`observability`]: determined states and dependencies from P (eqs. 6–8);
+//! - [`strategy`]: the random strategy and scripted sequences;
+//! - [`simulate`], [`presets`]: the truth simulator and the paper's set-ups;
+//! - [`session`]: a run, contact by contact and sample by sample;
+//! - [`scenario`]: the headless API, `run_scenario`.
+
+pub mod ekf;
+pub mod model;
+pub mod moves;
+pub mod observability;
+pub mod presets;
+pub mod print;
+pub mod rng;
+pub mod scenario;
+pub mod session;
+pub mod simulate;
+pub mod state;
+pub mod strategy;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;

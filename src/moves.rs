@@ -1,0 +1,310 @@
+//! The robot's known actions between two contacts and the map they induce
+//! on the state (paper eq. 9): `x' = T x + b`, `P' = T P Tᵀ`.
+//!
+//! | move     | excites | action                                   | map                      |
+//! | -------- | ------- | ---------------------------------------- | ------------------------ |
+//! | Turn     | β       | rotate the peg 180° about the gripper axis | `s → −s, β → −β, y → −y` |
+//! | Tilt(Δ)  | α       | rotate the end effector by Δ in the plane | `α → α + Δ`              |
+//! | Reverse  | γ       | reverse the sliding direction            | `γ → −γ`                 |
+//!
+//! A [`ContactChange`] is one or more moves made in one change of contact;
+//! its map is the product of theirs.
+#![allow(non_snake_case)]
+
+use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, Y};
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::ser::{SerializeMap, SerializeSeq, Serializer};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// One known robot action.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Move {
+    /// Rotate the peg 180° about the gripper axis (excites β).
+    Turn,
+    /// Rotate the end effector by a known angle, in degrees (excites α).
+    Tilt { delta_deg: f64 },
+    /// Reverse the sliding direction (excites γ).
+    Reverse,
+}
+
+impl Move {
+    /// The state this move excites.
+    pub fn excites(&self) -> usize {
+        match self {
+            Move::Turn => BETA,
+            Move::Tilt { .. } => ALPHA,
+            Move::Reverse => GAMMA,
+        }
+    }
+
+    /// A short label, as the app and logs print it.
+    pub fn label(&self) -> String {
+        match self {
+            Move::Turn => "Turn 180°".to_string(),
+            Move::Tilt { delta_deg } => format!("Tilt {delta_deg:+}°"),
+            Move::Reverse => "Reverse sliding".to_string(),
+        }
+    }
+}
+
+/// The moves made in one change of contact, applied together.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactChange(pub Vec<Move>);
+
+/// The affine map `x' = T x + b` of a contact change; `T` is diagonal
+/// (±1 entries) and the turn sign is multiplied by `sign_factor`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChangeMap {
+    pub T: Covariance,
+    pub b: State,
+    pub sign_factor: f64,
+}
+
+impl ChangeMap {
+    pub fn state(&self, x: &State) -> State {
+        self.T * x + self.b
+    }
+
+    /// `T P Tᵀ`.
+    pub fn covariance(&self, P: &Covariance) -> Covariance {
+        self.T * P * self.T.transpose()
+    }
+}
+
+impl ContactChange {
+    pub fn single(m: Move) -> Self {
+        ContactChange(vec![m])
+    }
+
+    /// The product of the moves' maps.
+    pub fn map(&self) -> ChangeMap {
+        let mut T = Covariance::identity();
+        let mut b = State::zeros();
+        let mut sign_factor = 1.0;
+        for m in &self.0 {
+            match *m {
+                Move::Turn => {
+                    sign_factor = -sign_factor;
+                    T[(BETA, BETA)] = -T[(BETA, BETA)];
+                    b[BETA] = -b[BETA];
+                    T[(Y, Y)] = -T[(Y, Y)];
+                    b[Y] = -b[Y];
+                }
+                Move::Tilt { delta_deg } => b[ALPHA] += delta_deg.to_radians(),
+                Move::Reverse => {
+                    T[(GAMMA, GAMMA)] = -T[(GAMMA, GAMMA)];
+                    b[GAMMA] = -b[GAMMA];
+                }
+            }
+        }
+        ChangeMap { T, b, sign_factor }
+    }
+
+    /// The tilt this change makes, in degrees (0 when it has none).
+    pub fn tilt_deg(&self) -> f64 {
+        self.0
+            .iter()
+            .map(|m| match m {
+                Move::Tilt { delta_deg } => *delta_deg,
+                _ => 0.0,
+            })
+            .sum()
+    }
+
+    pub fn label(&self) -> String {
+        self.0
+            .iter()
+            .map(Move::label)
+            .collect::<Vec<_>>()
+            .join(" + ")
+    }
+}
+
+// Moves cross the API as `"turn"`, `"reverse"`, `{ "tilt_deg": 26 }`, and a
+// combined change as an array of those.
+
+const EXPECTED_MOVE: &str = r#""turn", "reverse" or { "tilt_deg": <number> }"#;
+
+impl Serialize for Move {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Move::Turn => s.serialize_str("turn"),
+            Move::Reverse => s.serialize_str("reverse"),
+            Move::Tilt { delta_deg } => {
+                let mut map = s.serialize_map(Some(1))?;
+                map.serialize_entry("tilt_deg", delta_deg)?;
+                map.end()
+            }
+        }
+    }
+}
+
+impl Serialize for ContactChange {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if let [one] = self.0.as_slice() {
+            return one.serialize(s);
+        }
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for m in &self.0 {
+            seq.serialize_element(m)?;
+        }
+        seq.end()
+    }
+}
+
+fn move_from_str<E: de::Error>(v: &str) -> Result<Move, E> {
+    match v {
+        "turn" => Ok(Move::Turn),
+        "reverse" => Ok(Move::Reverse),
+        "tilt" => Err(E::custom(
+            r#"a tilt needs its angle: write { "tilt_deg": <number> }"#,
+        )),
+        other => Err(E::custom(format!(
+            "unknown move \"{other}\", expected {EXPECTED_MOVE}"
+        ))),
+    }
+}
+
+fn tilt_from_map<'de, A: MapAccess<'de>>(mut map: A) -> Result<Move, A::Error> {
+    let mut delta = None;
+    while let Some(key) = map.next_key::<String>()? {
+        match key.as_str() {
+            "tilt_deg" => delta = Some(map.next_value::<f64>()?),
+            other => {
+                return Err(de::Error::custom(format!(
+                    "unknown key \"{other}\" in a move, expected {EXPECTED_MOVE}"
+                )))
+            }
+        }
+    }
+    let delta_deg = delta.ok_or_else(|| {
+        de::Error::custom(format!(
+            "a move object needs \"tilt_deg\", expected {EXPECTED_MOVE}"
+        ))
+    })?;
+    Ok(Move::Tilt { delta_deg })
+}
+
+struct MoveVisitor;
+
+impl<'de> Visitor<'de> for MoveVisitor {
+    type Value = Move;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(EXPECTED_MOVE)
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Move, E> {
+        move_from_str(v)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Move, A::Error> {
+        tilt_from_map(map)
+    }
+}
+
+impl<'de> Deserialize<'de> for Move {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(MoveVisitor)
+    }
+}
+
+struct ChangeVisitor;
+
+impl<'de> Visitor<'de> for ChangeVisitor {
+    type Value = ContactChange;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(
+            f,
+            "{EXPECTED_MOVE}, or an array of those for a combined move"
+        )
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<ContactChange, E> {
+        move_from_str(v).map(ContactChange::single)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<ContactChange, A::Error> {
+        tilt_from_map(map).map(ContactChange::single)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ContactChange, A::Error> {
+        let mut moves = Vec::new();
+        while let Some(m) = seq.next_element::<Move>()? {
+            moves.push(m);
+        }
+        if moves.is_empty() {
+            return Err(de::Error::custom("a combined move needs at least one move"));
+        }
+        Ok(ContactChange(moves))
+    }
+}
+
+impl<'de> Deserialize<'de> for ContactChange {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ChangeVisitor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::{F, Z};
+
+    #[test]
+    fn maps_follow_the_table() {
+        let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
+        let turn = ContactChange::single(Move::Turn).map();
+        assert_eq!(
+            turn.state(&x),
+            State::from([5.0, 0.6, -0.1, 0.05, -0.009, 0.007])
+        );
+        assert_eq!(turn.sign_factor, -1.0);
+        let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map();
+        assert!((tilt.state(&x)[ALPHA] - (0.6 + 26f64.to_radians())).abs() < 1e-15);
+        assert_eq!(tilt.sign_factor, 1.0);
+        let reverse = ContactChange::single(Move::Reverse).map();
+        assert_eq!(
+            reverse.state(&x),
+            State::from([5.0, 0.6, 0.1, -0.05, 0.009, 0.007])
+        );
+    }
+
+    #[test]
+    fn covariance_map_is_t_p_t_transpose() {
+        let mut P = Covariance::from_fn(|i, j| 1.0 / (1.0 + i as f64 + j as f64));
+        P[(F, Z)] = 0.3;
+        P[(Z, F)] = 0.3;
+        let change = ContactChange(vec![Move::Turn, Move::Reverse]);
+        let m = change.map();
+        let mapped = m.covariance(&P);
+        let sign = |i: usize| {
+            if i == BETA || i == Y || i == GAMMA {
+                -1.0
+            } else {
+                1.0
+            }
+        };
+        for i in 0..6 {
+            for j in 0..6 {
+                assert_eq!(
+                    mapped[(i, j)],
+                    sign(i) * sign(j) * P[(i, j)],
+                    "entry {i},{j}"
+                );
+            }
+        }
+        // Two turns undo each other.
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map();
+        assert_eq!(twice.covariance(&P), P);
+        assert_eq!(twice.sign_factor, 1.0);
+    }
+
+    #[test]
+    fn combined_map_is_the_product_of_single_maps() {
+        let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
+        let moves = [Move::Turn, Move::Tilt { delta_deg: -35.0 }, Move::Reverse];
+        let mut stepwise = x;
+        for m in moves {
+            stepwise = ContactChange::single(m).map().state(&stepwise);
+        }
+        let combined = ContactChange(moves.to_vec()).map();
+        assert!((combined.state(&x) - stepwise).norm() < 1e-15);
+        assert_eq!(combined.sign_factor, -1.0);
+    }
+}

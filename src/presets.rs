@@ -1,0 +1,134 @@
+//! The paper's two simulated contact sequences and its PUMA 560 experiment,
+//! with the values the paper leaves unprinted pinned down (see the
+//! reproduction notes in the README).
+
+use crate::moves::{ContactChange, Move};
+use crate::simulate::Mismatch;
+use crate::state::PerState;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Preset {
+    /// First contact, Turn, Tilt(+26°), Reverse (paper Figs. 5–8).
+    #[serde(rename = "paper-seq1")]
+    PaperSeq1,
+    /// First contact, Reverse, Turn, Tilt(+26°) (paper Figs. 9–12).
+    #[serde(rename = "paper-seq2")]
+    PaperSeq2,
+    /// The PUMA 560 experiment: Reverse, Turn, Tilt(−35°), with model mismatch
+    /// (paper Figs. 15–18).
+    #[serde(rename = "experiment")]
+    Experiment,
+}
+
+/// Everything a preset sets. Offsets in metres, angles in degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PresetValues {
+    pub truth: PerState<f64>,
+    pub initial: PerState<f64>,
+    pub prior_sigma: PerState<f64>,
+    pub noise_sigma: [f64; 6],
+    pub sample_period_s: f64,
+    pub moves: Vec<ContactChange>,
+    pub mismatch: Mismatch,
+}
+
+/// The sensor noise of the simulated presets: 0.2 N on forces, 0.01 N·m on moments.
+pub const PAPER_NOISE: [f64; 6] = [0.2, 0.2, 0.2, 0.01, 0.01, 0.01];
+/// The tilt the paper used, in degrees.
+pub const PAPER_TILT_DEG: f64 = 26.0;
+
+/// The paper's simulated truth (section 7).
+pub const PAPER_TRUTH: PerState<f64> = PerState {
+    force: 5.0,
+    alpha_deg: 38.0,
+    beta_deg: 7.0,
+    gamma_deg: 3.0,
+    y: 0.0093,
+    z: 0.0074,
+};
+/// The initial guess of the simulated presets.
+pub const PAPER_INITIAL: PerState<f64> = PerState {
+    force: 4.5,
+    alpha_deg: 36.0,
+    beta_deg: 5.0,
+    gamma_deg: 3.0,
+    y: 0.0,
+    z: 0.0,
+};
+/// Prior standard deviations: 10° on the angles (eq. 15), 1 N, 8 mm.
+pub const PAPER_PRIOR_SIGMA: PerState<f64> = PerState {
+    force: 1.0,
+    alpha_deg: 10.0,
+    beta_deg: 10.0,
+    gamma_deg: 10.0,
+    y: 0.008,
+    z: 0.008,
+};
+
+/// The paper's experimental final estimates (section 8), shown beside ours.
+pub const PAPER_EXPERIMENT_FINAL: PerState<f64> = PerState {
+    force: 5.137,
+    alpha_deg: 42.57,
+    beta_deg: -5.87,
+    gamma_deg: 12.42,
+    y: -0.0061,
+    z: 0.0038,
+};
+
+impl Preset {
+    pub const ALL: [Preset; 3] = [Preset::PaperSeq1, Preset::PaperSeq2, Preset::Experiment];
+
+    pub fn values(self) -> PresetValues {
+        let tilt = |delta_deg| ContactChange::single(Move::Tilt { delta_deg });
+        let turn = ContactChange::single(Move::Turn);
+        let reverse = ContactChange::single(Move::Reverse);
+        let paper = |moves| PresetValues {
+            truth: PAPER_TRUTH,
+            initial: PAPER_INITIAL,
+            prior_sigma: PAPER_PRIOR_SIGMA,
+            noise_sigma: PAPER_NOISE,
+            sample_period_s: 0.001,
+            moves,
+            mismatch: Mismatch::default(),
+        };
+        match self {
+            Preset::PaperSeq1 => paper(vec![turn, tilt(PAPER_TILT_DEG), reverse]),
+            Preset::PaperSeq2 => paper(vec![reverse, turn, tilt(PAPER_TILT_DEG)]),
+            Preset::Experiment => PresetValues {
+                truth: PerState {
+                    force: 5.0,
+                    alpha_deg: 78.0,
+                    beta_deg: 5.0,
+                    gamma_deg: 12.0,
+                    y: 0.0077,
+                    z: 0.00948,
+                },
+                initial: PerState {
+                    force: 4.5,
+                    alpha_deg: 75.0,
+                    beta_deg: 3.0,
+                    gamma_deg: 10.0,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                prior_sigma: PAPER_PRIOR_SIGMA,
+                noise_sigma: PAPER_NOISE,
+                sample_period_s: 0.005,
+                moves: vec![reverse, turn, tilt(-35.0)],
+                mismatch: Mismatch {
+                    compliance_deg_per_newton: 0.2,
+                    sensor_bias: [0.0, 0.05, -0.05, 0.002, 0.0, 0.0],
+                },
+            },
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::PaperSeq1 => "paper-seq1",
+            Preset::PaperSeq2 => "paper-seq2",
+            Preset::Experiment => "experiment",
+        }
+    }
+}

@@ -1,0 +1,65 @@
+//! The P matrix printed as the paper prints it (eqs. 15–20): SI units, four
+//! decimals, with a common power-of-ten factor when every entry is small.
+#![allow(non_snake_case)]
+
+use crate::state::{Covariance, N, SYMBOLS};
+
+/// The power of ten the paper would factor out: `k ≤ 0` such that the largest
+/// entry divided by `10^k` prints with a non-zero leading digit at four
+/// decimals (eq. 19 uses 10⁻³, eq. 20 10⁻⁴); 0 when the largest prints as is.
+pub fn scale_exponent(P: &Covariance) -> i32 {
+    let largest = P.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest == 0.0 || largest >= 0.01 {
+        return 0;
+    }
+    (largest.log10().floor() as i32 + 1).min(0)
+}
+
+/// The rows of `P / 10^k`, each entry to four decimals.
+pub fn paper_rows(P: &Covariance) -> (i32, Vec<Vec<String>>) {
+    let k = scale_exponent(P);
+    let f = 10f64.powi(-k);
+    let rows = (0..N)
+        .map(|i| (0..N).map(|j| format!("{:.4}", P[(i, j)] * f)).collect())
+        .collect();
+    (k, rows)
+}
+
+/// A plain-text block: a header of state symbols, then the rows.
+pub fn paper_text(P: &Covariance) -> String {
+    let (k, rows) = paper_rows(P);
+    let mut out = String::new();
+    if k != 0 {
+        out.push_str(&format!("× 10^{k}\n"));
+    }
+    for s in SYMBOLS {
+        out.push_str(&format!("{s:>9}"));
+    }
+    out.push('\n');
+    for row in rows {
+        for v in row {
+            out.push_str(&format!("{v:>9}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_factor_as_in_eqs_19_and_20() {
+        let mut P = Covariance::zeros();
+        P[(1, 1)] = 0.0203;
+        assert_eq!(scale_exponent(&P), 0);
+        P[(1, 1)] = 0.193e-3;
+        assert_eq!(scale_exponent(&P), -3);
+        P[(1, 1)] = 0.1389e-4;
+        assert_eq!(scale_exponent(&P), -4);
+        let (k, rows) = paper_rows(&P);
+        assert_eq!(k, -4);
+        assert_eq!(rows[1][1], "0.1389");
+    }
+}

@@ -1,0 +1,500 @@
+//! The headless API: [`run_scenario`] takes a [`ScenarioConfig`] (every field
+//! optional; explicit fields override the preset's) and returns a
+//! [`ScenarioResult`]. The WebAssembly export `runScenario` is this function
+//! on plain JS objects; the field names here are the API.
+//!
+//! Angles are in degrees and offsets in metres wherever a person reads or
+//! writes them; `covariance` is in SI units (N, rad, m).
+
+use crate::ekf::CovarianceUpdate;
+use crate::model::Geometry;
+use crate::moves::{ContactChange, Move};
+use crate::presets::{Preset, PresetValues, PAPER_TILT_DEG};
+use crate::rng::Rng;
+use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
+use crate::simulate::{Mismatch, Simulator, NOISE_STREAM};
+use crate::state::{PartialState, PerState, State, Wrench, CHANNELS, KEYS, M, N};
+use crate::strategy::{Strategy, StrategyKind};
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Default number of samples a contact gathers (the paper's 200).
+pub const DEFAULT_SAMPLES: usize = 200;
+/// Default limit on the number of contacts.
+pub const DEFAULT_MAX_CONTACTS: usize = 10;
+/// Most samples one contact may have.
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// Largest tilt the random strategy may use, so that one sign always keeps α
+/// within its band.
+pub const MAX_RANDOM_TILT_DEG: f64 = 40.0;
+/// Default tolerances: 0.05 N, 0.5°, 0.5 mm.
+pub const DEFAULT_TOLERANCE: PerState<f64> = PerState {
+    force: 0.05,
+    alpha_deg: 0.5,
+    beta_deg: 0.5,
+    gamma_deg: 0.5,
+    y: 0.0005,
+    z: 0.0005,
+};
+
+/// A scenario, as `runScenario` takes it. Every field is optional.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioConfig {
+    pub preset: Option<Preset>,
+    pub truth: Option<PartialState>,
+    pub initial: Option<PartialState>,
+    pub prior_sigma: Option<PartialState>,
+    pub tolerance: Option<PartialState>,
+    /// Simulated sensor noise, σ per channel `Fx … Mz`.
+    pub noise_sigma: Option<[f64; M]>,
+    /// `R = diag(σ²)` for the filter; absent: R from each contact's data.
+    pub measurement_sigma: Option<[f64; M]>,
+    pub samples_per_contact: Option<usize>,
+    pub sample_period_s: Option<f64>,
+    pub geometry: Option<Geometry>,
+    pub seed: Option<u64>,
+    pub covariance_update: Option<CovarianceUpdate>,
+    pub strategy: Option<StrategyKind>,
+    pub moves: Option<Vec<ContactChange>>,
+    pub max_contacts: Option<usize>,
+    /// Magnitude of the random strategy's tilt in degrees (default 26).
+    pub tilt_deg: Option<f64>,
+    /// Unmodelled effects added to the simulated readings.
+    pub mismatch: Option<Mismatch>,
+    /// Recorded data, one array of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact.
+    pub measurements: Option<Vec<Vec<WrenchRow>>>,
+    pub record_trace: Option<bool>,
+}
+
+/// One recorded sample `[Fx, Fy, Fz, Mx, My, Mz]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct WrenchRow(pub [f64; M]);
+
+impl<'de> Deserialize<'de> for WrenchRow {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct RowVisitor;
+        impl<'de> Visitor<'de> for RowVisitor {
+            type Value = WrenchRow;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an array of 6 numbers [Fx, Fy, Fz, Mx, My, Mz]")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<WrenchRow, A::Error> {
+                let mut row = [0.0; M];
+                let mut n = 0;
+                while let Some(v) = seq.next_element::<f64>()? {
+                    if n < M {
+                        row[n] = v;
+                    }
+                    n += 1;
+                }
+                if n != M {
+                    return Err(de::Error::custom(format!(
+                        "expected 6 numbers [Fx, Fy, Fz, Mx, My, Mz], got {n}"
+                    )));
+                }
+                Ok(WrenchRow(row))
+            }
+        }
+        d.deserialize_seq(RowVisitor)
+    }
+}
+
+/// What `runScenario` returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScenarioResult {
+    pub contacts: Vec<ContactResult>,
+    /// Every state determined after the last contact.
+    pub identified: bool,
+    /// The first contact after which every state was determined.
+    pub identified_at: Option<usize>,
+    pub contacts_used: usize,
+    /// FNV-1a hash of the bits of every estimate and covariance: equal
+    /// fingerprints mean bit-for-bit equal runs (natively and in WebAssembly).
+    pub fingerprint: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactResult {
+    pub index: usize,
+    #[serde(rename = "move")]
+    pub change: Option<ContactChange>,
+    pub reason: String,
+    pub turn_sign: i32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth: Option<PerState<f64>>,
+    pub estimate: PerState<f64>,
+    pub std: PerState<f64>,
+    /// 6×6, SI units, state order F, α, β, γ, y, z.
+    pub covariance: [[f64; N]; N],
+    pub determined: PerState<bool>,
+    pub dependencies: Vec<DependencyResult>,
+    pub candidates: Vec<Move>,
+    /// √R used for this contact, per channel.
+    pub measurement_sigma: [f64; M],
+    pub samples: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trace: Option<TraceResult>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DependencyResult {
+    pub a: &'static str,
+    pub b: &'static str,
+    pub rho: f64,
+}
+
+/// Estimate and standard deviation after every sample, per state.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TraceResult {
+    pub estimate: PerState<Vec<f64>>,
+    pub std: PerState<Vec<f64>>,
+}
+
+/// Run a scenario to the end.
+pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult, String> {
+    let setup = config.resolve()?;
+    let mut session = Session::new(setup)?;
+    session.run()?;
+    Ok(ScenarioResult::of(
+        &session,
+        config.record_trace.unwrap_or(false),
+    ))
+}
+
+impl ScenarioResult {
+    pub fn of(session: &Session, with_trace: bool) -> Self {
+        let contacts: Vec<ContactResult> = session
+            .contacts()
+            .iter()
+            .map(|c| ContactResult::of(c, with_trace))
+            .collect();
+        let identified_at = session
+            .contacts()
+            .iter()
+            .find(|c| c.classification.identified())
+            .map(|c| c.index);
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for c in session.contacts() {
+            for v in c.x.iter().chain(c.P.iter()) {
+                for byte in v.to_bits().to_le_bytes() {
+                    hash = (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+        }
+        ScenarioResult {
+            identified: session.identified(),
+            identified_at,
+            contacts_used: contacts.len(),
+            contacts,
+            fingerprint: format!("{hash:016x}"),
+        }
+    }
+}
+
+fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {
+    let column = |i: usize| {
+        rows.iter()
+            .map(|x| x[i] * crate::state::TO_USER[i])
+            .collect()
+    };
+    PerState::from_array(std::array::from_fn(column))
+}
+
+impl ContactResult {
+    pub fn of(c: &ContactReport, with_trace: bool) -> Self {
+        ContactResult {
+            index: c.index,
+            change: c.change.clone(),
+            reason: c.reason.clone(),
+            turn_sign: c.turn_sign as i32,
+            truth: c.truth.as_ref().map(PerState::from_si),
+            estimate: PerState::from_si(&c.x),
+            std: PerState::from_si(&standard_deviations(&c.P)),
+            covariance: std::array::from_fn(|i| std::array::from_fn(|j| c.P[(i, j)])),
+            determined: PerState::from_array(c.classification.determined),
+            dependencies: c
+                .classification
+                .dependencies
+                .iter()
+                .map(|d| DependencyResult {
+                    a: KEYS[d.a],
+                    b: KEYS[d.b],
+                    rho: d.rho,
+                })
+                .collect(),
+            candidates: c.candidates.clone(),
+            measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
+            samples: c.trace.x.len(),
+            trace: with_trace.then(|| TraceResult {
+                estimate: per_state_columns(&c.trace.x),
+                std: per_state_columns(&c.trace.sd),
+            }),
+        }
+    }
+}
+
+// ---------------------------------------------------------------- validation
+
+fn finite(field: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{field} must be a finite number, got {v}"))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{field} must be a finite number > 0, got {v}"))
+    }
+}
+
+fn within(field: &str, v: f64, low: f64, high: f64, unit: &str) -> Result<f64, String> {
+    if v.is_finite() && v > low && v < high {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{field} must lie in ({low}{unit}, {high}{unit}), got {v}"
+        ))
+    }
+}
+
+fn sigmas(field: &str, values: &[f64; M]) -> Result<Wrench, String> {
+    for (c, &v) in values.iter().enumerate() {
+        positive(&format!("{field}[{c}] ({})", CHANNELS[c]), v)?;
+    }
+    Ok(Wrench::from(*values))
+}
+
+fn all_positive(field: &str, s: &PerState<f64>) -> Result<State, String> {
+    for (i, v) in s.to_array().into_iter().enumerate() {
+        positive(&format!("{field}.{}", KEYS[i]), v)?;
+    }
+    Ok(s.to_si())
+}
+
+/// A plausible contact state: F > 0, α in (0°, 90°), β and γ in (−45°, 45°),
+/// offsets within ±0.1 m.
+pub fn check_contact_state(field: &str, s: &PerState<f64>) -> Result<State, String> {
+    positive(&format!("{field}.force"), s.force)?;
+    within(&format!("{field}.alpha_deg"), s.alpha_deg, 0.0, 90.0, "°")?;
+    within(&format!("{field}.beta_deg"), s.beta_deg, -45.0, 45.0, "°")?;
+    within(&format!("{field}.gamma_deg"), s.gamma_deg, -45.0, 45.0, "°")?;
+    within(&format!("{field}.y"), s.y, -0.1, 0.1, " m")?;
+    within(&format!("{field}.z"), s.z, -0.1, 0.1, " m")?;
+    Ok(s.to_si())
+}
+
+fn check_moves(moves: &[ContactChange]) -> Result<(), String> {
+    for (i, change) in moves.iter().enumerate() {
+        for (j, m) in change.0.iter().enumerate() {
+            if let Move::Tilt { delta_deg } = m {
+                let field = if change.0.len() == 1 {
+                    format!("moves[{i}].tilt_deg")
+                } else {
+                    format!("moves[{i}][{j}].tilt_deg")
+                };
+                if !(delta_deg.is_finite() && *delta_deg != 0.0 && delta_deg.abs() < 90.0) {
+                    return Err(format!("{field} must be a non-zero number of degrees within (−90°, 90°), got {delta_deg}"));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+impl ScenarioConfig {
+    /// Merge over the preset and check every value; the error names the field.
+    pub fn resolve(&self) -> Result<Setup, String> {
+        let preset = self.preset.unwrap_or(Preset::PaperSeq1).values();
+        let PresetValues {
+            truth,
+            initial,
+            prior_sigma,
+            noise_sigma,
+            sample_period_s,
+            moves: preset_moves,
+            mismatch,
+        } = preset;
+        let recorded = self.measurements.is_some();
+
+        let initial =
+            check_contact_state("initial", &self.initial.unwrap_or_default().over(initial))?;
+        let prior_sigma = all_positive(
+            "prior_sigma",
+            &self.prior_sigma.unwrap_or_default().over(prior_sigma),
+        )?;
+        let tolerance = all_positive(
+            "tolerance",
+            &self.tolerance.unwrap_or_default().over(DEFAULT_TOLERANCE),
+        )?;
+        let measurement_sigma = self
+            .measurement_sigma
+            .as_ref()
+            .map(|s| sigmas("measurement_sigma", s))
+            .transpose()?;
+        let sample_period_s = positive(
+            "sample_period_s",
+            self.sample_period_s.unwrap_or(sample_period_s),
+        )?;
+        let geometry = self.geometry.unwrap_or_default();
+        positive("geometry.r", geometry.r)?;
+        positive("geometry.l", geometry.l)?;
+        let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
+        if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
+            return Err(format!(
+                "tilt_deg must lie in (0°, {MAX_RANDOM_TILT_DEG}°], got {tilt_deg}"
+            ));
+        }
+        let max_contacts = self.max_contacts.unwrap_or(DEFAULT_MAX_CONTACTS);
+        if !(1..=1000).contains(&max_contacts) {
+            return Err(format!(
+                "max_contacts must lie in 1..=1000, got {max_contacts}"
+            ));
+        }
+        let seed = self.seed.unwrap_or(0);
+
+        // Which moves, and who picks them.
+        let kind = match (self.strategy, self.preset, &self.moves) {
+            (Some(k), _, _) => k,
+            (None, _, Some(_)) => StrategyKind::Scripted,
+            (None, Some(_), None) => StrategyKind::Scripted,
+            (None, None, None) if recorded => StrategyKind::Scripted,
+            (None, None, None) => StrategyKind::Random,
+        };
+        // Recorded data follows only the moves given with it.
+        let moves = match (&self.moves, recorded) {
+            (Some(m), _) => m.clone(),
+            (None, true) => Vec::new(),
+            (None, false) => preset_moves,
+        };
+        check_moves(&moves)?;
+        let strategy = match kind {
+            StrategyKind::Random => {
+                if recorded {
+                    return Err("strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves".to_string());
+                }
+                Strategy::random(seed)
+            }
+            StrategyKind::Scripted => {
+                if moves.len() + 1 > max_contacts {
+                    return Err(format!(
+                        "moves: {} moves make {} contacts, more than max_contacts ({max_contacts})",
+                        moves.len(),
+                        moves.len() + 1
+                    ));
+                }
+                Strategy::Scripted {
+                    moves: moves.clone(),
+                    next: 0,
+                }
+            }
+        };
+
+        let data = match &self.measurements {
+            Some(contacts) => {
+                for (field, given) in [
+                    ("truth", self.truth.is_some()),
+                    ("noise_sigma", self.noise_sigma.is_some()),
+                    ("samples_per_contact", self.samples_per_contact.is_some()),
+                    ("mismatch", self.mismatch.is_some()),
+                ] {
+                    if given {
+                        return Err(format!("{field}: only simulated runs take it; recorded measurements bring their own data"));
+                    }
+                }
+                if contacts.is_empty() {
+                    return Err("measurements must hold at least one contact".to_string());
+                }
+                if moves.len() + 1 != contacts.len() {
+                    return Err(format!(
+                        "moves: recorded data with {} contacts needs {} moves (moves[m] precedes contact m+2), got {}",
+                        contacts.len(),
+                        contacts.len() - 1,
+                        moves.len()
+                    ));
+                }
+                let mut out = Vec::with_capacity(contacts.len());
+                for (m, rows) in contacts.iter().enumerate() {
+                    let needed = if measurement_sigma.is_some() { 1 } else { 2 };
+                    if rows.len() < needed {
+                        return Err(format!(
+                            "measurements[{m}] has {} sample(s); a contact needs at least {needed}{}",
+                            rows.len(),
+                            if needed == 2 { " to work out R from its data (or give measurement_sigma)" } else { "" }
+                        ));
+                    }
+                    if rows.len() > MAX_SAMPLES {
+                        return Err(format!(
+                            "measurements[{m}] has {} samples, more than {MAX_SAMPLES}",
+                            rows.len()
+                        ));
+                    }
+                    for (k, row) in rows.iter().enumerate() {
+                        for (c, &v) in row.0.iter().enumerate() {
+                            finite(&format!("measurements[{m}][{k}][{c}] ({})", CHANNELS[c]), v)?;
+                        }
+                    }
+                    out.push(rows.iter().map(|r| Wrench::from(r.0)).collect());
+                }
+                Data::Recorded { contacts: out }
+            }
+            None => {
+                let truth =
+                    check_contact_state("truth", &self.truth.unwrap_or_default().over(truth))?;
+                let noise_sigma = sigmas(
+                    "noise_sigma",
+                    self.noise_sigma.as_ref().unwrap_or(&noise_sigma),
+                )?;
+                let samples_per_contact = self.samples_per_contact.unwrap_or(DEFAULT_SAMPLES);
+                let needed = if measurement_sigma.is_some() { 1 } else { 2 };
+                if !(needed..=MAX_SAMPLES).contains(&samples_per_contact) {
+                    return Err(format!(
+                        "samples_per_contact must lie in {needed}..={MAX_SAMPLES}{}, got {samples_per_contact}",
+                        if needed == 2 { " (R is worked out from each contact's samples)" } else { "" }
+                    ));
+                }
+                let mismatch =
+                    self.mismatch
+                        .unwrap_or(if self.preset == Some(Preset::Experiment) {
+                            mismatch
+                        } else {
+                            Mismatch::default()
+                        });
+                finite(
+                    "mismatch.compliance_deg_per_newton",
+                    mismatch.compliance_deg_per_newton,
+                )?;
+                for (c, &v) in mismatch.sensor_bias.iter().enumerate() {
+                    finite(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;
+                }
+                let sim = Simulator {
+                    geometry,
+                    noise_sigma,
+                    samples_per_contact,
+                    mismatch,
+                    rng: Rng::new(seed, NOISE_STREAM),
+                };
+                Data::Simulated { sim, truth }
+            }
+        };
+
+        Ok(Setup {
+            geometry,
+            initial,
+            prior_sigma,
+            tolerance,
+            measurement_sigma,
+            form: self.covariance_update.unwrap_or_default(),
+            strategy,
+            max_contacts,
+            tilt_deg,
+            sample_period_s,
+            data,
+        })
+    }
+}

@@ -1,0 +1,380 @@
+//! A run of the method, contact by contact: the truth (when simulated), the
+//! estimate and its covariance, the contacts made so far, and the per-sample
+//! traces. A page animates it a few samples at a time with [`Session::step`];
+//! a script runs it to the end with [`Session::run`].
+//!
+//! Every method that fails leaves the session as it was.
+#![allow(non_snake_case)]
+
+use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
+use crate::model::Geometry;
+use crate::moves::{ContactChange, Move};
+use crate::observability::Classification;
+use crate::simulate::Simulator;
+use crate::state::{Covariance, State, Wrench, ALPHA, N, TO_USER};
+use crate::strategy::Strategy;
+
+/// Where each contact's samples come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Data {
+    /// Simulated from a truth that the moves carry along.
+    Simulated { sim: Simulator, truth: State },
+    /// Recorded wrenches, one list per contact; there is no truth.
+    Recorded { contacts: Vec<Vec<Wrench>> },
+}
+
+/// A validated configuration, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup {
+    pub geometry: Geometry,
+    pub initial: State,
+    pub prior_sigma: State,
+    /// Standard deviations at or below which a state is determined.
+    pub tolerance: State,
+    /// `R = diag(σ²)` when given; otherwise R comes from each contact's data.
+    pub measurement_sigma: Option<Wrench>,
+    pub form: CovarianceUpdate,
+    pub strategy: Strategy,
+    pub max_contacts: usize,
+    /// Magnitude of the random strategy's tilt, in degrees.
+    pub tilt_deg: f64,
+    pub sample_period_s: f64,
+    pub data: Data,
+}
+
+/// Estimate and standard deviation after every sample of one contact.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    pub x: Vec<State>,
+    pub sd: Vec<State>,
+}
+
+impl Trace {
+    fn with_capacity(n: usize) -> Self {
+        Trace {
+            x: Vec::with_capacity(n),
+            sd: Vec::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, filter: &ContactFilter) {
+        self.x.push(filter.x());
+        self.sd.push(filter.sd());
+    }
+}
+
+pub fn standard_deviations(P: &Covariance) -> State {
+    State::from_fn(|i, _| P[(i, i)].max(0.0).sqrt())
+}
+
+/// What one finished contact taught the filter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactReport {
+    /// 1-based.
+    pub index: usize,
+    /// The change that led to this contact (`None` for the first).
+    pub change: Option<ContactChange>,
+    /// Why that change was made.
+    pub reason: String,
+    pub turn_sign: f64,
+    pub truth: Option<State>,
+    /// Estimate and covariance carried into the contact (`T x + b`, `T P Tᵀ`).
+    pub prior_x: State,
+    pub prior_P: Covariance,
+    pub x: State,
+    pub P: Covariance,
+    pub classification: Classification,
+    /// The moves that would excite a state this contact left undetermined.
+    pub candidates: Vec<Move>,
+    /// The measurement variances used (diagonal of R).
+    pub r: Wrench,
+    pub trace: Trace,
+}
+
+/// The contact being filtered.
+#[derive(Clone, Debug, PartialEq)]
+struct Active {
+    index: usize,
+    change: Option<ContactChange>,
+    reason: String,
+    truth: Option<State>,
+    prior: Ekf,
+    filter: ContactFilter,
+    samples: Vec<Wrench>,
+    r: Wrench,
+    next: usize,
+    trace: Trace,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Session {
+    geometry: Geometry,
+    tolerance: State,
+    measurement_sigma: Option<Wrench>,
+    max_contacts: usize,
+    tilt_deg: f64,
+    sample_period_s: f64,
+    ekf: Ekf,
+    turn_sign: f64,
+    data: Data,
+    strategy: Strategy,
+    contacts: Vec<ContactReport>,
+    active: Option<Active>,
+}
+
+impl Session {
+    /// A session with its first contact made and ready to filter.
+    pub fn new(setup: Setup) -> Result<Self, String> {
+        let P = Covariance::from_diagonal(&setup.prior_sigma.component_mul(&setup.prior_sigma));
+        let mut session = Session {
+            geometry: setup.geometry,
+            tolerance: setup.tolerance,
+            measurement_sigma: setup.measurement_sigma,
+            max_contacts: setup.max_contacts,
+            tilt_deg: setup.tilt_deg,
+            sample_period_s: setup.sample_period_s,
+            ekf: Ekf {
+                x: setup.initial,
+                P,
+                form: setup.form,
+            },
+            turn_sign: 1.0,
+            data: setup.data,
+            strategy: setup.strategy,
+            contacts: Vec::new(),
+            active: None,
+        };
+        session.begin(None, "first contact: every uncertainty unknown".to_string())?;
+        Ok(session)
+    }
+
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    pub fn sample_period_s(&self) -> f64 {
+        self.sample_period_s
+    }
+
+    pub fn tolerance(&self) -> &State {
+        &self.tolerance
+    }
+
+    /// The contacts filtered to the end.
+    pub fn contacts(&self) -> &[ContactReport] {
+        &self.contacts
+    }
+
+    /// The current estimate and covariance (mid-contact while filtering).
+    pub fn filter(&self) -> Ekf {
+        self.active.as_ref().map_or(self.ekf, |a| a.filter.ekf())
+    }
+
+    pub fn turn_sign(&self) -> f64 {
+        self.turn_sign
+    }
+
+    /// The true state of the current contact, when simulated.
+    pub fn truth(&self) -> Option<&State> {
+        match &self.data {
+            Data::Simulated { truth, .. } => Some(truth),
+            Data::Recorded { .. } => None,
+        }
+    }
+
+    /// The contact being filtered: its index, samples done, samples in all,
+    /// and its trace so far.
+    pub fn active(&self) -> Option<(usize, usize, usize, &Trace)> {
+        self.active
+            .as_ref()
+            .map(|a| (a.index, a.next, a.samples.len(), &a.trace))
+    }
+
+    /// The active contact's change and why it was made.
+    pub fn active_change(&self) -> Option<(Option<&ContactChange>, &str)> {
+        self.active
+            .as_ref()
+            .map(|a| (a.change.as_ref(), a.reason.as_str()))
+    }
+
+    /// Every state determined after the last finished contact.
+    pub fn identified(&self) -> bool {
+        self.contacts
+            .last()
+            .is_some_and(|c| c.classification.identified())
+    }
+
+    /// Filter up to `n` samples of the active contact; returns how many were
+    /// filtered. The contact's report is made when its last sample is in.
+    pub fn step(&mut self, n: usize) -> Result<usize, String> {
+        let Some(active) = self.active.as_mut() else {
+            return Ok(0);
+        };
+        let end = active.samples.len().min(active.next.saturating_add(n));
+        let start = active.next;
+        for k in start..end {
+            active
+                .filter
+                .update(
+                    &active.samples[k],
+                    &active.r,
+                    self.turn_sign,
+                    &self.geometry,
+                )
+                .map_err(|e| format!("contact {}, sample {}: {e}", active.index, k + 1))?;
+            active.trace.push(&active.filter);
+            active.next = k + 1;
+        }
+        if active.next == active.samples.len() {
+            self.finish_contact();
+        }
+        Ok(end - start)
+    }
+
+    /// Filter the rest of the active contact, then let the strategy choose and
+    /// make contacts until it has nothing left to do.
+    pub fn run(&mut self) -> Result<(), String> {
+        loop {
+            self.step(usize::MAX)?;
+            if !self.advance()? {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Let the strategy choose the next contact and make it. `Ok(false)` when
+    /// it chooses none (identified, script done, or contact limit reached).
+    pub fn advance(&mut self) -> Result<bool, String> {
+        if self.active.is_some() {
+            return Err("finish filtering the current contact first".to_string());
+        }
+        if self.contacts.len() >= self.max_contacts {
+            return Ok(false);
+        }
+        let Some(last) = self.contacts.last() else {
+            return Ok(false);
+        };
+        let undetermined: Vec<usize> = (0..N)
+            .filter(|&i| !last.classification.determined[i])
+            .collect();
+        let mut strategy = self.strategy.clone();
+        let position = strategy.script_position();
+        let Some(choice) = strategy.choose(&last.candidates, &undetermined) else {
+            return Ok(false);
+        };
+        self.begin(Some(choice.change), choice.reason)
+            .map_err(|e| match position {
+                Some(i) => format!("moves[{i}]: {e}"),
+                None => e,
+            })?;
+        self.strategy = strategy;
+        Ok(true)
+    }
+
+    /// Make the next contact with a change chosen by hand.
+    pub fn apply(&mut self, change: ContactChange) -> Result<(), String> {
+        if self.active.is_some() {
+            return Err("finish filtering the current contact first".to_string());
+        }
+        self.begin(Some(change), "chosen by hand".to_string())
+    }
+
+    /// The tilt the random strategy would make now: the configured magnitude
+    /// with the sign that keeps the estimated α in band.
+    pub fn tilt_deg(&self) -> f64 {
+        self.tilt_deg
+    }
+
+    fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<(), String> {
+        if self.contacts.len() >= self.max_contacts {
+            return Err(format!("max_contacts ({}) reached", self.max_contacts));
+        }
+        let index = self.contacts.len() + 1;
+        let mut ekf = self.ekf;
+        let mut turn_sign = self.turn_sign;
+        let mut data = self.data.clone();
+        if let Some(change) = &change {
+            let map = change.map();
+            ekf.x = map.state(&ekf.x);
+            ekf.P = map.covariance(&ekf.P);
+            turn_sign *= map.sign_factor;
+            let (alpha, whose) = match &mut data {
+                Data::Simulated { truth, .. } => {
+                    *truth = map.state(truth);
+                    (truth[ALPHA], "true")
+                }
+                Data::Recorded { .. } => (ekf.x[ALPHA], "estimated"),
+            };
+            let alpha_deg = alpha * TO_USER[ALPHA];
+            if !(alpha_deg > 0.0 && alpha_deg < 90.0) {
+                return Err(format!(
+                    "{} takes the {whose} contact angle α to {alpha_deg:.1}°, outside (0°, 90°)",
+                    change.label()
+                ));
+            }
+        }
+        let (samples, truth) = match &mut data {
+            Data::Simulated { sim, truth } => (sim.contact(truth, turn_sign), Some(*truth)),
+            Data::Recorded { contacts } => {
+                let samples = contacts
+                    .get(index - 1)
+                    .ok_or_else(|| format!("there is no recorded data for contact {index}"))?;
+                (samples.clone(), None)
+            }
+        };
+        let r = match self.measurement_sigma {
+            Some(sigma) => sigma.component_mul(&sigma),
+            None => variance_from_samples(&samples).ok_or_else(|| {
+                format!(
+                    "contact {index} has {} sample(s): working out R from the data needs at least 2 (or give measurement_sigma)",
+                    samples.len()
+                )
+            })?,
+        };
+        let filter = ContactFilter::new(&ekf).map_err(|e| {
+            format!("contact {index}: the carried-over covariance cannot start a contact: {e}")
+        })?;
+        let trace = Trace::with_capacity(samples.len());
+        self.active = Some(Active {
+            index,
+            change,
+            reason,
+            truth,
+            prior: ekf,
+            filter,
+            samples,
+            r,
+            next: 0,
+            trace,
+        });
+        self.ekf = ekf;
+        self.turn_sign = turn_sign;
+        self.data = data;
+        Ok(())
+    }
+
+    fn finish_contact(&mut self) {
+        let Some(active) = self.active.take() else {
+            return;
+        };
+        self.ekf = active.filter.ekf();
+        let classification = Classification::of(&self.ekf.P, &self.tolerance);
+        let alpha_deg = self.ekf.x[ALPHA] * TO_USER[ALPHA];
+        let candidates = classification.candidates(alpha_deg, self.tilt_deg);
+        self.contacts.push(ContactReport {
+            index: active.index,
+            change: active.change,
+            reason: active.reason,
+            turn_sign: self.turn_sign,
+            truth: active.truth,
+            prior_x: active.prior.x,
+            prior_P: active.prior.P,
+            x: self.ekf.x,
+            P: self.ekf.P,
+            classification,
+            candidates,
+            r: active.r,
+            trace: active.trace,
+        });
+    }
+}

@@ -1,0 +1,122 @@
+//! The six uncertainties of one contact, `x = [F, α, β, γ, y, z]` (the paper's
+//! order), and the wrench a six-axis sensor measures.
+//!
+//! Inside the core everything is SI: newtons, radians, metres. The user-facing
+//! keys (`force`, `alpha_deg`, …) carry degrees for the angles; [`PerState`]
+//! converts between the two.
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Number of uncertainties.
+pub const N: usize = 6;
+/// Number of wrench channels `Fx, Fy, Fz, Mx, My, Mz`.
+pub const M: usize = 6;
+
+pub const F: usize = 0;
+pub const ALPHA: usize = 1;
+pub const BETA: usize = 2;
+pub const GAMMA: usize = 3;
+pub const Y: usize = 4;
+pub const Z: usize = 5;
+
+/// State vector in SI units.
+pub type State = SVector<f64, N>;
+/// Error covariance in SI units.
+pub type Covariance = SMatrix<f64, N, N>;
+/// One six-axis sample `[Fx, Fy, Fz, Mx, My, Mz]` in N and N·m.
+pub type Wrench = SVector<f64, M>;
+
+/// The API keys of the states, in state order.
+pub const KEYS: [&str; N] = ["force", "alpha_deg", "beta_deg", "gamma_deg", "y", "z"];
+/// Symbols as the paper writes them.
+pub const SYMBOLS: [&str; N] = ["F", "α", "β", "γ", "y", "z"];
+/// Wrench channel names, in channel order.
+pub const CHANNELS: [&str; M] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+
+/// Factor from SI to the user-facing unit of each state.
+pub const TO_USER: [f64; N] = [
+    1.0,
+    180.0 / std::f64::consts::PI,
+    180.0 / std::f64::consts::PI,
+    180.0 / std::f64::consts::PI,
+    1.0,
+    1.0,
+];
+
+/// One value per state, keyed as the API names them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PerState<T> {
+    pub force: T,
+    pub alpha_deg: T,
+    pub beta_deg: T,
+    pub gamma_deg: T,
+    pub y: T,
+    pub z: T,
+}
+
+impl<T> PerState<T> {
+    pub fn from_array(a: [T; N]) -> Self {
+        let [force, alpha_deg, beta_deg, gamma_deg, y, z] = a;
+        PerState {
+            force,
+            alpha_deg,
+            beta_deg,
+            gamma_deg,
+            y,
+            z,
+        }
+    }
+}
+
+impl<T: Copy> PerState<T> {
+    pub fn to_array(&self) -> [T; N] {
+        [
+            self.force,
+            self.alpha_deg,
+            self.beta_deg,
+            self.gamma_deg,
+            self.y,
+            self.z,
+        ]
+    }
+}
+
+impl PerState<f64> {
+    /// User units (degrees for the angles) from an SI vector.
+    pub fn from_si(x: &State) -> Self {
+        Self::from_array(std::array::from_fn(|i| x[i] * TO_USER[i]))
+    }
+
+    /// The SI vector of values given in user units.
+    pub fn to_si(&self) -> State {
+        let a = self.to_array();
+        State::from_fn(|i, _| a[i] / TO_USER[i])
+    }
+}
+
+/// The same values with some keys absent: how a config overrides a preset.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartialState {
+    pub force: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    pub beta_deg: Option<f64>,
+    pub gamma_deg: Option<f64>,
+    pub y: Option<f64>,
+    pub z: Option<f64>,
+}
+
+impl PartialState {
+    /// `base` with the keys present here replaced.
+    pub fn over(&self, base: PerState<f64>) -> PerState<f64> {
+        PerState {
+            force: self.force.unwrap_or(base.force),
+            alpha_deg: self.alpha_deg.unwrap_or(base.alpha_deg),
+            beta_deg: self.beta_deg.unwrap_or(base.beta_deg),
+            gamma_deg: self.gamma_deg.unwrap_or(base.gamma_deg),
+            y: self.y.unwrap_or(base.y),
+            z: self.z.unwrap_or(base.z),
+        }
+    }
+}
