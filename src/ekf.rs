@@ -23,8 +23,10 @@
 //!   `x = x₀ + B (w − w₀)`, `P = P₀ − B (P_w₀ − P_w) Bᵀ`, `B = P₀ Aᵀ P_w₀⁻¹`
 //!   (every EKF correction lies in the span of `P Aᵀ = B P_w`);
 //! - with a diagonal `R` the informative channels `Fy, Fz, Mx` are taken one
-//!   scalar at a time with the sample's one linearisation; the other channels
-//!   have zero rows in `H` and change nothing.
+//!   scalar at a time with the sample's one linearisation, the later
+//!   channels' `P Hᵀ`, `S` and innovations corrected step by step (an LDLᵀ of
+//!   `S`), and `P` updated once; the other channels have zero rows in `H` and
+//!   change nothing.
 #![allow(non_snake_case)]
 
 use crate::model::{
@@ -164,44 +166,62 @@ impl ContactFilter {
     /// Filter one sample `z` with measurement variances `r` (the diagonal of
     /// `R`) and turn sign `s`. On error the filter is left as it was.
     pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
-        let start = self.w;
-        let (h, H) = measure_reduced(&start, s, g);
-        let mut w = start;
+        const C: usize = INFORMATIVE.len();
+        let (h, H) = measure_reduced(&self.w, s, g);
+        let joseph = self.prior.form == CovarianceUpdate::Joseph;
         let mut P = self.pw;
-        for (k, &c) in INFORMATIVE.iter().enumerate() {
-            let Hc = &H[k];
-            // Innovation against the sample's one linearisation, so that the
-            // scalar steps add up to the batch update.
-            let mut predicted = h[k];
-            for j in 0..W {
-                predicted += Hc[j] * (w[j] - start[j]);
+        let mut w = self.w;
+        // Everything the scalar steps need, from the sample's one
+        // linearisation: U = P Hᵀ, S = H P Hᵀ + R, innovations z − h.
+        let mut U: [[f64; W]; C] = std::array::from_fn(|m| {
+            std::array::from_fn(|i| (0..W).map(|j| P[(i, j)] * H[m][j]).sum())
+        });
+        let mut S = [[0.0; C]; C];
+        for m in 0..C {
+            for n in m..C {
+                S[m][n] = (0..W).map(|j| H[m][j] * U[n][j]).sum::<f64>() + if m == n { r[INFORMATIVE[m]] } else { 0.0 };
             }
-            let nu = z[c] - predicted;
-            let mut u = [0.0; W];
-            for (i, ui) in u.iter_mut().enumerate() {
-                *ui = P[(i, 0)] * Hc[0] + P[(i, 1)] * Hc[1] + P[(i, 2)] * Hc[2] + P[(i, 3)] * Hc[3];
+        }
+        let mut nu: [f64; C] = std::array::from_fn(|m| z[INFORMATIVE[m]] - h[m]);
+        // Channel by channel: each step updates the later channels' U, S and
+        // innovation as the sequential form would (an LDLᵀ of S).
+        let mut gains = [[0.0; W]; C];
+        let mut s_diag = [0.0; C];
+        for k in 0..C {
+            let s_k = S[k][k];
+            if !(s_k > 0.0 && s_k.is_finite()) {
+                return Err(EkfError::NotPositiveDefinite { channel: Some(INFORMATIVE[k]), value: s_k });
             }
-            let s_c = r[c] + Hc[0] * u[0] + Hc[1] * u[1] + Hc[2] * u[2] + Hc[3] * u[3];
-            if !(s_c > 0.0 && s_c.is_finite()) {
-                return Err(EkfError::NotPositiveDefinite {
-                    channel: Some(c),
-                    value: s_c,
-                });
-            }
-            let k: [f64; W] = std::array::from_fn(|i| u[i] / s_c);
+            let inv = 1.0 / s_k;
+            let u = U[k];
+            let gain: [f64; W] = std::array::from_fn(|i| u[i] * inv);
             for i in 0..W {
-                w[i] += k[i] * nu;
+                w[i] += gain[i] * nu[k];
             }
-            for i in 0..W {
-                for j in i..W {
-                    let d = match self.prior.form {
-                        CovarianceUpdate::Joseph => k[i] * u[j] + u[i] * k[j] - s_c * k[i] * k[j],
-                        CovarianceUpdate::Standard => k[i] * u[j],
-                    };
-                    let v = P[(i, j)] - d;
-                    P[(i, j)] = v;
-                    P[(j, i)] = v;
+            for m in k + 1..C {
+                let f = S[k][m] * inv;
+                for i in 0..W {
+                    U[m][i] -= u[i] * f;
                 }
+                nu[m] -= nu[k] * f;
+                for n in m..C {
+                    S[m][n] -= S[k][n] * f;
+                }
+            }
+            gains[k] = gain;
+            s_diag[k] = s_k;
+        }
+        // P after the three scalar steps, each in the chosen form.
+        for i in 0..W {
+            for j in i..W {
+                let mut d = 0.0;
+                for k in 0..C {
+                    let (g, u) = (&gains[k], &U[k]);
+                    d += if joseph { g[i] * u[j] + u[i] * g[j] - s_diag[k] * g[i] * g[j] } else { g[i] * u[j] };
+                }
+                let v = P[(i, j)] - d;
+                P[(i, j)] = v;
+                P[(j, i)] = v;
             }
         }
         if !w.iter().chain(P.iter()).all(|v| v.is_finite()) {
@@ -236,6 +256,20 @@ impl ContactFilter {
             form: self.prior.form,
         }
     }
+}
+
+/// Filter all of one contact's samples from `prior`, with `R = diag(r)` or,
+/// when `r` is `None`, R from the samples themselves.
+pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64, g: &Geometry) -> Result<Ekf, String> {
+    let r = match r {
+        Some(r) => r,
+        None => variance_from_samples(samples).ok_or("working out R from the data needs at least 2 samples")?,
+    };
+    let mut filter = ContactFilter::new(prior).map_err(|e| format!("the prior cannot start a contact: {e}"))?;
+    for (k, z) in samples.iter().enumerate() {
+        filter.update(z, &r, s, g).map_err(|e| format!("sample {}: {e}", k + 1))?;
+    }
+    Ok(filter.ekf())
 }
 
 /// The smallest variance R takes from data, so that a channel that happens

@@ -5,7 +5,10 @@
 
 mod plain;
 
+use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
+use crate::model::Geometry;
 use crate::scenario::{run_scenario, ScenarioConfig};
+use crate::state::{Covariance, State, Wrench, M, N};
 use plain::Plain;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -55,4 +58,58 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsError> {
     let config: ScenarioConfig = from_js(config, "config")?;
     let result = run_scenario(&config).map_err(|e| JsError::new(&e))?;
     to_js(&result)
+}
+
+/// Filter one contact's samples, numbers in and out as `Float64Array`s (SI
+/// units, state order F, α, β, γ, y, z):
+///
+/// - `prior`: 42 numbers, the estimate x (6) then P row by row (36);
+/// - `samples`: 6 numbers per sample, `Fx, Fy, Fz, Mx, My, Mz`;
+/// - `variances`: the diagonal of R (6 numbers), or empty for R from the data;
+/// - `turn_sign`: +1 or −1; `r`, `l`: geometry in metres;
+/// - `joseph`: the Joseph form (else the paper's eq. 5).
+///
+/// Returns 42 numbers: x then P.
+#[wasm_bindgen(js_name = filterContact)]
+#[allow(clippy::too_many_arguments)]
+pub fn filter_contact_js(
+    prior: &[f64],
+    samples: &[f64],
+    variances: &[f64],
+    turn_sign: f64,
+    r: f64,
+    l: f64,
+    joseph: bool,
+) -> Result<Vec<f64>, JsError> {
+    let fail = |m: String| JsError::new(&m);
+    if prior.len() != N + N * N {
+        return Err(fail(format!("prior: expected 42 numbers (x then P), got {}", prior.len())));
+    }
+    if samples.is_empty() || samples.len() % M != 0 {
+        return Err(fail(format!("samples: expected 6 numbers per sample, got {}", samples.len())));
+    }
+    if let Some(i) = prior.iter().chain(samples).chain(variances).position(|v| !v.is_finite()) {
+        return Err(fail(format!("value {i} of prior, samples and variances is not a finite number")));
+    }
+    if !(turn_sign == 1.0 || turn_sign == -1.0) {
+        return Err(fail(format!("turn_sign: expected 1 or -1, got {turn_sign}")));
+    }
+    if !(r > 0.0 && l > 0.0) {
+        return Err(fail(format!("geometry: r and l must be > 0, got r = {r}, l = {l}")));
+    }
+    let variances = match variances.len() {
+        0 => None,
+        6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(variances)),
+        _ => return Err(fail("variances: expected 6 numbers > 0, or none for R from the data".to_string())),
+    };
+    let prior = Ekf {
+        x: State::from_row_slice(&prior[..N]),
+        P: Covariance::from_row_slice(&prior[N..]),
+        form: if joseph { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard },
+    };
+    let samples: Vec<Wrench> = samples.chunks_exact(M).map(Wrench::from_row_slice).collect();
+    let out = filter_contact(&prior, &samples, variances, turn_sign, &Geometry { r, l }).map_err(fail)?;
+    let mut flat = out.x.as_slice().to_vec();
+    flat.extend(out.P.transpose().iter());
+    Ok(flat)
 }

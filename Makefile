@@ -1,0 +1,43 @@
+# contact-ekf: `make run` builds and serves the app, `make test` runs every
+# test. Both install what is missing first (scripts/setup.sh).
+
+PORT ?= 8080
+CARGO_TEST = cargo test --release
+
+.PHONY: run test test-native test-wasm test-node bench setup pkg pkg-node clean
+
+run: pkg
+	@echo "contact-ekf: serving http://127.0.0.1:$(PORT)/"
+	python3 -m http.server $(PORT) --bind 127.0.0.1
+
+setup:
+	scripts/setup.sh all
+
+pkg:
+	scripts/setup.sh rust
+	wasm-pack build --release --target web --out-dir pkg --no-pack
+
+pkg-node:
+	scripts/setup.sh rust
+	wasm-pack build --release --target nodejs --out-dir pkg-node --no-pack
+
+test: setup
+	$(MAKE) test-native test-wasm test-node
+
+test-native:
+	$(CARGO_TEST)
+
+test-wasm:
+	wasm-pack test --node
+
+test-node: pkg-node
+	node --test tests/node/
+
+bench: pkg-node
+	cargo bench --bench contact
+	node bench/wasm.cjs
+	python3 -c "import filterpy" 2>/dev/null || pip install --quiet filterpy
+	python3 bench/filterpy_reference.py
+
+clean:
+	rm -rf target pkg pkg-node node_modules test-output dist

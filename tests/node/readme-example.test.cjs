@@ -1,0 +1,28 @@
+// The README's Node example runs and prints the paper-seq1 result; its code
+// in the README is the file itself.
+const test = require('node:test');
+const assert = require('node:assert');
+const { execFileSync } = require('node:child_process');
+const fs = require('node:fs');
+const path = require('node:path');
+
+const root = path.join(__dirname, '..', '..');
+const example = path.join(root, 'examples', 'paper-seq1.cjs');
+
+test('the Node example prints the paper-seq1 result', () => {
+  const out = execFileSync(process.execPath, [example], { encoding: 'utf8' });
+  const lines = out.trim().split('\n');
+  assert.match(lines[0], /^contact 1 \(first contact\): .*undetermined: alpha_deg, beta_deg, gamma_deg, y, z$/);
+  assert.match(lines[1], /^contact 2 \("turn"\): .*undetermined: alpha_deg, gamma_deg$/);
+  assert.match(lines[2], /^contact 3 \(\{"tilt_deg":26\}\): .*undetermined: alpha_deg, gamma_deg$/);
+  assert.match(lines[3], /^contact 4 \("reverse"\): .*undetermined: none$/);
+  assert.strictEqual(lines[4], 'P after contact 1, angle block: 0.0203 -0.0102 -0.0102');
+  assert.strictEqual(lines[5], 'identified: true after 4 contacts');
+  assert.strictEqual(lines[6], 'bad input: truth.alpha_deg must lie in (0°, 90°), got 95');
+});
+
+test('the README shows the example as it is', () => {
+  const readme = fs.readFileSync(path.join(root, 'README.md'), 'utf8');
+  const code = fs.readFileSync(example, 'utf8').trim();
+  assert.ok(readme.includes(code), 'README.md does not contain examples/paper-seq1.cjs verbatim');
+});
