@@ -4,7 +4,7 @@
 PORT ?= 8080
 CARGO_TEST = cargo test --release
 
-.PHONY: run test test-native test-wasm test-node bench setup pkg pkg-node clean
+.PHONY: run test test-native test-wasm test-node test-browser bench setup pkg pkg-node clean
 
 run: pkg
 	@echo "contact-ekf: serving http://127.0.0.1:$(PORT)/"
@@ -22,7 +22,7 @@ pkg-node:
 	wasm-pack build --release --target nodejs --out-dir pkg-node --no-pack
 
 test: setup
-	$(MAKE) test-native test-wasm test-node
+	$(MAKE) test-native test-wasm test-node test-browser
 
 test-native:
 	$(CARGO_TEST)
@@ -32,6 +32,9 @@ test-wasm:
 
 test-node: pkg-node
 	node --test tests/node/
+
+test-browser: pkg
+	node --test --test-concurrency=1 tests/browser/
 
 bench: pkg-node
 	cargo bench --bench contact

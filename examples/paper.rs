@@ -20,19 +20,9 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let seed = args
-        .get(2)
-        .map(|s| s.parse().expect("seed: an unsigned integer"))
-        .unwrap_or(0);
-    let config = ScenarioConfig {
-        preset: Some(preset),
-        seed: Some(seed),
-        ..Default::default()
-    };
-    let run = config
-        .resolve()
-        .and_then(Session::new)
-        .and_then(|mut s| s.run().map(|_| s));
+    let seed = args.get(2).map(|s| s.parse().expect("seed: an unsigned integer")).unwrap_or(0);
+    let config = ScenarioConfig { preset: Some(preset), seed: Some(seed), ..Default::default() };
+    let run = config.resolve().and_then(Session::new).and_then(|mut s| s.run().map(|_| s));
     let session = match run {
         Ok(s) => s,
         Err(e) => {
@@ -41,31 +31,18 @@ fn main() {
         }
     };
     for c in session.contacts() {
-        let moved = c
-            .change
-            .as_ref()
-            .map_or("first contact".to_string(), |m| m.label());
+        let moved = c.change.as_ref().map_or("first contact".to_string(), |m| m.label());
         println!("contact {} ({moved}, s = {:+})", c.index, c.turn_sign);
         let est = PerState::from_si(&c.x).to_array();
         let sd = PerState::from_si(&standard_deviations(&c.P)).to_array();
         let truth = c.truth.map(|t| PerState::from_si(&t).to_array());
         for i in 0..6 {
             let t = truth.map_or(String::new(), |t| format!("  truth {:>10.4}", t[i]));
-            let status = if c.classification.determined[i] {
-                "determined"
-            } else {
-                "undetermined"
-            };
-            println!(
-                "  {:<2} {:<10} {:>10.4} ± {:<9.4}{t}  {status}",
-                SYMBOLS[i], KEYS[i], est[i], sd[i]
-            );
+            let status = if c.classification.determined[i] { "determined" } else { "undetermined" };
+            println!("  {:<2} {:<10} {:>10.4} ± {:<9.4}{t}  {status}", SYMBOLS[i], KEYS[i], est[i], sd[i]);
         }
         for d in &c.classification.dependencies {
-            println!(
-                "  dependency {}–{}: ρ = {:+.3}",
-                SYMBOLS[d.a], SYMBOLS[d.b], d.rho
-            );
+            println!("  dependency {}–{}: ρ = {:+.3}", SYMBOLS[d.a], SYMBOLS[d.b], d.rho);
         }
         println!("{}", paper_text(&c.P));
     }

@@ -29,9 +29,7 @@
 //!   change nothing.
 #![allow(non_snake_case)]
 
-use crate::model::{
-    measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W,
-};
+use crate::model::{measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W};
 use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
@@ -61,19 +59,13 @@ pub enum EkfError {
 impl fmt::Display for EkfError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            EkfError::NotPositiveDefinite {
-                channel: Some(c),
-                value,
-            } => write!(
+            EkfError::NotPositiveDefinite { channel: Some(c), value } => write!(
                 f,
                 "the innovation variance of channel {} is {value:e}, not positive: check R and P",
                 CHANNELS[*c]
             ),
             EkfError::NotPositiveDefinite { channel: None, .. } => {
-                write!(
-                    f,
-                    "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed"
-                )
+                write!(f, "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed")
             }
             EkfError::NotFinite => write!(f, "the update produced a NaN or an infinite value"),
         }
@@ -93,20 +85,11 @@ pub struct Ekf {
 impl Ekf {
     /// The same sample through the literal 6×6 equations with a Cholesky
     /// solve of `S`: the reference the fast form is checked against.
-    pub fn update_batch(
-        &mut self,
-        z: &Wrench,
-        r: &Wrench,
-        s: f64,
-        g: &Geometry,
-    ) -> Result<(), EkfError> {
+    pub fn update_batch(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
         let (h, H) = measure_with_jacobian(&self.x, s, g);
         let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(r);
         let S = H * self.P * H.transpose() + R;
-        let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite {
-            channel: None,
-            value: f64::NAN,
-        })?;
+        let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
         // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ, P and S being symmetric.
         let K = chol.solve(&(H * self.P)).transpose();
         let x = self.x + K * (z - h);
@@ -147,20 +130,10 @@ impl ContactFilter {
         let G0 = prior.P * A.transpose();
         let pw0 = A * G0;
         let pw0 = (pw0 + pw0.transpose()) * 0.5;
-        let chol = pw0.cholesky().ok_or(EkfError::NotPositiveDefinite {
-            channel: None,
-            value: f64::NAN,
-        })?;
+        let chol = pw0.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
         let B = chol.solve(&G0.transpose()).transpose();
         let w0 = reduce(&prior.x);
-        Ok(ContactFilter {
-            prior: *prior,
-            B,
-            w0,
-            pw0,
-            w: w0,
-            pw: pw0,
-        })
+        Ok(ContactFilter { prior: *prior, B, w0, pw0, w: w0, pw: pw0 })
     }
 
     /// Filter one sample `z` with measurement variances `r` (the diagonal of
@@ -173,9 +146,8 @@ impl ContactFilter {
         let mut w = self.w;
         // Everything the scalar steps need, from the sample's one
         // linearisation: U = P Hᵀ, S = H P Hᵀ + R, innovations z − h.
-        let mut U: [[f64; W]; C] = std::array::from_fn(|m| {
-            std::array::from_fn(|i| (0..W).map(|j| P[(i, j)] * H[m][j]).sum())
-        });
+        let mut U: [[f64; W]; C] =
+            std::array::from_fn(|m| std::array::from_fn(|i| (0..W).map(|j| P[(i, j)] * H[m][j]).sum()));
         let mut S = [[0.0; C]; C];
         for m in 0..C {
             for n in m..C {
@@ -198,14 +170,15 @@ impl ContactFilter {
             for i in 0..W {
                 w[i] += gain[i] * nu[k];
             }
+            let row = S[k];
             for m in k + 1..C {
-                let f = S[k][m] * inv;
+                let f = row[m] * inv;
                 for i in 0..W {
                     U[m][i] -= u[i] * f;
                 }
                 nu[m] -= nu[k] * f;
-                for n in m..C {
-                    S[m][n] -= S[k][n] * f;
+                for (s_mn, s_kn) in S[m][m..].iter_mut().zip(&row[m..]) {
+                    *s_mn -= s_kn * f;
                 }
             }
             gains[k] = gain;
@@ -250,11 +223,7 @@ impl ContactFilter {
     /// The current estimate and covariance `P₀ − B (P_w₀ − P_w) Bᵀ`.
     pub fn ekf(&self) -> Ekf {
         let P = self.prior.P - self.B * (self.pw0 - self.pw) * self.B.transpose();
-        Ekf {
-            x: self.x(),
-            P: (P + P.transpose()) * 0.5,
-            form: self.prior.form,
-        }
+        Ekf { x: self.x(), P: (P + P.transpose()) * 0.5, form: self.prior.form }
     }
 }
 
@@ -319,8 +288,7 @@ mod tests {
             let mut fast = ContactFilter::new(&batch).unwrap();
             for k in 0..200 {
                 let wobble = ((k * 7919) % 13) as f64 / 13.0 - 0.5;
-                let z = measure(&truth, 1.0, &g)
-                    + Wrench::from([0.1, 0.2, -0.2, 0.01, 0.0, -0.01]) * wobble;
+                let z = measure(&truth, 1.0, &g) + Wrench::from([0.1, 0.2, -0.2, 0.01, 0.0, -0.01]) * wobble;
                 fast.update(&z, &r, 1.0, &g).unwrap();
                 batch.update_batch(&z, &r, 1.0, &g).unwrap();
             }
@@ -331,10 +299,7 @@ mod tests {
             for i in 0..N {
                 assert!((fast_sd[i] - fast.P[(i, i)].sqrt()).abs() <= 1e-12 * fast_sd[i]);
             }
-            assert!(
-                dx < 1e-9 && dp < 1e-9,
-                "{form:?}: relative difference x {dx:e}, P {dp:e}"
-            );
+            assert!(dx < 1e-9 && dp < 1e-9, "{form:?}: relative difference x {dx:e}, P {dp:e}");
         }
     }
 
@@ -348,18 +313,12 @@ mod tests {
         let bad_r = Wrench::repeat(-1e3);
         assert!(matches!(
             filter.update(&z, &bad_r, 1.0, &g),
-            Err(EkfError::NotPositiveDefinite {
-                channel: Some(1),
-                ..
-            })
+            Err(EkfError::NotPositiveDefinite { channel: Some(1), .. })
         ));
         assert_eq!(filter, before);
         ekf.P[(0, 0)] = -10.0;
         let before = ekf;
-        assert!(matches!(
-            ContactFilter::new(&ekf),
-            Err(EkfError::NotPositiveDefinite { .. })
-        ));
+        assert!(matches!(ContactFilter::new(&ekf), Err(EkfError::NotPositiveDefinite { .. })));
         assert!(matches!(
             ekf.update_batch(&z, &Wrench::repeat(1e-4), 1.0, &g),
             Err(EkfError::NotPositiveDefinite { .. })
@@ -369,10 +328,7 @@ mod tests {
 
     #[test]
     fn variance_from_samples_is_the_sample_variance_floored() {
-        let samples = [
-            Wrench::from([1.0, 2.0, 0.0, 0.0, 0.0, 0.0]),
-            Wrench::from([3.0, 2.0, 0.0, 0.0, 0.0, 0.0]),
-        ];
+        let samples = [Wrench::from([1.0, 2.0, 0.0, 0.0, 0.0, 0.0]), Wrench::from([3.0, 2.0, 0.0, 0.0, 0.0, 0.0])];
         let v = variance_from_samples(&samples).unwrap();
         assert_eq!(v[0], 2.0);
         assert_eq!(v[1], R_FLOOR);

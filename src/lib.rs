@@ -31,4 +31,6 @@ pub mod state;
 pub mod strategy;
 
 #[cfg(target_arch = "wasm32")]
+pub mod draw;
+#[cfg(target_arch = "wasm32")]
 pub mod wasm;

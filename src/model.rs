@@ -43,10 +43,7 @@ pub struct Geometry {
 
 impl Default for Geometry {
     fn default() -> Self {
-        Geometry {
-            r: DEFAULT_R,
-            l: PAPER_L,
-        }
+        Geometry { r: DEFAULT_R, l: PAPER_L }
     }
 }
 
@@ -87,12 +84,7 @@ pub fn measure_reduced(w: &Reduced, s: f64, g: &Geometry) -> ([f64; 3], [[f64; W
     let H = [
         [-s * cos, s * force * sin, 0.0, 0.0],
         [-sin, -force * cos, 0.0, 0.0],
-        [
-            s * moment_per_force,
-            -s * force * (sin * arm_z + cos * arm_y),
-            s * force * sin,
-            s * force * cos,
-        ],
+        [s * moment_per_force, -s * force * (sin * arm_z + cos * arm_y), s * force * sin, s * force * cos],
     ];
     (h, H)
 }

@@ -38,6 +38,15 @@ impl Move {
         }
     }
 
+    /// A word for tight spaces: "Turn", "Tilt", "Reverse".
+    pub fn word(&self) -> &'static str {
+        match self {
+            Move::Turn => "Turn",
+            Move::Tilt { .. } => "Tilt",
+            Move::Reverse => "Reverse",
+        }
+    }
+
     /// A short label, as the app and logs print it.
     pub fn label(&self) -> String {
         match self {
@@ -113,11 +122,12 @@ impl ContactChange {
     }
 
     pub fn label(&self) -> String {
-        self.0
-            .iter()
-            .map(Move::label)
-            .collect::<Vec<_>>()
-            .join(" + ")
+        self.0.iter().map(Move::label).collect::<Vec<_>>().join(" + ")
+    }
+
+    /// The moves' words joined by "+", for tight spaces.
+    pub fn words(&self) -> String {
+        self.0.iter().map(Move::word).collect::<Vec<_>>().join("+")
     }
 }
 
@@ -157,12 +167,8 @@ fn move_from_str<E: de::Error>(v: &str) -> Result<Move, E> {
     match v {
         "turn" => Ok(Move::Turn),
         "reverse" => Ok(Move::Reverse),
-        "tilt" => Err(E::custom(
-            r#"a tilt needs its angle: write { "tilt_deg": <number> }"#,
-        )),
-        other => Err(E::custom(format!(
-            "unknown move \"{other}\", expected {EXPECTED_MOVE}"
-        ))),
+        "tilt" => Err(E::custom(r#"a tilt needs its angle: write { "tilt_deg": <number> }"#)),
+        other => Err(E::custom(format!("unknown move \"{other}\", expected {EXPECTED_MOVE}"))),
     }
 }
 
@@ -172,17 +178,12 @@ fn tilt_from_map<'de, A: MapAccess<'de>>(mut map: A) -> Result<Move, A::Error> {
         match key.as_str() {
             "tilt_deg" => delta = Some(map.next_value::<f64>()?),
             other => {
-                return Err(de::Error::custom(format!(
-                    "unknown key \"{other}\" in a move, expected {EXPECTED_MOVE}"
-                )))
+                return Err(de::Error::custom(format!("unknown key \"{other}\" in a move, expected {EXPECTED_MOVE}")))
             }
         }
     }
-    let delta_deg = delta.ok_or_else(|| {
-        de::Error::custom(format!(
-            "a move object needs \"tilt_deg\", expected {EXPECTED_MOVE}"
-        ))
-    })?;
+    let delta_deg = delta
+        .ok_or_else(|| de::Error::custom(format!("a move object needs \"tilt_deg\", expected {EXPECTED_MOVE}")))?;
     Ok(Move::Tilt { delta_deg })
 }
 
@@ -212,10 +213,7 @@ struct ChangeVisitor;
 impl<'de> Visitor<'de> for ChangeVisitor {
     type Value = ContactChange;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(
-            f,
-            "{EXPECTED_MOVE}, or an array of those for a combined move"
-        )
+        write!(f, "{EXPECTED_MOVE}, or an array of those for a combined move")
     }
     fn visit_str<E: de::Error>(self, v: &str) -> Result<ContactChange, E> {
         move_from_str(v).map(ContactChange::single)
@@ -250,19 +248,13 @@ mod tests {
     fn maps_follow_the_table() {
         let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
         let turn = ContactChange::single(Move::Turn).map();
-        assert_eq!(
-            turn.state(&x),
-            State::from([5.0, 0.6, -0.1, 0.05, -0.009, 0.007])
-        );
+        assert_eq!(turn.state(&x), State::from([5.0, 0.6, -0.1, 0.05, -0.009, 0.007]));
         assert_eq!(turn.sign_factor, -1.0);
         let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map();
         assert!((tilt.state(&x)[ALPHA] - (0.6 + 26f64.to_radians())).abs() < 1e-15);
         assert_eq!(tilt.sign_factor, 1.0);
         let reverse = ContactChange::single(Move::Reverse).map();
-        assert_eq!(
-            reverse.state(&x),
-            State::from([5.0, 0.6, 0.1, -0.05, 0.009, 0.007])
-        );
+        assert_eq!(reverse.state(&x), State::from([5.0, 0.6, 0.1, -0.05, 0.009, 0.007]));
     }
 
     #[test]
@@ -282,11 +274,7 @@ mod tests {
         };
         for i in 0..6 {
             for j in 0..6 {
-                assert_eq!(
-                    mapped[(i, j)],
-                    sign(i) * sign(j) * P[(i, j)],
-                    "entry {i},{j}"
-                );
+                assert_eq!(mapped[(i, j)], sign(i) * sign(j) * P[(i, j)], "entry {i},{j}");
             }
         }
         // Two turns undo each other.

@@ -51,10 +51,7 @@ impl Classification {
                 }
             }
         }
-        Classification {
-            determined,
-            dependencies,
-        }
+        Classification { determined, dependencies }
     }
 
     /// Every state determined.
@@ -66,8 +63,7 @@ impl Classification {
     /// α, Turn for β, Reverse for γ; Tilt alone when only F, y or z remain.
     /// The tilt's sign keeps the estimated α inside [`ALPHA_BAND_DEG`].
     pub fn candidates(&self, alpha_estimate_deg: f64, tilt_deg: f64) -> Vec<Move> {
-        let tilt =
-            tilt_sign(alpha_estimate_deg, tilt_deg).map(|delta_deg| Move::Tilt { delta_deg });
+        let tilt = tilt_sign(alpha_estimate_deg, tilt_deg).map(|delta_deg| Move::Tilt { delta_deg });
         let mut out = Vec::new();
         if !self.determined[ALPHA] {
             out.extend(tilt);
@@ -121,10 +117,7 @@ mod tests {
         assert_eq!(c.dependencies.len(), 3);
         assert!(c.dependencies.iter().all(|d| (d.rho + 0.5).abs() < 1e-12));
         let moves = c.candidates(37.0, 26.0);
-        assert_eq!(
-            moves,
-            vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]
-        );
+        assert_eq!(moves, vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]);
     }
 
     #[test]
@@ -137,18 +130,9 @@ mod tests {
 
     #[test]
     fn only_offsets_left_means_tilt() {
-        let c = Classification {
-            determined: [true, true, true, true, false, true],
-            dependencies: vec![],
-        };
-        assert_eq!(
-            c.candidates(70.0, 26.0),
-            vec![Move::Tilt { delta_deg: -26.0 }]
-        );
-        let done = Classification {
-            determined: [true; N],
-            dependencies: vec![],
-        };
+        let c = Classification { determined: [true, true, true, true, false, true], dependencies: vec![] };
+        assert_eq!(c.candidates(70.0, 26.0), vec![Move::Tilt { delta_deg: -26.0 }]);
+        let done = Classification { determined: [true; N], dependencies: vec![] };
         assert!(done.candidates(40.0, 26.0).is_empty());
     }
 }

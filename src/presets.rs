@@ -3,6 +3,7 @@
 //! reproduction notes in the README).
 
 use crate::moves::{ContactChange, Move};
+use crate::rng::Rng;
 use crate::simulate::Mismatch;
 use crate::state::PerState;
 use serde::{Deserialize, Serialize};
@@ -39,42 +40,18 @@ pub const PAPER_NOISE: [f64; 6] = [0.2, 0.2, 0.2, 0.01, 0.01, 0.01];
 pub const PAPER_TILT_DEG: f64 = 26.0;
 
 /// The paper's simulated truth (section 7).
-pub const PAPER_TRUTH: PerState<f64> = PerState {
-    force: 5.0,
-    alpha_deg: 38.0,
-    beta_deg: 7.0,
-    gamma_deg: 3.0,
-    y: 0.0093,
-    z: 0.0074,
-};
+pub const PAPER_TRUTH: PerState<f64> =
+    PerState { force: 5.0, alpha_deg: 38.0, beta_deg: 7.0, gamma_deg: 3.0, y: 0.0093, z: 0.0074 };
 /// The initial guess of the simulated presets.
-pub const PAPER_INITIAL: PerState<f64> = PerState {
-    force: 4.5,
-    alpha_deg: 36.0,
-    beta_deg: 5.0,
-    gamma_deg: 3.0,
-    y: 0.0,
-    z: 0.0,
-};
+pub const PAPER_INITIAL: PerState<f64> =
+    PerState { force: 4.5, alpha_deg: 36.0, beta_deg: 5.0, gamma_deg: 3.0, y: 0.0, z: 0.0 };
 /// Prior standard deviations: 10° on the angles (eq. 15), 1 N, 8 mm.
-pub const PAPER_PRIOR_SIGMA: PerState<f64> = PerState {
-    force: 1.0,
-    alpha_deg: 10.0,
-    beta_deg: 10.0,
-    gamma_deg: 10.0,
-    y: 0.008,
-    z: 0.008,
-};
+pub const PAPER_PRIOR_SIGMA: PerState<f64> =
+    PerState { force: 1.0, alpha_deg: 10.0, beta_deg: 10.0, gamma_deg: 10.0, y: 0.008, z: 0.008 };
 
 /// The paper's experimental final estimates (section 8), shown beside ours.
-pub const PAPER_EXPERIMENT_FINAL: PerState<f64> = PerState {
-    force: 5.137,
-    alpha_deg: 42.57,
-    beta_deg: -5.87,
-    gamma_deg: 12.42,
-    y: -0.0061,
-    z: 0.0038,
-};
+pub const PAPER_EXPERIMENT_FINAL: PerState<f64> =
+    PerState { force: 5.137, alpha_deg: 42.57, beta_deg: -5.87, gamma_deg: 12.42, y: -0.0061, z: 0.0038 };
 
 impl Preset {
     pub const ALL: [Preset; 3] = [Preset::PaperSeq1, Preset::PaperSeq2, Preset::Experiment];
@@ -96,30 +73,13 @@ impl Preset {
             Preset::PaperSeq1 => paper(vec![turn, tilt(PAPER_TILT_DEG), reverse]),
             Preset::PaperSeq2 => paper(vec![reverse, turn, tilt(PAPER_TILT_DEG)]),
             Preset::Experiment => PresetValues {
-                truth: PerState {
-                    force: 5.0,
-                    alpha_deg: 78.0,
-                    beta_deg: 5.0,
-                    gamma_deg: 12.0,
-                    y: 0.0077,
-                    z: 0.00948,
-                },
-                initial: PerState {
-                    force: 4.5,
-                    alpha_deg: 75.0,
-                    beta_deg: 3.0,
-                    gamma_deg: 10.0,
-                    y: 0.0,
-                    z: 0.0,
-                },
+                truth: PerState { force: 5.0, alpha_deg: 78.0, beta_deg: 5.0, gamma_deg: 12.0, y: 0.0077, z: 0.00948 },
+                initial: PerState { force: 4.5, alpha_deg: 75.0, beta_deg: 3.0, gamma_deg: 10.0, y: 0.0, z: 0.0 },
                 prior_sigma: PAPER_PRIOR_SIGMA,
                 noise_sigma: PAPER_NOISE,
                 sample_period_s: 0.005,
                 moves: vec![reverse, turn, tilt(-35.0)],
-                mismatch: Mismatch {
-                    compliance_deg_per_newton: 0.2,
-                    sensor_bias: [0.0, 0.05, -0.05, 0.002, 0.0, 0.0],
-                },
+                mismatch: Mismatch { compliance_deg_per_newton: 0.2, sensor_bias: [0.0, 0.05, -0.05, 0.002, 0.0, 0.0] },
             },
         }
     }
@@ -130,5 +90,34 @@ impl Preset {
             Preset::PaperSeq2 => "paper-seq2",
             Preset::Experiment => "experiment",
         }
+    }
+}
+
+/// Ranges a random truth is drawn from, uniformly and independently per
+/// state, in user units (`{ "force": [3, 8], "alpha_deg": [25, 55], … }`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TruthRanges(pub PerState<[f64; 2]>);
+
+/// Stream of the seed that draws random truths.
+pub const TRUTH_STREAM: u64 = 3;
+
+impl Default for TruthRanges {
+    /// Around the paper's set-up, within what its prior (10° on the angles)
+    /// calls plausible.
+    fn default() -> Self {
+        TruthRanges(PerState {
+            force: [3.0, 8.0],
+            alpha_deg: [25.0, 55.0],
+            beta_deg: [-10.0, 10.0],
+            gamma_deg: [-12.0, 12.0],
+            y: [-0.01, 0.01],
+            z: [-0.01, 0.01],
+        })
+    }
+}
+
+impl TruthRanges {
+    pub fn draw(&self, rng: &mut Rng) -> PerState<f64> {
+        PerState::from_array(self.0.to_array().map(|[low, high]| rng.uniform_in(low, high)))
     }
 }

@@ -19,9 +19,7 @@ pub fn scale_exponent(P: &Covariance) -> i32 {
 pub fn paper_rows(P: &Covariance) -> (i32, Vec<Vec<String>>) {
     let k = scale_exponent(P);
     let f = 10f64.powi(-k);
-    let rows = (0..N)
-        .map(|i| (0..N).map(|j| format!("{:.4}", P[(i, j)] * f)).collect())
-        .collect();
+    let rows = (0..N).map(|i| (0..N).map(|j| format!("{:.4}", P[(i, j)] * f)).collect()).collect();
     (k, rows)
 }
 

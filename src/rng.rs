@@ -21,10 +21,7 @@ impl Rng {
     /// (sensor noise, the strategy's choices, random truths).
     pub fn new(seed: u64, stream: u64) -> Self {
         let mut sm = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03);
-        Rng {
-            s: std::array::from_fn(|_| splitmix64(&mut sm)),
-            spare_normal: None,
-        }
+        Rng { s: std::array::from_fn(|_| splitmix64(&mut sm)), spare_normal: None }
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -110,9 +107,6 @@ mod tests {
         for _ in 0..30_000 {
             counts[r.below(3)] += 1;
         }
-        assert!(
-            counts.iter().all(|&c| (9_000..11_000).contains(&c)),
-            "{counts:?}"
-        );
+        assert!(counts.iter().all(|&c| (9_000..11_000).contains(&c)), "{counts:?}");
     }
 }

@@ -29,14 +29,8 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 /// within its band.
 pub const MAX_RANDOM_TILT_DEG: f64 = 40.0;
 /// Default tolerances: 0.05 N, 0.5°, 0.5 mm.
-pub const DEFAULT_TOLERANCE: PerState<f64> = PerState {
-    force: 0.05,
-    alpha_deg: 0.5,
-    beta_deg: 0.5,
-    gamma_deg: 0.5,
-    y: 0.0005,
-    z: 0.0005,
-};
+pub const DEFAULT_TOLERANCE: PerState<f64> =
+    PerState { force: 0.05, alpha_deg: 0.5, beta_deg: 0.5, gamma_deg: 0.5, y: 0.0005, z: 0.0005 };
 
 /// A scenario, as `runScenario` takes it. Every field is optional.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -90,9 +84,7 @@ impl<'de> Deserialize<'de> for WrenchRow {
                     n += 1;
                 }
                 if n != M {
-                    return Err(de::Error::custom(format!(
-                        "expected 6 numbers [Fx, Fy, Fz, Mx, My, Mz], got {n}"
-                    )));
+                    return Err(de::Error::custom(format!("expected 6 numbers [Fx, Fy, Fz, Mx, My, Mz], got {n}")));
                 }
                 Ok(WrenchRow(row))
             }
@@ -157,24 +149,14 @@ pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult, String> {
     let setup = config.resolve()?;
     let mut session = Session::new(setup)?;
     session.run()?;
-    Ok(ScenarioResult::of(
-        &session,
-        config.record_trace.unwrap_or(false),
-    ))
+    Ok(ScenarioResult::of(&session, config.record_trace.unwrap_or(false)))
 }
 
 impl ScenarioResult {
     pub fn of(session: &Session, with_trace: bool) -> Self {
-        let contacts: Vec<ContactResult> = session
-            .contacts()
-            .iter()
-            .map(|c| ContactResult::of(c, with_trace))
-            .collect();
-        let identified_at = session
-            .contacts()
-            .iter()
-            .find(|c| c.classification.identified())
-            .map(|c| c.index);
+        let contacts: Vec<ContactResult> =
+            session.contacts().iter().map(|c| ContactResult::of(c, with_trace)).collect();
+        let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for c in session.contacts() {
             for v in c.x.iter().chain(c.P.iter()) {
@@ -194,11 +176,7 @@ impl ScenarioResult {
 }
 
 fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {
-    let column = |i: usize| {
-        rows.iter()
-            .map(|x| x[i] * crate::state::TO_USER[i])
-            .collect()
-    };
+    let column = |i: usize| rows.iter().map(|x| x[i] * crate::state::TO_USER[i]).collect();
     PerState::from_array(std::array::from_fn(column))
 }
 
@@ -218,19 +196,13 @@ impl ContactResult {
                 .classification
                 .dependencies
                 .iter()
-                .map(|d| DependencyResult {
-                    a: KEYS[d.a],
-                    b: KEYS[d.b],
-                    rho: d.rho,
-                })
+                .map(|d| DependencyResult { a: KEYS[d.a], b: KEYS[d.b], rho: d.rho })
                 .collect(),
             candidates: c.candidates.clone(),
             measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
             samples: c.trace.x.len(),
-            trace: with_trace.then(|| TraceResult {
-                estimate: per_state_columns(&c.trace.x),
-                std: per_state_columns(&c.trace.sd),
-            }),
+            trace: with_trace
+                .then(|| TraceResult { estimate: per_state_columns(&c.trace.x), std: per_state_columns(&c.trace.sd) }),
         }
     }
 }
@@ -257,9 +229,7 @@ fn within(field: &str, v: f64, low: f64, high: f64, unit: &str) -> Result<f64, S
     if v.is_finite() && v > low && v < high {
         Ok(v)
     } else {
-        Err(format!(
-            "{field} must lie in ({low}{unit}, {high}{unit}), got {v}"
-        ))
+        Err(format!("{field} must lie in ({low}{unit}, {high}{unit}), got {v}"))
     }
 }
 
@@ -299,7 +269,9 @@ fn check_moves(moves: &[ContactChange]) -> Result<(), String> {
                     format!("moves[{i}][{j}].tilt_deg")
                 };
                 if !(delta_deg.is_finite() && *delta_deg != 0.0 && delta_deg.abs() < 90.0) {
-                    return Err(format!("{field} must be a non-zero number of degrees within (−90°, 90°), got {delta_deg}"));
+                    return Err(format!(
+                        "{field} must be a non-zero number of degrees within (−90°, 90°), got {delta_deg}"
+                    ));
                 }
             }
         }
@@ -311,50 +283,25 @@ impl ScenarioConfig {
     /// Merge over the preset and check every value; the error names the field.
     pub fn resolve(&self) -> Result<Setup, String> {
         let preset = self.preset.unwrap_or(Preset::PaperSeq1).values();
-        let PresetValues {
-            truth,
-            initial,
-            prior_sigma,
-            noise_sigma,
-            sample_period_s,
-            moves: preset_moves,
-            mismatch,
-        } = preset;
+        let PresetValues { truth, initial, prior_sigma, noise_sigma, sample_period_s, moves: preset_moves, mismatch } =
+            preset;
         let recorded = self.measurements.is_some();
 
-        let initial =
-            check_contact_state("initial", &self.initial.unwrap_or_default().over(initial))?;
-        let prior_sigma = all_positive(
-            "prior_sigma",
-            &self.prior_sigma.unwrap_or_default().over(prior_sigma),
-        )?;
-        let tolerance = all_positive(
-            "tolerance",
-            &self.tolerance.unwrap_or_default().over(DEFAULT_TOLERANCE),
-        )?;
-        let measurement_sigma = self
-            .measurement_sigma
-            .as_ref()
-            .map(|s| sigmas("measurement_sigma", s))
-            .transpose()?;
-        let sample_period_s = positive(
-            "sample_period_s",
-            self.sample_period_s.unwrap_or(sample_period_s),
-        )?;
+        let initial = check_contact_state("initial", &self.initial.unwrap_or_default().over(initial))?;
+        let prior_sigma = all_positive("prior_sigma", &self.prior_sigma.unwrap_or_default().over(prior_sigma))?;
+        let tolerance = all_positive("tolerance", &self.tolerance.unwrap_or_default().over(DEFAULT_TOLERANCE))?;
+        let measurement_sigma = self.measurement_sigma.as_ref().map(|s| sigmas("measurement_sigma", s)).transpose()?;
+        let sample_period_s = positive("sample_period_s", self.sample_period_s.unwrap_or(sample_period_s))?;
         let geometry = self.geometry.unwrap_or_default();
         positive("geometry.r", geometry.r)?;
         positive("geometry.l", geometry.l)?;
         let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
         if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
-            return Err(format!(
-                "tilt_deg must lie in (0°, {MAX_RANDOM_TILT_DEG}°], got {tilt_deg}"
-            ));
+            return Err(format!("tilt_deg must lie in (0°, {MAX_RANDOM_TILT_DEG}°], got {tilt_deg}"));
         }
         let max_contacts = self.max_contacts.unwrap_or(DEFAULT_MAX_CONTACTS);
         if !(1..=1000).contains(&max_contacts) {
-            return Err(format!(
-                "max_contacts must lie in 1..=1000, got {max_contacts}"
-            ));
+            return Err(format!("max_contacts must lie in 1..=1000, got {max_contacts}"));
         }
         let seed = self.seed.unwrap_or(0);
 
@@ -376,7 +323,10 @@ impl ScenarioConfig {
         let strategy = match kind {
             StrategyKind::Random => {
                 if recorded {
-                    return Err("strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves".to_string());
+                    return Err(
+                        "strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves"
+                            .to_string(),
+                    );
                 }
                 Strategy::random(seed)
             }
@@ -388,10 +338,7 @@ impl ScenarioConfig {
                         moves.len() + 1
                     ));
                 }
-                Strategy::Scripted {
-                    moves: moves.clone(),
-                    next: 0,
-                }
+                Strategy::Scripted { moves: moves.clone(), next: 0 }
             }
         };
 
@@ -404,7 +351,9 @@ impl ScenarioConfig {
                     ("mismatch", self.mismatch.is_some()),
                 ] {
                     if given {
-                        return Err(format!("{field}: only simulated runs take it; recorded measurements bring their own data"));
+                        return Err(format!(
+                            "{field}: only simulated runs take it; recorded measurements bring their own data"
+                        ));
                     }
                 }
                 if contacts.is_empty() {
@@ -429,10 +378,7 @@ impl ScenarioConfig {
                         ));
                     }
                     if rows.len() > MAX_SAMPLES {
-                        return Err(format!(
-                            "measurements[{m}] has {} samples, more than {MAX_SAMPLES}",
-                            rows.len()
-                        ));
+                        return Err(format!("measurements[{m}] has {} samples, more than {MAX_SAMPLES}", rows.len()));
                     }
                     for (k, row) in rows.iter().enumerate() {
                         for (c, &v) in row.0.iter().enumerate() {
@@ -444,12 +390,8 @@ impl ScenarioConfig {
                 Data::Recorded { contacts: out }
             }
             None => {
-                let truth =
-                    check_contact_state("truth", &self.truth.unwrap_or_default().over(truth))?;
-                let noise_sigma = sigmas(
-                    "noise_sigma",
-                    self.noise_sigma.as_ref().unwrap_or(&noise_sigma),
-                )?;
+                let truth = check_contact_state("truth", &self.truth.unwrap_or_default().over(truth))?;
+                let noise_sigma = sigmas("noise_sigma", self.noise_sigma.as_ref().unwrap_or(&noise_sigma))?;
                 let samples_per_contact = self.samples_per_contact.unwrap_or(DEFAULT_SAMPLES);
                 let needed = if measurement_sigma.is_some() { 1 } else { 2 };
                 if !(needed..=MAX_SAMPLES).contains(&samples_per_contact) {
@@ -458,17 +400,12 @@ impl ScenarioConfig {
                         if needed == 2 { " (R is worked out from each contact's samples)" } else { "" }
                     ));
                 }
-                let mismatch =
-                    self.mismatch
-                        .unwrap_or(if self.preset == Some(Preset::Experiment) {
-                            mismatch
-                        } else {
-                            Mismatch::default()
-                        });
-                finite(
-                    "mismatch.compliance_deg_per_newton",
-                    mismatch.compliance_deg_per_newton,
-                )?;
+                let mismatch = self.mismatch.unwrap_or(if self.preset == Some(Preset::Experiment) {
+                    mismatch
+                } else {
+                    Mismatch::default()
+                });
+                finite("mismatch.compliance_deg_per_newton", mismatch.compliance_deg_per_newton)?;
                 for (c, &v) in mismatch.sensor_bias.iter().enumerate() {
                     finite(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;
                 }

@@ -12,10 +12,11 @@ use crate::moves::{ContactChange, Move};
 use crate::observability::Classification;
 use crate::simulate::Simulator;
 use crate::state::{Covariance, State, Wrench, ALPHA, N, TO_USER};
-use crate::strategy::Strategy;
+use crate::strategy::{Choice, Strategy};
 
 /// Where each contact's samples come from.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // one per session
 pub enum Data {
     /// Simulated from a truth that the moves carry along.
     Simulated { sim: Simulator, truth: State },
@@ -51,10 +52,7 @@ pub struct Trace {
 
 impl Trace {
     fn with_capacity(n: usize) -> Self {
-        Trace {
-            x: Vec::with_capacity(n),
-            sd: Vec::with_capacity(n),
-        }
+        Trace { x: Vec::with_capacity(n), sd: Vec::with_capacity(n) }
     }
 
     fn push(&mut self, filter: &ContactFilter) {
@@ -93,17 +91,20 @@ pub struct ContactReport {
 
 /// The contact being filtered.
 #[derive(Clone, Debug, PartialEq)]
-struct Active {
-    index: usize,
-    change: Option<ContactChange>,
-    reason: String,
-    truth: Option<State>,
-    prior: Ekf,
+pub struct Active {
+    /// 1-based.
+    pub index: usize,
+    pub change: Option<ContactChange>,
+    pub reason: String,
+    pub truth: Option<State>,
+    /// Estimate and covariance carried into the contact.
+    pub prior: Ekf,
     filter: ContactFilter,
-    samples: Vec<Wrench>,
-    r: Wrench,
-    next: usize,
-    trace: Trace,
+    pub samples: Vec<Wrench>,
+    pub r: Wrench,
+    /// Samples filtered so far.
+    pub next: usize,
+    pub trace: Trace,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -114,6 +115,7 @@ pub struct Session {
     max_contacts: usize,
     tilt_deg: f64,
     sample_period_s: f64,
+    prior_sigma: State,
     ekf: Ekf,
     turn_sign: f64,
     data: Data,
@@ -133,11 +135,8 @@ impl Session {
             max_contacts: setup.max_contacts,
             tilt_deg: setup.tilt_deg,
             sample_period_s: setup.sample_period_s,
-            ekf: Ekf {
-                x: setup.initial,
-                P,
-                form: setup.form,
-            },
+            prior_sigma: setup.prior_sigma,
+            ekf: Ekf { x: setup.initial, P, form: setup.form },
             turn_sign: 1.0,
             data: setup.data,
             strategy: setup.strategy,
@@ -158,6 +157,35 @@ impl Session {
 
     pub fn tolerance(&self) -> &State {
         &self.tolerance
+    }
+
+    /// The prior standard deviations of the first contact.
+    pub fn prior_sigma(&self) -> &State {
+        &self.prior_sigma
+    }
+
+    pub fn max_contacts(&self) -> usize {
+        self.max_contacts
+    }
+
+    /// What the current P says (mid-contact while filtering), and the moves
+    /// that would excite what it leaves undetermined.
+    pub fn classification(&self) -> (Classification, Vec<Move>) {
+        let ekf = self.filter();
+        let c = Classification::of(&ekf.P, &self.tolerance);
+        let candidates = c.candidates(ekf.x[ALPHA] * TO_USER[ALPHA], self.tilt_deg);
+        (c, candidates)
+    }
+
+    /// Whether the strategy would make another contact now.
+    pub fn can_advance(&self) -> bool {
+        self.next_choice().is_some()
+    }
+
+    /// The tilt a hand-chosen "Tilt α" makes now: the configured magnitude,
+    /// signed to keep the estimated α in band.
+    pub fn tilt_now(&self) -> Option<f64> {
+        crate::observability::tilt_sign(self.filter().x[ALPHA] * TO_USER[ALPHA], self.tilt_deg)
     }
 
     /// The contacts filtered to the end.
@@ -182,26 +210,14 @@ impl Session {
         }
     }
 
-    /// The contact being filtered: its index, samples done, samples in all,
-    /// and its trace so far.
-    pub fn active(&self) -> Option<(usize, usize, usize, &Trace)> {
-        self.active
-            .as_ref()
-            .map(|a| (a.index, a.next, a.samples.len(), &a.trace))
-    }
-
-    /// The active contact's change and why it was made.
-    pub fn active_change(&self) -> Option<(Option<&ContactChange>, &str)> {
-        self.active
-            .as_ref()
-            .map(|a| (a.change.as_ref(), a.reason.as_str()))
+    /// The contact being filtered, if one is.
+    pub fn active(&self) -> Option<&Active> {
+        self.active.as_ref()
     }
 
     /// Every state determined after the last finished contact.
     pub fn identified(&self) -> bool {
-        self.contacts
-            .last()
-            .is_some_and(|c| c.classification.identified())
+        self.contacts.last().is_some_and(|c| c.classification.identified())
     }
 
     /// Filter up to `n` samples of the active contact; returns how many were
@@ -215,12 +231,7 @@ impl Session {
         for k in start..end {
             active
                 .filter
-                .update(
-                    &active.samples[k],
-                    &active.r,
-                    self.turn_sign,
-                    &self.geometry,
-                )
+                .update(&active.samples[k], &active.r, self.turn_sign, &self.geometry)
                 .map_err(|e| format!("contact {}, sample {}: {e}", active.index, k + 1))?;
             active.trace.push(&active.filter);
             active.next = k + 1;
@@ -242,31 +253,33 @@ impl Session {
         }
     }
 
+    /// What the strategy would do next, on a copy of it: the copy after the
+    /// choice, and the choice. `None` when it would make no contact.
+    fn next_choice(&self) -> Option<(Strategy, Choice)> {
+        if self.active.is_some() || self.contacts.len() >= self.max_contacts {
+            return None;
+        }
+        let last = self.contacts.last()?;
+        let undetermined: Vec<usize> = (0..N).filter(|&i| !last.classification.determined[i]).collect();
+        let mut strategy = self.strategy.clone();
+        let choice = strategy.choose(&last.candidates, &undetermined)?;
+        Some((strategy, choice))
+    }
+
     /// Let the strategy choose the next contact and make it. `Ok(false)` when
     /// it chooses none (identified, script done, or contact limit reached).
     pub fn advance(&mut self) -> Result<bool, String> {
         if self.active.is_some() {
             return Err("finish filtering the current contact first".to_string());
         }
-        if self.contacts.len() >= self.max_contacts {
-            return Ok(false);
-        }
-        let Some(last) = self.contacts.last() else {
+        let position = self.strategy.script_position();
+        let Some((strategy, choice)) = self.next_choice() else {
             return Ok(false);
         };
-        let undetermined: Vec<usize> = (0..N)
-            .filter(|&i| !last.classification.determined[i])
-            .collect();
-        let mut strategy = self.strategy.clone();
-        let position = strategy.script_position();
-        let Some(choice) = strategy.choose(&last.candidates, &undetermined) else {
-            return Ok(false);
-        };
-        self.begin(Some(choice.change), choice.reason)
-            .map_err(|e| match position {
-                Some(i) => format!("moves[{i}]: {e}"),
-                None => e,
-            })?;
+        self.begin(Some(choice.change), choice.reason).map_err(|e| match position {
+            Some(i) => format!("moves[{i}]: {e}"),
+            None => e,
+        })?;
         self.strategy = strategy;
         Ok(true)
     }
@@ -277,12 +290,6 @@ impl Session {
             return Err("finish filtering the current contact first".to_string());
         }
         self.begin(Some(change), "chosen by hand".to_string())
-    }
-
-    /// The tilt the random strategy would make now: the configured magnitude
-    /// with the sign that keeps the estimated α in band.
-    pub fn tilt_deg(&self) -> f64 {
-        self.tilt_deg
     }
 
     fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<(), String> {
@@ -316,9 +323,8 @@ impl Session {
         let (samples, truth) = match &mut data {
             Data::Simulated { sim, truth } => (sim.contact(truth, turn_sign), Some(*truth)),
             Data::Recorded { contacts } => {
-                let samples = contacts
-                    .get(index - 1)
-                    .ok_or_else(|| format!("there is no recorded data for contact {index}"))?;
+                let samples =
+                    contacts.get(index - 1).ok_or_else(|| format!("there is no recorded data for contact {index}"))?;
                 (samples.clone(), None)
             }
         };
@@ -331,22 +337,10 @@ impl Session {
                 )
             })?,
         };
-        let filter = ContactFilter::new(&ekf).map_err(|e| {
-            format!("contact {index}: the carried-over covariance cannot start a contact: {e}")
-        })?;
+        let filter = ContactFilter::new(&ekf)
+            .map_err(|e| format!("contact {index}: the carried-over covariance cannot start a contact: {e}"))?;
         let trace = Trace::with_capacity(samples.len());
-        self.active = Some(Active {
-            index,
-            change,
-            reason,
-            truth,
-            prior: ekf,
-            filter,
-            samples,
-            r,
-            next: 0,
-            trace,
-        });
+        self.active = Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, trace });
         self.ekf = ekf;
         self.turn_sign = turn_sign;
         self.data = data;

@@ -35,14 +35,8 @@ pub const SYMBOLS: [&str; N] = ["F", "α", "β", "γ", "y", "z"];
 pub const CHANNELS: [&str; M] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
 
 /// Factor from SI to the user-facing unit of each state.
-pub const TO_USER: [f64; N] = [
-    1.0,
-    180.0 / std::f64::consts::PI,
-    180.0 / std::f64::consts::PI,
-    180.0 / std::f64::consts::PI,
-    1.0,
-    1.0,
-];
+pub const TO_USER: [f64; N] =
+    [1.0, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 1.0, 1.0];
 
 /// One value per state, keyed as the API names them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,27 +52,13 @@ pub struct PerState<T> {
 impl<T> PerState<T> {
     pub fn from_array(a: [T; N]) -> Self {
         let [force, alpha_deg, beta_deg, gamma_deg, y, z] = a;
-        PerState {
-            force,
-            alpha_deg,
-            beta_deg,
-            gamma_deg,
-            y,
-            z,
-        }
+        PerState { force, alpha_deg, beta_deg, gamma_deg, y, z }
     }
 }
 
 impl<T: Copy> PerState<T> {
     pub fn to_array(&self) -> [T; N] {
-        [
-            self.force,
-            self.alpha_deg,
-            self.beta_deg,
-            self.gamma_deg,
-            self.y,
-            self.z,
-        ]
+        [self.force, self.alpha_deg, self.beta_deg, self.gamma_deg, self.y, self.z]
     }
 }
 

@@ -21,10 +21,7 @@ pub enum Strategy {
     /// Pick uniformly among the moves that excite an undetermined state.
     Random { rng: Rng },
     /// Make these changes in order.
-    Scripted {
-        moves: Vec<ContactChange>,
-        next: usize,
-    },
+    Scripted { moves: Vec<ContactChange>, next: usize },
 }
 
 /// A change of contact and why it was made.
@@ -36,9 +33,7 @@ pub struct Choice {
 
 impl Strategy {
     pub fn random(seed: u64) -> Self {
-        Strategy::Random {
-            rng: Rng::new(seed, STRATEGY_STREAM),
-        }
+        Strategy::Random { rng: Rng::new(seed, STRATEGY_STREAM) }
     }
 
     /// The next change, given the candidates of the last contact and which
@@ -58,10 +53,7 @@ impl Strategy {
                     names.join(", "),
                     SYMBOLS[pick.excites()]
                 );
-                Some(Choice {
-                    change: ContactChange::single(pick),
-                    reason,
-                })
+                Some(Choice { change: ContactChange::single(pick), reason })
             }
             Strategy::Scripted { moves, next } => {
                 let change = moves.get(*next)?.clone();

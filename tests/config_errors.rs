@@ -8,25 +8,19 @@ use contact_ekf::scenario::{run_scenario, ScenarioConfig};
 fn run(config: &serde_json::Value) -> Result<(), String> {
     let text = config.to_string();
     let mut de = serde_json::Deserializer::from_str(&text);
-    let config: ScenarioConfig =
-        serde_path_to_error::deserialize(&mut de).map_err(|e| format!("config: {e}"))?;
+    let config: ScenarioConfig = serde_path_to_error::deserialize(&mut de).map_err(|e| format!("config: {e}"))?;
     run_scenario(&config).map(|_| ())
 }
 
 #[test]
 fn every_bad_config_names_what_is_wrong() {
-    let table: Vec<serde_json::Value> =
-        serde_json::from_str(include_str!("data/bad-configs.json")).unwrap();
+    let table: Vec<serde_json::Value> = serde_json::from_str(include_str!("data/bad-configs.json")).unwrap();
     assert!(table.len() > 30);
     for case in &table {
         let err = run(&case["config"]).expect_err(&format!("accepted {}", case["config"]));
         for part in case["error"].as_array().unwrap() {
             let part = part.as_str().unwrap();
-            assert!(
-                err.contains(part),
-                "config {}\n  error: {err}\n  lacks: {part}",
-                case["config"]
-            );
+            assert!(err.contains(part), "config {}\n  error: {err}\n  lacks: {part}", case["config"]);
         }
     }
 }
@@ -34,12 +28,9 @@ fn every_bad_config_names_what_is_wrong() {
 #[test]
 fn recorded_measurements_run_without_truth() {
     // Two contacts recorded from a simulation, fed back as data.
-    let sim = run_scenario(&ScenarioConfig {
-        samples_per_contact: Some(50),
-        moves: Some(vec![]),
-        ..Default::default()
-    })
-    .unwrap();
+    let sim =
+        run_scenario(&ScenarioConfig { samples_per_contact: Some(50), moves: Some(vec![]), ..Default::default() })
+            .unwrap();
     assert_eq!(sim.contacts.len(), 1);
     let config: ScenarioConfig = serde_json::from_value(serde_json::json!({
         "measurements": [

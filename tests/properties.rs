@@ -43,28 +43,15 @@ fn random_config(rng: &mut Rng, form: CovarianceUpdate) -> ScenarioConfig {
 fn covariance_stays_symmetric_positive_semi_definite() {
     let mut rng = Rng::new(2024, 0);
     for run in 0..300 {
-        let form = if run % 2 == 0 {
-            CovarianceUpdate::Joseph
-        } else {
-            CovarianceUpdate::Standard
-        };
+        let form = if run % 2 == 0 { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard };
         let config = random_config(&mut rng, form);
         let mut session = Session::new(config.resolve().unwrap()).unwrap();
         session.run().unwrap();
         for c in session.contacts() {
-            assert_eq!(
-                c.P,
-                c.P.transpose(),
-                "run {run}, contact {}: P not symmetric",
-                c.index
-            );
+            assert_eq!(c.P, c.P.transpose(), "run {run}, contact {}: P not symmetric", c.index);
             let eig = SymmetricEigen::new(c.P).eigenvalues;
             let largest = eig.max();
-            assert!(
-                eig.min() >= -1e-12 * largest,
-                "run {run}, contact {}: eigenvalues {eig:?}",
-                c.index
-            );
+            assert!(eig.min() >= -1e-12 * largest, "run {run}, contact {}: eigenvalues {eig:?}", c.index);
         }
     }
 }
@@ -72,30 +59,17 @@ fn covariance_stays_symmetric_positive_semi_definite() {
 #[test]
 fn running_filter_equals_the_literal_equations_in_every_contact() {
     let mut rng = Rng::new(77, 0);
-    let mut configs: Vec<ScenarioConfig> =
-        [Preset::PaperSeq1, Preset::PaperSeq2, Preset::Experiment]
-            .into_iter()
-            .map(|p| ScenarioConfig {
-                preset: Some(p),
-                ..Default::default()
-            })
-            .collect();
+    let mut configs: Vec<ScenarioConfig> = [Preset::PaperSeq1, Preset::PaperSeq2, Preset::Experiment]
+        .into_iter()
+        .map(|p| ScenarioConfig { preset: Some(p), ..Default::default() })
+        .collect();
     configs.extend((0..20).map(|i| {
-        random_config(
-            &mut rng,
-            if i % 2 == 0 {
-                CovarianceUpdate::Joseph
-            } else {
-                CovarianceUpdate::Standard
-            },
-        )
+        random_config(&mut rng, if i % 2 == 0 { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard })
     }));
     let mut worst = (0.0f64, 0.0f64);
     for config in &configs {
         let setup = config.resolve().unwrap();
-        let Data::Simulated { mut sim, .. } = setup.data.clone() else {
-            unreachable!()
-        };
+        let Data::Simulated { mut sim, .. } = setup.data.clone() else { unreachable!() };
         let geometry = setup.geometry;
         let form = setup.form;
         let mut session = Session::new(setup).unwrap();
@@ -105,11 +79,7 @@ fn running_filter_equals_the_literal_equations_in_every_contact() {
             let samples = sim.contact(&c.truth.unwrap(), c.turn_sign);
             let r = variance_from_samples(&samples).unwrap();
             assert_eq!(r, c.r);
-            let mut literal = Ekf {
-                x: c.prior_x,
-                P: c.prior_P,
-                form,
-            };
+            let mut literal = Ekf { x: c.prior_x, P: c.prior_P, form };
             for z in &samples {
                 literal.update_batch(z, &r, c.turn_sign, &geometry).unwrap();
             }
@@ -118,16 +88,8 @@ fn running_filter_equals_the_literal_equations_in_every_contact() {
             worst = (worst.0.max(dx), worst.1.max(dP));
         }
     }
-    eprintln!(
-        "worst relative difference: x {:e}, P {:e}",
-        worst.0, worst.1
-    );
-    assert!(
-        worst.0 < 1e-9 && worst.1 < 1e-9,
-        "worst relative difference: x {:e}, P {:e}",
-        worst.0,
-        worst.1
-    );
+    eprintln!("worst relative difference: x {:e}, P {:e}", worst.0, worst.1);
+    assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "worst relative difference: x {:e}, P {:e}", worst.0, worst.1);
 }
 
 #[test]
@@ -138,10 +100,7 @@ fn same_seed_same_run_bit_for_bit() {
         let a = run_scenario(&config).unwrap();
         let b = run_scenario(&config).unwrap();
         assert_eq!(a, b);
-        let other = ScenarioConfig {
-            seed: Some(config.seed.unwrap() + 1),
-            ..config
-        };
+        let other = ScenarioConfig { seed: Some(config.seed.unwrap() + 1), ..config };
         assert_ne!(run_scenario(&other).unwrap().fingerprint, a.fingerprint);
     }
 }
@@ -153,20 +112,14 @@ fn same_seed_same_run_bit_for_bit() {
 #[test]
 fn fingerprints_match_the_pinned_runs() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fingerprints.json");
-    let pinned: Vec<serde_json::Value> =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let pinned: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let bless = std::env::var_os("CONTACT_EKF_BLESS").is_some();
     let mut out = Vec::new();
     for entry in &pinned {
         let config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
         let got = run_scenario(&config).unwrap().fingerprint;
         if !bless {
-            assert_eq!(
-                got,
-                entry["fingerprint"].as_str().unwrap(),
-                "config {}",
-                entry["config"]
-            );
+            assert_eq!(got, entry["fingerprint"].as_str().unwrap(), "config {}", entry["config"]);
         }
         out.push(serde_json::json!({ "config": entry["config"], "fingerprint": got }));
     }

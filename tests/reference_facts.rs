@@ -11,11 +11,7 @@ use contact_ekf::session::{ContactReport, Session};
 use contact_ekf::state::{ALPHA, BETA, F, GAMMA, N, Y, Z};
 
 fn preset(p: Preset, seed: u64) -> ScenarioConfig {
-    ScenarioConfig {
-        preset: Some(p),
-        seed: Some(seed),
-        ..Default::default()
-    }
+    ScenarioConfig { preset: Some(p), seed: Some(seed), ..Default::default() }
 }
 
 /// A session after its first contact (paper-seq1 set-up).
@@ -45,11 +41,7 @@ fn first_contact_angle_block_is_eq_15() {
             }
         }
         // The rest prints as the paper's eq. (15) does.
-        assert!(
-            ["0.0001", "0.0002"].contains(&rows[F][F].as_str()),
-            "P_FF prints {}",
-            rows[F][F]
-        );
+        assert!(["0.0001", "0.0002"].contains(&rows[F][F].as_str()), "P_FF prints {}", rows[F][F]);
         for i in [Y, Z] {
             assert!(rows[i][i] == "0.0000", "P[{i}][{i}] prints {}", rows[i][i]);
         }
@@ -60,37 +52,16 @@ fn first_contact_angle_block_is_eq_15() {
 fn first_contact_observes_only_the_angle_sum() {
     let s = first_contact(3);
     let c = &s.contacts()[0];
-    assert_eq!(
-        c.classification.determined,
-        [true, false, false, false, false, false]
-    );
+    assert_eq!(c.classification.determined, [true, false, false, false, false, false]);
     // The sum α + β + γ is known to a small fraction of a degree…
-    let var_sum: f64 = [ALPHA, BETA, GAMMA]
-        .iter()
-        .flat_map(|&i| [ALPHA, BETA, GAMMA].map(|j| c.P[(i, j)]))
-        .sum();
-    assert!(
-        var_sum.sqrt().to_degrees() < 0.5,
-        "σ(α+β+γ) = {}°",
-        var_sum.sqrt().to_degrees()
-    );
+    let var_sum: f64 = [ALPHA, BETA, GAMMA].iter().flat_map(|&i| [ALPHA, BETA, GAMMA].map(|j| c.P[(i, j)])).sum();
+    assert!(var_sum.sqrt().to_degrees() < 0.5, "σ(α+β+γ) = {}°", var_sum.sqrt().to_degrees());
     // …and the three angles depend on one another.
-    let pairs: Vec<(usize, usize)> = c
-        .classification
-        .dependencies
-        .iter()
-        .map(|d| (d.a, d.b))
-        .collect();
+    let pairs: Vec<(usize, usize)> = c.classification.dependencies.iter().map(|d| (d.a, d.b)).collect();
     for pair in [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)] {
-        assert!(
-            pairs.contains(&pair),
-            "missing dependency {pair:?} in {pairs:?}"
-        );
+        assert!(pairs.contains(&pair), "missing dependency {pair:?} in {pairs:?}");
     }
-    assert_eq!(
-        c.candidates,
-        vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]
-    );
+    assert_eq!(c.candidates, vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]);
 }
 
 #[test]
@@ -102,46 +73,22 @@ fn one_contact_determines_one_combination_of_y_and_z() {
     // The moment arm: Mx moves with sin θ · y + cos θ · z.
     let theta = c.x[ALPHA] + c.x[BETA] + c.x[GAMMA];
     let v = [theta.sin(), theta.cos()];
-    let var =
-        v[0] * v[0] * c.P[(Y, Y)] + 2.0 * v[0] * v[1] * c.P[(Y, Z)] + v[1] * v[1] * c.P[(Z, Z)];
-    assert!(
-        var.sqrt() < tol,
-        "σ of the moment-arm combination {} m",
-        var.sqrt()
-    );
-    assert!(c
-        .classification
-        .dependencies
-        .iter()
-        .any(|d| (d.a, d.b) == (Y, Z) && d.rho.abs() > 0.9));
+    let var = v[0] * v[0] * c.P[(Y, Y)] + 2.0 * v[0] * v[1] * c.P[(Y, Z)] + v[1] * v[1] * c.P[(Z, Z)];
+    assert!(var.sqrt() < tol, "σ of the moment-arm combination {} m", var.sqrt());
+    assert!(c.classification.dependencies.iter().any(|d| (d.a, d.b) == (Y, Z) && d.rho.abs() > 0.9));
 }
 
 #[test]
 fn each_move_determines_what_it_excites() {
     for seed in 0..10 {
         let turn = after(ContactChange::single(Move::Turn), seed);
-        assert_eq!(
-            turn.classification.determined[ALPHA..=GAMMA],
-            [false, true, false],
-            "Turn, seed {seed}"
-        );
+        assert_eq!(turn.classification.determined[ALPHA..=GAMMA], [false, true, false], "Turn, seed {seed}");
         let reverse = after(ContactChange::single(Move::Reverse), seed);
-        assert_eq!(
-            reverse.classification.determined[ALPHA..=GAMMA],
-            [false, false, true],
-            "Reverse, seed {seed}"
-        );
+        assert_eq!(reverse.classification.determined[ALPHA..=GAMMA], [false, false, true], "Reverse, seed {seed}");
         let tilt = after(ContactChange::single(Move::Tilt { delta_deg: 26.0 }), seed);
-        assert_eq!(
-            tilt.classification.determined[ALPHA..=GAMMA],
-            [false, false, false],
-            "Tilt, seed {seed}"
-        );
+        assert_eq!(tilt.classification.determined[ALPHA..=GAMMA], [false, false, false], "Tilt, seed {seed}");
         // Tilt turns the force direction, which separates y from z.
-        assert!(
-            tilt.classification.determined[Y] && tilt.classification.determined[Z],
-            "Tilt, seed {seed}"
-        );
+        assert!(tilt.classification.determined[Y] && tilt.classification.determined[Z], "Tilt, seed {seed}");
     }
 }
 
@@ -152,10 +99,7 @@ fn tilt_adds_no_angle_information() {
     let tilt = after(ContactChange::single(Move::Tilt { delta_deg: 26.0 }), 8);
     for i in [ALPHA, BETA, GAMMA] {
         let ratio = tilt.P[(i, i)] / before[(i, i)];
-        assert!(
-            (ratio - 1.0).abs() < 0.02,
-            "variance of state {i} changed by {ratio}"
-        );
+        assert!((ratio - 1.0).abs() < 0.02, "variance of state {i} changed by {ratio}");
     }
 }
 
@@ -165,11 +109,7 @@ fn both_paper_sequences_end_identified() {
         for p in [Preset::PaperSeq1, Preset::PaperSeq2] {
             let r = run_scenario(&preset(p, seed)).unwrap();
             assert_eq!(r.contacts.len(), 4, "{p:?}");
-            assert!(
-                r.identified,
-                "{p:?} seed {seed}: {:?}",
-                r.contacts[3].determined
-            );
+            assert!(r.identified, "{p:?} seed {seed}: {:?}", r.contacts[3].determined);
             let moves: Vec<_> = r.contacts.iter().map(|c| c.change.clone()).collect();
             assert_eq!(moves[0], None);
         }
@@ -181,10 +121,7 @@ fn sequence_2_determines_gamma_right_after_the_reverse() {
     for seed in 0..20 {
         let r = run_scenario(&preset(Preset::PaperSeq2, seed)).unwrap();
         assert!(!r.contacts[0].determined.gamma_deg);
-        assert_eq!(
-            r.contacts[1].change,
-            Some(ContactChange::single(Move::Reverse))
-        );
+        assert_eq!(r.contacts[1].change, Some(ContactChange::single(Move::Reverse)));
         assert!(r.contacts[1].determined.gamma_deg, "seed {seed}");
         assert!(!r.contacts[1].determined.alpha_deg && !r.contacts[1].determined.beta_deg);
     }
@@ -205,19 +142,9 @@ fn final_estimates_are_close_to_the_truth() {
     for p in [Preset::PaperSeq1, Preset::PaperSeq2] {
         let r = run_scenario(&preset(p, 11)).unwrap();
         let last = r.contacts.last().unwrap();
-        let (t, e, sd) = (
-            last.truth.unwrap().to_array(),
-            last.estimate.to_array(),
-            last.std.to_array(),
-        );
+        let (t, e, sd) = (last.truth.unwrap().to_array(), last.estimate.to_array(), last.std.to_array());
         for i in 0..N {
-            assert!(
-                (t[i] - e[i]).abs() < 4.0 * sd[i],
-                "{p:?} state {i}: truth {} estimate {} ± {}",
-                t[i],
-                e[i],
-                sd[i]
-            );
+            assert!((t[i] - e[i]).abs() < 4.0 * sd[i], "{p:?} state {i}: truth {} estimate {} ± {}", t[i], e[i], sd[i]);
         }
     }
 }
@@ -227,10 +154,7 @@ fn random_strategy_picks_among_candidates_and_stops_when_identified() {
     let (mut contacts, mut identified) = (0, 0);
     let runs = 200;
     for seed in 0..runs {
-        let config = ScenarioConfig {
-            seed: Some(seed),
-            ..Default::default()
-        };
+        let config = ScenarioConfig { seed: Some(seed), ..Default::default() };
         let r = run_scenario(&config).unwrap();
         if r.identified {
             identified += 1;
@@ -239,25 +163,15 @@ fn random_strategy_picks_among_candidates_and_stops_when_identified() {
         } else {
             // Tilt excites α but cannot determine it: a run of tilts can
             // use up the contact limit.
-            assert_eq!(
-                r.contacts_used, 10,
-                "seed {seed} stopped early unidentified"
-            );
+            assert_eq!(r.contacts_used, 10, "seed {seed} stopped early unidentified");
         }
         for (a, b) in r.contacts.iter().zip(&r.contacts[1..]) {
             let m = b.change.as_ref().unwrap();
             assert_eq!(m.0.len(), 1);
-            assert!(
-                a.candidates.contains(&m.0[0]),
-                "seed {seed}: {m:?} not among {:?}",
-                a.candidates
-            );
+            assert!(a.candidates.contains(&m.0[0]), "seed {seed}: {m:?} not among {:?}", a.candidates);
         }
     }
-    assert!(
-        identified >= runs * 95 / 100,
-        "{identified} of {runs} identified"
-    );
+    assert!(identified >= runs * 95 / 100, "{identified} of {runs} identified");
     let mean = contacts as f64 / identified as f64;
     assert!((3.5..6.0).contains(&mean), "mean contacts {mean}");
 }

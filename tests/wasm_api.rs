@@ -9,32 +9,24 @@ use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn js(source: &str) -> JsValue {
-    Function::new_no_args(&format!("return ({source});"))
-        .call0(&JsValue::NULL)
-        .unwrap()
+    Function::new_no_args(&format!("return ({source});")).call0(&JsValue::NULL).unwrap()
 }
 
 fn get(v: &JsValue, path: &str) -> JsValue {
-    path.split('.')
-        .fold(v.clone(), |v, key| match key.parse::<u32>() {
-            Ok(i) => Reflect::get_u32(&v, i).unwrap(),
-            Err(_) => Reflect::get(&v, &key.into()).unwrap(),
-        })
+    path.split('.').fold(v.clone(), |v, key| match key.parse::<u32>() {
+        Ok(i) => Reflect::get_u32(&v, i).unwrap(),
+        Err(_) => Reflect::get(&v, &key.into()).unwrap(),
+    })
 }
 
 fn num(v: &JsValue, path: &str) -> f64 {
-    get(v, path)
-        .as_f64()
-        .unwrap_or_else(|| panic!("{path} is not a number"))
+    get(v, path).as_f64().unwrap_or_else(|| panic!("{path} is not a number"))
 }
 
 fn run(config: JsValue) -> Result<JsValue, String> {
     run_scenario_js(config).map_err(|e| {
         let e: JsValue = e.into();
-        assert!(
-            e.is_instance_of::<js_sys::Error>(),
-            "thrown value is not an Error"
-        );
+        assert!(e.is_instance_of::<js_sys::Error>(), "thrown value is not an Error");
         String::from(e.unchecked_into::<js_sys::Error>().message())
     })
 }
@@ -45,15 +37,9 @@ fn paper_sequence_1_as_plain_objects() {
     assert_eq!(get(&r, "identified"), JsValue::TRUE);
     assert_eq!(num(&r, "contacts_used"), 4.0);
     assert!(get(&r, "contacts.0.move").is_null());
-    assert_eq!(
-        get(&r, "contacts.1.move").as_string().as_deref(),
-        Some("turn")
-    );
+    assert_eq!(get(&r, "contacts.1.move").as_string().as_deref(), Some("turn"));
     assert_eq!(num(&r, "contacts.2.move.tilt_deg"), 26.0);
-    assert_eq!(
-        get(&r, "contacts.3.move").as_string().as_deref(),
-        Some("reverse")
-    );
+    assert_eq!(get(&r, "contacts.3.move").as_string().as_deref(), Some("reverse"));
     assert_eq!(num(&r, "contacts.1.turn_sign"), -1.0);
     // eq. (15) in the covariance, SI units, state order F, α, β, γ, y, z.
     for i in 1..4 {
@@ -69,24 +55,16 @@ fn paper_sequence_1_as_plain_objects() {
     assert!((num(&r, "contacts.3.estimate.alpha_deg") - 64.0).abs() < 0.5);
     assert!(num(&r, "contacts.3.std.y") < 0.0005);
     let deps: Array = get(&r, "contacts.0.dependencies").unchecked_into();
-    assert!(deps
-        .iter()
-        .any(|d| get(&d, "a").as_string().as_deref() == Some("alpha_deg")
-            && get(&d, "b").as_string().as_deref() == Some("beta_deg")));
+    assert!(deps.iter().any(|d| get(&d, "a").as_string().as_deref() == Some("alpha_deg")
+        && get(&d, "b").as_string().as_deref() == Some("beta_deg")));
     let candidates = JSON::stringify(&get(&r, "contacts.0.candidates")).unwrap();
-    assert_eq!(
-        String::from(candidates),
-        r#"[{"tilt_deg":26},"turn","reverse"]"#
-    );
+    assert_eq!(String::from(candidates), r#"[{"tilt_deg":26},"turn","reverse"]"#);
     assert!(get(&r, "contacts.0.trace").is_undefined());
 }
 
 #[wasm_bindgen_test]
 fn traces_hold_one_value_per_sample() {
-    let r = run(js(
-        r#"{ preset: "paper-seq2", samples_per_contact: 120, record_trace: true }"#,
-    ))
-    .unwrap();
+    let r = run(js(r#"{ preset: "paper-seq2", samples_per_contact: 120, record_trace: true }"#)).unwrap();
     for key in ["force", "alpha_deg", "beta_deg", "gamma_deg", "y", "z"] {
         for what in ["estimate", "std"] {
             let a: Array = get(&r, &format!("contacts.1.trace.{what}.{key}")).unchecked_into();
@@ -99,9 +77,7 @@ fn traces_hold_one_value_per_sample() {
 
 #[wasm_bindgen_test]
 fn same_bits_as_native() {
-    let pinned: Array = JSON::parse(include_str!("data/fingerprints.json"))
-        .unwrap()
-        .unchecked_into();
+    let pinned: Array = JSON::parse(include_str!("data/fingerprints.json")).unwrap().unchecked_into();
     assert!(pinned.length() >= 5);
     for entry in pinned.iter() {
         let config = get(&entry, "config");
@@ -120,17 +96,12 @@ fn defaults_run_the_random_strategy() {
     let r = run(JsValue::UNDEFINED).unwrap();
     assert!(num(&r, "contacts_used") >= 2.0);
     let again = run(js("{}")).unwrap();
-    assert_eq!(
-        get(&r, "fingerprint").as_string(),
-        get(&again, "fingerprint").as_string()
-    );
+    assert_eq!(get(&r, "fingerprint").as_string(), get(&again, "fingerprint").as_string());
 }
 
 #[wasm_bindgen_test]
 fn every_bad_config_throws_an_error_naming_the_field() {
-    let table: Array = JSON::parse(include_str!("data/bad-configs.json"))
-        .unwrap()
-        .unchecked_into();
+    let table: Array = JSON::parse(include_str!("data/bad-configs.json")).unwrap().unchecked_into();
     for case in table.iter() {
         let config = get(&case, "config");
         let shown = String::from(JSON::stringify(&config).unwrap());
@@ -138,10 +109,7 @@ fn every_bad_config_throws_an_error_naming_the_field() {
         let parts: Array = get(&case, "error").unchecked_into();
         for part in parts.iter() {
             let part = part.as_string().unwrap();
-            assert!(
-                message.contains(&part),
-                "config {shown}\n  error: {message}\n  lacks: {part}"
-            );
+            assert!(message.contains(&part), "config {shown}\n  error: {message}\n  lacks: {part}");
         }
     }
 }
@@ -149,22 +117,13 @@ fn every_bad_config_throws_an_error_naming_the_field() {
 #[wasm_bindgen_test]
 fn values_json_cannot_carry_are_refused_too() {
     let cases = [
-        (
-            "{ truth: { alpha_deg: NaN } }",
-            "truth.alpha_deg must lie in (0°, 90°), got NaN",
-        ),
+        ("{ truth: { alpha_deg: NaN } }", "truth.alpha_deg must lie in (0°, 90°), got NaN"),
         (
             "{ noise_sigma: [0.2, 0.2, Infinity, 0.01, 0.01, 0.01] }",
             "noise_sigma[2] (Fz) must be a finite number > 0, got inf",
         ),
-        (
-            "{ prior_sigma: { force: -Infinity } }",
-            "prior_sigma.force must be a finite number > 0",
-        ),
-        (
-            "{ moves: [{ tilt_deg: NaN }] }",
-            "moves[0].tilt_deg must be a non-zero number of degrees",
-        ),
+        ("{ prior_sigma: { force: -Infinity } }", "prior_sigma.force must be a finite number > 0"),
+        ("{ moves: [{ tilt_deg: NaN }] }", "moves[0].tilt_deg must be a non-zero number of degrees"),
         (
             "{ measurements: [[[0, -3.3, -3.7, 0.34, 0, 0], [0, -3.3, NaN, 0.34, 0, 0]]] }",
             "measurements[0][1][2] (Fz) must be a finite number, got NaN",
@@ -175,9 +134,6 @@ fn values_json_cannot_carry_are_refused_too() {
     ];
     for (source, want) in cases {
         let message = run(js(source)).expect_err(source);
-        assert!(
-            message.contains(want),
-            "{source}\n  error: {message}\n  lacks: {want}"
-        );
+        assert!(message.contains(want), "{source}\n  error: {message}\n  lacks: {want}");
     }
 }

@@ -3,7 +3,10 @@
 //! core, hand back a plain object. Errors become JS `Error`s whose message
 //! names the field; nothing panics across the boundary.
 
+mod app;
 mod plain;
+
+pub use app::App;
 
 use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
 use crate::model::Geometry;
@@ -28,24 +31,16 @@ fn from_js<T: DeserializeOwned + Default>(value: JsValue, what: &str) -> Result<
     }
     let plain: Plain = serde_wasm_bindgen::from_value(value).map_err(|e| {
         let e: JsValue = e.into();
-        let message = e
-            .dyn_ref::<js_sys::Error>()
-            .map(|e| String::from(e.message()));
-        JsError::new(&format!(
-            "{what}: {}",
-            message.unwrap_or_else(|| "could not be read".to_string())
-        ))
+        let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
+        JsError::new(&format!("{what}: {}", message.unwrap_or_else(|| "could not be read".to_string())))
     })?;
     if !matches!(plain, Plain::Object(_)) {
-        return Err(JsError::new(&format!(
-            "{what}: invalid type: expected an object, got {}",
-            plain.kind()
-        )));
+        return Err(JsError::new(&format!("{what}: invalid type: expected an object, got {}", plain.kind())));
     }
     serde_path_to_error::deserialize(plain).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
-fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
+pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| JsError::new(&format!("could not build the result: {e}")))
@@ -85,7 +80,7 @@ pub fn filter_contact_js(
     if prior.len() != N + N * N {
         return Err(fail(format!("prior: expected 42 numbers (x then P), got {}", prior.len())));
     }
-    if samples.is_empty() || samples.len() % M != 0 {
+    if samples.is_empty() || !samples.len().is_multiple_of(M) {
         return Err(fail(format!("samples: expected 6 numbers per sample, got {}", samples.len())));
     }
     if let Some(i) = prior.iter().chain(samples).chain(variances).position(|v| !v.is_finite()) {
