@@ -36,11 +36,12 @@ test-node: pkg-node
 test-browser: pkg
 	node --test --test-concurrency=1 tests/browser/
 
-bench: pkg-node
+bench: setup pkg pkg-node
 	cargo bench --bench contact
 	node bench/wasm.cjs
 	python3 -c "import filterpy" 2>/dev/null || pip install --quiet filterpy
 	python3 bench/filterpy_reference.py
+	node bench/browser.mjs
 
 clean:
 	rm -rf target pkg pkg-node node_modules test-output dist

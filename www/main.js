@@ -48,9 +48,8 @@ function attempt(f) {
   }
 }
 
-function pose(values, s) {
+function pose(values) {
   return {
-    s,
     alpha: values.alpha_deg * DEG,
     beta: values.beta_deg * DEG,
     gamma: values.gamma_deg * DEG,
@@ -61,8 +60,8 @@ function pose(values, s) {
     l: snap.l,
   };
 }
-const truthPose = () => pose(snap.truth ?? snap.estimate, snap.turn_sign);
-const ghostPose = () => pose(snap.estimate, snap.turn_sign);
+const truthPose = () => pose(snap.truth ?? snap.estimate);
+const ghostPose = () => pose(snap.estimate);
 
 // ------------------------------------------------------------------ status
 

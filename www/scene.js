@@ -4,15 +4,18 @@
 // normal and the friction angle γ, and the sliding direction.
 //
 // Geometry follows the measurement model exactly. In the sensor frame
-// (y lateral, z along the gripper axis, metres) with turn sign s:
-//   contact point  p = (s·(r − y), L + z)
-//   surface normal n = (−s·cos(α + β), −sin(α + β))
-//   force on peg   f = F·(−s·cos θ, −sin θ),  θ = α + β + γ
-//   peg axis       tilted by s·β from the gripper axis
-// The picture is then turned so that n points up. A Turn is a mirror image
-// (s → −s), a Tilt turns the robot against the surface, a Reverse swings
-// the force to the other side of the normal. `s` may be fractional while a
-// Turn animates: the robot squashes through its axis.
+// (y lateral, z along the gripper axis, metres), before any turn:
+//   contact point  p = (r − y, L + z)
+//   surface normal n = (−cos(α + β), −sin(α + β))
+//   force on peg   f = F·(−cos θ, −sin θ),  θ = α + β + γ
+//   peg axis       tilted by β from the gripper axis
+// After an odd number of turns the sensor frame is the mirror image of the
+// world (the model's s = −1); mirrored back, the same formulas hold with the
+// mapped state, so the picture shows the world as it is: a Turn swings the
+// peg's tilt β (and offset y) to the other side, a Tilt turns the robot
+// against the surface, a Reverse swings the force to the other side of the
+// normal and the sliding arrow with it. The picture is turned so that n
+// points up.
 
 const INK = '#1e1e1e';
 const MUTED = '#6b6b6b';
@@ -30,17 +33,15 @@ const angleOf = (v) => Math.atan2(v[1], v[0]);
 
 /// The picture in the sensor frame for parameters in SI units and radians.
 function geometry(q) {
-  const s = q.s;
   const nu = q.alpha + q.beta;
   const theta = nu + q.gamma;
-  const p = [s * (q.r - q.y), q.l + q.z];
-  const n = [-s * Math.cos(nu), -Math.sin(nu)];
-  const f = [-s * Math.cos(theta), -Math.sin(theta)];
-  const phi = s * q.beta;
-  const axisUp = [Math.sin(phi), -Math.cos(phi)];
-  const across = [Math.cos(phi), Math.sin(phi)];
+  const p = [q.r - q.y, q.l + q.z];
+  const n = [-Math.cos(nu), -Math.sin(nu)];
+  const f = [-Math.cos(theta), -Math.sin(theta)];
+  const axisUp = [Math.sin(q.beta), -Math.cos(q.beta)];
+  const across = [Math.cos(q.beta), Math.sin(q.beta)];
   const length = 0.1;
-  const p2 = sub(p, mul(across, 2 * q.r * s));
+  const p2 = sub(p, mul(across, 2 * q.r));
   const peg = [p, p2, add(p2, mul(axisUp, length)), add(p, mul(axisUp, length))];
   return { p, n, f, peg, axisUp, tangent: [-n[1], n[0]] };
 }
@@ -84,7 +85,8 @@ function arc(ctx, centre, radius, a0, a1, colour, width, label, font) {
   ctx.beginPath();
   ctx.arc(centre[0], centre[1], radius, a0, a0 + d, d < 0);
   ctx.stroke();
-  const mid = a0 + d / 2;
+  // A narrow angle keeps its label clear of the lines that bound it.
+  const mid = a0 + (Math.abs(d) < 0.35 ? Math.sign(d || 1) * 0.35 : d / 2);
   ctx.fillStyle = colour;
   ctx.font = font;
   ctx.textAlign = 'center';
@@ -103,7 +105,7 @@ function polygon(ctx, points) {
  * Draw the scene.
  * @param ctx      CanvasRenderingContext2D of a canvas sized in device pixels
  * @param dpr      device-pixel ratio
- * @param truth    {s, alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
+ * @param truth    {alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
  * @param ghost    the estimated pose with the same keys, or null
  */
 export function drawScene(ctx, dpr, truth, ghost) {
@@ -117,8 +119,9 @@ export function drawScene(ctx, dpr, truth, ghost) {
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
 
-  const anchor = [w * 0.56, h * 0.74];
-  const k = Math.min(h * 0.7 / 0.15, w * 0.85 / 0.2);
+  // The robot leans right for α + β in (0°, 90°): the contact sits left of centre.
+  const anchor = [w * 0.32, h * 0.76];
+  const k = Math.min((h * 0.7) / 0.16, (w * 0.64) / 0.17);
   const g = geometry(truth);
   const T = transform(g, anchor, k);
   const label = `600 ${px(17)}px system-ui, sans-serif`;
@@ -180,7 +183,7 @@ export function drawScene(ctx, dpr, truth, ghost) {
   // Fingers, closed on the peg where it is held.
   const held = g.peg[3][1] - g.p[1] ? (0.03 - g.p[1]) / (g.peg[3][1] - g.p[1]) : 0;
   const heldAt = add(mul(add(g.peg[0], g.peg[1]), 0.5), mul(sub(mul(add(g.peg[2], g.peg[3]), 0.5), mul(add(g.peg[0], g.peg[1]), 0.5)), held));
-  const grip = Math.abs(truth.s) * truth.r + 0.004;
+  const grip = truth.r + 0.004;
   ctx.fillStyle = 'rgba(90, 102, 114, 0.9)';
   for (const side of [-1, 1]) {
     polygon(ctx, box(heldAt[0] + side * grip, 0.004, 0.01, 0.05));
@@ -217,8 +220,8 @@ export function drawScene(ctx, dpr, truth, ghost) {
   ctx.setLineDash([]);
   ctx.fillStyle = MUTED;
   ctx.font = small;
-  ctx.textAlign = 'left';
-  ctx.fillText('normal', anchor[0] + px(4), anchor[1] - px(96));
+  ctx.textAlign = 'right';
+  ctx.fillText('normal', anchor[0] - px(4), anchor[1] - px(86));
 
   const f = T.dir(g.f);
   const forceLength = px(Math.min(120, 14 * truth.F));
@@ -256,9 +259,9 @@ export function drawScene(ctx, dpr, truth, ghost) {
   if (ghost) {
     ctx.font = small;
     ctx.fillStyle = BLUE;
-    ctx.textAlign = 'left';
-    ctx.textBaseline = 'top';
-    ctx.fillText('dashed: the filter’s estimate', px(6), px(4));
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText('dashed = estimate', w - px(6), h - px(4));
   }
   ctx.restore();
 }

@@ -1,0 +1,34 @@
+// The app in headless Chromium at 1280×720: time to interactive, the median
+// time of an animated frame (scene, traces and heatmap), and the .wasm size.
+import { stat } from 'node:fs/promises';
+import { join } from 'node:path';
+import { launch, openApp, root, serve } from '../tests/browser/harness.mjs';
+
+const server = await serve();
+const browser = await launch();
+const ready = [];
+for (let i = 0; i < 5; i++) {
+  const { page } = await openApp(browser, server.url);
+  ready.push(await page.evaluate(() => performance.getEntriesByName('contact-ekf-ready')[0].startTime));
+  await page.close();
+}
+
+const { page, problems } = await openApp(browser, server.url);
+// Animate the paper's first sequence at the default speed and record frames.
+await page.evaluate(() => { window.contactEkf.frameTimes.length = 0; });
+await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
+await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 60000 });
+const frames = await page.evaluate(() => window.contactEkf.frameTimes.slice());
+await browser.close();
+await server.close();
+
+const sorted = frames.slice().sort((a, b) => a - b);
+const at = (q) => sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
+const wasm = (await stat(join(root, 'pkg', 'contact_ekf_bg.wasm'))).size;
+ready.sort((a, b) => a - b);
+console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samples/s):');
+console.log(`  frames drawn           ${frames.length}`);
+console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
+console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);
+console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB (budget 500 KB)`);
+if (problems.length) console.log(`  problems: ${problems.join('; ')}`);
