@@ -138,7 +138,11 @@ impl ContactFilter {
 
     /// Filter one sample `z` with measurement variances `r` (the diagonal of
     /// `R`) and turn sign `s`. On error the filter is left as it was.
-    pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
+    ///
+    /// Returns the sample's normalised innovation squared, `νᵀ S⁻¹ ν` over
+    /// the informative channels (χ² with 3 degrees of freedom when the
+    /// model holds).
+    pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<f64, EkfError> {
         const C: usize = INFORMATIVE.len();
         let (h, H) = measure_reduced(&self.w, s, g);
         let joseph = self.prior.form == CovarianceUpdate::Joseph;
@@ -158,6 +162,7 @@ impl ContactFilter {
         // Channel by channel: each step updates the later channels' U, S and
         // innovation as the sequential form would (an LDLᵀ of S).
         let mut gains = [[0.0; W]; C];
+        let mut nis = 0.0;
         let mut s_diag = [0.0; C];
         for k in 0..C {
             let s_k = S[k][k];
@@ -183,6 +188,7 @@ impl ContactFilter {
             }
             gains[k] = gain;
             s_diag[k] = s_k;
+            nis += nu[k] * nu[k] * inv;
         }
         // P after the three scalar steps, each in the chosen form.
         for i in 0..W {
@@ -202,7 +208,7 @@ impl ContactFilter {
         }
         self.w = w;
         self.pw = P;
-        Ok(())
+        Ok(nis)
     }
 
     /// The current estimate `x₀ + B (w − w₀)`.
@@ -239,6 +245,18 @@ pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64
         filter.update(z, &r, s, g).map_err(|e| format!("sample {}: {e}", k + 1))?;
     }
     Ok(filter.ekf())
+}
+
+/// The covariance a contact would leave without taking its data: `n`
+/// samples linearised at the prior's estimate, each with variances `r`,
+/// which is one update with `R / n` (exact for a fixed linearisation).
+pub fn predicted_covariance(prior: &Ekf, r: &Wrench, n: usize, s: f64, g: &Geometry) -> Option<Covariance> {
+    let (_, H) = measure_with_jacobian(&prior.x, s, g);
+    let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(&(r / n.max(1) as f64));
+    let S = H * prior.P * H.transpose() + R;
+    let chol = S.cholesky()?;
+    let P = prior.P - (H * prior.P).transpose() * chol.solve(&(H * prior.P));
+    Some((P + P.transpose()) * 0.5)
 }
 
 /// The smallest variance R takes from data, so that a channel that happens

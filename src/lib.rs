@@ -17,10 +17,14 @@
 //! - [`session`]: a run, contact by contact and sample by sample;
 //! - [`scenario`]: the headless API, `run_scenario`.
 
+pub mod consistency;
+pub mod eigen;
 pub mod ekf;
 pub mod model;
+pub mod montecarlo;
 pub mod moves;
 pub mod observability;
+pub mod plain;
 pub mod presets;
 pub mod print;
 pub mod rng;

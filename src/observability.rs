@@ -81,17 +81,18 @@ impl Classification {
     }
 }
 
-/// `+Δ` if it keeps α within the band, else `−Δ` if that does, else none.
+/// The signed tilt of magnitude Δ that keeps the estimated α within the
+/// band, nearest its middle (so an estimate that is still uncertain is least
+/// likely to tilt the true α out of (0°, 90°)); `+Δ` on a tie. `None` when
+/// neither sign keeps it in.
 pub fn tilt_sign(alpha_estimate_deg: f64, magnitude_deg: f64) -> Option<f64> {
     let (low, high) = ALPHA_BAND_DEG;
+    let middle = 0.5 * (low + high);
     let m = magnitude_deg.abs();
-    if alpha_estimate_deg + m <= high {
-        Some(m)
-    } else if alpha_estimate_deg - m >= low {
-        Some(-m)
-    } else {
-        None
-    }
+    [m, -m]
+        .into_iter()
+        .filter(|d| (low..=high).contains(&(alpha_estimate_deg + d)))
+        .min_by(|a, b| (alpha_estimate_deg + a - middle).abs().total_cmp(&(alpha_estimate_deg + b - middle).abs()))
 }
 
 #[cfg(test)]
@@ -126,6 +127,12 @@ mod tests {
         assert_eq!(tilt_sign(78.0, 35.0), Some(-35.0));
         assert_eq!(tilt_sign(60.0, 26.0), Some(-26.0));
         assert_eq!(tilt_sign(45.0, 60.0), None);
+        // 59° could tilt +26° within the band, but −26° lands nearer its middle.
+        assert_eq!(tilt_sign(59.0, 26.0), Some(-26.0));
+        assert_eq!(tilt_sign(45.0, 26.0), Some(26.0));
+        // An estimate of 59° could tilt +26° within the band, but −26° lands nearer its middle.
+        assert_eq!(tilt_sign(59.0, 26.0), Some(-26.0));
+        assert_eq!(tilt_sign(45.0, 26.0), Some(26.0));
     }
 
     #[test]

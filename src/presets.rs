@@ -94,9 +94,36 @@ impl Preset {
 }
 
 /// Ranges a random truth is drawn from, uniformly and independently per
-/// state, in user units (`{ "force": [3, 8], "alpha_deg": [25, 55], … }`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// state, in user units (`{ "force": [3, 8], "alpha_deg": [25, 55], … }`);
+/// keys left out keep their defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(transparent)]
 pub struct TruthRanges(pub PerState<[f64; 2]>);
+
+impl<'de> Deserialize<'de> for TruthRanges {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Given {
+            force: Option<[f64; 2]>,
+            alpha_deg: Option<[f64; 2]>,
+            beta_deg: Option<[f64; 2]>,
+            gamma_deg: Option<[f64; 2]>,
+            y: Option<[f64; 2]>,
+            z: Option<[f64; 2]>,
+        }
+        let g = Given::deserialize(d)?;
+        let base = TruthRanges::default().0;
+        Ok(TruthRanges(PerState {
+            force: g.force.unwrap_or(base.force),
+            alpha_deg: g.alpha_deg.unwrap_or(base.alpha_deg),
+            beta_deg: g.beta_deg.unwrap_or(base.beta_deg),
+            gamma_deg: g.gamma_deg.unwrap_or(base.gamma_deg),
+            y: g.y.unwrap_or(base.y),
+            z: g.z.unwrap_or(base.z),
+        }))
+    }
+}
 
 /// Stream of the seed that draws random truths.
 pub const TRUTH_STREAM: u64 = 3;

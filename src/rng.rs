@@ -1,11 +1,49 @@
 //! A small seeded generator (xoshiro256++ seeded through SplitMix64) with
-//! uniform and normal draws. Integer arithmetic and `libm` keep every draw
-//! the same bits natively and in WebAssembly.
+//! uniform and normal draws (Marsaglia and Tsang's ziggurat). Integer
+//! arithmetic and `libm` keep every draw the same bits natively and in
+//! WebAssembly.
+
+use std::sync::OnceLock;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rng {
     s: [u64; 4],
-    spare_normal: Option<f64>,
+}
+
+/// The 128-layer ziggurat of the standard normal (Marsaglia and Tsang 2000).
+struct Ziggurat {
+    k: [u32; 128],
+    w: [f64; 128],
+    f: [f64; 128],
+}
+
+/// Where the ziggurat's base strip ends and the tail begins.
+const ZIGGURAT_R: f64 = 3.442619855899;
+
+fn ziggurat() -> &'static Ziggurat {
+    static TABLES: OnceLock<Ziggurat> = OnceLock::new();
+    TABLES.get_or_init(|| {
+        let m = 2_147_483_648.0;
+        let v = 9.912_563_035_262_17e-3;
+        let mut d = ZIGGURAT_R;
+        let mut t = d;
+        let q = v / libm::exp(-0.5 * d * d);
+        let mut z = Ziggurat { k: [0; 128], w: [0.0; 128], f: [0.0; 128] };
+        z.k[0] = ((d / q) * m) as u32;
+        z.k[1] = 0;
+        z.w[0] = q / m;
+        z.w[127] = d / m;
+        z.f[0] = 1.0;
+        z.f[127] = libm::exp(-0.5 * d * d);
+        for i in (1..=126).rev() {
+            d = libm::sqrt(-2.0 * libm::log(v / d + libm::exp(-0.5 * d * d)));
+            z.k[i + 1] = ((d / t) * m) as u32;
+            t = d;
+            z.f[i] = libm::exp(-0.5 * d * d);
+            z.w[i] = d / m;
+        }
+        z
+    })
 }
 
 fn splitmix64(state: &mut u64) -> u64 {
@@ -21,7 +59,7 @@ impl Rng {
     /// (sensor noise, the strategy's choices, random truths).
     pub fn new(seed: u64, stream: u64) -> Self {
         let mut sm = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03);
-        Rng { s: std::array::from_fn(|_| splitmix64(&mut sm)), spare_normal: None }
+        Rng { s: std::array::from_fn(|_| splitmix64(&mut sm)) }
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -59,17 +97,30 @@ impl Rng {
         }
     }
 
-    /// Standard normal draw (Box–Muller).
+    /// Standard normal draw (ziggurat).
     pub fn normal(&mut self) -> f64 {
-        if let Some(v) = self.spare_normal.take() {
-            return v;
+        let z = ziggurat();
+        loop {
+            let hz = (self.next_u64() >> 32) as u32 as i32;
+            let i = (hz & 127) as usize;
+            let x = hz as f64 * z.w[i];
+            if hz.unsigned_abs() < z.k[i] {
+                return x;
+            }
+            if i == 0 {
+                // The tail beyond R.
+                loop {
+                    let x = -libm::log(1.0 - self.uniform()) / ZIGGURAT_R;
+                    let y = -libm::log(1.0 - self.uniform());
+                    if y + y >= x * x {
+                        return if hz > 0 { ZIGGURAT_R + x } else { -ZIGGURAT_R - x };
+                    }
+                }
+            }
+            if z.f[i] + self.uniform() * (z.f[i - 1] - z.f[i]) < libm::exp(-0.5 * x * x) {
+                return x;
+            }
         }
-        let u1 = 1.0 - self.uniform(); // (0, 1]
-        let u2 = self.uniform();
-        let radius = libm::sqrt(-2.0 * libm::log(u1));
-        let angle = 2.0 * std::f64::consts::PI * u2;
-        self.spare_normal = Some(radius * libm::sin(angle));
-        radius * libm::cos(angle)
     }
 }
 
@@ -90,14 +141,21 @@ mod tests {
     }
 
     #[test]
-    fn normal_draws_have_unit_variance() {
+    fn normal_draws_follow_the_standard_normal() {
         let mut r = Rng::new(7, 0);
-        let n = 100_000;
+        let n = 1_000_000;
         let draws: Vec<f64> = (0..n).map(|_| r.normal()).collect();
         let mean = draws.iter().sum::<f64>() / n as f64;
         let var = draws.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-        assert!(mean.abs() < 0.02, "mean {mean}");
-        assert!((var - 1.0).abs() < 0.02, "variance {var}");
+        let kurtosis = draws.iter().map(|v| (v - mean).powi(4)).sum::<f64>() / n as f64 / (var * var);
+        assert!(mean.abs() < 0.005, "mean {mean}");
+        assert!((var - 1.0).abs() < 0.005, "variance {var}");
+        assert!((kurtosis - 3.0).abs() < 0.03, "kurtosis {kurtosis}");
+        // Tail shares: P(|x| > 1) = 0.3173, P(|x| > 2) = 0.0455, P(|x| > 3.5) = 4.65e-4.
+        for (bound, share) in [(1.0, 0.3173), (2.0, 0.0455), (3.5, 4.65e-4)] {
+            let got = draws.iter().filter(|v| v.abs() > bound).count() as f64 / n as f64;
+            assert!((got / share - 1.0).abs() < 0.06, "P(|x| > {bound}) = {got}, expected {share}");
+        }
     }
 
     #[test]

@@ -6,8 +6,9 @@
 //! Angles are in degrees and offsets in metres wherever a person reads or
 //! writes them; `covariance` is in SI units (N, rad, m).
 
+use crate::consistency::{Check, RunConsistency};
 use crate::ekf::CovarianceUpdate;
-use crate::model::Geometry;
+use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move};
 use crate::presets::{Preset, PresetValues, PAPER_TILT_DEG};
 use crate::rng::Rng;
@@ -102,6 +103,9 @@ pub struct ScenarioResult {
     /// The first contact after which every state was determined.
     pub identified_at: Option<usize>,
     pub contacts_used: usize,
+    /// NEES of the final estimate and NIS of all samples, with their 95%
+    /// bounds; `consistent` is false when either falls outside.
+    pub consistency: Option<RunConsistency>,
     /// FNV-1a hash of the bits of every estimate and covariance: equal
     /// fingerprints mean bit-for-bit equal runs (natively and in WebAssembly).
     pub fingerprint: String,
@@ -126,6 +130,11 @@ pub struct ContactResult {
     /// √R used for this contact, per channel.
     pub measurement_sigma: [f64; M],
     pub samples: usize,
+    /// Mean NIS per sample, with its 95% bounds.
+    pub nis: Check,
+    /// NEES of the contact's final estimate against the truth.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nees: Option<Check>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<TraceResult>,
 }
@@ -166,6 +175,7 @@ impl ScenarioResult {
             }
         }
         ScenarioResult {
+            consistency: session.consistency(),
             identified: session.identified(),
             identified_at,
             contacts_used: contacts.len(),
@@ -200,7 +210,9 @@ impl ContactResult {
                 .collect(),
             candidates: c.candidates.clone(),
             measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
-            samples: c.trace.x.len(),
+            samples: c.samples,
+            nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples),
+            nees: c.nees.map(|v| Check::mean_of(v, N, 1)),
             trace: with_trace
                 .then(|| TraceResult { estimate: per_state_columns(&c.trace.x), std: per_state_columns(&c.trace.sd) }),
         }
@@ -320,27 +332,20 @@ impl ScenarioConfig {
             (None, false) => preset_moves,
         };
         check_moves(&moves)?;
-        let strategy = match kind {
-            StrategyKind::Random => {
-                if recorded {
-                    return Err(
-                        "strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves"
-                            .to_string(),
-                    );
-                }
-                Strategy::random(seed)
-            }
-            StrategyKind::Scripted => {
-                if moves.len() + 1 > max_contacts {
-                    return Err(format!(
-                        "moves: {} moves make {} contacts, more than max_contacts ({max_contacts})",
-                        moves.len(),
-                        moves.len() + 1
-                    ));
-                }
-                Strategy::Scripted { moves: moves.clone(), next: 0 }
-            }
-        };
+        if recorded && kind != StrategyKind::Scripted {
+            return Err(format!(
+                "strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves, not \"{}\"",
+                kind.name()
+            ));
+        }
+        if kind == StrategyKind::Scripted && moves.len() + 1 > max_contacts {
+            return Err(format!(
+                "moves: {} moves make {} contacts, more than max_contacts ({max_contacts})",
+                moves.len(),
+                moves.len() + 1
+            ));
+        }
+        let strategy = Strategy::new(kind, seed, moves.clone());
 
         let data = match &self.measurements {
             Some(contacts) => {
@@ -432,6 +437,7 @@ impl ScenarioConfig {
             tilt_deg,
             sample_period_s,
             data,
+            record_trace: self.record_trace.unwrap_or(false),
         })
     }
 }

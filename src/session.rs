@@ -6,13 +6,15 @@
 //! Every method that fails leaves the session as it was.
 #![allow(non_snake_case)]
 
+use crate::consistency::{nees, Check, RunConsistency};
 use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use crate::model::Geometry;
+use crate::model::INFORMATIVE;
 use crate::moves::{ContactChange, Move};
 use crate::observability::Classification;
 use crate::simulate::Simulator;
 use crate::state::{Covariance, State, Wrench, ALPHA, N, TO_USER};
-use crate::strategy::{Choice, Strategy};
+use crate::strategy::{predicted_gains, Choice, Context, Strategy};
 
 /// Where each contact's samples come from.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,6 +43,8 @@ pub struct Setup {
     pub tilt_deg: f64,
     pub sample_period_s: f64,
     pub data: Data,
+    /// Keep the estimate and σ after every sample.
+    pub record_trace: bool,
 }
 
 /// Estimate and standard deviation after every sample of one contact.
@@ -86,6 +90,12 @@ pub struct ContactReport {
     pub candidates: Vec<Move>,
     /// The measurement variances used (diagonal of R).
     pub r: Wrench,
+    pub samples: usize,
+    /// Mean NIS per sample over the contact (see [`crate::consistency`]).
+    pub nis: f64,
+    /// NEES of the final estimate against the truth, when there is one.
+    pub nees: Option<f64>,
+    /// Estimate and σ after every sample (empty unless traces are recorded).
     pub trace: Trace,
 }
 
@@ -104,6 +114,7 @@ pub struct Active {
     pub r: Wrench,
     /// Samples filtered so far.
     pub next: usize,
+    nis_sum: f64,
     pub trace: Trace,
 }
 
@@ -116,6 +127,7 @@ pub struct Session {
     tilt_deg: f64,
     sample_period_s: f64,
     prior_sigma: State,
+    record_trace: bool,
     ekf: Ekf,
     turn_sign: f64,
     data: Data,
@@ -136,6 +148,7 @@ impl Session {
             tilt_deg: setup.tilt_deg,
             sample_period_s: setup.sample_period_s,
             prior_sigma: setup.prior_sigma,
+            record_trace: setup.record_trace,
             ekf: Ekf { x: setup.initial, P, form: setup.form },
             turn_sign: 1.0,
             data: setup.data,
@@ -229,11 +242,13 @@ impl Session {
         let end = active.samples.len().min(active.next.saturating_add(n));
         let start = active.next;
         for k in start..end {
-            active
+            active.nis_sum += active
                 .filter
                 .update(&active.samples[k], &active.r, self.turn_sign, &self.geometry)
                 .map_err(|e| format!("contact {}, sample {}: {e}", active.index, k + 1))?;
-            active.trace.push(&active.filter);
+            if self.record_trace {
+                active.trace.push(&active.filter);
+            }
             active.next = k + 1;
         }
         if active.next == active.samples.len() {
@@ -260,10 +275,49 @@ impl Session {
             return None;
         }
         let last = self.contacts.last()?;
-        let undetermined: Vec<usize> = (0..N).filter(|&i| !last.classification.determined[i]).collect();
         let mut strategy = self.strategy.clone();
-        let choice = strategy.choose(&last.candidates, &undetermined)?;
+        let choice = strategy.choose(&self.context(last))?;
         Some((strategy, choice))
+    }
+
+    /// What a strategy sees after the contact `last`.
+    fn context<'a>(&'a self, last: &'a ContactReport) -> Context<'a> {
+        Context {
+            x: &last.x,
+            P: &last.P,
+            form: self.ekf.form,
+            r: &last.r,
+            samples: last.samples,
+            turn_sign: last.turn_sign,
+            geometry: &self.geometry,
+            prior_sigma: &self.prior_sigma,
+            classification: &last.classification,
+            candidates: &last.candidates,
+        }
+    }
+
+    /// The greedy strategy's predicted gain for each candidate change after
+    /// the last contact (empty while a contact is being filtered).
+    pub fn predicted_gains(&self) -> Vec<(ContactChange, f64)> {
+        match (&self.active, self.contacts.last()) {
+            (None, Some(last)) => predicted_gains(&self.context(last)),
+            _ => Vec::new(),
+        }
+    }
+
+    pub fn strategy(&self) -> &Strategy {
+        &self.strategy
+    }
+
+    /// The consistency of the run so far: NEES of the last contact, NIS
+    /// pooled over every sample filtered.
+    pub fn consistency(&self) -> Option<RunConsistency> {
+        let last = self.contacts.last()?;
+        let samples: usize = self.contacts.iter().map(|c| c.samples).sum();
+        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.samples as f64).sum();
+        let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
+        let nees = last.nees.map(|v| Check::mean_of(v, N, 1));
+        Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
     }
 
     /// Let the strategy choose the next contact and make it. `Ok(false)` when
@@ -339,8 +393,9 @@ impl Session {
         };
         let filter = ContactFilter::new(&ekf)
             .map_err(|e| format!("contact {index}: the carried-over covariance cannot start a contact: {e}"))?;
-        let trace = Trace::with_capacity(samples.len());
-        self.active = Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, trace });
+        let trace = if self.record_trace { Trace::with_capacity(samples.len()) } else { Trace::default() };
+        self.active =
+            Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });
         self.ekf = ekf;
         self.turn_sign = turn_sign;
         self.data = data;
@@ -368,6 +423,9 @@ impl Session {
             classification,
             candidates,
             r: active.r,
+            samples: active.samples.len(),
+            nis: active.nis_sum / active.samples.len().max(1) as f64,
+            nees: active.truth.and_then(|t| nees(&self.ekf.x, &t, &self.ekf.P)),
             trace: active.trace,
         });
     }

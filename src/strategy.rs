@@ -1,9 +1,30 @@
-//! How the next contact is chosen: the paper's random strategy (§3–4), or a
-//! script of moves.
+//! How the next contact is chosen.
+//!
+//! - `random`: the paper's strategy (§3–4), uniformly among the single moves
+//!   that excite an undetermined state, from a seeded generator;
+//! - `scripted`: given changes, in order;
+//! - `greedy`: for every candidate change, single or combined, predict the
+//!   covariance the next contact would leave (from the current estimate, the
+//!   last contact's R and sample count, no new data) and take the largest
+//!   information gain over the undetermined states, the drop in log det of
+//!   their block of P;
+//! - `eigen`: the idea of the paper's reference [1]: the eigenvector v of P
+//!   scaled by the prior with the largest eigenvalue, and the change after
+//!   which the sensor reading is most sensitive along v (the information a
+//!   sample of the next contact carries along v, `Σ (H′ T D v)ₖ² / rₖ`, with
+//!   D the prior's σ and H′ the next contact's Jacobian).
+//!
+//! Greedy and eigen use no randomness; ties go to the change listed first
+//! (singles before combinations, in state order).
+#![allow(non_snake_case)]
 
+use crate::eigen::symmetric_eigen;
+use crate::ekf::{predicted_covariance, CovarianceUpdate, Ekf};
+use crate::model::{measure_with_jacobian, Geometry};
 use crate::moves::{ContactChange, Move};
+use crate::observability::Classification;
 use crate::rng::Rng;
-use crate::state::SYMBOLS;
+use crate::state::{Covariance, State, Wrench, M, N, SYMBOLS};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -11,6 +32,21 @@ use serde::{Deserialize, Serialize};
 pub enum StrategyKind {
     Random,
     Scripted,
+    Greedy,
+    Eigen,
+}
+
+impl StrategyKind {
+    pub const CHOOSING: [StrategyKind; 3] = [StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            StrategyKind::Random => "random",
+            StrategyKind::Scripted => "scripted",
+            StrategyKind::Greedy => "greedy",
+            StrategyKind::Eigen => "eigen",
+        }
+    }
 }
 
 /// Stream of the seed that draws the random strategy's choices.
@@ -18,10 +54,10 @@ pub const STRATEGY_STREAM: u64 = 2;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Strategy {
-    /// Pick uniformly among the moves that excite an undetermined state.
     Random { rng: Rng },
-    /// Make these changes in order.
     Scripted { moves: Vec<ContactChange>, next: usize },
+    Greedy,
+    Eigen,
 }
 
 /// A change of contact and why it was made.
@@ -31,22 +67,141 @@ pub struct Choice {
     pub reason: String,
 }
 
+/// What a strategy sees after a contact.
+pub struct Context<'a> {
+    pub x: &'a State,
+    pub P: &'a Covariance,
+    pub form: CovarianceUpdate,
+    /// The last contact's measurement variances and sample count.
+    pub r: &'a Wrench,
+    pub samples: usize,
+    pub turn_sign: f64,
+    pub geometry: &'a Geometry,
+    pub prior_sigma: &'a State,
+    pub classification: &'a Classification,
+    /// The single moves that excite an undetermined state.
+    pub candidates: &'a [Move],
+}
+
+impl Context<'_> {
+    fn undetermined(&self) -> Vec<usize> {
+        (0..N).filter(|&i| !self.classification.determined[i]).collect()
+    }
+}
+
+/// Every non-empty combination of the candidate moves: singles first, then
+/// pairs, then all three.
+pub fn candidate_changes(candidates: &[Move]) -> Vec<ContactChange> {
+    let n = candidates.len();
+    let mut out = Vec::new();
+    for size in 1..=n {
+        for mask in 1u32..(1 << n) {
+            if mask.count_ones() as usize == size {
+                out.push(ContactChange((0..n).filter(|i| mask & (1 << i) != 0).map(|i| candidates[i]).collect()));
+            }
+        }
+    }
+    out
+}
+
+/// `log det` of the block of `P` on `indices`, or `None` if it is not
+/// positive definite.
+fn log_det(P: &Covariance, indices: &[usize]) -> Option<f64> {
+    let mut block = Covariance::identity();
+    for &i in indices {
+        for &j in indices {
+            block[(i, j)] = P[(i, j)];
+        }
+    }
+    let L = block.cholesky()?.unpack();
+    Some(2.0 * (0..N).map(|i| L[(i, i)].ln()).sum::<f64>())
+}
+
+/// The information gain (nats) each candidate change is predicted to bring
+/// over the undetermined states, in the order of [`candidate_changes`].
+pub fn predicted_gains(ctx: &Context) -> Vec<(ContactChange, f64)> {
+    let open = ctx.undetermined();
+    let Some(before) = log_det(ctx.P, &open) else { return Vec::new() };
+    candidate_changes(ctx.candidates)
+        .into_iter()
+        .map(|change| {
+            let map = change.map();
+            let prior = Ekf { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
+            let after = predicted_covariance(&prior, ctx.r, ctx.samples, ctx.turn_sign * map.sign_factor, ctx.geometry)
+                .and_then(|P| log_det(&P, &open));
+            (change, after.map_or(f64::NEG_INFINITY, |a| before - a))
+        })
+        .collect()
+}
+
+/// For each candidate change, the information one sample of the next
+/// contact would carry along the largest-variance direction of P scaled by
+/// the prior; and that direction (in scaled units).
+pub fn eigen_alignment(ctx: &Context) -> (Vec<(ContactChange, f64)>, State) {
+    let scaled = Covariance::from_fn(|i, j| ctx.P[(i, j)] / (ctx.prior_sigma[i] * ctx.prior_sigma[j]));
+    let (_, vectors) = symmetric_eigen(&scaled);
+    let v: State = vectors.column(0).into_owned();
+    let direction = v.component_mul(ctx.prior_sigma);
+    let scores = candidate_changes(ctx.candidates)
+        .into_iter()
+        .map(|change| {
+            let map = change.map();
+            let (_, H) = measure_with_jacobian(&map.state(ctx.x), ctx.turn_sign * map.sign_factor, ctx.geometry);
+            let u = H * map.T * direction;
+            (change, (0..M).map(|k| u[k] * u[k] / ctx.r[k]).sum())
+        })
+        .collect();
+    (scores, v)
+}
+
+/// The first entry with the largest score.
+fn best(scores: &[(ContactChange, f64)]) -> Option<usize> {
+    let mut best: Option<usize> = None;
+    for (i, (_, s)) in scores.iter().enumerate() {
+        if best.is_none_or(|b| *s > scores[b].1) {
+            best = Some(i);
+        }
+    }
+    best
+}
+
+fn list(scores: &[(ContactChange, f64)], unit: &str) -> String {
+    scores.iter().map(|(c, s)| format!("{} {s:.2}{unit}", c.label())).collect::<Vec<_>>().join(", ")
+}
+
 impl Strategy {
-    pub fn random(seed: u64) -> Self {
-        Strategy::Random { rng: Rng::new(seed, STRATEGY_STREAM) }
+    pub fn new(kind: StrategyKind, seed: u64, moves: Vec<ContactChange>) -> Self {
+        match kind {
+            StrategyKind::Random => Strategy::Random { rng: Rng::new(seed, STRATEGY_STREAM) },
+            StrategyKind::Scripted => Strategy::Scripted { moves, next: 0 },
+            StrategyKind::Greedy => Strategy::Greedy,
+            StrategyKind::Eigen => Strategy::Eigen,
+        }
     }
 
-    /// The next change, given the candidates of the last contact and which
-    /// states it left undetermined; `None` when there is nothing left to do.
-    pub fn choose(&mut self, candidates: &[Move], undetermined: &[usize]) -> Option<Choice> {
+    pub fn kind(&self) -> StrategyKind {
         match self {
+            Strategy::Random { .. } => StrategyKind::Random,
+            Strategy::Scripted { .. } => StrategyKind::Scripted,
+            Strategy::Greedy => StrategyKind::Greedy,
+            Strategy::Eigen => StrategyKind::Eigen,
+        }
+    }
+
+    /// The next change, or `None` when there is nothing left to do.
+    pub fn choose(&mut self, ctx: &Context) -> Option<Choice> {
+        match self {
+            Strategy::Scripted { moves, next } => {
+                let change = moves.get(*next)?.clone();
+                let reason = format!("scripted move {} of {}", *next + 1, moves.len());
+                *next += 1;
+                Some(Choice { change, reason })
+            }
+            _ if ctx.candidates.is_empty() => None,
             Strategy::Random { rng } => {
-                if candidates.is_empty() {
-                    return None;
-                }
-                let pick = candidates[rng.below(candidates.len())];
-                let names: Vec<&str> = undetermined.iter().map(|&i| SYMBOLS[i]).collect();
-                let among: Vec<String> = candidates.iter().map(Move::label).collect();
+                let pick = ctx.candidates[rng.below(ctx.candidates.len())];
+                let names: Vec<&str> = ctx.undetermined().iter().map(|&i| SYMBOLS[i]).collect();
+                let among: Vec<String> = ctx.candidates.iter().map(Move::label).collect();
                 let reason = format!(
                     "picked at random among {} (undetermined: {}); it excites {}",
                     among.join(", "),
@@ -55,11 +210,20 @@ impl Strategy {
                 );
                 Some(Choice { change: ContactChange::single(pick), reason })
             }
-            Strategy::Scripted { moves, next } => {
-                let change = moves.get(*next)?.clone();
-                let reason = format!("scripted move {} of {}", *next + 1, moves.len());
-                *next += 1;
-                Some(Choice { change, reason })
+            Strategy::Greedy => {
+                let gains = predicted_gains(ctx);
+                let i = best(&gains)?;
+                let reason = format!("largest predicted information gain ({})", list(&gains, " nats"));
+                Some(Choice { change: gains[i].0.clone(), reason })
+            }
+            Strategy::Eigen => {
+                let (scores, _) = eigen_alignment(ctx);
+                let i = best(&scores)?;
+                let reason = format!(
+                    "most information along the largest-variance direction of P/σ₀² (per sample: {})",
+                    list(&scores, "")
+                );
+                Some(Choice { change: scores[i].0.clone(), reason })
             }
         }
     }
@@ -68,7 +232,22 @@ impl Strategy {
     pub fn script_position(&self) -> Option<usize> {
         match self {
             Strategy::Scripted { next, .. } => Some(*next),
-            Strategy::Random { .. } => None,
+            _ => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn combinations_come_singles_first() {
+        let c = candidate_changes(&[Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]);
+        let labels: Vec<String> = c.iter().map(ContactChange::words).collect();
+        assert_eq!(
+            labels,
+            ["Tilt", "Turn", "Reverse", "Tilt+Turn", "Tilt+Reverse", "Turn+Reverse", "Tilt+Turn+Reverse"]
+        );
     }
 }

@@ -137,3 +137,31 @@ fn values_json_cannot_carry_are_refused_too() {
         assert!(message.contains(want), "{source}\n  error: {message}\n  lacks: {want}");
     }
 }
+
+#[wasm_bindgen_test]
+fn monte_carlo_as_plain_objects() {
+    let r = contact_ekf::wasm::run_monte_carlo_js(js(r#"{ runs: 50, strategies: ["random", "greedy"], seed: 4 }"#))
+        .unwrap();
+    assert_eq!(num(&r, "runs"), 50.0);
+    assert_eq!(get(&r, "strategies.0.strategy").as_string().as_deref(), Some("random"));
+    assert_eq!(get(&r, "strategies.1.strategy").as_string().as_deref(), Some("greedy"));
+    assert_eq!(num(&r, "strategies.1.median_contacts"), 3.0);
+    let hist: Array = get(&r, "strategies.0.histogram").unchecked_into();
+    assert_eq!(hist.length(), 11);
+    let within = get(&r, "strategies.0.nees.within");
+    assert!(within.as_bool().is_some());
+    // Stepped as a worker steps it, the batch ends in the same place.
+    let mut batch =
+        contact_ekf::wasm::MonteCarloBatch::new(js(r#"{ runs: 50, strategies: ["random", "greedy"], seed: 4 }"#))
+            .unwrap();
+    assert_eq!(batch.total(), 100);
+    while batch.step(7) < 100 {}
+    let stepped = batch.result().unwrap();
+    assert_eq!(String::from(JSON::stringify(&stepped).unwrap()), String::from(JSON::stringify(&r).unwrap()));
+    assert!(batch.csv().starts_with("strategy,contacts,runs,share\n"));
+    let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }")).map_err(|e| {
+        let e: JsValue = e.into();
+        String::from(e.unchecked_into::<js_sys::Error>().message())
+    });
+    assert!(err.unwrap_err().contains("runs"));
+}

@@ -1,7 +1,7 @@
 // The page: drives the frame loop, turns clicks and keys into calls on the
 // WebAssembly App, and shows what it says. All estimation and drawing of the
 // charts happens in Rust; the scene is drawn by scene.js.
-import init, { App } from '../pkg/contact_ekf.js';
+import init, { App, drawMonteCarlo } from '../pkg/contact_ekf.js';
 import { blend, drawScene } from './scene.js';
 
 const $ = (id) => document.getElementById(id);
@@ -11,6 +11,7 @@ const SYMBOLS = ['F', 'α', 'β', 'γ', 'y', 'z'];
 const UNIT = { force: 'N', alpha_deg: '°', beta_deg: '°', gamma_deg: '°', y: 'mm', z: 'mm' };
 const VIEWS = ['raw', 'correlation', 'relative'];
 const MOVE_NAMES = { turn: 'Turning the peg 180°…', tilt: 'Tilting the end effector…', reverse: 'Reversing the sliding direction…' };
+const COMBINED = 'Making a combined move…';
 
 const minus = (text) => text.replace(/-/g, '−');
 /** A value in the unit it is shown in: N, degrees, mm. */
@@ -141,22 +142,46 @@ function updateStates(s) {
   });
   $('states').tBodies[0].innerHTML = rows.join('');
   $('candidates').textContent = s.candidates.length
-    ? `Moves that excite an open state: ${minus(s.candidates.join(', '))}.`
+    ? `Marked (●): ${minus(s.candidates.join(', '))}; + nats = predicted gain`
     : 'No move is needed: every state is determined.';
+  const c = s.consistency;
+  $('consistency').textContent = c ? consistencyText(c) : '';
+  $('consistency').title = c ? [c.nees ? checkText('NEES', c.nees) : null, checkText('NIS', c.nis)].filter(Boolean).join(', ') : '';
+  $('consistency').dataset.consistent = String(c ? c.consistent : true);
 }
 
 function updateControls(s) {
   const room = s.contacts_done + (s.filtering ? 1 : 0) < s.max_contacts;
+  const gain = new Map(s.gains.map((g) => [g.moves, g.nats]));
+  const shownGain = (moves) => (gain.has(moves) ? `+${gain.get(moves).toFixed(1)}` : '');
   $('next').disabled = !(s.filtering || s.can_advance);
   for (const [id, key] of [['move-turn', 'turn'], ['move-tilt', 'tilt'], ['move-reverse', 'reverse']]) {
     const b = $(id);
     b.dataset.excites = String(s.excites[key]);
     b.disabled = !room || (key === 'tilt' && s.tilt_now === null);
-    b.setAttribute('aria-description', s.excites[key] ? 'excites an undetermined state' : 'excites nothing undetermined');
+    b.querySelector('.gain').textContent = shownGain(key);
+    const predicted = gain.has(key) ? `; predicted information gain ${gain.get(key).toFixed(1)} nats` : '';
+    b.setAttribute('aria-description', (s.excites[key] ? 'excites an undetermined state' : 'excites nothing undetermined') + predicted);
   }
+  for (const option of $('combined').options) {
+    const base = option.textContent.replace(/\s*\(.*\)$/, '');
+    option.textContent = gain.has(option.value) ? `${base} (${shownGain(option.value)})` : base;
+  }
+  $('move-combined').disabled = !room || s.tilt_now === null;
   $('move-tilt').title = s.tilt_now === null ? 'No tilt keeps α in band' : `Rotate the end effector by ${minus((s.tilt_now >= 0 ? '+' : '') + s.tilt_now)}°: excites α — key A`;
   $('step').disabled = !s.filtering;
   $('play').textContent = player.playing ? 'Pause' : 'Play';
+}
+
+function checkText(name, c) {
+  return `${name} ${c.value.toFixed(2)} ${c.within ? '∈' : '∉'} [${c.low.toFixed(2)}, ${c.high.toFixed(2)}]`;
+}
+
+/** The short verdict the states panel shows; the log has the bounds. */
+function consistencyText(c) {
+  const mark = (name, k, digits) => `${name} ${k.value.toFixed(digits)} ${k.within ? '✓' : '✗'}`;
+  const parts = [c.nees ? mark('NEES', c.nees, 1) : null, mark('NIS', c.nis, 2)].filter(Boolean).join(' · ');
+  return c.consistent ? `${parts} (95% bounds)` : `${parts}: the model does not fit`;
 }
 
 function updateStatus() {
@@ -188,9 +213,11 @@ function updateLog() {
     const p = `P${factor}\n` + SYMBOLS.map((s) => s.padStart(9)).join('') + '\n' +
       c.p_rows.map((rowValues) => rowValues.map((v) => minus(v).padStart(9)).join('')).join('\n');
     const deps = r.dependencies.length ? `Dependencies: ${dependencyText(r.dependencies)}. ` : '';
+    const checks = [r.nees ? checkText('NEES', r.nees) : null, checkText('NIS', r.nis)].filter(Boolean).join(', ');
     const next = r.candidates.length ? `Moves that would help next: ${r.candidates.map(moveLabel).join(', ')}.` : 'Everything determined.';
     return `<li><h3>Contact ${r.index} — ${c.label}</h3><p class="reason">${r.reason}</p>` +
-      `<table>${head}${rows}</table><pre aria-label="P after contact ${r.index}">${p}</pre><p>${deps}${next}</p></li>`;
+      `<table>${head}${rows}</table><pre aria-label="P after contact ${r.index}">${p}</pre><p>${deps}${next}</p>` +
+      `<p class="checks">Consistency (95% bounds): ${checks}.</p></li>`;
   }).join('');
 }
 
@@ -223,7 +250,7 @@ function fillSettings() {
   }
 }
 
-$('settings').addEventListener('change', (event) => {
+function settingChanged(event) {
   const el = event.target;
   if (!el.name) return;
   const error = el.parentElement.querySelector('.error');
@@ -231,12 +258,14 @@ $('settings').addEventListener('change', (event) => {
     app.set_setting(el.name, el.value);
     error.textContent = '';
     el.removeAttribute('aria-invalid');
-    startScenario(player.auto);
+    startScenario();
   } catch (err) {
     error.textContent = err.message;
     el.setAttribute('aria-invalid', 'true');
   }
-});
+}
+$('settings').addEventListener('change', settingChanged);
+document.querySelector('select[name="strategy"]').addEventListener('change', settingChanged);
 $('settings').addEventListener('submit', (event) => event.preventDefault());
 
 // ------------------------------------------------------------------ player
@@ -257,16 +286,16 @@ function makeContact(kind) {
   refresh();
   if (!outcome.ok || !outcome.result) return;
   const moved = snap.change ?? '';
-  const label = kind === 'next'
-    ? Object.entries(MOVE_NAMES).find(([k]) => moved.toLowerCase().startsWith(k))?.[1] ?? `${moved}…`
-    : MOVE_NAMES[kind];
+  const label = moved.includes(' + ')
+    ? COMBINED
+    : Object.entries(MOVE_NAMES).find(([k]) => moved.toLowerCase().startsWith(k))?.[1] ?? `${moved}…`;
   player.anim = { from, start: performance.now(), duration: animationMs(), label };
   player.carry = 0;
   player.waitUntil = 0;
 }
 
-function startScenario(auto) {
-  player.auto = auto;
+/** After a new scenario: a scripted one plays through by itself. */
+function startScenario() {
   player.playing = true;
   player.anim = null;
   player.carry = 0;
@@ -274,11 +303,13 @@ function startScenario(auto) {
   shownContacts = -1;
   fillSettings();
   refresh();
+  player.auto = snap.scripted;
 }
 
 function setSpeed(v) {
   player.speed = Math.round(10 * Math.pow(500, v / 100));
-  $('speed-value').textContent = `${player.speed} samples/s`;
+  $('speed-value').textContent = `${player.speed}/s`;
+  $('speed').setAttribute('aria-valuetext', `${player.speed} samples per second`);
 }
 
 function frame(now) {
@@ -378,7 +409,7 @@ function step() {
 }
 
 function loadPreset(name) {
-  if (attempt(() => app.load_preset(name)).ok) startScenario(true);
+  if (attempt(() => app.load_preset(name)).ok) startScenario();
 }
 
 const actions = {
@@ -386,13 +417,14 @@ const actions = {
   turn: () => makeContact('turn'),
   tilt: () => makeContact('tilt'),
   reverse: () => makeContact('reverse'),
+  combined: () => makeContact($('combined').value),
   play: togglePlay,
   step,
   seq1: () => loadPreset('paper-seq1'),
   seq2: () => loadPreset('paper-seq2'),
   experiment: () => loadPreset('experiment'),
-  randomise: () => attempt(() => app.randomise_truth()).ok && startScenario(false),
-  reset: () => attempt(() => app.reset()).ok && startScenario(player.auto),
+  randomise: () => attempt(() => app.randomise_truth()).ok && startScenario(),
+  reset: () => attempt(() => app.reset()).ok && startScenario(),
   help: () => ($('help').open ? $('help').close() : $('help').showModal()),
   view: () => setView(VIEWS[(VIEWS.indexOf(view.heat) + 1) % VIEWS.length]),
   ghost: () => {
@@ -405,7 +437,7 @@ const actions = {
 };
 
 const buttons = {
-  next: 'next', 'move-turn': 'turn', 'move-tilt': 'tilt', 'move-reverse': 'reverse', play: 'play', step: 'step',
+  next: 'next', 'move-turn': 'turn', 'move-tilt': 'tilt', 'move-reverse': 'reverse', 'move-combined': 'combined', play: 'play', step: 'step',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'help-open': 'help',
 };
@@ -415,7 +447,7 @@ $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; d
 $('speed').addEventListener('input', () => setSpeed(Number($('speed').value)));
 
 const keys = {
-  n: 'next', t: 'turn', a: 'tilt', r: 'reverse', ' ': 'play', s: 'step', 1: 'seq1', 2: 'seq2', e: 'experiment',
+  n: 'next', t: 'turn', a: 'tilt', r: 'reverse', c: 'combined', ' ': 'play', s: 'step', 1: 'seq1', 2: 'seq2', e: 'experiment',
   x: 'randomise', 0: 'reset', '?': 'help', v: 'view', g: 'ghost', '+': 'faster', '=': 'faster', '-': 'slower',
 };
 document.addEventListener('keydown', (event) => {
@@ -430,13 +462,106 @@ document.addEventListener('keydown', (event) => {
   actions[action]();
 });
 
+// ------------------------------------------------------------- Monte Carlo
+
+const mc = { worker: null, csv: '', result: null, done: 0, total: 0 };
+
+function mcButtons(running) {
+  $('mc-run').disabled = running;
+  $('mc-cancel').disabled = !running;
+  $('mc-export').disabled = running || !mc.csv;
+}
+
+function mcTable(result) {
+  $('mc-table').tBodies[0].innerHTML = result.strategies.map((s) => {
+    const worst = Math.max(...Object.values(s.error_sigma));
+    const nees = `${s.nees.value.toFixed(2)} (${s.nees.low.toFixed(2)}–${s.nees.high.toFixed(2)}) ${s.nees.within ? '✓' : '✗'}`;
+    return `<tr><td>${s.strategy}</td><td>${s.mean_contacts === null ? '—' : s.mean_contacts.toFixed(2)}</td>` +
+      `<td>${s.median_contacts}</td><td>${s.max_contacts_needed}</td><td>${(100 * s.not_identified).toFixed(2)}%</td>` +
+      `<td class="${s.nees.within ? '' : 'bad'}">${nees}</td><td>≤ ${worst.toFixed(2)}</td></tr>`;
+  }).join('');
+}
+
+function drawHistogram() {
+  if (!mc.result) return;
+  const c = $('mc-histogram');
+  const dpr = window.devicePixelRatio || 1;
+  const box = c.parentElement.getBoundingClientRect();
+  c.width = Math.max(1, Math.round(box.width * dpr));
+  c.height = Math.max(1, Math.round(box.height * dpr));
+  attempt(() => drawMonteCarlo(c, mc.result, dpr));
+}
+
+function runMonteCarlo() {
+  const strategies = [...document.querySelectorAll('.mc-strategies input:checked')].map((i) => i.value);
+  const text = $('mc-runs').value.trim();
+  const runs = /^\d+$/.test(text) ? Number(text) : text;
+  const config = { ...app.scenario_config(), runs, strategies };
+  mc.worker?.terminate();
+  mc.worker = new Worker(new URL('./montecarlo.js', import.meta.url), { type: 'module' });
+  mc.csv = '';
+  mcButtons(true);
+  $('mc-progress').value = 0;
+  $('mc-status').textContent = 'Starting…';
+  mc.worker.onmessage = ({ data }) => {
+    if (data.type === 'progress') {
+      mc.done = data.done;
+      mc.total = data.total;
+      $('mc-progress').max = data.total;
+      $('mc-progress').value = data.done;
+      $('mc-status').textContent = `${data.done.toLocaleString('en')} of ${data.total.toLocaleString('en')} runs`;
+    } else if (data.type === 'done') {
+      mc.result = data.result;
+      mc.csv = data.csv;
+      mc.worker.terminate();
+      mc.worker = null;
+      $('mc-status').textContent = `Done: ${mc.total.toLocaleString('en')} runs.`;
+      mcTable(data.result);
+      drawHistogram();
+      mcButtons(false);
+    } else {
+      mc.worker.terminate();
+      mc.worker = null;
+      $('mc-status').textContent = data.message;
+      mcButtons(false);
+    }
+  };
+  mc.worker.onerror = (event) => {
+    $('mc-status').textContent = `The Monte Carlo worker failed: ${event.message}`;
+    mc.worker = null;
+    mcButtons(false);
+  };
+  mc.worker.postMessage({ config });
+}
+
+function cancelMonteCarlo() {
+  mc.worker?.terminate();
+  mc.worker = null;
+  $('mc-status').textContent = `Cancelled after ${mc.done.toLocaleString('en')} of ${mc.total.toLocaleString('en')} runs.`;
+  mcButtons(false);
+}
+
+function exportCsv() {
+  const url = URL.createObjectURL(new Blob([mc.csv], { type: 'text/csv' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = 'contact-ekf-monte-carlo.csv';
+  a.click();
+  URL.revokeObjectURL(url);
+}
+
+$('mc-run').addEventListener('click', runMonteCarlo);
+$('mc-cancel').addEventListener('click', cancelMonteCarlo);
+$('mc-export').addEventListener('click', exportCsv);
+new ResizeObserver(drawHistogram).observe($('mc-histogram').parentElement);
+
 // ------------------------------------------------------------------- start
 
 async function start() {
   await init();
   app = new App();
   setSpeed(Number($('speed').value));
-  startScenario(false);
+  startScenario();
   new ResizeObserver(fitCanvases).observe(document.querySelector('.board'));
   fitCanvases();
   draw(performance.now());

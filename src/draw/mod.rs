@@ -3,6 +3,7 @@
 //! device-pixel ratio, so text and lines keep their size on HiDPI screens.
 
 pub mod heatmap;
+pub mod histogram;
 pub mod traces;
 
 use plotters::style::RGBColor;

@@ -5,13 +5,14 @@
 //! Every method that fails leaves the app as it was.
 
 use super::to_js;
+use crate::consistency::RunConsistency;
 use crate::draw::{self, heatmap::View};
 use crate::moves::{ContactChange, Move};
 use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
 use crate::print::paper_rows;
 use crate::rng::Rng;
 use crate::scenario::{ContactResult, DependencyResult, ScenarioConfig};
-use crate::session::{standard_deviations, Data, Session};
+use crate::session::{standard_deviations, Data, Session, Setup};
 use crate::state::{PartialState, PerState, KEYS};
 use crate::strategy::StrategyKind;
 use plotters::prelude::IntoDrawingArea;
@@ -82,6 +83,18 @@ struct Snapshot {
     max_contacts: usize,
     r: f64,
     l: f64,
+    strategy: &'static str,
+    /// The greedy strategy's predicted gain for each candidate change.
+    gains: Vec<Gain>,
+    consistency: Option<RunConsistency>,
+}
+
+#[derive(Serialize)]
+struct Gain {
+    /// The name `apply_move` takes: "turn+reverse".
+    moves: String,
+    label: String,
+    nats: f64,
 }
 
 #[derive(Serialize)]
@@ -120,6 +133,7 @@ struct Settings {
     prior_offset_mm: f64,
     samples: usize,
     covariance_update: &'static str,
+    strategy: &'static str,
 }
 
 fn err(message: impl AsRef<str>) -> JsError {
@@ -144,8 +158,9 @@ fn whole(label: &str, text: &str) -> Result<u64, JsError> {
     }
 }
 
+/// The page always keeps the per-sample traces: it draws them.
 fn session_for(config: &ScenarioConfig) -> Result<Session, JsError> {
-    let setup = config.resolve().map_err(err)?;
+    let setup = Setup { record_trace: true, ..config.resolve().map_err(err)? };
     Session::new(setup).map_err(err)
 }
 
@@ -249,6 +264,17 @@ impl App {
                 config.prior_sigma = Some(PartialState { y: Some(v), z: Some(v), ..p });
             }
             "samples" => config.samples_per_contact = Some(whole("samples per contact", text)? as usize),
+            "strategy" => {
+                config.strategy = Some(
+                    StrategyKind::CHOOSING
+                        .into_iter()
+                        .chain([StrategyKind::Scripted])
+                        .find(|k| k.name() == text)
+                        .ok_or_else(|| {
+                            err(format!("strategy: expected random, greedy, eigen or scripted, got \"{text}\""))
+                        })?,
+                )
+            }
             "covariance_update" => {
                 config.covariance_update = Some(match text {
                     "joseph" => crate::ekf::CovarianceUpdate::Joseph,
@@ -282,6 +308,7 @@ impl App {
                 crate::ekf::CovarianceUpdate::Joseph => "joseph",
                 crate::ekf::CovarianceUpdate::Standard => "standard",
             },
+            strategy: setup.strategy.kind().name(),
         })
     }
 
@@ -329,7 +356,7 @@ impl App {
         let (c, candidates) = s.classification();
         let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
             (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.as_ref(), a.reason.clone()),
-            (None, Some(r)) => (r.index, false, r.trace.x.len(), r.trace.x.len(), r.change.as_ref(), r.reason.clone()),
+            (None, Some(r)) => (r.index, false, r.samples, r.samples, r.change.as_ref(), r.reason.clone()),
             (None, None) => (0, false, 0, 0, None, String::new()),
         };
         let undetermined = |i: usize| !c.determined[i];
@@ -372,7 +399,20 @@ impl App {
             max_contacts: s.max_contacts(),
             r: geometry.r,
             l: geometry.l,
+            strategy: s.strategy().kind().name(),
+            gains: s
+                .predicted_gains()
+                .into_iter()
+                .map(|(c, nats)| Gain { moves: c.words().to_lowercase(), label: c.label(), nats })
+                .collect(),
+            consistency: s.consistency(),
         })
+    }
+
+    /// The scenario as `runScenario` would take it, without its truth: the
+    /// base of a Monte Carlo batch.
+    pub fn scenario_config(&self) -> Result<JsValue, JsError> {
+        to_js(&ScenarioConfig { truth: None, ..self.config.clone() })
     }
 
     /// Every finished contact, for the contact log.

@@ -4,15 +4,15 @@
 //! names the field; nothing panics across the boundary.
 
 mod app;
-mod plain;
 
 pub use app::App;
 
 use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
 use crate::model::Geometry;
+use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
+use crate::plain::Plain;
 use crate::scenario::{run_scenario, ScenarioConfig};
 use crate::state::{Covariance, State, Wrench, M, N};
-use plain::Plain;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -29,6 +29,11 @@ fn from_js<T: DeserializeOwned + Default>(value: JsValue, what: &str) -> Result<
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
+    read_object(value, what)
+}
+
+/// Deserialize a JS object, naming the path of whatever does not fit.
+pub(crate) fn read_object<T: DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
     let plain: Plain = serde_wasm_bindgen::from_value(value).map_err(|e| {
         let e: JsValue = e.into();
         let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
@@ -107,4 +112,58 @@ pub fn filter_contact_js(
     let mut flat = out.x.as_slice().to_vec();
     flat.extend(out.P.transpose().iter());
     Ok(flat)
+}
+
+/// Run a Monte Carlo batch to the end: `runMonteCarlo(config) → result`,
+/// the fields of `runScenario` plus `runs`, `strategies`, `truth_ranges`.
+#[wasm_bindgen(js_name = runMonteCarlo)]
+pub fn run_monte_carlo_js(config: JsValue) -> Result<JsValue, JsError> {
+    let mut batch = MonteCarloBatch::new(config)?;
+    batch.step(u32::MAX);
+    batch.result()
+}
+
+/// A Monte Carlo batch advanced a few runs at a time, for a Web Worker that
+/// reports progress and can be stopped between steps.
+#[wasm_bindgen(js_name = MonteCarlo)]
+pub struct MonteCarloBatch(MonteCarlo);
+
+#[wasm_bindgen(js_class = MonteCarlo)]
+impl MonteCarloBatch {
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsError> {
+        let config: MonteCarloConfig = from_js(config, "config")?;
+        MonteCarlo::new(&config).map(MonteCarloBatch).map_err(|e| JsError::new(&e))
+    }
+
+    /// Runs to do in all (runs × strategies).
+    pub fn total(&self) -> u32 {
+        self.0.total() as u32
+    }
+
+    /// Do up to `n` more runs; returns how many are done in all.
+    pub fn step(&mut self, n: u32) -> u32 {
+        self.0.step(n as usize) as u32
+    }
+
+    /// The statistics of the runs done so far.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.result())
+    }
+
+    /// The statistics as CSV.
+    pub fn csv(&self) -> String {
+        self.0.result().to_csv()
+    }
+}
+
+/// Draw a Monte Carlo result as a histogram of contacts needed, per strategy.
+#[wasm_bindgen(js_name = drawMonteCarlo)]
+pub fn draw_monte_carlo(canvas: web_sys::HtmlCanvasElement, result: JsValue, scale: f64) -> Result<(), JsError> {
+    use plotters::prelude::IntoDrawingArea;
+    let result: crate::montecarlo::MonteCarloResult = read_object(result, "result")?;
+    let backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| JsError::new("the histogram canvas has no 2-D context"))?;
+    crate::draw::histogram::draw(&backend.into_drawing_area(), &result, scale)
+        .map_err(|e| JsError::new(&format!("drawing the histogram: {e}")))
 }

@@ -180,3 +180,68 @@ test('pause, step and the keyboard', async () => {
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 1'));
   await page.close();
 });
+
+test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await contactsDone(page, 1);
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('30000');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => {
+    const p = document.getElementById('mc-progress');
+    return p.value > 0 && p.value < p.max;
+  }, null, { timeout: 20000 });
+  // The page keeps animating meanwhile.
+  const frames = await page.evaluate(() => window.contactEkf.frameTimes.length);
+  await button(page, 'Paper sequence 1').click();
+  await page.waitForFunction((n) => window.contactEkf.frameTimes.length > n + 20, frames);
+  await button(page, 'Cancel').click();
+  const cancelled = await page.locator('#mc-status').textContent();
+  assert.match(cancelled, /^Cancelled after [\d,]+ of 90,000 runs\.$/);
+  assert.equal(await button(page, 'Run Monte Carlo').isEnabled(), true);
+  assert.equal(await button(page, 'Cancel').isEnabled(), false);
+
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('300');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 30000 });
+  const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+  assert.deepEqual(rows.map((r) => r[0]), ['random', 'greedy', 'eigen']);
+  const mean = (r) => Number(r[1]);
+  assert.ok(mean(rows[1]) < mean(rows[0]) && mean(rows[2]) < mean(rows[0]), JSON.stringify(rows));
+  assert.ok((await notBlank(page, 'mc-histogram')) > 0.02, 'histogram is blank');
+  const [download] = await Promise.all([page.waitForEvent('download'), button(page, 'Export CSV').click()]);
+  assert.equal(download.suggestedFilename(), 'contact-ekf-monte-carlo.csv');
+  const csv = await (await import('node:fs/promises')).readFile(await download.path(), 'utf8');
+  assert.ok(csv.startsWith('strategy,contacts,runs,share\nrandom,1,0,0.000000\n'), csv.slice(0, 80));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a combined move, the greedy strategy and the consistency check', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await fastest(page);
+  await contactsDone(page, 1);
+  // The predicted gains show beside the moves.
+  assert.match(await button(page, 'Turn 180°').textContent(), /^Turn 180°\+\d+\.\d$/);
+  await page.getByRole('combobox', { name: 'Combined move' }).selectOption('turn+reverse');
+  await button(page, 'Combine').click();
+  await contactsDone(page, 2);
+  assert.equal(await page.locator('#log h3').nth(1).textContent(), 'Contact 2 — Turn 180° + Reverse sliding');
+  assert.equal(await page.locator('#states tbody tr').nth(1).getAttribute('data-status'), 'determined');
+
+  await page.getByRole('combobox', { name: 'Strategy' }).selectOption('greedy');
+  await contactsDone(page, 1);
+  for (let n = 2; n <= 3; n++) {
+    await button(page, 'Next contact').click();
+    await contactsDone(page, n);
+  }
+  assert.equal(await statusMain(page), 'Identified: all six uncertainties determined after 3 contacts');
+  assert.match(await page.locator('#log .reason').nth(1).textContent(), /^largest predicted information gain/);
+  assert.match(await page.locator('#consistency').textContent(), /^NEES \d+\.\d ✓ · NIS \d\.\d\d ✓/);
+
+  await button(page, 'Experiment').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
+  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit$/);
+  assert.equal(await page.locator('#consistency').getAttribute('data-consistent'), 'false');
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -21,8 +21,10 @@ test('the Node example prints the paper-seq1 result', () => {
   assert.strictEqual(lines[6], 'bad input: truth.alpha_deg must lie in (0°, 90°), got 95');
 });
 
-test('the README shows the example as it is', () => {
+test('the README shows the example and what it prints, as they are', () => {
   const readme = fs.readFileSync(path.join(root, 'README.md'), 'utf8');
   const code = fs.readFileSync(example, 'utf8').trim();
   assert.ok(readme.includes(code), 'README.md does not contain examples/paper-seq1.cjs verbatim');
+  const out = execFileSync(process.execPath, [example], { encoding: 'utf8' });
+  assert.ok(readme.includes('It prints:\n\n```text\n' + out + '```'), 'README.md does not show what the example prints');
 });

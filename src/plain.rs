@@ -1,10 +1,12 @@
-//! A JS value read whole into Rust before the typed read.
+//! A plain value (null, boolean, number, string, array, object) read whole
+//! before the typed read.
 //!
 //! serde-wasm-bindgen reads a struct by looking up the fields it knows, so an
 //! unknown or misspelt key would pass unseen, and an array would read as an
-//! object with every field absent. Reading the value whole first (objects as
+//! object with every field absent. Reading a JS value whole first (objects as
 //! all their entries, arrays as sequences, NaN kept as NaN) lets the typed
-//! read see every key and refuse what does not belong.
+//! read see every key and refuse what does not belong. It also lets a config
+//! be split (the Monte Carlo fields from the scenario's) before reading.
 
 use serde::de::value::{Error, MapDeserializer, SeqDeserializer};
 use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};

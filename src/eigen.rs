@@ -1,0 +1,79 @@
+//! Symmetric eigendecomposition by cyclic Jacobi rotations: only +, −, ×, ÷
+//! and √, so the same matrix gives the same bits natively and in
+//! WebAssembly (the eigen strategy's choices depend on it).
+#![allow(non_snake_case)]
+
+use crate::state::{Covariance, State, N};
+
+/// Eigenvalues in descending order and the matching unit eigenvectors as the
+/// columns of the second matrix.
+pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
+    let mut a = (A + A.transpose()) * 0.5;
+    let mut v = Covariance::identity();
+    let scale: f64 = a.iter().map(|x| x * x).sum();
+    for _ in 0..64 {
+        let off: f64 = (0..N).flat_map(|p| (p + 1..N).map(move |q| (p, q))).map(|(p, q)| a[(p, q)] * a[(p, q)]).sum();
+        if off <= 1e-32 * scale || off == 0.0 {
+            break;
+        }
+        for p in 0..N {
+            for q in p + 1..N {
+                let apq = a[(p, q)];
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+                let t = if theta.abs() > 1e150 {
+                    0.5 / theta
+                } else {
+                    theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+                };
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..N {
+                    let (akp, akq) = (a[(k, p)], a[(k, q)]);
+                    a[(k, p)] = c * akp - s * akq;
+                    a[(k, q)] = s * akp + c * akq;
+                }
+                for k in 0..N {
+                    let (apk, aqk) = (a[(p, k)], a[(q, k)]);
+                    a[(p, k)] = c * apk - s * aqk;
+                    a[(q, k)] = s * apk + c * aqk;
+                }
+                for k in 0..N {
+                    let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
+                    v[(k, p)] = c * vkp - s * vkq;
+                    v[(k, q)] = s * vkp + c * vkq;
+                }
+            }
+        }
+    }
+    let mut order: Vec<usize> = (0..N).collect();
+    order.sort_by(|&i, &j| a[(j, j)].total_cmp(&a[(i, i)]));
+    let values = State::from_fn(|i, _| a[(order[i], order[i])]);
+    let vectors = Covariance::from_fn(|r, c| v[(r, order[c])]);
+    (values, vectors)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decomposes_a_covariance() {
+        let B = Covariance::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0 + if i == j { 6.0 } else { 0.0 });
+        let A = B * B.transpose();
+        let (values, vectors) = symmetric_eigen(&A);
+        let rebuilt = vectors * Covariance::from_diagonal(&values) * vectors.transpose();
+        assert!((rebuilt - A).norm() < 1e-10 * A.norm());
+        assert!((vectors.transpose() * vectors - Covariance::identity()).norm() < 1e-12);
+        assert!(values.iter().zip(values.iter().skip(1)).all(|(a, b)| a >= b));
+        let reference = nalgebra::SymmetricEigen::new(A).eigenvalues;
+        let mut sorted: Vec<f64> = reference.iter().copied().collect();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        for (got, want) in values.iter().zip(&sorted) {
+            assert!((got - want).abs() < 1e-9 * want.abs().max(1.0));
+        }
+    }
+}

@@ -1,0 +1,344 @@
+//! Many runs, each with its own random truth and noise, for each strategy:
+//! how many contacts each choice of moves costs, how often it fails within
+//! the contact limit, and whether the filter's σ are honest over the batch.
+//!
+//! Run `k` draws its truth from `truth_ranges` and its noise from a seed
+//! derived from the config's seed and `k`; every strategy sees the same
+//! truths and the same noise streams, so the comparison is paired.
+
+use crate::consistency::Check;
+use crate::plain::Plain;
+use crate::presets::{TruthRanges, TRUTH_STREAM};
+use crate::rng::Rng;
+use crate::scenario::{check_contact_state, ScenarioConfig};
+use crate::session::{standard_deviations, Data, Session, Setup};
+use crate::simulate::NOISE_STREAM;
+use crate::state::{PerState, N};
+use crate::strategy::{Strategy, StrategyKind};
+use serde::de::{self, Deserializer};
+use serde::{Deserialize, Serialize};
+
+/// Default and largest number of runs per strategy.
+pub const DEFAULT_RUNS: usize = 2_000;
+pub const MAX_RUNS: usize = 100_000;
+
+/// `runMonteCarlo`'s config: every field of a scenario, plus these.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MonteCarloConfig {
+    pub scenario: ScenarioConfig,
+    /// Runs per strategy (default 2,000, at most 100,000).
+    pub runs: Option<usize>,
+    /// Strategies to compare (default `["random"]`).
+    pub strategies: Option<Vec<StrategyKind>>,
+    pub truth_ranges: Option<TruthRanges>,
+}
+
+const OWN_KEYS: [&str; 3] = ["runs", "strategies", "truth_ranges"];
+
+impl<'de> Deserialize<'de> for MonteCarloConfig {
+    /// The three Monte Carlo keys are read here, the rest as a scenario; an
+    /// error names its path either way.
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let Plain::Object(entries) = Plain::deserialize(d)? else {
+            return Err(de::Error::custom("expected an object"));
+        };
+        let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
+        fn read<T: for<'a> Deserialize<'a>, E: de::Error>(key: &str, value: Plain) -> Result<T, E> {
+            serde_path_to_error::deserialize(value).map_err(|e| {
+                let path = e.path().to_string();
+                let at = match path.as_str() {
+                    "." => key.to_string(),
+                    p if p.starts_with('[') => format!("{key}{p}"),
+                    p => format!("{key}.{p}"),
+                };
+                E::custom(format!("{at}: {}", e.into_inner()))
+            })
+        }
+        let scenario = serde_path_to_error::deserialize(Plain::Object(rest)).map_err(|e| {
+            let path = e.path().to_string();
+            if path == "." {
+                de::Error::custom(e.into_inner())
+            } else {
+                de::Error::custom(format!("{path}: {}", e.into_inner()))
+            }
+        })?;
+        let mut config = MonteCarloConfig { scenario, ..Default::default() };
+        for (key, value) in own {
+            match key.as_str() {
+                "runs" => config.runs = read(&key, value)?,
+                "strategies" => config.strategies = read(&key, value)?,
+                _ => config.truth_ranges = read(&key, value)?,
+            }
+        }
+        Ok(config)
+    }
+}
+
+/// What a batch found for one strategy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StrategyStats {
+    pub strategy: StrategyKind,
+    pub runs: usize,
+    pub identified: usize,
+    /// Share of runs not identified within `max_contacts`.
+    pub not_identified: f64,
+    /// Over identified runs: contacts until every state was determined.
+    pub mean_contacts: Option<f64>,
+    pub median_contacts: usize,
+    pub max_contacts_needed: usize,
+    /// `histogram[k]`: identified runs that needed k contacts (index 0 unused).
+    pub histogram: Vec<usize>,
+    /// RMS over runs of the final error in units of the final σ, per state.
+    pub error_sigma: PerState<f64>,
+    /// Mean NEES of the final estimates, against χ²(6·runs)/runs.
+    pub nees: Check,
+    /// Runs that stopped on an error (a tilt that leaves (0°, 90°), say).
+    pub errors: usize,
+    pub first_error: Option<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloResult {
+    pub runs: usize,
+    pub max_contacts: usize,
+    pub truth_ranges: TruthRanges,
+    pub strategies: Vec<StrategyStats>,
+}
+
+/// Running sums for one strategy.
+#[derive(Clone, Debug, Default)]
+struct Tally {
+    histogram: Vec<usize>,
+    identified: usize,
+    done: usize,
+    squared_error: [f64; N],
+    nees_sum: f64,
+    nees_count: usize,
+    errors: usize,
+    first_error: Option<String>,
+}
+
+/// A batch in progress, advanced a few runs at a time (so a worker can
+/// report progress and be cancelled between steps).
+#[derive(Clone, Debug)]
+pub struct MonteCarlo {
+    setups: Vec<Setup>,
+    kinds: Vec<StrategyKind>,
+    ranges: TruthRanges,
+    seed: u64,
+    runs: usize,
+    max_contacts: usize,
+    tallies: Vec<Tally>,
+    next: usize,
+}
+
+/// The seed of run `k`.
+fn run_seed(seed: u64, k: usize) -> u64 {
+    let mut z = seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl MonteCarlo {
+    pub fn new(config: &MonteCarloConfig) -> Result<Self, String> {
+        let s = &config.scenario;
+        if s.truth.is_some() {
+            return Err("truth: a Monte Carlo batch draws each run's truth from truth_ranges".to_string());
+        }
+        if s.measurements.is_some() {
+            return Err("measurements: a Monte Carlo batch simulates its runs".to_string());
+        }
+        let runs = config.runs.unwrap_or(DEFAULT_RUNS);
+        if !(1..=MAX_RUNS).contains(&runs) {
+            return Err(format!("runs must lie in 1..={MAX_RUNS}, got {runs}"));
+        }
+        let kinds = config.strategies.clone().unwrap_or(vec![StrategyKind::Random]);
+        if kinds.is_empty() {
+            return Err("strategies must name at least one strategy".to_string());
+        }
+        let ranges = config.truth_ranges.unwrap_or_default();
+        let (low, high) = (ranges.0.to_array().map(|r| r[0]), ranges.0.to_array().map(|r| r[1]));
+        for (i, [a, b]) in ranges.0.to_array().into_iter().enumerate() {
+            if a > b {
+                return Err(format!(
+                    "truth_ranges.{}: expected [low, high] with low ≤ high, got [{a}, {b}]",
+                    crate::state::KEYS[i]
+                ));
+            }
+        }
+        check_contact_state("truth_ranges (low ends)", &PerState::from_array(low))?;
+        check_contact_state("truth_ranges (high ends)", &PerState::from_array(high))?;
+        let setups = kinds
+            .iter()
+            .map(|&kind| {
+                let mut setup = ScenarioConfig { strategy: Some(kind), truth: Some(Default::default()), ..s.clone() }
+                    .resolve()
+                    .map_err(|e| format!("strategies: {}: {e}", kind.name()))?;
+                setup.record_trace = false;
+                Ok(setup)
+            })
+            .collect::<Result<Vec<Setup>, String>>()?;
+        let max_contacts = setups[0].max_contacts;
+        Ok(MonteCarlo {
+            tallies: vec![Tally { histogram: vec![0; max_contacts + 1], ..Default::default() }; kinds.len()],
+            setups,
+            kinds,
+            ranges,
+            seed: s.seed.unwrap_or(0),
+            runs,
+            max_contacts,
+            next: 0,
+        })
+    }
+
+    /// Runs to do in all (runs × strategies).
+    pub fn total(&self) -> usize {
+        self.runs * self.kinds.len()
+    }
+
+    pub fn done(&self) -> usize {
+        self.next
+    }
+
+    /// Do up to `n` more runs; returns how many are done in all.
+    pub fn step(&mut self, n: usize) -> usize {
+        let end = self.total().min(self.next.saturating_add(n));
+        while self.next < end {
+            let (k, which) = (self.next / self.kinds.len(), self.next % self.kinds.len());
+            self.run(k, which);
+            self.next += 1;
+        }
+        self.next
+    }
+
+    fn run(&mut self, k: usize, which: usize) {
+        let seed = run_seed(self.seed, k);
+        let truth = self.ranges.draw(&mut Rng::new(seed, TRUTH_STREAM)).to_si();
+        let mut setup = self.setups[which].clone();
+        if let Data::Simulated { sim, truth: t } = &mut setup.data {
+            *t = truth;
+            sim.rng = Rng::new(seed, NOISE_STREAM);
+        }
+        setup.strategy = match &setup.strategy {
+            Strategy::Scripted { moves, .. } => Strategy::Scripted { moves: moves.clone(), next: 0 },
+            other => Strategy::new(other.kind(), seed, Vec::new()),
+        };
+        let tally = &mut self.tallies[which];
+        let outcome = Session::new(setup).and_then(|mut s| s.run().map(|_| s));
+        match outcome {
+            Err(e) => {
+                tally.errors += 1;
+                tally.first_error.get_or_insert(e);
+            }
+            Ok(session) => {
+                if let Some(at) = session.contacts().iter().find(|c| c.classification.identified()) {
+                    tally.identified += 1;
+                    tally.histogram[at.index] += 1;
+                }
+                if let (Some(last), Some(t)) = (session.contacts().last(), session.truth()) {
+                    let sd = standard_deviations(&last.P);
+                    for i in 0..N {
+                        let e = (last.x[i] - t[i]) / sd[i];
+                        tally.squared_error[i] += e * e;
+                    }
+                    if let Some(v) = last.nees {
+                        tally.nees_sum += v;
+                        tally.nees_count += 1;
+                    }
+                }
+            }
+        }
+        tally.done += 1;
+    }
+
+    /// The statistics of the runs done so far.
+    pub fn result(&self) -> MonteCarloResult {
+        let strategies = self
+            .kinds
+            .iter()
+            .zip(&self.tallies)
+            .map(|(&strategy, t)| {
+                let mut cumulative = 0;
+                let median_contacts = t
+                    .histogram
+                    .iter()
+                    .position(|&c| {
+                        cumulative += c;
+                        t.identified > 0 && 2 * cumulative >= t.identified
+                    })
+                    .unwrap_or(0);
+                let contacts: usize = t.histogram.iter().enumerate().map(|(k, c)| k * c).sum();
+                let evaluated = (t.done - t.errors).max(1) as f64;
+                StrategyStats {
+                    strategy,
+                    runs: t.done,
+                    identified: t.identified,
+                    not_identified: if t.done == 0 { 0.0 } else { (t.done - t.identified) as f64 / t.done as f64 },
+                    mean_contacts: (t.identified > 0).then(|| contacts as f64 / t.identified as f64),
+                    median_contacts,
+                    max_contacts_needed: t.histogram.iter().rposition(|&c| c > 0).unwrap_or(0),
+                    histogram: t.histogram.clone(),
+                    error_sigma: PerState::from_array(t.squared_error.map(|s| (s / evaluated).sqrt())),
+                    nees: Check::mean_of(t.nees_sum / t.nees_count.max(1) as f64, N, t.nees_count),
+                    errors: t.errors,
+                    first_error: t.first_error.clone(),
+                }
+            })
+            .collect();
+        MonteCarloResult { runs: self.runs, max_contacts: self.max_contacts, truth_ranges: self.ranges, strategies }
+    }
+}
+
+/// Run a whole batch.
+pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult, String> {
+    let mut mc = MonteCarlo::new(config)?;
+    mc.step(usize::MAX);
+    Ok(mc.result())
+}
+
+impl MonteCarloResult {
+    /// One row per strategy and number of contacts, then a summary row per
+    /// strategy: what the app's "Export CSV" writes.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("strategy,contacts,runs,share\n");
+        for s in &self.strategies {
+            for (k, &c) in s.histogram.iter().enumerate().skip(1) {
+                out.push_str(&format!("{},{k},{c},{:.6}\n", s.strategy.name(), c as f64 / s.runs.max(1) as f64));
+            }
+            out.push_str(&format!(
+                "{},not identified,{},{:.6}\n",
+                s.strategy.name(),
+                s.runs - s.identified,
+                s.not_identified
+            ));
+        }
+        out.push_str("\nstrategy,runs,identified,not_identified_share,mean_contacts,median_contacts,max_contacts_needed,mean_nees,nees_low,nees_high,nees_within,");
+        out.push_str("error_sigma_force,error_sigma_alpha,error_sigma_beta,error_sigma_gamma,error_sigma_y,error_sigma_z,errors\n");
+        for s in &self.strategies {
+            let e = s.error_sigma.to_array();
+            out.push_str(&format!(
+                "{},{},{},{:.6},{:.4},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
+                s.strategy.name(),
+                s.runs,
+                s.identified,
+                s.not_identified,
+                s.mean_contacts.unwrap_or(f64::NAN),
+                s.median_contacts,
+                s.max_contacts_needed,
+                s.nees.value,
+                s.nees.low,
+                s.nees.high,
+                s.nees.within,
+                e[0],
+                e[1],
+                e[2],
+                e[3],
+                e[4],
+                e[5],
+                s.errors
+            ));
+        }
+        out
+    }
+}

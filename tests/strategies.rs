@@ -1,0 +1,229 @@
+//! Beyond the paper: choosing contacts by information, combined moves,
+//! strategies compared over many runs, and consistency checks.
+#![cfg(not(target_arch = "wasm32"))]
+
+use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
+use contact_ekf::moves::{ContactChange, Move};
+use contact_ekf::presets::Preset;
+use contact_ekf::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::session::Session;
+use contact_ekf::simulate::Mismatch;
+use contact_ekf::state::{ALPHA, BETA, GAMMA};
+use contact_ekf::strategy::StrategyKind;
+
+fn with(kind: StrategyKind, seed: u64) -> ScenarioConfig {
+    ScenarioConfig { strategy: Some(kind), seed: Some(seed), ..Default::default() }
+}
+
+#[test]
+fn greedy_needs_fewer_contacts_than_random_and_never_fails_where_random_succeeds() {
+    let (mut random_sum, mut greedy_sum, mut random_ok) = (0, 0, 0);
+    let runs = 300;
+    for seed in 0..runs {
+        let random = run_scenario(&with(StrategyKind::Random, seed)).unwrap();
+        let greedy = run_scenario(&with(StrategyKind::Greedy, seed)).unwrap();
+        assert!(greedy.identified || !random.identified, "seed {seed}: random identified, greedy did not");
+        if random.identified {
+            random_ok += 1;
+            random_sum += random.contacts_used;
+            greedy_sum += greedy.contacts_used;
+        }
+    }
+    let (random_mean, greedy_mean) = (random_sum as f64 / random_ok as f64, greedy_sum as f64 / random_ok as f64);
+    assert!(greedy_mean < random_mean, "greedy {greedy_mean} vs random {random_mean}");
+    // Three angles, one sum per contact: three contacts is the floor.
+    assert!((3.0..3.2).contains(&greedy_mean), "greedy needs {greedy_mean} contacts on average");
+    assert!(random_mean > 4.0, "random needs {random_mean} contacts on average");
+}
+
+#[test]
+fn greedy_and_eigen_choose_combined_moves_and_end_identified() {
+    for kind in [StrategyKind::Greedy, StrategyKind::Eigen] {
+        let mut combined = 0;
+        for seed in 0..100 {
+            let r = run_scenario(&with(kind, seed)).unwrap();
+            assert!(r.identified, "{kind:?} seed {seed}");
+            assert_eq!(r.contacts_used, 3, "{kind:?} seed {seed}");
+            combined += r.contacts.iter().filter(|c| c.change.as_ref().is_some_and(|m| m.0.len() > 1)).count();
+        }
+        assert!(combined > 0, "{kind:?} never combined moves");
+    }
+}
+
+fn sequence(changes: &[ContactChange], seed: u64) -> Session {
+    let mut s = Session::new(ScenarioConfig { seed: Some(seed), ..Default::default() }.resolve().unwrap()).unwrap();
+    s.step(usize::MAX).unwrap();
+    for c in changes {
+        s.apply(c.clone()).unwrap();
+        s.step(usize::MAX).unwrap();
+    }
+    s
+}
+
+#[test]
+fn turn_and_reverse_in_one_change_determine_alpha_one_contact_sooner() {
+    let both = ContactChange(vec![Move::Turn, Move::Reverse]);
+    for seed in 0..10 {
+        // Together: the second contact observes α − β − γ beside α + β + γ, so α is known at once.
+        let together = sequence(std::slice::from_ref(&both), seed);
+        let d = together.contacts()[1].classification.determined;
+        assert!(d[ALPHA] && !d[BETA] && !d[GAMMA], "seed {seed}: {d:?}");
+        // Apart: α is known only after the third contact.
+        let apart = sequence(&[ContactChange::single(Move::Turn), ContactChange::single(Move::Reverse)], seed);
+        assert!(!apart.contacts()[1].classification.determined[ALPHA]);
+        assert!(apart.contacts()[2].classification.determined[ALPHA]);
+        // Everything still takes three contacts either way: β and γ need a
+        // contact where they enter with opposite signs.
+        let finished = sequence(&[both.clone(), ContactChange::single(Move::Turn)], seed);
+        assert!(finished.identified() && apart.identified());
+    }
+}
+
+#[test]
+fn predicted_gains_rank_the_moves_as_the_next_contact_bears_out() {
+    let mut s = Session::new(ScenarioConfig::default().resolve().unwrap()).unwrap();
+    s.step(usize::MAX).unwrap();
+    let gains = s.predicted_gains();
+    assert_eq!(gains.len(), 7);
+    let gain = |words: &str| gains.iter().find(|(c, _)| c.words() == words).unwrap().1;
+    // A Tilt alone brings no angle information; a Turn or a Reverse does.
+    assert!(gain("Turn") > gain("Tilt") + 5.0 && gain("Reverse") > gain("Tilt") + 5.0, "{gains:?}");
+    // The prediction holds up: after the Turn, β's σ is what it predicted.
+    let before = s.contacts()[0].P;
+    s.apply(ContactChange::single(Move::Turn)).unwrap();
+    s.step(usize::MAX).unwrap();
+    let after = s.contacts()[1].P;
+    let open = [ALPHA, BETA, GAMMA, 4, 5];
+    let logdet = |p: &contact_ekf::state::Covariance| {
+        let mut b = contact_ekf::state::Covariance::identity();
+        for &i in &open {
+            for &j in &open {
+                b[(i, j)] = p[(i, j)];
+            }
+        }
+        b.determinant().ln()
+    };
+    let actual = logdet(&before) - logdet(&after);
+    assert!((actual - gain("Turn")).abs() < 0.1 * actual, "predicted {} nats, got {actual}", gain("Turn"));
+}
+
+#[test]
+fn clean_runs_are_consistent_over_a_batch() {
+    for preset in [Preset::PaperSeq1, Preset::PaperSeq2] {
+        let runs = 400;
+        let (mut sum, mut within) = (0.0, 0);
+        for seed in 0..runs {
+            let r =
+                run_scenario(&ScenarioConfig { preset: Some(preset), seed: Some(seed), ..Default::default() }).unwrap();
+            let c = r.consistency.unwrap();
+            let nees = c.nees.unwrap();
+            sum += nees.value;
+            within += c.consistent as usize;
+        }
+        let mean = sum / runs as f64;
+        let band = contact_ekf::consistency::Check::mean_of(mean, 6, runs as usize);
+        assert!(band.within, "{preset:?}: mean NEES {mean} outside [{}, {}]", band.low, band.high);
+        // Two 95% checks per run: about 90% of clean runs pass both.
+        assert!((0.85..0.97).contains(&(within as f64 / runs as f64)), "{preset:?}: {within} of {runs} consistent");
+        // The preset itself, with its default seed, passes.
+        let r = run_scenario(&ScenarioConfig { preset: Some(preset), ..Default::default() }).unwrap();
+        assert!(r.consistency.unwrap().consistent, "{preset:?} seed 0 flagged");
+    }
+}
+
+#[test]
+fn the_mismatched_experiment_is_flagged_and_the_clean_one_is_not() {
+    let flagged = run_scenario(&ScenarioConfig { preset: Some(Preset::Experiment), ..Default::default() }).unwrap();
+    let c = flagged.consistency.unwrap();
+    assert!(!c.consistent);
+    let nees = c.nees.unwrap();
+    assert!(nees.value > 10.0 * nees.high, "NEES {} against {}", nees.value, nees.high);
+    let clean =
+        ScenarioConfig { preset: Some(Preset::Experiment), mismatch: Some(Mismatch::default()), ..Default::default() };
+    assert!(run_scenario(&clean).unwrap().consistency.unwrap().consistent);
+}
+
+#[test]
+fn recorded_data_gets_a_nis_check_and_no_nees() {
+    let sim = run_scenario(&ScenarioConfig {
+        preset: Some(Preset::PaperSeq1),
+        record_trace: Some(false),
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(sim.contacts.iter().all(|c| c.nees.is_some() && c.nis.within));
+    let config: ScenarioConfig = serde_json::from_value(serde_json::json!({
+        "measurements": [[[0.01, -3.35, -3.72, 0.345, 0.0, 0.0], [-0.02, -3.31, -3.70, 0.342, 0.001, 0.0], [0.0, -3.36, -3.75, 0.35, 0.0, -0.001]]]
+    }))
+    .unwrap();
+    let r = run_scenario(&config).unwrap();
+    assert!(r.contacts[0].nees.is_none());
+    assert!(r.consistency.unwrap().nees.is_none());
+    assert_eq!(r.contacts[0].nis.dof, 9);
+}
+
+#[test]
+fn monte_carlo_compares_strategies_on_the_same_runs() {
+    let config = MonteCarloConfig {
+        runs: Some(400),
+        strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen]),
+        ..Default::default()
+    };
+    let r = run_monte_carlo(&config).unwrap();
+    assert_eq!(r, run_monte_carlo(&config).unwrap(), "the same config gives the same batch");
+    let [random, greedy, eigen] = [&r.strategies[0], &r.strategies[1], &r.strategies[2]];
+    for s in [random, greedy, eigen] {
+        assert_eq!(s.runs, 400);
+        assert_eq!(s.errors, 0, "{:?}: {:?}", s.strategy, s.first_error);
+        assert_eq!(s.histogram.iter().sum::<usize>(), s.identified);
+        assert!((s.not_identified - (400 - s.identified) as f64 / 400.0).abs() < 1e-12);
+        for e in s.error_sigma.to_array() {
+            assert!((0.8..1.3).contains(&e), "{:?}: final error {e} σ", s.strategy);
+        }
+    }
+    assert!(greedy.mean_contacts.unwrap() < random.mean_contacts.unwrap());
+    assert!(random.max_contacts_needed >= 8, "random's longest run took {}", random.max_contacts_needed);
+    assert_eq!(greedy.median_contacts, 3);
+    let csv = r.to_csv();
+    assert!(csv.starts_with("strategy,contacts,runs,share\nrandom,1,0,0.000000\n"), "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,")).count(), 10 + 1 + 1);
+}
+
+#[test]
+fn monte_carlo_refuses_what_it_cannot_do() {
+    let parse = |v: serde_json::Value| -> Result<MonteCarloConfig, String> {
+        let text = v.to_string();
+        let mut de = serde_json::Deserializer::from_str(&text);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| e.to_string())
+    };
+    let cases = [
+        (serde_json::json!({ "runs": 0 }), "runs must lie in 1..=100000, got 0"),
+        (serde_json::json!({ "runs": 200000 }), "runs must lie in 1..=100000, got 200000"),
+        (serde_json::json!({ "strategies": [] }), "strategies must name at least one strategy"),
+        (
+            serde_json::json!({ "truth": { "force": 5 } }),
+            "truth: a Monte Carlo batch draws each run's truth from truth_ranges",
+        ),
+        (
+            serde_json::json!({ "truth_ranges": { "force": [8, 3] } }),
+            "truth_ranges.force: expected [low, high] with low ≤ high, got [8, 3]",
+        ),
+        (
+            serde_json::json!({ "truth_ranges": { "alpha_deg": [10, 95] } }),
+            "truth_ranges (high ends).alpha_deg must lie in (0°, 90°), got 95",
+        ),
+    ];
+    for (json, want) in cases {
+        let err = parse(json.clone()).and_then(|c| run_monte_carlo(&c).map(|_| ())).expect_err(&json.to_string());
+        assert!(err.contains(want), "{json}: {err}");
+    }
+    for (json, want) in [
+        (serde_json::json!({ "strategies": ["random", "annealing"] }), "strategies[1]: unknown variant `annealing`"),
+        (serde_json::json!({ "runz": 10 }), "unknown field `runz`"),
+        (serde_json::json!({ "truth_ranges": { "force": [3] } }), "truth_ranges.force: invalid length 1"),
+        (serde_json::json!({ "noise_sigma": [0.2] }), "noise_sigma: invalid length 1"),
+    ] {
+        let err = parse(json.clone()).map(|_| ()).expect_err(&json.to_string());
+        assert!(err.contains(want), "{json}: {err}");
+    }
+}

@@ -1,0 +1,25 @@
+// The Monte Carlo batch runs here, off the page's thread, so the page keeps
+// animating. It reports progress after every step; the page stops it with
+// Worker.terminate().
+import init, { MonteCarlo } from '../pkg/contact_ekf.js';
+
+const ready = init();
+
+self.onmessage = async (event) => {
+  await ready;
+  let batch;
+  try {
+    batch = new MonteCarlo(event.data.config);
+  } catch (err) {
+    self.postMessage({ type: 'error', message: err.message });
+    return;
+  }
+  const total = batch.total();
+  const chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
+  let done = 0;
+  while (done < total) {
+    done = batch.step(chunk);
+    self.postMessage({ type: 'progress', done, total });
+  }
+  self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv() });
+};
