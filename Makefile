@@ -39,6 +39,7 @@ test-browser: pkg
 bench: setup pkg pkg-node
 	cargo bench --bench contact
 	node bench/wasm.cjs
+	node bench/montecarlo.cjs
 	python3 -c "import filterpy" 2>/dev/null || pip install --quiet filterpy
 	python3 bench/filterpy_reference.py
 	node bench/browser.mjs

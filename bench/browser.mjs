@@ -19,11 +19,25 @@ await page.evaluate(() => { window.contactEkf.frameTimes.length = 0; });
 await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
 await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 60000 });
 const frames = await page.evaluate(() => window.contactEkf.frameTimes.slice());
+
+// 10,000 random-strategy runs in the worker while the second sequence animates.
+await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('10000');
+for (const s of ['greedy', 'eigen']) await page.locator(`.mc-strategies input[value="${s}"]`).uncheck();
+await page.evaluate(() => { window.contactEkf.frameTimes.length = 0; });
+await page.getByRole('button', { name: 'Paper sequence 2', exact: true }).click();
+const started = Date.now();
+await page.getByRole('button', { name: 'Run Monte Carlo', exact: true }).click();
+await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+const mcSeconds = (Date.now() - started) / 1000;
+const during = await page.evaluate(() => window.contactEkf.frameTimes.slice());
 await browser.close();
 await server.close();
 
-const sorted = frames.slice().sort((a, b) => a - b);
-const at = (q) => sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
+const quantile = (values, q) => {
+  const sorted = values.slice().sort((a, b) => a - b);
+  return sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
+};
+const at = (q) => quantile(frames, q);
 const wasm = (await stat(join(root, 'pkg', 'contact_ekf_bg.wasm'))).size;
 ready.sort((a, b) => a - b);
 console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samples/s):');
@@ -31,4 +45,6 @@ console.log(`  frames drawn           ${frames.length}`);
 console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
 console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);
 console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB (budget 500 KB)`);
+console.log(`  Monte Carlo worker     10,000 random-strategy runs in ${mcSeconds.toFixed(2)} s (budget 2 s), click to table`);
+console.log(`  meanwhile              ${during.length} frames drawn, median ${quantile(during, 0.5).toFixed(2)} ms`);
 if (problems.length) console.log(`  problems: ${problems.join('; ')}`);

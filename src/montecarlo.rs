@@ -35,42 +35,26 @@ pub struct MonteCarloConfig {
 
 const OWN_KEYS: [&str; 3] = ["runs", "strategies", "truth_ranges"];
 
+/// The Monte Carlo keys of a config.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Own {
+    runs: Option<usize>,
+    strategies: Option<Vec<StrategyKind>>,
+    truth_ranges: Option<TruthRanges>,
+}
+
 impl<'de> Deserialize<'de> for MonteCarloConfig {
-    /// The three Monte Carlo keys are read here, the rest as a scenario; an
-    /// error names its path either way.
+    /// The three Monte Carlo keys are read apart from the rest, which is a
+    /// scenario; an error names its path either way.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let Plain::Object(entries) = Plain::deserialize(d)? else {
             return Err(de::Error::custom("expected an object"));
         };
         let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
-        fn read<T: for<'a> Deserialize<'a>, E: de::Error>(key: &str, value: Plain) -> Result<T, E> {
-            serde_path_to_error::deserialize(value).map_err(|e| {
-                let path = e.path().to_string();
-                let at = match path.as_str() {
-                    "." => key.to_string(),
-                    p if p.starts_with('[') => format!("{key}{p}"),
-                    p => format!("{key}.{p}"),
-                };
-                E::custom(format!("{at}: {}", e.into_inner()))
-            })
-        }
-        let scenario = serde_path_to_error::deserialize(Plain::Object(rest)).map_err(|e| {
-            let path = e.path().to_string();
-            if path == "." {
-                de::Error::custom(e.into_inner())
-            } else {
-                de::Error::custom(format!("{path}: {}", e.into_inner()))
-            }
-        })?;
-        let mut config = MonteCarloConfig { scenario, ..Default::default() };
-        for (key, value) in own {
-            match key.as_str() {
-                "runs" => config.runs = read(&key, value)?,
-                "strategies" => config.strategies = read(&key, value)?,
-                _ => config.truth_ranges = read(&key, value)?,
-            }
-        }
-        Ok(config)
+        let scenario = Plain::Object(rest).read()?;
+        let own: Own = Plain::Object(own).read()?;
+        Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
     }
 }
 

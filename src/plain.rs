@@ -124,6 +124,15 @@ impl<'de> Deserializer<'de> for Plain {
 }
 
 impl Plain {
+    /// Read this value as `T`; an error is prefixed by the path it arose at
+    /// (`truth.alpha_deg: …`, `measurements[0][3]: …`).
+    pub fn read<T: for<'a> Deserialize<'a>, E: de::Error>(self) -> Result<T, E> {
+        serde_path_to_error::deserialize(self).map_err(|e| match e.path().to_string().as_str() {
+            "." => E::custom(e.into_inner()),
+            path => E::custom(format!("{path}: {}", e.into_inner())),
+        })
+    }
+
     /// What kind of value this is, for messages.
     pub fn kind(&self) -> &'static str {
         match self {

@@ -14,6 +14,7 @@ use crate::plain::Plain;
 use crate::scenario::{run_scenario, ScenarioConfig};
 use crate::state::{Covariance, State, Wrench, M, N};
 use serde::de::DeserializeOwned;
+use serde::Deserialize;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -23,17 +24,17 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
-/// Deserialize a JS value, naming the path of whatever does not fit.
-/// `undefined` and `null` mean "all defaults".
+/// Read a JS config object whole, then as `T`, naming the path of whatever
+/// does not fit. `undefined` and `null` mean "all defaults".
 fn from_js<T: DeserializeOwned + Default>(value: JsValue, what: &str) -> Result<T, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
-    read_object(value, what)
+    read_plain(value, what)?.read().map_err(|e: serde::de::value::Error| JsError::new(&format!("{what}: {e}")))
 }
 
-/// Deserialize a JS object, naming the path of whatever does not fit.
-pub(crate) fn read_object<T: DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
+/// A JS object read whole.
+fn read_plain(value: JsValue, what: &str) -> Result<Plain, JsError> {
     let plain: Plain = serde_wasm_bindgen::from_value(value).map_err(|e| {
         let e: JsValue = e.into();
         let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
@@ -42,7 +43,7 @@ pub(crate) fn read_object<T: DeserializeOwned>(value: JsValue, what: &str) -> Re
     if !matches!(plain, Plain::Object(_)) {
         return Err(JsError::new(&format!("{what}: invalid type: expected an object, got {}", plain.kind())));
     }
-    serde_path_to_error::deserialize(plain).map_err(|e| JsError::new(&format!("{what}: {e}")))
+    Ok(plain)
 }
 
 pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
@@ -132,7 +133,12 @@ pub struct MonteCarloBatch(MonteCarlo);
 impl MonteCarloBatch {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsError> {
-        let config: MonteCarloConfig = from_js(config, "config")?;
+        // The config splits itself and names paths: read it without a second tracker.
+        let config = if config.is_undefined() || config.is_null() {
+            MonteCarloConfig::default()
+        } else {
+            MonteCarloConfig::deserialize(read_plain(config, "config")?).map_err(|e| JsError::new(&format!("config: {e}")))?
+        };
         MonteCarlo::new(&config).map(MonteCarloBatch).map_err(|e| JsError::new(&e))
     }
 
@@ -161,7 +167,9 @@ impl MonteCarloBatch {
 #[wasm_bindgen(js_name = drawMonteCarlo)]
 pub fn draw_monte_carlo(canvas: web_sys::HtmlCanvasElement, result: JsValue, scale: f64) -> Result<(), JsError> {
     use plotters::prelude::IntoDrawingArea;
-    let result: crate::montecarlo::MonteCarloResult = read_object(result, "result")?;
+    // Our own output coming back: no path tracking needed to read it.
+    let result: crate::montecarlo::MonteCarloResult =
+        serde_wasm_bindgen::from_value(result).map_err(|e| JsError::new(&format!("result: {e}")))?;
     let backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas)
         .ok_or_else(|| JsError::new("the histogram canvas has no 2-D context"))?;
     crate::draw::histogram::draw(&backend.into_drawing_area(), &result, scale)
