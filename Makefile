@@ -4,7 +4,7 @@
 PORT ?= 8080
 CARGO_TEST = cargo test --release
 
-.PHONY: run test test-native test-wasm test-node test-browser bench setup pkg pkg-node clean
+.PHONY: run test test-native test-wasm test-node test-browser bench setup pkg pkg-node dist clean
 
 run: pkg
 	@echo "contact-ekf: serving http://127.0.0.1:$(PORT)/"
@@ -33,8 +33,11 @@ test-wasm:
 test-node: pkg-node
 	node --test tests/node/
 
-test-browser: pkg
+test-browser: pkg dist
 	node --test --test-concurrency=1 tests/browser/
+
+dist: pkg
+	node scripts/dist.mjs
 
 bench: setup pkg pkg-node
 	cargo bench --bench contact

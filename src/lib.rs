@@ -18,6 +18,7 @@
 //! - [`scenario`]: the headless API, `run_scenario`.
 
 pub mod consistency;
+pub mod csv;
 pub mod eigen;
 pub mod ekf;
 pub mod model;

@@ -37,29 +37,48 @@ pub const DEFAULT_TOLERANCE: PerState<f64> =
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioConfig {
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<Preset>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub truth: Option<PartialState>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial: Option<PartialState>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub prior_sigma: Option<PartialState>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<PartialState>,
     /// Simulated sensor noise, σ per channel `Fx … Mz`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub noise_sigma: Option<[f64; M]>,
     /// `R = diag(σ²)` for the filter; absent: R from each contact's data.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub measurement_sigma: Option<[f64; M]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub samples_per_contact: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sample_period_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub geometry: Option<Geometry>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub covariance_update: Option<CovarianceUpdate>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub strategy: Option<StrategyKind>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub moves: Option<Vec<ContactChange>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_contacts: Option<usize>,
     /// Magnitude of the random strategy's tilt in degrees (default 26).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tilt_deg: Option<f64>,
     /// Unmodelled effects added to the simulated readings.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub mismatch: Option<Mismatch>,
     /// Recorded data, one array of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub measurements: Option<Vec<Vec<WrenchRow>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub record_trace: Option<bool>,
 }
 
@@ -210,8 +229,8 @@ impl ContactResult {
                 .collect(),
             candidates: c.candidates.clone(),
             measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
-            samples: c.samples,
-            nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples),
+            samples: c.samples(),
+            nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples()),
             nees: c.nees.map(|v| Check::mean_of(v, N, 1)),
             trace: with_trace
                 .then(|| TraceResult { estimate: per_state_columns(&c.trace.x), std: per_state_columns(&c.trace.sd) }),

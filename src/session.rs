@@ -90,13 +90,21 @@ pub struct ContactReport {
     pub candidates: Vec<Move>,
     /// The measurement variances used (diagonal of R).
     pub r: Wrench,
-    pub samples: usize,
+    /// The wrench readings the contact was filtered on.
+    pub readings: Vec<Wrench>,
     /// Mean NIS per sample over the contact (see [`crate::consistency`]).
     pub nis: f64,
     /// NEES of the final estimate against the truth, when there is one.
     pub nees: Option<f64>,
     /// Estimate and σ after every sample (empty unless traces are recorded).
     pub trace: Trace,
+}
+
+impl ContactReport {
+    /// Samples the contact was filtered on.
+    pub fn samples(&self) -> usize {
+        self.readings.len()
+    }
 }
 
 /// The contact being filtered.
@@ -287,7 +295,7 @@ impl Session {
             P: &last.P,
             form: self.ekf.form,
             r: &last.r,
-            samples: last.samples,
+            samples: last.samples(),
             turn_sign: last.turn_sign,
             geometry: &self.geometry,
             prior_sigma: &self.prior_sigma,
@@ -313,8 +321,8 @@ impl Session {
     /// pooled over every sample filtered.
     pub fn consistency(&self) -> Option<RunConsistency> {
         let last = self.contacts.last()?;
-        let samples: usize = self.contacts.iter().map(|c| c.samples).sum();
-        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.samples as f64).sum();
+        let samples: usize = self.contacts.iter().map(ContactReport::samples).sum();
+        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.samples() as f64).sum();
         let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
         let nees = last.nees.map(|v| Check::mean_of(v, N, 1));
         Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
@@ -344,6 +352,20 @@ impl Session {
             return Err("finish filtering the current contact first".to_string());
         }
         self.begin(Some(change), "chosen by hand".to_string())
+    }
+
+    /// Make again a change a run made before: through the strategy when it
+    /// would choose that change (so it keeps its state and its reason), else
+    /// by hand.
+    pub fn redo(&mut self, change: ContactChange) -> Result<(), String> {
+        match self.next_choice() {
+            Some((strategy, choice)) if choice.change == change => {
+                self.begin(Some(choice.change), choice.reason)?;
+                self.strategy = strategy;
+                Ok(())
+            }
+            _ => self.apply(change),
+        }
     }
 
     fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<(), String> {
@@ -423,8 +445,8 @@ impl Session {
             classification,
             candidates,
             r: active.r,
-            samples: active.samples.len(),
             nis: active.nis_sum / active.samples.len().max(1) as f64,
+            readings: active.samples,
             nees: active.truth.and_then(|t| nees(&self.ekf.x, &t, &self.ekf.P)),
             trace: active.trace,
         });

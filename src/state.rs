@@ -79,11 +79,17 @@ impl PerState<f64> {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PartialState {
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub force: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub beta_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub gamma_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub y: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub z: Option<f64>,
 }
 

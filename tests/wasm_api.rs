@@ -165,3 +165,23 @@ fn monte_carlo_as_plain_objects() {
     });
     assert!(err.unwrap_err().contains("runs"));
 }
+
+#[wasm_bindgen_test]
+fn wrench_csv_parses_into_measurements_runscenario_takes() {
+    let m = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/paper-seq1.csv")).unwrap();
+    let contacts: Array = m.clone().unchecked_into();
+    assert_eq!(contacts.length(), 4);
+    assert_eq!(get(&m, "0").unchecked_into::<Array>().length(), 200);
+    let config = js_sys::Object::new();
+    Reflect::set(&config, &"measurements".into(), &m).unwrap();
+    Reflect::set(&config, &"moves".into(), &js(r#"["turn", { tilt_deg: 26 }, "reverse"]"#)).unwrap();
+    Reflect::set(&config, &"preset".into(), &"paper-seq1".into()).unwrap();
+    let r = run(config.into()).unwrap();
+    assert_eq!(get(&r, "identified"), JsValue::TRUE);
+    assert!(get(&r, "contacts.0.truth").is_undefined());
+    let err = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/bad/not-a-number.csv")).map_err(|e| {
+        let e: JsValue = e.into();
+        String::from(e.unchecked_into::<js_sys::Error>().message())
+    });
+    assert_eq!(err.unwrap_err(), "line 4, column 4 (Mx): \"abc\" is not a number");
+}

@@ -1,7 +1,7 @@
 // The page: drives the frame loop, turns clicks and keys into calls on the
 // WebAssembly App, and shows what it says. All estimation and drawing of the
 // charts happens in Rust; the scene is drawn by scene.js.
-import init, { App, drawMonteCarlo } from '../pkg/contact_ekf.js';
+import init, { App, drawMonteCarlo, parseWrenchCsv } from '../pkg/contact_ekf.js';
 import { blend, drawScene } from './scene.js';
 
 const $ = (id) => document.getElementById(id);
@@ -37,12 +37,11 @@ function showError(message) {
   $('status-error').textContent = message;
 }
 
-/** Run a call on the app; an error is shown and the app stays as it was. */
+/** Run a call on the app; an error is shown and the app stays as it was.
+ *  The message stays until the next action clears it. */
 function attempt(f) {
   try {
-    const result = f();
-    showError('');
-    return { ok: true, result };
+    return { ok: true, result: f() };
   } catch (err) {
     showError(err && err.message ? err.message : String(err));
     return { ok: false };
@@ -244,7 +243,9 @@ function fillSettings() {
   const values = app.settings();
   for (const el of $('settings').elements) {
     if (!el.name) continue;
-    el.value = String(values[el.name === 'samples' ? 'samples' : el.name]);
+    const value = values[el.name];
+    el.value = value === null ? '' : String(value);
+    el.disabled = value === null; // recorded data has no simulated noise or sample count
     el.removeAttribute('aria-invalid');
     el.parentElement.querySelector('.error').textContent = '';
   }
@@ -441,7 +442,12 @@ const buttons = {
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'help-open': 'help',
 };
-for (const [id, action] of Object.entries(buttons)) $(id).addEventListener('click', actions[action]);
+/** A person's action: the last action's error goes. */
+function act(action) {
+  showError('');
+  actions[action]();
+}
+for (const [id, action] of Object.entries(buttons)) $(id).addEventListener('click', () => act(action));
 for (const b of document.querySelectorAll('.views button')) b.addEventListener('click', () => setView(b.dataset.view));
 $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; dirty.scene = true; });
 $('speed').addEventListener('input', () => setSpeed(Number($('speed').value)));
@@ -459,12 +465,13 @@ document.addEventListener('keydown', (event) => {
   if (!action) return;
   if (event.key === ' ' && tag === 'BUTTON') return; // Space on a focused button presses it
   event.preventDefault();
-  actions[action]();
+  act(action);
 });
 
 // ------------------------------------------------------------- Monte Carlo
 
 const mc = { worker: null, csv: '', result: null, done: 0, total: 0 };
+const WORKER_URL = new URL('./montecarlo.js', import.meta.url);
 
 function mcButtons(running) {
   $('mc-run').disabled = running;
@@ -498,7 +505,7 @@ function runMonteCarlo() {
   const runs = /^\d+$/.test(text) ? Number(text) : text;
   const config = { ...app.scenario_config(), runs, strategies };
   mc.worker?.terminate();
-  mc.worker = new Worker(new URL('./montecarlo.js', import.meta.url), { type: 'module' });
+  mc.worker = new Worker(WORKER_URL, { type: 'module' });
   mc.csv = '';
   mcButtons(true);
   $('mc-progress').value = 0;
@@ -531,7 +538,7 @@ function runMonteCarlo() {
     mc.worker = null;
     mcButtons(false);
   };
-  mc.worker.postMessage({ config });
+  mc.worker.postMessage({ config, wasm: wasmModule() });
 }
 
 function cancelMonteCarlo() {
@@ -555,13 +562,165 @@ $('mc-cancel').addEventListener('click', cancelMonteCarlo);
 $('mc-export').addEventListener('click', exportCsv);
 new ResizeObserver(drawHistogram).observe($('mc-histogram').parentElement);
 
+// ------------------------------------------------------- data and exports
+
+const MAX_FILE_BYTES = 50 * 1024 * 1024;
+const imported = { contacts: [] }; // { rows, file }
+
+function download(name, text, type) {
+  const url = URL.createObjectURL(text instanceof Blob ? text : new Blob([text], { type }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+function moveSelect(index) {
+  const options = [['turn', 'Turn 180°'], ['tilt', 'Tilt by'], ['reverse', 'Reverse sliding'], ['turn+reverse', 'Turn + Reverse'],
+    ['tilt+turn', 'Tilt + Turn'], ['tilt+reverse', 'Tilt + Reverse'], ['tilt+turn+reverse', 'Tilt + Turn + Reverse']];
+  return `<select data-contact="${index}" aria-label="Move before contact ${index + 1}">` +
+    options.map(([v, t]) => `<option value="${v}">${t}</option>`).join('') + '</select> ' +
+    `<input data-tilt="${index}" value="26" inputmode="decimal" aria-label="Tilt before contact ${index + 1} (degrees)"> °`;
+}
+
+function showImport() {
+  const table = $('import-table');
+  table.hidden = imported.contacts.length === 0;
+  $('import-run').hidden = imported.contacts.length === 0;
+  table.tBodies[0].innerHTML = imported.contacts.map((c, i) =>
+    `<tr><td>${i + 1}</td><td>${c.rows.length}</td><td>${c.file}</td><td>${i === 0 ? 'first contact' : moveSelect(i)}</td></tr>`).join('');
+}
+
+/** Read the chosen files in name order; one bad file refuses them all. */
+async function importFiles(files) {
+  $('import-error').textContent = '';
+  const sorted = [...files].sort((a, b) => a.name.localeCompare(b.name, 'en', { numeric: true }));
+  const contacts = [];
+  for (const file of sorted) {
+    if (file.size > MAX_FILE_BYTES) {
+      $('import-error').textContent = `${file.name}: the file is ${(file.size / 1048576).toFixed(1)} MB, more than the 50 MB this tool reads`;
+      return;
+    }
+    try {
+      for (const rows of parseWrenchCsv(await file.text())) contacts.push({ rows, file: file.name });
+    } catch (err) {
+      $('import-error').textContent = `${file.name}: ${err.message}`;
+      return;
+    }
+  }
+  imported.contacts = contacts;
+  showImport();
+}
+
+function runImported() {
+  const moves = imported.contacts.slice(1).map((_, k) => {
+    const i = k + 1;
+    const names = document.querySelector(`select[data-contact="${i}"]`).value.split('+');
+    const tilt = Number(document.querySelector(`input[data-tilt="${i}"]`).value);
+    const change = names.map((n) => (n === 'tilt' ? { tilt_deg: tilt } : n));
+    return change.length === 1 ? change[0] : change;
+  });
+  const measurements = imported.contacts.map((c) => c.rows);
+  try {
+    app.load_recorded({ measurements, moves });
+    $('import-error').textContent = '';
+    startScenario();
+  } catch (err) {
+    $('import-error').textContent = err.message;
+  }
+}
+
+$('csv-files').addEventListener('change', (e) => importFiles(e.target.files));
+$('drop').addEventListener('dragover', (e) => { e.preventDefault(); $('drop').dataset.over = 'true'; });
+$('drop').addEventListener('dragleave', () => { $('drop').dataset.over = 'false'; });
+$('drop').addEventListener('drop', (e) => {
+  e.preventDefault();
+  $('drop').dataset.over = 'false';
+  importFiles(e.dataTransfer.files);
+});
+$('import-run').addEventListener('click', runImported);
+
+$('export-json').addEventListener('click', () => download('contact-ekf-result.json', JSON.stringify(app.result(), null, 2), 'application/json'));
+$('export-samples').addEventListener('click', () => download('contact-ekf-samples.csv', app.readings_csv(), 'text/csv'));
+$('export-traces').addEventListener('click', () => download('contact-ekf-traces.csv', app.traces_csv(), 'text/csv'));
+$('export-p').addEventListener('click', () => download('contact-ekf-covariance.csv', app.covariance_csv(), 'text/csv'));
+$('export-png').addEventListener('click', () => {
+  // Each canvas redrawn at 1920×1080 with text to match.
+  for (const [name, draw] of [
+    ['scene', (c, s) => drawScene(c.getContext('2d'), s, truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
+    ['traces', (c, s) => app.draw_traces(c, s)],
+    ['heatmap', (c, s) => app.draw_heatmap(c, view.heat, s)],
+  ]) {
+    const c = document.createElement('canvas');
+    c.width = 1920;
+    c.height = 1080;
+    attempt(() => draw(c, name === 'heatmap' ? 2.6 : 2.2));
+    c.toBlob((blob) => download(`contact-ekf-${name}.png`, blob));
+  }
+});
+
+// A link: #run=1&config=<JSON>&moves=<JSON>.
+const LINK_VERSION = '1';
+
+function linkFor(state) {
+  const params = new URLSearchParams({ run: LINK_VERSION, config: JSON.stringify(state.config), moves: JSON.stringify(state.moves) });
+  return `${location.origin}${location.pathname}#${params}`;
+}
+
+$('share').addEventListener('click', async () => {
+  const state = app.link_state();
+  const link = linkFor(state);
+  history.replaceState(null, '', link);
+  $('share-link').value = link;
+  $('share-link').select();
+  let copied = false;
+  try {
+    await navigator.clipboard.writeText(link);
+    copied = true;
+  } catch { /* the link stays selected for copying by hand */ }
+  showError(state.recorded ? 'The link holds the settings and moves, not the recorded data: import the files again to replay it.' : '');
+  $('status-detail').textContent = copied ? 'Link copied.' : 'Link ready: copy it from the box.';
+});
+
+/** Open the run a link describes; what cannot be read is said and ignored. */
+function openLink() {
+  if (!location.hash) return;
+  const params = new URLSearchParams(location.hash.slice(1));
+  const fail = (why) => {
+    showError(`The link was ignored (${why}); this is the default run.`);
+    history.replaceState(null, '', location.pathname);
+  };
+  if (params.get('run') !== LINK_VERSION) return fail(params.has('run') ? `it was made by another version: run=${params.get('run')}` : 'it is not a link to a run');
+  let config;
+  let moves;
+  try {
+    config = JSON.parse(params.get('config') ?? '');
+    moves = JSON.parse(params.get('moves') ?? '[]');
+  } catch {
+    return fail('its config or moves are not JSON');
+  }
+  try {
+    app.replay(config, moves);
+  } catch (err) {
+    return fail(err.message);
+  }
+  startScenario();
+  player.auto = false;
+}
+
 // ------------------------------------------------------------------- start
 
+/** The single-file page (make dist) compiles the .wasm it carries into
+ *  `globalThis.contactEkfWasm`; served pages fetch it beside the script. */
+const wasmModule = () => globalThis.contactEkfWasm;
+
 async function start() {
-  await init();
+  await init(wasmModule() ? { module_or_path: wasmModule() } : undefined);
   app = new App();
   setSpeed(Number($('speed').value));
   startScenario();
+  openLink();
   new ResizeObserver(fitCanvases).observe(document.querySelector('.board'));
   fitCanvases();
   draw(performance.now());

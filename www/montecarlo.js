@@ -3,10 +3,9 @@
 // Worker.terminate().
 import init, { MonteCarlo } from '../pkg/contact_ekf.js';
 
-const ready = init();
-
 self.onmessage = async (event) => {
-  await ready;
+  // The single-file page hands over its compiled module; otherwise fetch it.
+  await init(event.data.wasm ? { module_or_path: event.data.wasm } : undefined);
   let batch;
   try {
     batch = new MonteCarlo(event.data.config);

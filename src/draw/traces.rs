@@ -27,7 +27,7 @@ fn stretches(session: &Session) -> Vec<Stretch<'_>> {
     let mut out = Vec::new();
     let mut start = 0;
     for c in session.contacts() {
-        let len = c.samples;
+        let len = c.samples();
         out.push(Stretch {
             start,
             len,

@@ -6,12 +6,13 @@
 
 use super::to_js;
 use crate::consistency::RunConsistency;
+use crate::csv;
 use crate::draw::{self, heatmap::View};
 use crate::moves::{ContactChange, Move};
 use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
 use crate::print::paper_rows;
 use crate::rng::Rng;
-use crate::scenario::{ContactResult, DependencyResult, ScenarioConfig};
+use crate::scenario::{ContactResult, DependencyResult, ScenarioConfig, ScenarioResult};
 use crate::session::{standard_deviations, Data, Session, Setup};
 use crate::state::{PartialState, PerState, KEYS};
 use crate::strategy::StrategyKind;
@@ -29,6 +30,8 @@ enum Mode {
     Preset(Preset),
     /// A drawn truth, contacts chosen by the random strategy.
     RandomTruth,
+    /// Recorded wrench data, following the moves that were made.
+    Recorded,
 }
 
 impl Mode {
@@ -39,6 +42,7 @@ impl Mode {
             Mode::Preset(Preset::PaperSeq2) => "Paper sequence 2",
             Mode::Preset(Preset::Experiment) => "Experiment",
             Mode::RandomTruth => "Random truth",
+            Mode::Recorded => "Recorded data",
         }
     }
 }
@@ -127,11 +131,12 @@ struct Log {
 struct Settings {
     seed: u64,
     tilt_deg: f64,
-    noise_force: f64,
-    noise_moment: f64,
+    /// `None` for recorded data, which has no simulated noise.
+    noise_force: Option<f64>,
+    noise_moment: Option<f64>,
     prior_angle_deg: f64,
     prior_offset_mm: f64,
-    samples: usize,
+    samples: Option<usize>,
     covariance_update: &'static str,
     strategy: &'static str,
 }
@@ -293,14 +298,14 @@ impl App {
     pub fn settings(&self) -> Result<JsValue, JsError> {
         let setup = self.config.resolve().map_err(err)?;
         let (noise, samples) = match &setup.data {
-            Data::Simulated { sim, .. } => (sim.noise_sigma, sim.samples_per_contact),
-            Data::Recorded { .. } => (Default::default(), 0),
+            Data::Simulated { sim, .. } => (Some(sim.noise_sigma), Some(sim.samples_per_contact)),
+            Data::Recorded { .. } => (None, None),
         };
         to_js(&Settings {
             seed: self.config.seed.unwrap_or(0),
             tilt_deg: setup.tilt_deg,
-            noise_force: noise[0],
-            noise_moment: noise[3],
+            noise_force: noise.map(|n| n[0]),
+            noise_moment: noise.map(|n| n[3]),
             prior_angle_deg: setup.prior_sigma[1].to_degrees(),
             prior_offset_mm: setup.prior_sigma[4] * 1000.0,
             samples,
@@ -356,7 +361,7 @@ impl App {
         let (c, candidates) = s.classification();
         let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
             (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.as_ref(), a.reason.clone()),
-            (None, Some(r)) => (r.index, false, r.samples, r.samples, r.change.as_ref(), r.reason.clone()),
+            (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.as_ref(), r.reason.clone()),
             (None, None) => (0, false, 0, 0, None, String::new()),
         };
         let undetermined = |i: usize| !c.determined[i];
@@ -413,6 +418,81 @@ impl App {
     /// base of a Monte Carlo batch.
     pub fn scenario_config(&self) -> Result<JsValue, JsError> {
         to_js(&ScenarioConfig { truth: None, ..self.config.clone() })
+    }
+
+    /// Run recorded wrench data, `{ measurements, moves }` as `runScenario`
+    /// takes them (`measurements` as `parseWrenchCsv` gives them, `moves` the
+    /// moves that preceded contacts 2, 3, …), keeping the current prior,
+    /// geometry and tolerances.
+    pub fn load_recorded(&mut self, recorded: JsValue) -> Result<(), JsError> {
+        let given = super::read_config(recorded)?;
+        let config = ScenarioConfig {
+            measurements: given.measurements,
+            moves: given.moves,
+            truth: None,
+            strategy: None,
+            noise_sigma: None,
+            samples_per_contact: None,
+            mismatch: None,
+            ..self.config.clone()
+        };
+        self.restart(config, Mode::Recorded)
+    }
+
+    /// The run as `runScenario` returns it, with the per-sample traces.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        to_js(&ScenarioResult::of(&self.session, true))
+    }
+
+    /// The readings of every contact as a wrench CSV file.
+    pub fn readings_csv(&self) -> String {
+        csv::readings_csv(&self.session)
+    }
+
+    /// The estimate and σ after every sample, as CSV.
+    pub fn traces_csv(&self) -> String {
+        csv::traces_csv(&self.session)
+    }
+
+    /// Each contact's P, as CSV.
+    pub fn covariance_csv(&self) -> String {
+        csv::covariance_csv(&self.session)
+    }
+
+    /// What a shareable link holds: the scenario (without recorded data) and
+    /// the changes of contact made so far.
+    pub fn link_state(&self) -> Result<JsValue, JsError> {
+        let changes: Vec<ContactChange> = self.session.contacts().iter().filter_map(|c| c.change.clone()).collect();
+        #[derive(Serialize)]
+        struct Link<'a> {
+            config: ScenarioConfig,
+            moves: &'a [ContactChange],
+            recorded: bool,
+        }
+        let recorded = self.mode == Mode::Recorded;
+        let config = ScenarioConfig { measurements: None, ..self.config.clone() };
+        to_js(&Link { config, moves: &changes, recorded })
+    }
+
+    /// Open a shared link: start `config` and make `moves` again, one
+    /// contact after the other. Fails as a whole, leaving the app as it was.
+    pub fn replay(&mut self, config: JsValue, moves: JsValue) -> Result<(), JsError> {
+        let config: ScenarioConfig = super::read_config(config)?;
+        let moves: Vec<ContactChange> = super::read_value(moves, "moves")?;
+        let mut session = session_for(&config)?;
+        for (i, change) in moves.into_iter().enumerate() {
+            session.step(usize::MAX).map_err(err)?;
+            session.redo(change).map_err(|e| err(format!("moves[{i}]: {e}")))?;
+        }
+        let mode = match config.preset {
+            _ if config.truth.is_some() => Mode::RandomTruth,
+            Some(p) if config.strategy.is_none() => Mode::Preset(p),
+            _ => Mode::Random,
+        };
+        self.session = session;
+        self.config = config;
+        self.mode = mode;
+        Ok(())
     }
 
     /// Every finished contact, for the contact log.

@@ -13,7 +13,6 @@ use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
 use crate::plain::Plain;
 use crate::scenario::{run_scenario, ScenarioConfig};
 use crate::state::{Covariance, State, Wrench, M, N};
-use serde::de::DeserializeOwned;
 use serde::Deserialize;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -24,22 +23,35 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
-/// Read a JS config object whole, then as `T`, naming the path of whatever
-/// does not fit. `undefined` and `null` mean "all defaults".
-fn from_js<T: DeserializeOwned + Default>(value: JsValue, what: &str) -> Result<T, JsError> {
+/// Read a JS scenario config whole, then as a [`ScenarioConfig`], naming the
+/// path of whatever does not fit. `undefined` and `null` mean "all defaults".
+pub(crate) fn read_config(value: JsValue) -> Result<ScenarioConfig, JsError> {
     if value.is_undefined() || value.is_null() {
-        return Ok(T::default());
+        return Ok(ScenarioConfig::default());
     }
-    read_plain(value, what)?.read().map_err(|e: serde::de::value::Error| JsError::new(&format!("{what}: {e}")))
+    read_plain(value, "config")?.read().map_err(|e: serde::de::value::Error| JsError::new(&format!("config: {e}")))
+}
+
+/// A JS value read whole, then as `T`, naming the path of whatever does not fit.
+pub(crate) fn read_value<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
+    read_any(value, what)?.read().map_err(|e: serde::de::value::Error| {
+        let e = e.to_string();
+        JsError::new(&if e.starts_with('[') { format!("{what}{e}") } else { format!("{what}: {e}") })
+    })
+}
+
+/// A JS value read whole.
+fn read_any(value: JsValue, what: &str) -> Result<Plain, JsError> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| {
+        let e: JsValue = e.into();
+        let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
+        JsError::new(&format!("{what}: {}", message.unwrap_or_else(|| "could not be read".to_string())))
+    })
 }
 
 /// A JS object read whole.
 fn read_plain(value: JsValue, what: &str) -> Result<Plain, JsError> {
-    let plain: Plain = serde_wasm_bindgen::from_value(value).map_err(|e| {
-        let e: JsValue = e.into();
-        let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
-        JsError::new(&format!("{what}: {}", message.unwrap_or_else(|| "could not be read".to_string())))
-    })?;
+    let plain = read_any(value, what)?;
     if !matches!(plain, Plain::Object(_)) {
         return Err(JsError::new(&format!("{what}: invalid type: expected an object, got {}", plain.kind())));
     }
@@ -56,7 +68,7 @@ pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
 /// for the fields.
 #[wasm_bindgen(js_name = runScenario)]
 pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsError> {
-    let config: ScenarioConfig = from_js(config, "config")?;
+    let config = read_config(config)?;
     let result = run_scenario(&config).map_err(|e| JsError::new(&e))?;
     to_js(&result)
 }
@@ -137,7 +149,8 @@ impl MonteCarloBatch {
         let config = if config.is_undefined() || config.is_null() {
             MonteCarloConfig::default()
         } else {
-            MonteCarloConfig::deserialize(read_plain(config, "config")?).map_err(|e| JsError::new(&format!("config: {e}")))?
+            MonteCarloConfig::deserialize(read_plain(config, "config")?)
+                .map_err(|e| JsError::new(&format!("config: {e}")))?
         };
         MonteCarlo::new(&config).map(MonteCarloBatch).map_err(|e| JsError::new(&e))
     }
@@ -174,4 +187,13 @@ pub fn draw_monte_carlo(canvas: web_sys::HtmlCanvasElement, result: JsValue, sca
         .ok_or_else(|| JsError::new("the histogram canvas has no 2-D context"))?;
     crate::draw::histogram::draw(&backend.into_drawing_area(), &result, scale)
         .map_err(|e| JsError::new(&format!("drawing the histogram: {e}")))
+}
+
+/// Read a wrench CSV file: `parseWrenchCsv(text) → measurements`, one array
+/// of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact, or an `Error` naming the
+/// line and column.
+#[wasm_bindgen(js_name = parseWrenchCsv)]
+pub fn parse_wrench_csv_js(text: &str) -> Result<JsValue, JsError> {
+    let contacts = crate::csv::parse_wrench_csv(text).map_err(|e| JsError::new(&e))?;
+    to_js(&contacts)
 }

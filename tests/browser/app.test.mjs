@@ -245,3 +245,145 @@ test('a combined move, the greedy strategy and the consistency check', async () 
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+const dataFile = (name) => join(root, 'tests', 'data', name);
+const readDownload = async (download) => (await import('node:fs/promises')).readFile(await download.path(), 'utf8');
+
+async function importAndRun(page, files, moves) {
+  await page.setInputFiles('#csv-files', files);
+  await page.locator('#import-run').waitFor();
+  for (const [i, move] of moves.entries()) {
+    const [name, tilt] = String(move).split(':');
+    await page.getByRole('combobox', { name: `Move before contact ${i + 2}` }).selectOption(name);
+    if (tilt) await page.getByRole('textbox', { name: `Tilt before contact ${i + 2} (degrees)` }).fill(tilt);
+  }
+  await button(page, 'Run recorded data').click();
+}
+
+test('recorded wrench files run like simulated ones, and bad files are refused without loss', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await fastest(page);
+  await contactsDone(page, 1);
+  const before = { status: await statusMain(page), log: await page.locator('#log').innerHTML() };
+  for (const [file, message] of [
+    ['bad/not-a-number.csv', 'not-a-number.csv: line 4, column 4 (Mx): "abc" is not a number'],
+    ['bad/wrong-column.csv', 'wrong-column.csv: line 1, column 6: unknown column "Tz"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact'],
+    ['bad/empty-contact.csv', 'empty-contact.csv: contact 2 has no rows: contacts must be numbered 1, 2, 3, … without gaps'],
+  ]) {
+    await page.setInputFiles('#csv-files', dataFile(file));
+    await page.waitForFunction((m) => document.getElementById('import-error').textContent === m, message);
+    assert.equal(await statusMain(page), before.status);
+    assert.equal(await page.locator('#log').innerHTML(), before.log);
+  }
+  await importAndRun(page, dataFile('paper-seq1.csv'), ['turn', 'tilt:26', 'reverse']);
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
+  assert.equal(await page.locator('#import-error').textContent(), '');
+  const rows = await page.locator('#log > li').first().locator('tr td:first-child').allTextContents();
+  assert.ok(!rows.includes('truth'), `recorded data shows a truth row: ${rows}`);
+  assert.match(await page.locator('#consistency').textContent(), /^NIS \d\.\d\d ✓/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('simulate, export the samples, import them: the same estimates', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await fastest(page);
+  await button(page, 'Paper sequence 2').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
+  const estimates = () => page.locator('#log > li').evaluateAll((lis) => lis.map((li) => li.querySelector('tr:nth-child(2)').textContent + li.querySelector('pre').textContent));
+  const simulated = await estimates();
+  const [download] = await Promise.all([page.waitForEvent('download'), button(page, 'Export samples CSV').click()]);
+  const path = join(output, 'paper-seq2-samples.csv');
+  await download.saveAs(path);
+  await importAndRun(page, path, ['reverse', 'turn', 'tilt:26']);
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
+  assert.deepEqual(await estimates(), simulated);
+
+  // The other exports.
+  const [json] = await Promise.all([page.waitForEvent('download'), button(page, 'Export JSON').click()]);
+  const result = JSON.parse(await readDownload(json));
+  assert.equal(result.contacts.length, 4);
+  assert.equal(result.contacts[3].trace.estimate.alpha_deg.length, 200);
+  const [traces] = await Promise.all([page.waitForEvent('download'), button(page, 'Export traces CSV').click()]);
+  assert.equal((await readDownload(traces)).trim().split('\n').length, 1 + 800);
+  const [p] = await Promise.all([page.waitForEvent('download'), button(page, 'Export P CSV').click()]);
+  assert.match(await readDownload(p), /^contact,row,force,alpha_deg,beta_deg,gamma_deg,y,z\n1,force,/);
+  const pngs = [];
+  page.on('download', (d) => pngs.push(d));
+  await button(page, 'Save PNGs for slides').click();
+  await page.waitForFunction(() => true);
+  for (let i = 0; i < 50 && pngs.length < 3; i++) await page.waitForTimeout(100);
+  assert.deepEqual(pngs.map((d) => d.suggestedFilename()).sort(), ['contact-ekf-heatmap.png', 'contact-ekf-scene.png', 'contact-ekf-traces.png']);
+  for (const d of pngs) {
+    const png = await (await import('node:fs/promises')).readFile(await d.path());
+    assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], [1920, 1080], d.suggestedFilename());
+  }
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a shared link replays the run step for step; a bad link opens the default and says why', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await fastest(page);
+  await contactsDone(page, 1);
+  await page.getByRole('textbox', { name: 'Seed', exact: true }).fill('17');
+  await page.getByRole('textbox', { name: 'Seed', exact: true }).press('Tab');
+  await contactsDone(page, 1);
+  await button(page, 'Next contact').click();
+  await contactsDone(page, 2);
+  await button(page, 'Turn 180°').click();
+  await contactsDone(page, 3);
+  await button(page, 'Next contact').click();
+  await contactsDone(page, 4);
+  await button(page, 'Copy link').click();
+  const link = await page.getByRole('textbox', { name: 'Link to this run' }).inputValue();
+  assert.match(link, /#run=1&config=/);
+  const log = await page.locator('#log').innerHTML();
+
+  const other = await openApp(browser, link);
+  await contactsDone(other.page, 4);
+  assert.equal(await other.page.locator('#log').innerHTML(), log);
+  assert.equal(await other.page.locator('#status-error').textContent(), '');
+  await other.page.close();
+
+  for (const [hash, why] of [
+    ['#run=1&config=%7Bbad', 'The link was ignored (its config or moves are not JSON); this is the default run.'],
+    ['#run=0&config=%7B%7D', 'The link was ignored (it was made by another version: run=0); this is the default run.'],
+    ['#run=1&config=%7B%22noise%22%3A1%7D&moves=%5B%5D', 'The link was ignored (config: noise: unknown field `noise`'],
+    ['#run=1&config=%7B%7D&moves=%5B%22spin%22%5D', 'The link was ignored (moves[0]: unknown move "spin"'],
+  ]) {
+    const bad = await openApp(browser, server.url + hash);
+    await bad.page.waitForFunction((w) => document.getElementById('status-error').textContent.startsWith(w), why);
+    await contactsDone(bad.page, 1);
+    await bad.page.close();
+  }
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('dist/contact-ekf.html works from file:// with every network request blocked', async () => {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, offline: true });
+  const page = await context.newPage();
+  const blocked = [];
+  await page.route('**/*', (route) => {
+    const url = route.request().url();
+    if (/^(file|blob|data):/.test(url)) return route.continue();
+    blocked.push(url);
+    return route.abort();
+  });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(`file://${join(root, 'dist', 'contact-ekf.html')}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await fastest(page);
+  await button(page, 'Paper sequence 1').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
+  assert.equal(await logCount(page), 4);
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('50');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 30000 });
+  assert.deepEqual(blocked, []);
+  assert.deepEqual(errors, []);
+  await context.close();
+});

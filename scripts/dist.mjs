@@ -1,0 +1,77 @@
+// make dist: dist/contact-ekf.html, the whole app in one file (styles,
+// scripts and the .wasm inlined) that works from file:// with no network.
+// The page's modules become blob: URLs at load, their imports rewritten to
+// point at one another; the .wasm, base64 in the page, is compiled once and
+// handed to the Monte Carlo worker. A file:// page cannot start a module
+// worker, so the worker becomes a classic script: the package with its
+// `export`s removed, then the worker's own code.
+import { mkdir, readFile, writeFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const read = (path) => readFile(join(root, path), 'utf8');
+
+const [html, css, main, scene, worker, pkg, wasm] = await Promise.all([
+  read('index.html'),
+  read('www/style.css'),
+  read('www/main.js'),
+  read('www/scene.js'),
+  read('www/montecarlo.js'),
+  read('pkg/contact_ekf.js'),
+  readFile(join(root, 'pkg/contact_ekf_bg.wasm')),
+]);
+
+function replaceOnce(text, what, by, where) {
+  if (!text.includes(what)) throw new Error(`dist: ${where} no longer contains ${what}`);
+  return text.replace(what, by);
+}
+
+// Inline text must not close its own element early.
+const safe = (text) => text.replace(/<\/(script|style)/gi, '<\\/$1');
+
+/** The package as a classic script: declarations without `export`. */
+function classic(module) {
+  let out = replaceOnce(module, 'export { initSync, __wbg_init as default };', '', 'pkg/contact_ekf.js');
+  out = replaceOnce(out, "new URL('contact_ekf_bg.wasm', import.meta.url)", "new URL('contact_ekf_bg.wasm', self.location.href)", 'pkg/contact_ekf.js');
+  out = out.replace(/^export (class|function|const) /gm, '$1 ');
+  if (/^export /m.test(out) || out.includes('import.meta')) throw new Error('dist: pkg/contact_ekf.js has exports this script does not know');
+  return out;
+}
+const workerScript = classic(pkg) + replaceOnce(worker, "import init, { MonteCarlo } from '../pkg/contact_ekf.js';", 'const init = __wbg_init;', 'www/montecarlo.js');
+
+const bootstrap = `
+const sources = ${safe(JSON.stringify({ pkg, scene, worker: workerScript, main }))};
+const blob = (code) => URL.createObjectURL(new Blob([code], { type: 'text/javascript' }));
+const bytes = Uint8Array.from(atob(document.getElementById('contact-ekf-wasm').textContent), (c) => c.charCodeAt(0));
+globalThis.contactEkfWasm = await WebAssembly.compile(bytes);
+const pkg = blob(sources.pkg);
+const scene = blob(sources.scene);
+const worker = blob(sources.worker);
+const main = sources.main
+  .replace("'../pkg/contact_ekf.js'", JSON.stringify(pkg))
+  .replace("'./scene.js'", JSON.stringify(scene))
+  .replace("new URL('./montecarlo.js', import.meta.url)", JSON.stringify(worker))
+  .replace("new Worker(WORKER_URL, { type: 'module' })", 'new Worker(WORKER_URL)');
+await import(blob(main));
+`;
+
+let out = replaceOnce(html, '<link rel="stylesheet" href="www/style.css">', `<style>\n${safe(css)}</style>`, 'index.html');
+out = replaceOnce(
+  out,
+  '<script type="module" src="www/main.js"></script>',
+  `<script type="application/octet-stream" id="contact-ekf-wasm">${wasm.toString('base64')}</script>\n  <script type="module">${bootstrap}</script>`,
+  'index.html',
+);
+for (const [what, where, text] of [
+  ["'../pkg/contact_ekf.js'", 'www/main.js', main],
+  ["'./scene.js'", 'www/main.js', main],
+  ["new URL('./montecarlo.js', import.meta.url)", 'www/main.js', main],
+  ["new Worker(WORKER_URL, { type: 'module' })", 'www/main.js', main],
+  ["'../pkg/contact_ekf.js'", 'www/montecarlo.js', worker],
+]) {
+  if (!text.includes(what)) throw new Error(`dist: ${where} no longer contains ${what}`);
+}
+await mkdir(join(root, 'dist'), { recursive: true });
+await writeFile(join(root, 'dist', 'contact-ekf.html'), out);
+console.log(`dist/contact-ekf.html: ${(out.length / 1024).toFixed(0)} KiB`);

@@ -1,0 +1,202 @@
+//! The CSV files a researcher brings and takes away: recorded wrenches in,
+//! samples, traces and covariances out.
+//!
+//! A wrench file has a header naming `Fx, Fy, Fz, Mx, My, Mz` in any order
+//! (N and N·m; a unit after the name, "Fx (N)" or "Fx [N]", is allowed),
+//! optionally `t` (s) and `contact` (a whole number from 1). With a `contact`
+//! column one file holds every contact; without one it holds one contact.
+//! Commas, semicolons or tabs separate the fields; blank lines and lines
+//! starting with `#` are skipped.
+
+use crate::session::Session;
+use crate::state::{CHANNELS, KEYS, M, N, TO_USER};
+
+/// The largest file read, in bytes, and the most data rows.
+pub const MAX_BYTES: usize = 50 * 1024 * 1024;
+pub const MAX_ROWS: usize = 1_000_000;
+
+/// The contacts of a wrench file, in contact order, each a list of
+/// `[Fx, Fy, Fz, Mx, My, Mz]` rows: what `runScenario` takes as
+/// `measurements`.
+pub type Measurements = Vec<Vec<[f64; M]>>;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Column {
+    Channel(usize),
+    Time,
+    Contact,
+}
+
+fn column_of(name: &str) -> Option<Column> {
+    let bare = name.split(['(', '[']).next().unwrap_or("").trim().to_ascii_lowercase();
+    match bare.as_str() {
+        "t" | "time" => Some(Column::Time),
+        "contact" => Some(Column::Contact),
+        other => CHANNELS.iter().position(|c| c.to_ascii_lowercase() == other).map(Column::Channel),
+    }
+}
+
+/// Read a wrench file; an error names the line (1-based) and column.
+pub fn parse_wrench_csv(text: &str) -> Result<Measurements, String> {
+    if text.len() > MAX_BYTES {
+        return Err(format!(
+            "the file is {:.1} MB, more than the {} MB this tool reads",
+            text.len() as f64 / 1048576.0,
+            MAX_BYTES / 1048576
+        ));
+    }
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| {
+        let t = l.trim();
+        !t.is_empty() && !t.starts_with('#')
+    });
+    let Some((header_line, header)) = lines.next() else {
+        return Err("the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz".to_string());
+    };
+    let delimiter = [',', ';', '\t'].into_iter().find(|d| header.contains(*d)).unwrap_or(',');
+    let names: Vec<&str> = header.split(delimiter).map(str::trim).collect();
+    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
+        return Err(format!(
+            "line {header_line}: missing header: the first line holds numbers; expected column names Fx, Fy, Fz, Mx, My, Mz"
+        ));
+    }
+    let mut columns = Vec::with_capacity(names.len());
+    for (k, name) in names.iter().enumerate() {
+        let column = column_of(name).ok_or_else(|| {
+            format!("line {header_line}, column {}: unknown column \"{name}\"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact", k + 1)
+        })?;
+        if columns.contains(&column) {
+            return Err(format!("line {header_line}, column {}: \"{name}\" appears twice", k + 1));
+        }
+        columns.push(column);
+    }
+    for (c, channel) in CHANNELS.iter().enumerate() {
+        if !columns.contains(&Column::Channel(c)) {
+            return Err(format!(
+                "line {header_line}: the header has no {channel} column; it must name Fx, Fy, Fz, Mx, My, Mz"
+            ));
+        }
+    }
+
+    let mut contacts: Vec<Vec<[f64; M]>> = Vec::new();
+    let mut rows = 0;
+    for (line, text) in lines {
+        rows += 1;
+        if rows > MAX_ROWS {
+            return Err(format!("the file has more than {MAX_ROWS} data rows, more than this tool reads"));
+        }
+        let fields: Vec<&str> = text.split(delimiter).collect();
+        if fields.len() != columns.len() {
+            return Err(format!("line {line}: {} columns, the header has {}", fields.len(), columns.len()));
+        }
+        let mut row = [0.0; M];
+        let mut contact = 1usize;
+        for (k, (field, column)) in fields.iter().zip(&columns).enumerate() {
+            let name = names[k];
+            let field = field.trim();
+            let at = || format!("line {line}, column {} ({name})", k + 1);
+            if field.is_empty() {
+                return Err(format!("{}: empty, expected a number", at()));
+            }
+            let value: f64 = field.parse().map_err(|_| format!("{}: \"{field}\" is not a number", at()))?;
+            if !value.is_finite() {
+                return Err(format!("{}: {field} is not a finite number", at()));
+            }
+            match column {
+                Column::Channel(c) => row[*c] = value,
+                Column::Time => {}
+                Column::Contact => {
+                    if !(value >= 1.0 && value.fract() == 0.0 && value <= 1e6) {
+                        return Err(format!("{}: {field} is not a contact number (a whole number from 1)", at()));
+                    }
+                    contact = value as usize;
+                }
+            }
+        }
+        if contacts.len() < contact {
+            contacts.resize_with(contact, Vec::new);
+        }
+        contacts[contact - 1].push(row);
+    }
+    if rows == 0 {
+        return Err(format!("no data rows after the header on line {header_line}: the contact is empty"));
+    }
+    if let Some(empty) = contacts.iter().position(Vec::is_empty) {
+        return Err(format!("contact {} has no rows: contacts must be numbered 1, 2, 3, … without gaps", empty + 1));
+    }
+    Ok(contacts)
+}
+
+/// The readings of every contact of a session as one wrench file, with `t`
+/// from the sample period: what `parse_wrench_csv` reads back.
+pub fn readings_csv(session: &Session) -> String {
+    let mut out = format!("contact,t,{}\n", CHANNELS.join(","));
+    for c in session.contacts() {
+        for (k, z) in c.readings.iter().enumerate() {
+            out.push_str(&format!("{},{}", c.index, k as f64 * session.sample_period_s()));
+            for v in z.iter() {
+                out.push_str(&format!(",{v}"));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The estimate and σ after every sample (user units: degrees for angles),
+/// one row per sample across all contacts.
+pub fn traces_csv(session: &Session) -> String {
+    let mut out = String::from("contact,sample");
+    for key in KEYS {
+        out.push_str(&format!(",{key}"));
+    }
+    for key in KEYS {
+        out.push_str(&format!(",std_{key}"));
+    }
+    out.push('\n');
+    for c in session.contacts() {
+        for (k, (x, sd)) in c.trace.x.iter().zip(&c.trace.sd).enumerate() {
+            out.push_str(&format!("{},{}", c.index, k + 1));
+            for v in x.iter().chain(sd.iter()).enumerate().map(|(i, v)| v * TO_USER[i % N]) {
+                out.push_str(&format!(",{v}"));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// Each contact's P after its last sample, SI units, six rows per contact.
+pub fn covariance_csv(session: &Session) -> String {
+    let mut out = format!("contact,row,{}\n", KEYS.join(","));
+    for c in session.contacts() {
+        for (i, key) in KEYS.iter().enumerate() {
+            out.push_str(&format!("{},{key}", c.index));
+            for j in 0..N {
+                out.push_str(&format!(",{}", c.P[(i, j)]));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_any_column_order_units_and_delimiters() {
+        let text = "# recorded 2026-12-01\nMz;My [N·m];Mx;Fz (N);Fy;Fx;t\n0.001;0;0.3;-3.7;-3.3;0.01;0\n\n0;0.002;0.31;-3.6;-3.4;0;0.005\n";
+        let m = parse_wrench_csv(text).unwrap();
+        assert_eq!(m, vec![vec![[0.01, -3.3, -3.7, 0.3, 0.0, 0.001], [0.0, -3.4, -3.6, 0.31, 0.002, 0.0]]]);
+    }
+
+    #[test]
+    fn a_contact_column_splits_the_file() {
+        let text = "contact,Fx,Fy,Fz,Mx,My,Mz\n1,0,1,2,3,0,0\n2,0,4,5,6,0,0\n1,0,7,8,9,0,0\n";
+        let m = parse_wrench_csv(text).unwrap();
+        assert_eq!(m.len(), 2);
+        assert_eq!(m[0].len(), 2);
+        assert_eq!(m[1], vec![[0.0, 4.0, 5.0, 6.0, 0.0, 0.0]]);
+    }
+}

@@ -1,0 +1,103 @@
+//! Recorded wrench data in, results out: the sample files, the bad files,
+//! and a round trip through CSV that changes nothing.
+#![cfg(not(target_arch = "wasm32"))]
+
+use contact_ekf::csv::{covariance_csv, parse_wrench_csv, readings_csv, traces_csv, MAX_BYTES};
+use contact_ekf::moves::{ContactChange, Move};
+use contact_ekf::presets::Preset;
+use contact_ekf::scenario::{run_scenario, ScenarioConfig, WrenchRow};
+use contact_ekf::session::Session;
+
+fn data(name: &str) -> String {
+    std::fs::read_to_string(format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+fn recorded(measurements: Vec<Vec<[f64; 6]>>, moves: Vec<ContactChange>, preset: Preset) -> ScenarioConfig {
+    ScenarioConfig {
+        preset: Some(preset),
+        measurements: Some(measurements.into_iter().map(|c| c.into_iter().map(WrenchRow).collect()).collect()),
+        moves: Some(moves),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn every_bad_file_gives_its_message() {
+    let table: Vec<serde_json::Value> = serde_json::from_str(&data("bad-csv.json")).unwrap();
+    assert!(table.len() >= 12);
+    for case in table {
+        let file = case["file"].as_str().unwrap();
+        let err = parse_wrench_csv(&data(file)).expect_err(file);
+        assert_eq!(err, case["error"].as_str().unwrap(), "{file}");
+    }
+}
+
+#[test]
+fn files_too_big_or_too_long_are_refused_with_the_reason() {
+    let big = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(MAX_BYTES / 12 + 10);
+    assert!(parse_wrench_csv(&big)
+        .unwrap_err()
+        .starts_with("the file is 50.0 MB, more than the 50 MB this tool reads"));
+    let long = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(1_000_001);
+    assert_eq!(
+        parse_wrench_csv(&long).unwrap_err(),
+        "the file has more than 1000000 data rows, more than this tool reads"
+    );
+}
+
+#[test]
+fn the_sample_files_run_to_identified_with_no_truth() {
+    let seq1 = parse_wrench_csv(&data("paper-seq1.csv")).unwrap();
+    assert_eq!(seq1.iter().map(Vec::len).collect::<Vec<_>>(), [200; 4]);
+    let moves = Preset::PaperSeq1.values().moves;
+    let r = run_scenario(&recorded(seq1, moves, Preset::PaperSeq1)).unwrap();
+    assert!(r.identified && r.contacts.iter().all(|c| c.truth.is_none() && c.nees.is_none()));
+    assert!(r.consistency.unwrap().consistent, "clean data passes NIS");
+
+    // One file per contact, the columns in another order.
+    let experiment: Vec<Vec<[f64; 6]>> =
+        (1..=4).map(|k| parse_wrench_csv(&data(&format!("experiment-contact-{k}.csv"))).unwrap().remove(0)).collect();
+    let r = run_scenario(&recorded(experiment, Preset::Experiment.values().moves, Preset::Experiment)).unwrap();
+    assert_eq!(r.contacts.len(), 4);
+    assert!((r.contacts[3].estimate.alpha_deg - 43.0).abs() < 2.0);
+}
+
+#[test]
+fn simulate_export_import_gives_identical_estimates() {
+    let config = ScenarioConfig {
+        preset: Some(Preset::PaperSeq2),
+        seed: Some(21),
+        record_trace: Some(true),
+        ..Default::default()
+    };
+    let mut simulated = Session::new(config.resolve().unwrap()).unwrap();
+    simulated.run().unwrap();
+    let csv = readings_csv(&simulated);
+    let moves: Vec<ContactChange> = simulated.contacts()[1..].iter().map(|c| c.change.clone().unwrap()).collect();
+    assert_eq!(
+        moves,
+        vec![
+            ContactChange::single(Move::Reverse),
+            ContactChange::single(Move::Turn),
+            ContactChange::single(Move::Tilt { delta_deg: 26.0 })
+        ]
+    );
+    let replay_config = ScenarioConfig {
+        record_trace: Some(true),
+        ..recorded(parse_wrench_csv(&csv).unwrap(), moves, Preset::PaperSeq2)
+    };
+    let mut replayed = Session::new(replay_config.resolve().unwrap()).unwrap();
+    replayed.run().unwrap();
+    assert_eq!(replayed.contacts().len(), 4);
+    for (a, b) in simulated.contacts().iter().zip(replayed.contacts()) {
+        assert_eq!(a.x, b.x, "contact {}", a.index);
+        assert_eq!(a.P, b.P, "contact {}", a.index);
+        assert_eq!(a.readings, b.readings);
+    }
+    assert_eq!(traces_csv(&simulated), traces_csv(&replayed));
+    assert_eq!(covariance_csv(&simulated), covariance_csv(&replayed));
+    let traces = traces_csv(&simulated);
+    assert_eq!(traces.lines().count(), 1 + 4 * 200);
+    assert!(traces.starts_with("contact,sample,force,alpha_deg,beta_deg,gamma_deg,y,z,std_force,"));
+    assert_eq!(covariance_csv(&simulated).lines().count(), 1 + 4 * 6);
+}
