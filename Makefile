@@ -13,13 +13,19 @@ run: pkg
 setup:
 	scripts/setup.sh all
 
+# wasm-pack's own wasm-opt is off (Cargo.toml); binaryen's from npm runs here.
+WASM_OPT = node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
+	--enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
+
 pkg:
-	scripts/setup.sh rust
+	scripts/setup.sh build
 	wasm-pack build --release --target web --out-dir pkg --no-pack
+	$(WASM_OPT) pkg/contact_ekf_bg.wasm -o pkg/contact_ekf_bg.wasm
 
 pkg-node:
-	scripts/setup.sh rust
+	scripts/setup.sh build
 	wasm-pack build --release --target nodejs --out-dir pkg-node --no-pack
+	$(WASM_OPT) pkg-node/contact_ekf_bg.wasm -o pkg-node/contact_ekf_bg.wasm
 
 test: setup
 	$(MAKE) test-native test-wasm test-node test-browser

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what building and testing contact-ekf needs, skipping what is present:
-# the wasm32 target, wasm-pack, the wasm-bindgen CLI matching Cargo.lock,
-# Debian's Chromium, and the npm packages of package-lock.json.
-# Usage: scripts/setup.sh [rust|browser|all]   (default: all)
+# the wasm32 target, wasm-pack, the wasm-bindgen CLI matching Cargo.lock, the
+# npm packages of package-lock.json (binaryen's wasm-opt, playwright-core), and
+# Debian's Chromium.
+# Usage: scripts/setup.sh [build|browser|all]   (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -34,7 +35,14 @@ rust_tools() {
   fi
 }
 
-browser_tools() {
+npm_packages() {
+  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ]; then
+    say "installing npm packages"
+    npm ci --no-audit --no-fund
+  fi
+}
+
+chromium_browser() {
   if [ ! -x /usr/bin/chromium ]; then
     say "installing Debian's chromium"
     local sudo=""
@@ -42,15 +50,11 @@ browser_tools() {
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq chromium >/dev/null
   fi
-  if [ ! -d node_modules/playwright-core ]; then
-    say "installing npm packages"
-    npm ci --no-audit --no-fund
-  fi
 }
 
 case "$what" in
-  rust) rust_tools ;;
-  browser) browser_tools ;;
-  all) rust_tools; browser_tools ;;
-  *) echo "usage: $0 [rust|browser|all]" >&2; exit 2 ;;
+  build) rust_tools; npm_packages ;;
+  browser) npm_packages; chromium_browser ;;
+  all) rust_tools; npm_packages; chromium_browser ;;
+  *) echo "usage: $0 [build|browser|all]" >&2; exit 2 ;;
 esac

@@ -52,8 +52,8 @@ impl<'de> Deserialize<'de> for MonteCarloConfig {
             return Err(de::Error::custom("expected an object"));
         };
         let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
-        let scenario = Plain::Object(rest).read()?;
-        let own: Own = Plain::Object(own).read()?;
+        let scenario = Plain::Object(rest).read().map_err(de::Error::custom)?;
+        let own: Own = Plain::Object(own).read().map_err(de::Error::custom)?;
         Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
     }
 }

@@ -8,8 +8,8 @@
 //! read see every key and refuse what does not belong. It also lets a config
 //! be split (the Monte Carlo fields from the scenario's) before reading.
 
-use serde::de::value::{Error, MapDeserializer, SeqDeserializer};
-use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
+use serde::de::value::StringDeserializer;
+use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -73,6 +73,92 @@ impl<'de> Deserialize<'de> for Plain {
     }
 }
 
+/// One step of the path to a value: a key of an object or an index of an array.
+#[derive(Clone, Debug, PartialEq)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// An error, with the path of the value it arose at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Error {
+    path: Vec<Step>,
+    message: String,
+}
+
+impl Error {
+    fn at(mut self, step: Step) -> Self {
+        self.path.insert(0, step);
+        self
+    }
+}
+
+impl fmt::Display for Error {
+    /// `truth.alpha_deg: …`, `measurements[0][3]: …`, or the bare message.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, step) in self.path.iter().enumerate() {
+            match step {
+                Step::Key(k) if i == 0 => write!(f, "{k}")?,
+                Step::Key(k) => write!(f, ".{k}")?,
+                Step::Index(n) => write!(f, "[{n}]")?,
+            }
+        }
+        if self.path.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, ": {}", self.message)
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl de::Error for Error {
+    fn custom<T: fmt::Display>(msg: T) -> Self {
+        Error { path: Vec::new(), message: msg.to_string() }
+    }
+}
+
+/// An array's items, each error marked with its index.
+struct Items {
+    items: std::vec::IntoIter<Plain>,
+    next: usize,
+}
+
+impl<'de> SeqAccess<'de> for Items {
+    type Error = Error;
+    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
+        let Some(item) = self.items.next() else { return Ok(None) };
+        let index = self.next;
+        self.next += 1;
+        seed.deserialize(item).map(Some).map_err(|e| e.at(Step::Index(index)))
+    }
+    fn size_hint(&self) -> Option<usize> {
+        Some(self.items.len())
+    }
+}
+
+/// An object's entries, each error marked with its key.
+struct Entries {
+    entries: std::vec::IntoIter<(String, Plain)>,
+    value: Option<(String, Plain)>,
+}
+
+impl<'de> MapAccess<'de> for Entries {
+    type Error = Error;
+    fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
+        let Some((key, value)) = self.entries.next() else { return Ok(None) };
+        let read = seed.deserialize(StringDeserializer::<Error>::new(key.clone())).map_err(|e| e.at(Step::Key(key.clone())))?;
+        self.value = Some((key, value));
+        Ok(Some(read))
+    }
+    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, Error> {
+        let (key, value) = self.value.take().ok_or_else(|| de::Error::custom("a value without its key"))?;
+        seed.deserialize(value).map_err(|e| e.at(Step::Key(key)))
+    }
+}
+
 /// Largest integer a JS number holds exactly.
 const SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
 
@@ -92,8 +178,8 @@ impl<'de> Deserializer<'de> for Plain {
             }
             Plain::Number(v) => visitor.visit_f64(v),
             Plain::Text(v) => visitor.visit_string(v),
-            Plain::List(items) => visitor.visit_seq(SeqDeserializer::new(items.into_iter())),
-            Plain::Object(entries) => visitor.visit_map(MapDeserializer::new(entries.into_iter())),
+            Plain::List(items) => visitor.visit_seq(Items { items: items.into_iter(), next: 0 }),
+            Plain::Object(entries) => visitor.visit_map(Entries { entries: entries.into_iter(), value: None }),
         }
     }
 
@@ -124,13 +210,10 @@ impl<'de> Deserializer<'de> for Plain {
 }
 
 impl Plain {
-    /// Read this value as `T`; an error is prefixed by the path it arose at
+    /// Read this value as `T`; an error names the path it arose at
     /// (`truth.alpha_deg: …`, `measurements[0][3]: …`).
-    pub fn read<T: for<'a> Deserialize<'a>, E: de::Error>(self) -> Result<T, E> {
-        serde_path_to_error::deserialize(self).map_err(|e| match e.path().to_string().as_str() {
-            "." => E::custom(e.into_inner()),
-            path => E::custom(format!("{path}: {}", e.into_inner())),
-        })
+    pub fn read<T: for<'a> Deserialize<'a>>(self) -> Result<T, Error> {
+        T::deserialize(self)
     }
 
     /// What kind of value this is, for messages.

@@ -2,13 +2,14 @@
 //! Rust as from JS (the WebAssembly tests read the same table).
 #![cfg(not(target_arch = "wasm32"))]
 
+use contact_ekf::plain::Plain;
 use contact_ekf::scenario::{run_scenario, ScenarioConfig};
 
-/// Parse and run as `runScenario` does: a path-aware parse, then the run.
+/// Parse and run as `runScenario` does: the value read whole, then as a
+/// config, then the run.
 fn run(config: &serde_json::Value) -> Result<(), String> {
-    let text = config.to_string();
-    let mut de = serde_json::Deserializer::from_str(&text);
-    let config: ScenarioConfig = serde_path_to_error::deserialize(&mut de).map_err(|e| format!("config: {e}"))?;
+    let plain: Plain = serde_json::from_value(config.clone()).unwrap();
+    let config: ScenarioConfig = plain.read().map_err(|e| format!("config: {e}"))?;
     run_scenario(&config).map(|_| ())
 }
 

@@ -192,9 +192,8 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
 #[test]
 fn monte_carlo_refuses_what_it_cannot_do() {
     let parse = |v: serde_json::Value| -> Result<MonteCarloConfig, String> {
-        let text = v.to_string();
-        let mut de = serde_json::Deserializer::from_str(&text);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| e.to_string())
+        let plain: contact_ekf::plain::Plain = serde_json::from_value(v).unwrap();
+        plain.read().map_err(|e| e.to_string())
     };
     let cases = [
         (serde_json::json!({ "runs": 0 }), "runs must lie in 1..=100000, got 0"),

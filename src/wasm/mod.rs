@@ -29,12 +29,12 @@ pub(crate) fn read_config(value: JsValue) -> Result<ScenarioConfig, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(ScenarioConfig::default());
     }
-    read_plain(value, "config")?.read().map_err(|e: serde::de::value::Error| JsError::new(&format!("config: {e}")))
+    read_plain(value, "config")?.read().map_err(|e| JsError::new(&format!("config: {e}")))
 }
 
 /// A JS value read whole, then as `T`, naming the path of whatever does not fit.
 pub(crate) fn read_value<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
-    read_any(value, what)?.read().map_err(|e: serde::de::value::Error| {
+    read_any(value, what)?.read().map_err(|e| {
         let e = e.to_string();
         JsError::new(&if e.starts_with('[') { format!("{what}{e}") } else { format!("{what}: {e}") })
     })
