@@ -142,7 +142,7 @@ function updateStates(s) {
   $('states').tBodies[0].innerHTML = rows.join('');
   $('candidates').textContent = s.candidates.length
     ? `Marked (●): ${minus(s.candidates.join(', '))}; + nats = predicted gain`
-    : 'No move is needed: every state is determined.';
+    : 'Every state is determined.';
   const c = s.consistency;
   $('consistency').textContent = c ? consistencyText(c) : '';
   $('consistency').title = c ? [c.nees ? checkText('NEES', c.nees) : null, checkText('NIS', c.nis)].filter(Boolean).join(', ') : '';

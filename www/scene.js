@@ -215,13 +215,13 @@ export function drawScene(ctx, dpr, truth, ghost) {
   ctx.lineWidth = px(1.5);
   ctx.beginPath();
   ctx.moveTo(...anchor);
-  ctx.lineTo(anchor[0], anchor[1] - px(92));
+  ctx.lineTo(anchor[0], anchor[1] - px(118));
   ctx.stroke();
   ctx.setLineDash([]);
   ctx.fillStyle = MUTED;
   ctx.font = small;
   ctx.textAlign = 'right';
-  ctx.fillText('normal', anchor[0] - px(4), anchor[1] - px(86));
+  ctx.fillText('normal', anchor[0] - px(4), anchor[1] - px(116));
 
   const f = T.dir(g.f);
   const forceLength = px(Math.min(120, 14 * truth.F));
