@@ -149,7 +149,9 @@ impl<'de> MapAccess<'de> for Entries {
     type Error = Error;
     fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
         let Some((key, value)) = self.entries.next() else { return Ok(None) };
-        let read = seed.deserialize(StringDeserializer::<Error>::new(key.clone())).map_err(|e| e.at(Step::Key(key.clone())))?;
+        let read = seed
+            .deserialize(StringDeserializer::<Error>::new(key.clone()))
+            .map_err(|e| e.at(Step::Key(key.clone())))?;
         self.value = Some((key, value));
         Ok(Some(read))
     }

@@ -265,8 +265,11 @@ function settingChanged(event) {
     el.setAttribute('aria-invalid', 'true');
   }
 }
+// Inputs of the settings form that sit elsewhere on the page (form="settings").
+for (const el of $('settings').elements) {
+  if (el.form === $('settings') && !$('settings').contains(el)) el.addEventListener('change', settingChanged);
+}
 $('settings').addEventListener('change', settingChanged);
-document.querySelector('select[name="strategy"]').addEventListener('change', settingChanged);
 $('settings').addEventListener('submit', (event) => event.preventDefault());
 
 // ------------------------------------------------------------------ player

@@ -8,6 +8,7 @@ use super::to_js;
 use crate::consistency::RunConsistency;
 use crate::csv;
 use crate::draw::{self, heatmap::View};
+use crate::model::Geometry;
 use crate::moves::{ContactChange, Move};
 use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
 use crate::print::paper_rows;
@@ -136,6 +137,12 @@ struct Settings {
     noise_moment: Option<f64>,
     prior_angle_deg: f64,
     prior_offset_mm: f64,
+    r_mm: f64,
+    l_mm: f64,
+    initial_force: f64,
+    initial_alpha_deg: f64,
+    initial_beta_deg: f64,
+    initial_gamma_deg: f64,
     samples: Option<usize>,
     covariance_update: &'static str,
     strategy: &'static str,
@@ -269,6 +276,26 @@ impl App {
                 config.prior_sigma = Some(PartialState { y: Some(v), z: Some(v), ..p });
             }
             "samples" => config.samples_per_contact = Some(whole("samples per contact", text)? as usize),
+            "r_mm" | "l_mm" => {
+                let label = if name == "r_mm" { "peg radius r" } else { "sensor-to-contact distance L" };
+                let mm = number(label, text)?;
+                if mm <= 0.0 {
+                    return Err(err(format!("{label}: expected a length > 0 mm, got {mm}")));
+                }
+                let v = mm / 1000.0;
+                let g = config.geometry.unwrap_or_default();
+                config.geometry = Some(if name == "r_mm" { Geometry { r: v, ..g } } else { Geometry { l: v, ..g } });
+            }
+            "initial_force" | "initial_alpha_deg" | "initial_beta_deg" | "initial_gamma_deg" => {
+                let v = Some(number(&format!("initial {}", &name["initial_".len()..]), text)?);
+                let p = config.initial.unwrap_or_default();
+                config.initial = Some(match name {
+                    "initial_force" => PartialState { force: v, ..p },
+                    "initial_alpha_deg" => PartialState { alpha_deg: v, ..p },
+                    "initial_beta_deg" => PartialState { beta_deg: v, ..p },
+                    _ => PartialState { gamma_deg: v, ..p },
+                });
+            }
             "strategy" => {
                 config.strategy = Some(
                     StrategyKind::CHOOSING
@@ -308,6 +335,12 @@ impl App {
             noise_moment: noise.map(|n| n[3]),
             prior_angle_deg: setup.prior_sigma[1].to_degrees(),
             prior_offset_mm: setup.prior_sigma[4] * 1000.0,
+            r_mm: setup.geometry.r * 1000.0,
+            l_mm: setup.geometry.l * 1000.0,
+            initial_force: setup.initial[0],
+            initial_alpha_deg: setup.initial[1].to_degrees(),
+            initial_beta_deg: setup.initial[2].to_degrees(),
+            initial_gamma_deg: setup.initial[3].to_degrees(),
             samples,
             covariance_update: match setup.form {
                 crate::ekf::CovarianceUpdate::Joseph => "joseph",

@@ -152,6 +152,10 @@ test('a bad value in an input shows an error beside it and the session keeps its
   await samples.fill('1.5');
   await samples.press('Tab');
   assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'samples per contact: expected a whole number ≥ 0, got 1.5');
+  const radius = page.getByLabel('Peg radius r (mm)');
+  await radius.fill('-3');
+  await radius.press('Tab');
+  assert.equal(await radius.locator('xpath=following-sibling::span[1]').textContent(), 'peg radius r: expected a length > 0 mm, got -3');
   assert.equal(await logCount(page), 2);
   // A good value clears the error and starts again with it.
   await force.fill('0.3');
