@@ -110,17 +110,6 @@ impl ContactChange {
         ChangeMap { T, b, sign_factor }
     }
 
-    /// The tilt this change makes, in degrees (0 when it has none).
-    pub fn tilt_deg(&self) -> f64 {
-        self.0
-            .iter()
-            .map(|m| match m {
-                Move::Tilt { delta_deg } => *delta_deg,
-                _ => 0.0,
-            })
-            .sum()
-    }
-
     pub fn label(&self) -> String {
         self.0.iter().map(Move::label).collect::<Vec<_>>().join(" + ")
     }
