@@ -375,18 +375,22 @@ impl Session {
         let index = self.contacts.len() + 1;
         let mut ekf = self.ekf;
         let mut turn_sign = self.turn_sign;
-        let mut data = self.data.clone();
+        // Only the simulator and its truth change; recorded data is read in place.
+        let mut simulated = match &self.data {
+            Data::Simulated { sim, truth } => Some((sim.clone(), *truth)),
+            Data::Recorded { .. } => None,
+        };
         if let Some(change) = &change {
             let map = change.map();
             ekf.x = map.state(&ekf.x);
             ekf.P = map.covariance(&ekf.P);
             turn_sign *= map.sign_factor;
-            let (alpha, whose) = match &mut data {
-                Data::Simulated { truth, .. } => {
+            let (alpha, whose) = match &mut simulated {
+                Some((_, truth)) => {
                     *truth = map.state(truth);
                     (truth[ALPHA], "true")
                 }
-                Data::Recorded { .. } => (ekf.x[ALPHA], "estimated"),
+                None => (ekf.x[ALPHA], "estimated"),
             };
             let alpha_deg = alpha * TO_USER[ALPHA];
             if !(alpha_deg > 0.0 && alpha_deg < 90.0) {
@@ -396,12 +400,14 @@ impl Session {
                 ));
             }
         }
-        let (samples, truth) = match &mut data {
-            Data::Simulated { sim, truth } => (sim.contact(truth, turn_sign), Some(*truth)),
-            Data::Recorded { contacts } => {
-                let samples =
-                    contacts.get(index - 1).ok_or_else(|| format!("there is no recorded data for contact {index}"))?;
-                (samples.clone(), None)
+        let (samples, truth) = match &mut simulated {
+            Some((sim, truth)) => (sim.contact(truth, turn_sign), Some(*truth)),
+            None => {
+                let recorded = match &self.data {
+                    Data::Recorded { contacts } => contacts.get(index - 1),
+                    Data::Simulated { .. } => None,
+                };
+                (recorded.ok_or_else(|| format!("there is no recorded data for contact {index}"))?.clone(), None)
             }
         };
         let r = match self.measurement_sigma {
@@ -420,7 +426,10 @@ impl Session {
             Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });
         self.ekf = ekf;
         self.turn_sign = turn_sign;
-        self.data = data;
+        if let (Data::Simulated { sim, truth }, Some((new_sim, new_truth))) = (&mut self.data, simulated) {
+            *sim = new_sim;
+            *truth = new_truth;
+        }
         Ok(())
     }
 
