@@ -213,18 +213,11 @@ function updateLog() {
       c.p_rows.map((rowValues) => rowValues.map((v) => minus(v).padStart(9)).join('')).join('\n');
     const deps = r.dependencies.length ? `Dependencies: ${dependencyText(r.dependencies)}. ` : '';
     const checks = [r.nees ? checkText('NEES', r.nees) : null, checkText('NIS', r.nis)].filter(Boolean).join(', ');
-    const next = r.candidates.length ? `Moves that would help next: ${r.candidates.map(moveLabel).join(', ')}.` : 'Everything determined.';
+    const next = c.candidates.length ? `Moves that would help next: ${minus(c.candidates.join(', '))}.` : 'Everything determined.';
     return `<li><h3>Contact ${r.index} — ${c.label}</h3><p class="reason">${r.reason}</p>` +
       `<table>${head}${rows}</table><pre aria-label="P after contact ${r.index}">${p}</pre><p>${deps}${next}</p>` +
       `<p class="checks">Consistency (95% bounds): ${checks}.</p></li>`;
   }).join('');
-}
-
-function moveLabel(m) {
-  if (m === 'turn') return 'Turn 180°';
-  if (m === 'reverse') return 'Reverse sliding';
-  if (Array.isArray(m)) return m.map(moveLabel).join(' + ');
-  return minus(`Tilt ${m.tilt_deg >= 0 ? '+' : ''}${m.tilt_deg}°`);
 }
 
 /** Read the app's state and mark what needs redrawing. */

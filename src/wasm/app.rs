@@ -114,6 +114,8 @@ struct Excites {
 #[derive(Serialize)]
 struct LogEntry {
     label: String,
+    /// The moves that would excite what the contact left open, as labels.
+    candidates: Vec<String>,
     result: ContactResult,
     /// The power of ten P is printed in, as "× 10⁻⁴", or empty.
     p_factor: String,
@@ -397,14 +399,10 @@ impl App {
             (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.as_ref(), r.reason.clone()),
             (None, None) => (0, false, 0, 0, None, String::new()),
         };
-        let undetermined = |i: usize| !c.determined[i];
         let geometry = s.geometry();
         to_js(&Snapshot {
             mode: self.mode.label(),
-            scripted: self
-                .config
-                .resolve()
-                .is_ok_and(|setup| matches!(setup.strategy, crate::strategy::Strategy::Scripted { .. })),
+            scripted: s.strategy().kind() == StrategyKind::Scripted,
             contact,
             filtering,
             sample,
@@ -425,9 +423,9 @@ impl App {
                 .collect(),
             candidates: candidates.iter().map(Move::label).collect(),
             excites: Excites {
-                turn: undetermined(2),
-                tilt: undetermined(1) || (c.determined[1..4].iter().all(|&d| d) && !c.identified()),
-                reverse: undetermined(3),
+                turn: candidates.contains(&Move::Turn),
+                tilt: candidates.iter().any(|m| matches!(m, Move::Tilt { .. })),
+                reverse: candidates.contains(&Move::Reverse),
             },
             tilt_now: s.tilt_now(),
             identified: !filtering && s.identified(),
@@ -538,6 +536,7 @@ impl App {
                 let (k, p_rows) = paper_rows(&c.P);
                 LogEntry {
                     label: c.change.as_ref().map_or("First contact".to_string(), ContactChange::label),
+                    candidates: c.candidates.iter().map(Move::label).collect(),
                     result: ContactResult::of(c, false),
                     p_factor: if k == 0 { String::new() } else { format!("× {}", draw::power_of_ten(k)) },
                     p_rows,
