@@ -438,9 +438,7 @@ impl Session {
             return;
         };
         self.ekf = active.filter.ekf();
-        let classification = Classification::of(&self.ekf.P, &self.tolerance);
-        let alpha_deg = self.ekf.x[ALPHA] * TO_USER[ALPHA];
-        let candidates = classification.candidates(alpha_deg, self.tilt_deg);
+        let (classification, candidates) = self.classification();
         self.contacts.push(ContactReport {
             index: active.index,
             change: active.change,
