@@ -92,6 +92,11 @@ impl Error {
         self.path.insert(0, step);
         self
     }
+
+    /// The same error, for a value that sits under `key`.
+    pub fn within(self, key: &str) -> Self {
+        self.at(Step::Key(key.to_string()))
+    }
 }
 
 impl fmt::Display for Error {

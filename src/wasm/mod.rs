@@ -34,10 +34,7 @@ pub(crate) fn read_config(value: JsValue) -> Result<ScenarioConfig, JsError> {
 
 /// A JS value read whole, then as `T`, naming the path of whatever does not fit.
 pub(crate) fn read_value<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
-    read_any(value, what)?.read().map_err(|e| {
-        let e = e.to_string();
-        JsError::new(&if e.starts_with('[') { format!("{what}{e}") } else { format!("{what}: {e}") })
-    })
+    read_any(value, what)?.read().map_err(|e| JsError::new(&e.within(what).to_string()))
 }
 
 /// A JS value read whole.
