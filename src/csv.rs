@@ -8,6 +8,8 @@
 //! Commas, semicolons or tabs separate the fields; blank lines and lines
 //! starting with `#` are skipped.
 
+use crate::error::{Error, Kind, Result};
+use crate::scenario::MAX_CONTACTS;
 use crate::session::Session;
 use crate::state::{CHANNELS, KEYS, M, N, TO_USER};
 
@@ -36,43 +38,117 @@ fn column_of(name: &str) -> Option<Column> {
     }
 }
 
-/// Read a wrench file; an error names the line (1-based) and column.
-pub fn parse_wrench_csv(text: &str) -> Result<Measurements, String> {
-    if text.len() > MAX_BYTES {
-        return Err(format!(
-            "the file is {:.1} MB, more than the {} MB this tool reads",
-            text.len() as f64 / 1048576.0,
-            MAX_BYTES / 1048576
-        ));
+/// The fields of one line, split at `delimiter`; a field may be quoted
+/// (`"Fx (N)"`, with `""` for a quote inside), as spreadsheets write them.
+fn fields(line: &str, delimiter: char) -> std::result::Result<Vec<String>, &'static str> {
+    let mut out = Vec::new();
+    let mut field = String::new();
+    let mut chars = line.chars().peekable();
+    loop {
+        // Leading blanks, then an optional quoted part.
+        while chars.peek().is_some_and(|c| *c == ' ' && delimiter != ' ') {
+            chars.next();
+        }
+        if chars.peek() == Some(&'"') {
+            chars.next();
+            loop {
+                match chars.next() {
+                    None => return Err("a quoted field is not closed on its line"),
+                    Some('"') if chars.peek() == Some(&'"') => {
+                        chars.next();
+                        field.push('"');
+                    }
+                    Some('"') => break,
+                    Some(c) => field.push(c),
+                }
+            }
+            while chars.peek().is_some_and(|c| *c == ' ') {
+                chars.next();
+            }
+            match chars.peek() {
+                None => {}
+                Some(c) if *c == delimiter => {}
+                Some(_) => return Err("text follows a closing quote"),
+            }
+        }
+        loop {
+            match chars.next() {
+                None => {
+                    out.push(std::mem::take(&mut field));
+                    return Ok(out);
+                }
+                Some(c) if c == delimiter => {
+                    out.push(std::mem::take(&mut field));
+                    break;
+                }
+                Some(c) => field.push(c),
+            }
+        }
     }
+}
+
+fn format_error(line: usize, column: Option<(usize, &str)>, message: impl Into<String>) -> Error {
+    let path = match column {
+        Some((k, "")) => format!("line {line}, column {k}"),
+        Some((k, name)) => format!("line {line}, column {k} ({name})"),
+        None => format!("line {line}"),
+    };
+    Error::new(Kind::Format, path, message)
+}
+
+/// Read a wrench file; an error names the line (1-based) and column.
+pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
+    if text.len() > MAX_BYTES {
+        return Err(Error::range(
+            Kind::Budget,
+            "",
+            format!("be at most {} MB, as this tool reads", MAX_BYTES / 1048576),
+            format!("{:.1} MB", text.len() as f64 / 1048576.0),
+        )
+        .labelled("the file"));
+    }
+    // Excel's "CSV UTF-8" starts with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| {
         let t = l.trim();
         !t.is_empty() && !t.starts_with('#')
     });
     let Some((header_line, header)) = lines.next() else {
-        return Err("the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz".to_string());
+        return Err(Error::new(Kind::Format, "", "the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz"));
     };
     let delimiter = [',', ';', '\t'].into_iter().find(|d| header.contains(*d)).unwrap_or(',');
-    let names: Vec<&str> = header.split(delimiter).map(str::trim).collect();
+    let names: Vec<String> = fields(header, delimiter)
+        .map_err(|m| format_error(header_line, None, m))?
+        .into_iter()
+        .map(|n| n.trim().to_string())
+        .collect();
     if names.iter().all(|n| n.parse::<f64>().is_ok()) {
-        return Err(format!(
-            "line {header_line}: missing header: the first line holds numbers; expected column names Fx, Fy, Fz, Mx, My, Mz"
+        return Err(format_error(
+            header_line,
+            None,
+            "missing header: the first line holds numbers; expected column names Fx, Fy, Fz, Mx, My, Mz",
         ));
     }
     let mut columns = Vec::with_capacity(names.len());
     for (k, name) in names.iter().enumerate() {
         let column = column_of(name).ok_or_else(|| {
-            format!("line {header_line}, column {}: unknown column \"{name}\"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact", k + 1)
+            format_error(
+                header_line,
+                Some((k + 1, "")),
+                format!("unknown column \"{name}\"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact"),
+            )
         })?;
         if columns.contains(&column) {
-            return Err(format!("line {header_line}, column {}: \"{name}\" appears twice", k + 1));
+            return Err(format_error(header_line, Some((k + 1, "")), format!("\"{name}\" appears twice")));
         }
         columns.push(column);
     }
     for (c, channel) in CHANNELS.iter().enumerate() {
         if !columns.contains(&Column::Channel(c)) {
-            return Err(format!(
-                "line {header_line}: the header has no {channel} column; it must name Fx, Fy, Fz, Mx, My, Mz"
+            return Err(format_error(
+                header_line,
+                None,
+                format!("the header has no {channel} column; it must name Fx, Fy, Fz, Mx, My, Mz"),
             ));
         }
     }
@@ -82,33 +158,40 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements, String> {
     for (line, text) in lines {
         rows += 1;
         if rows > MAX_ROWS {
-            return Err(format!("the file has more than {MAX_ROWS} data rows, more than this tool reads"));
+            return Err(Error::new(
+                Kind::Budget,
+                "",
+                format!("the file has more than {MAX_ROWS} data rows, more than this tool reads"),
+            ));
         }
-        let fields: Vec<&str> = text.split(delimiter).collect();
+        let fields = fields(text, delimiter).map_err(|m| format_error(line, None, m))?;
         if fields.len() != columns.len() {
-            return Err(format!("line {line}: {} columns, the header has {}", fields.len(), columns.len()));
+            return Err(format_error(line, None, format!("{} columns, the header has {}", fields.len(), columns.len())));
         }
         let mut row = [0.0; M];
         let mut contact = 1usize;
         for (k, (field, column)) in fields.iter().zip(&columns).enumerate() {
-            let name = names[k];
+            let at = Some((k + 1, names[k].as_str()));
             let field = field.trim();
-            let at = || format!("line {line}, column {} ({name})", k + 1);
             if field.is_empty() {
-                return Err(format!("{}: empty, expected a number", at()));
+                return Err(format_error(line, at, "empty, expected a number"));
             }
-            let value: f64 = field.parse().map_err(|_| format!("{}: \"{field}\" is not a number", at()))?;
+            let value: f64 = field.parse().map_err(|_| format_error(line, at, format!("\"{field}\" is not a number")))?;
             if !value.is_finite() {
-                return Err(format!("{}: {field} is not a finite number", at()));
+                return Err(format_error(line, at, format!("{field} is not a finite number")));
             }
             match column {
                 Column::Channel(c) => row[*c] = value,
                 Column::Time => {}
                 Column::Contact => {
-                    if !(value >= 1.0 && value.fract() == 0.0 && value <= 1e6) {
-                        return Err(format!("{}: {field} is not a contact number (a whole number from 1)", at()));
+                    if !(value >= 1.0 && value.fract() == 0.0 && value <= MAX_CONTACTS as f64) {
+                        return Err(format_error(
+                            line,
+                            at,
+                            format!("{field} is not a contact number (a whole number from 1 to {MAX_CONTACTS})"),
+                        ));
                     }
-                    contact = value as usize;
+                    contact = usize::try_from(value as u64).unwrap_or(MAX_CONTACTS);
                 }
             }
         }
@@ -118,10 +201,14 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements, String> {
         contacts[contact - 1].push(row);
     }
     if rows == 0 {
-        return Err(format!("no data rows after the header on line {header_line}: the contact is empty"));
+        return Err(format_error(header_line, None, "no data rows after the header: the contact is empty"));
     }
     if let Some(empty) = contacts.iter().position(Vec::is_empty) {
-        return Err(format!("contact {} has no rows: contacts must be numbered 1, 2, 3, … without gaps", empty + 1));
+        return Err(Error::new(
+            Kind::Format,
+            "",
+            format!("contact {} has no rows: contacts must be numbered 1, 2, 3, … without gaps", empty + 1),
+        ));
     }
     Ok(contacts)
 }
@@ -198,5 +285,16 @@ mod tests {
         assert_eq!(m.len(), 2);
         assert_eq!(m[0].len(), 2);
         assert_eq!(m[1], vec![[0.0, 4.0, 5.0, 6.0, 0.0, 0.0]]);
+    }
+
+    #[test]
+    fn a_byte_order_mark_and_quoted_headers_are_read() {
+        let text = "\u{feff}\"Fx (N)\",\"Fy (N)\",\"Fz (N)\",\"Mx (N·m)\",My,\"Mz\"\r\n0.5,\"-3.25\",-3.7,0.3,0,0\r\n";
+        assert_eq!(parse_wrench_csv(text).unwrap(), vec![vec![[0.5, -3.25, -3.7, 0.3, 0.0, 0.0]]]);
+        let e = parse_wrench_csv("Fx,Fy,Fz,Mx,My,Mz\n\"1,2,3,4,5,6\n").unwrap_err();
+        assert_eq!(e.to_string(), "line 2: a quoted field is not closed on its line");
+        let e = parse_wrench_csv("\u{feff}Fx,Fy,Fz,Mx,My,Tz\n1,2,3,4,5,6\n").unwrap_err();
+        assert_eq!(e.path, "line 1, column 6");
+        assert_eq!(e.kind, Kind::Format);
     }
 }

@@ -56,6 +56,14 @@ pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
     (values, vectors)
 }
 
+/// The smallest eigenvalue of `P` scaled by `sigma` (`Pᵢⱼ / σᵢσⱼ`): at or
+/// above a small negative tolerance when `P` is positive semi-definite.
+pub fn smallest_scaled_eigenvalue(P: &Covariance, sigma: &State) -> f64 {
+    let scaled = Covariance::from_fn(|i, j| P[(i, j)] / (sigma[i] * sigma[j]));
+    let (values, _) = symmetric_eigen(&scaled);
+    values.iter().copied().fold(f64::INFINITY, |m, v| if v.is_nan() { f64::NAN } else { m.min(v) })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

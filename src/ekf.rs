@@ -30,6 +30,7 @@
 #![allow(non_snake_case)]
 
 use crate::model::{measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W};
+use crate::error::{Error, Kind, Result};
 use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
@@ -54,6 +55,9 @@ pub enum EkfError {
     NotPositiveDefinite { channel: Option<usize>, value: f64 },
     /// The update produced a NaN or an infinity.
     NotFinite,
+    /// The covariance of the reduced state `(F, θ, y, z)` is singular, so the
+    /// fast form cannot start (the literal form may still run).
+    ReducedSingular,
 }
 
 impl fmt::Display for EkfError {
@@ -68,11 +72,20 @@ impl fmt::Display for EkfError {
                 write!(f, "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed")
             }
             EkfError::NotFinite => write!(f, "the update produced a NaN or an infinite value"),
+            EkfError::ReducedSingular => {
+                write!(f, "the covariance of (F, θ = α + β + γ, y, z) is singular: its Cholesky factorisation failed")
+            }
         }
     }
 }
 
 impl std::error::Error for EkfError {}
+
+impl From<EkfError> for Error {
+    fn from(e: EkfError) -> Self {
+        Error::new(Kind::Numerical, "", e.to_string())
+    }
+}
 
 /// Estimate and covariance, with the covariance update form.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,7 +143,7 @@ impl ContactFilter {
         let G0 = prior.P * A.transpose();
         let pw0 = A * G0;
         let pw0 = (pw0 + pw0.transpose()) * 0.5;
-        let chol = pw0.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
+        let chol = pw0.cholesky().ok_or(EkfError::ReducedSingular)?;
         let B = chol.solve(&G0.transpose()).transpose();
         let w0 = reduce(&prior.x);
         Ok(ContactFilter { prior: *prior, B, w0, pw0, w: w0, pw: pw0 })
@@ -234,17 +247,62 @@ impl ContactFilter {
 }
 
 /// Filter all of one contact's samples from `prior`, with `R = diag(r)` or,
-/// when `r` is `None`, R from the samples themselves.
-pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64, g: &Geometry) -> Result<Ekf, String> {
+/// when `r` is `None`, R from the samples themselves. A prior that is
+/// positive semi-definite but singular in the reduced state (θ known
+/// exactly, say) runs through the literal equations instead.
+pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64, g: &Geometry) -> Result<Ekf> {
     let r = match r {
         Some(r) => r,
-        None => variance_from_samples(samples).ok_or("working out R from the data needs at least 2 samples")?,
+        None => variance_from_samples(samples)?,
     };
-    let mut filter = ContactFilter::new(prior).map_err(|e| format!("the prior cannot start a contact: {e}"))?;
-    for (k, z) in samples.iter().enumerate() {
-        filter.update(z, &r, s, g).map_err(|e| format!("sample {}: {e}", k + 1))?;
+    let at = |k: usize| move |e: EkfError| Error::from(e).context(&format!("sample {}", k + 1));
+    match ContactFilter::new(prior) {
+        Ok(mut filter) => {
+            for (k, z) in samples.iter().enumerate() {
+                filter.update(z, &r, s, g).map_err(at(k))?;
+            }
+            Ok(filter.ekf())
+        }
+        Err(EkfError::ReducedSingular) => {
+            let mut ekf = *prior;
+            for (k, z) in samples.iter().enumerate() {
+                ekf.update_batch(z, &r, s, g).map_err(at(k))?;
+            }
+            Ok(ekf)
+        }
+        Err(e) => Err(Error::from(e).context("prior")),
     }
-    Ok(filter.ekf())
+}
+
+/// A covariance a caller hands in (`filterContact`'s prior): symmetric,
+/// with no negative variance, and positive semi-definite once scaled by
+/// its own standard deviations (a zero variance, a state known exactly, is
+/// allowed; the literal form then runs).
+pub fn check_prior(P: &Covariance) -> Result<()> {
+    let sd = State::from_fn(|i, _| if P[(i, i)] > 0.0 { P[(i, i)].sqrt() } else { 1.0 });
+    if let Some(i) = (0..N).find(|&i| P[(i, i)] < 0.0) {
+        return Err(Error::range(Kind::Numerical, format!("P[{i}][{i}]"), "be a variance ≥ 0", P[(i, i)]));
+    }
+    for i in 0..N {
+        for j in i + 1..N {
+            if (P[(i, j)] - P[(j, i)]).abs() > 1e-9 * sd[i] * sd[j] {
+                return Err(Error::new(
+                    Kind::Numerical,
+                    "P",
+                    format!("must be symmetric: P[{i}][{j}] = {:e} but P[{j}][{i}] = {:e}", P[(i, j)], P[(j, i)]),
+                ));
+            }
+        }
+    }
+    let smallest = crate::eigen::smallest_scaled_eigenvalue(P, &sd);
+    if !(smallest >= -1e-9) {
+        return Err(Error::new(
+            Kind::Numerical,
+            "P",
+            format!("must be positive semi-definite: its smallest eigenvalue, scaled, is {smallest:.3e}"),
+        ));
+    }
+    Ok(())
 }
 
 /// The covariance a contact would leave without taking its data: `n`
@@ -265,10 +323,18 @@ pub const R_FLOOR: f64 = 1e-12;
 
 /// `R` from a contact's own samples (paper §4, "having gathered the force
 /// data, work out R"): the per-channel sample variance, floored at
-/// [`R_FLOOR`]. Needs at least two samples.
-pub fn variance_from_samples(samples: &[Wrench]) -> Option<Wrench> {
+/// [`R_FLOOR`]. Needs at least two samples, and readings whose variance is
+/// finite.
+pub fn variance_from_samples(samples: &[Wrench]) -> Result<Wrench> {
     if samples.len() < 2 {
-        return None;
+        return Err(Error::new(
+            Kind::Range,
+            "",
+            format!(
+                "{} sample(s): working out R from the data needs at least 2 (or give measurement_sigma)",
+                samples.len()
+            ),
+        ));
     }
     let n = samples.len() as f64;
     let mean = samples.iter().fold(Wrench::zeros(), |acc, z| acc + z) / n;
@@ -278,7 +344,14 @@ pub fn variance_from_samples(samples: &[Wrench]) -> Option<Wrench> {
         var += d.component_mul(&d);
     }
     var /= n - 1.0;
-    Some(var.map(|v| v.max(R_FLOOR)))
+    if let Some(c) = (0..M).find(|&c| !var[c].is_finite()) {
+        return Err(Error::new(
+            Kind::Numerical,
+            "",
+            format!("the variance of the {} readings is not finite: the values are too large", CHANNELS[c]),
+        ));
+    }
+    Ok(var.map(|v| v.max(R_FLOOR)))
 }
 
 #[cfg(test)]
@@ -336,7 +409,7 @@ mod tests {
         assert_eq!(filter, before);
         ekf.P[(0, 0)] = -10.0;
         let before = ekf;
-        assert!(matches!(ContactFilter::new(&ekf), Err(EkfError::NotPositiveDefinite { .. })));
+        assert_eq!(ContactFilter::new(&ekf), Err(EkfError::ReducedSingular));
         assert!(matches!(
             ekf.update_batch(&z, &Wrench::repeat(1e-4), 1.0, &g),
             Err(EkfError::NotPositiveDefinite { .. })
@@ -350,6 +423,8 @@ mod tests {
         let v = variance_from_samples(&samples).unwrap();
         assert_eq!(v[0], 2.0);
         assert_eq!(v[1], R_FLOOR);
-        assert!(variance_from_samples(&samples[..1]).is_none());
+        assert!(variance_from_samples(&samples[..1]).is_err());
+        let huge = [Wrench::repeat(1e308), Wrench::repeat(-1e308)];
+        assert!(variance_from_samples(&huge).unwrap_err().to_string().contains("not finite"));
     }
 }

@@ -15,12 +15,22 @@
 //! - [`strategy`]: the random strategy and scripted sequences;
 //! - [`simulate`], [`presets`]: the truth simulator and the paper's set-ups;
 //! - [`session`]: a run, contact by contact and sample by sample;
-//! - [`scenario`]: the headless API, `run_scenario`.
+//! - [`scenario`]: the headless API, `run_scenario`;
+//! - [`app`]: the app's controller, which decides everything the page shows;
+//! - [`catalogue`]: the names, units, moves, settings and limits the page lists;
+//! - [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
+//!   plotters on any backend (an HTML canvas in the app, SVG in the tests);
+//! - [`error`]: the one error type.
+//!
+//! `wasm` (WebAssembly only) is the thin layer that speaks to JavaScript.
 
+pub mod app;
+pub mod catalogue;
 pub mod consistency;
 pub mod csv;
 pub mod eigen;
 pub mod ekf;
+pub mod error;
 pub mod model;
 pub mod montecarlo;
 pub mod moves;
@@ -35,7 +45,6 @@ pub mod simulate;
 pub mod state;
 pub mod strategy;
 
-#[cfg(target_arch = "wasm32")]
 pub mod draw;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

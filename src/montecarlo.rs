@@ -7,10 +7,11 @@
 //! truths and the same noise streams, so the comparison is paired.
 
 use crate::consistency::Check;
+use crate::error::{Error, Kind, Result};
 use crate::plain::Plain;
 use crate::presets::{TruthRanges, TRUTH_STREAM};
 use crate::rng::Rng;
-use crate::scenario::{check_contact_state, ScenarioConfig};
+use crate::scenario::{check_contact_state, thousands, ScenarioConfig};
 use crate::session::{standard_deviations, Data, Session, Setup};
 use crate::simulate::NOISE_STREAM;
 use crate::state::{PerState, N};
@@ -21,6 +22,11 @@ use serde::{Deserialize, Serialize};
 /// Default and largest number of runs per strategy.
 pub const DEFAULT_RUNS: usize = 2_000;
 pub const MAX_RUNS: usize = 100_000;
+/// The most strategies one batch compares (each may appear once).
+pub const MAX_STRATEGIES: usize = 4;
+/// The work budget of a batch: runs × strategies × samples per contact ×
+/// the contact limit, in filtered samples (about a minute in WebAssembly).
+pub const MAX_BATCH_SAMPLES: usize = 1_000_000_000;
 
 /// `runMonteCarlo`'s config: every field of a scenario, plus these.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -44,17 +50,23 @@ struct Own {
     truth_ranges: Option<TruthRanges>,
 }
 
-impl<'de> Deserialize<'de> for MonteCarloConfig {
-    /// The three Monte Carlo keys are read apart from the rest, which is a
-    /// scenario; an error names its path either way.
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let Plain::Object(entries) = Plain::deserialize(d)? else {
-            return Err(de::Error::custom("expected an object"));
+impl MonteCarloConfig {
+    /// Read from a plain object: the three Monte Carlo keys apart from the
+    /// rest, which is a scenario; an error names its path either way.
+    pub fn from_plain(value: Plain) -> Result<Self> {
+        let Plain::Object(entries) = value else {
+            return Err(Error::new(Kind::Type, "", format!("expected an object, got {}", value.kind())));
         };
         let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
-        let scenario = Plain::Object(rest).read().map_err(de::Error::custom)?;
-        let own: Own = Plain::Object(own).read().map_err(de::Error::custom)?;
+        let scenario = Plain::Object(rest).read()?;
+        let own: Own = Plain::Object(own).read()?;
         Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
+    }
+}
+
+impl<'de> Deserialize<'de> for MonteCarloConfig {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        MonteCarloConfig::from_plain(Plain::deserialize(d)?).map_err(de::Error::custom)
     }
 }
 
@@ -125,29 +137,39 @@ fn run_seed(seed: u64, k: usize) -> u64 {
 }
 
 impl MonteCarlo {
-    pub fn new(config: &MonteCarloConfig) -> Result<Self, String> {
+    pub fn new(config: &MonteCarloConfig) -> Result<Self> {
         let s = &config.scenario;
         if s.truth.is_some() {
-            return Err("truth: a Monte Carlo batch draws each run's truth from truth_ranges".to_string());
+            return Err(Error::new(Kind::Type, "truth", "a Monte Carlo batch draws each run's truth from truth_ranges"));
         }
         if s.measurements.is_some() {
-            return Err("measurements: a Monte Carlo batch simulates its runs".to_string());
+            return Err(Error::new(Kind::Type, "measurements", "a Monte Carlo batch simulates its runs"));
         }
         let runs = config.runs.unwrap_or(DEFAULT_RUNS);
         if !(1..=MAX_RUNS).contains(&runs) {
-            return Err(format!("runs must lie in 1..={MAX_RUNS}, got {runs}"));
+            return Err(Error::range(Kind::Range, "runs", format!("lie in 1..={MAX_RUNS}"), runs));
         }
         let kinds = config.strategies.clone().unwrap_or(vec![StrategyKind::Random]);
-        if kinds.is_empty() {
-            return Err("strategies must name at least one strategy".to_string());
+        if kinds.is_empty() || kinds.len() > MAX_STRATEGIES {
+            return Err(Error::range(
+                Kind::Range,
+                "strategies",
+                format!("name from 1 to {MAX_STRATEGIES} strategies"),
+                kinds.len(),
+            ));
+        }
+        if let Some(k) = kinds.iter().enumerate().find_map(|(i, k)| kinds[..i].contains(k).then_some(k)) {
+            return Err(Error::new(Kind::Type, "strategies", format!("\"{}\" appears twice", k.name())));
         }
         let ranges = config.truth_ranges.unwrap_or_default();
         let (low, high) = (ranges.0.to_array().map(|r| r[0]), ranges.0.to_array().map(|r| r[1]));
         for (i, [a, b]) in ranges.0.to_array().into_iter().enumerate() {
-            if a > b {
-                return Err(format!(
-                    "truth_ranges.{}: expected [low, high] with low ≤ high, got [{a}, {b}]",
-                    crate::state::KEYS[i]
+            if !(a <= b) {
+                return Err(Error::range(
+                    Kind::Range,
+                    format!("truth_ranges.{}", crate::state::KEYS[i]),
+                    "be [low, high] with low ≤ high",
+                    format!("[{a}, {b}]"),
                 ));
             }
         }
@@ -158,12 +180,35 @@ impl MonteCarlo {
             .map(|&kind| {
                 let mut setup = ScenarioConfig { strategy: Some(kind), truth: Some(Default::default()), ..s.clone() }
                     .resolve()
-                    .map_err(|e| format!("strategies: {}: {e}", kind.name()))?;
+                    .map_err(|e| e.context(&format!("strategies: {}", kind.name())))?;
                 setup.record_trace = false;
                 Ok(setup)
             })
-            .collect::<Result<Vec<Setup>, String>>()?;
+            .collect::<Result<Vec<Setup>>>()?;
         let max_contacts = setups[0].max_contacts;
+        let samples = match &setups[0].data {
+            Data::Simulated { sim, .. } => sim.samples_per_contact,
+            Data::Recorded { .. } => 0,
+        };
+        let work = runs.saturating_mul(kinds.len()).saturating_mul(samples).saturating_mul(max_contacts);
+        if work > MAX_BATCH_SAMPLES {
+            return Err(Error::range(
+                Kind::Budget,
+                "runs",
+                format!(
+                    "keep runs × strategies × samples per contact × max_contacts at most {} (the work of one batch)",
+                    thousands(MAX_BATCH_SAMPLES)
+                ),
+                format!(
+                    "{} × {} × {} × {} = {}",
+                    thousands(runs),
+                    kinds.len(),
+                    thousands(samples),
+                    max_contacts,
+                    thousands(work)
+                ),
+            ));
+        }
         Ok(MonteCarlo {
             tallies: vec![Tally { histogram: vec![0; max_contacts + 1], ..Default::default() }; kinds.len()],
             setups,
@@ -213,7 +258,7 @@ impl MonteCarlo {
         match outcome {
             Err(e) => {
                 tally.errors += 1;
-                tally.first_error.get_or_insert(e);
+                tally.first_error.get_or_insert_with(|| format!("run {}: {e}", k + 1));
             }
             Ok(session) => {
                 if let Some(at) = session.contacts().iter().find(|c| c.classification.identified()) {
@@ -236,8 +281,17 @@ impl MonteCarlo {
         tally.done += 1;
     }
 
-    /// The statistics of the runs done so far.
-    pub fn result(&self) -> MonteCarloResult {
+    /// The statistics of the runs done so far; an error when runs were done
+    /// and every one of them failed, which no statistic can describe.
+    pub fn result(&self) -> Result<MonteCarloResult> {
+        if self.next > 0 && self.tallies.iter().all(|t| t.errors == t.done) {
+            let first = self.tallies.iter().find_map(|t| t.first_error.clone()).unwrap_or_default();
+            return Err(Error::new(
+                Kind::Numerical,
+                "",
+                format!("every run of the batch failed; the first: {first}"),
+            ));
+        }
         let strategies = self
             .kinds
             .iter()
@@ -270,15 +324,15 @@ impl MonteCarlo {
                 }
             })
             .collect();
-        MonteCarloResult { runs: self.runs, max_contacts: self.max_contacts, truth_ranges: self.ranges, strategies }
+        Ok(MonteCarloResult { runs: self.runs, max_contacts: self.max_contacts, truth_ranges: self.ranges, strategies })
     }
 }
 
 /// Run a whole batch.
-pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult, String> {
+pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {
     let mut mc = MonteCarlo::new(config)?;
     mc.step(usize::MAX);
-    Ok(mc.result())
+    mc.result()
 }
 
 impl MonteCarloResult {
@@ -302,12 +356,12 @@ impl MonteCarloResult {
         for s in &self.strategies {
             let e = s.error_sigma.to_array();
             out.push_str(&format!(
-                "{},{},{},{:.6},{:.4},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
+                "{},{},{},{:.6},{},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
                 s.strategy.name(),
                 s.runs,
                 s.identified,
                 s.not_identified,
-                s.mean_contacts.unwrap_or(f64::NAN),
+                s.mean_contacts.map_or(String::new(), |m| format!("{m:.4}")),
                 s.median_contacts,
                 s.max_contacts_needed,
                 s.nees.value,

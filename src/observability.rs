@@ -11,13 +11,23 @@
 #![allow(non_snake_case)]
 
 use crate::moves::Move;
-use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N};
+use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, Y, Z};
 
 /// `|ρ|` at or above which two undetermined states are called dependent.
 pub const DEPENDENCY_RHO: f64 = 0.5;
 /// The band the random strategy keeps the estimated contact angle in when it
 /// picks the sign of a tilt, in degrees.
 pub const ALPHA_BAND_DEG: (f64, f64) = (5.0, 85.0);
+
+/// Where one state stands after a P.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Standing {
+    Determined,
+    /// Undetermined and linked to another undetermined state.
+    Dependent,
+    Undetermined,
+}
 
 /// Two undetermined states whose errors are correlated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,7 +48,8 @@ impl Classification {
     /// Classify `P` against tolerances given as standard deviations in SI units.
     pub fn of(P: &Covariance, tolerance: &State) -> Self {
         let sd = State::from_fn(|i, _| P[(i, i)].max(0.0).sqrt());
-        let determined: [bool; N] = std::array::from_fn(|i| sd[i] <= tolerance[i]);
+        // A variance that rounding took to zero or below is no information.
+        let determined: [bool; N] = std::array::from_fn(|i| P[(i, i)] > 0.0 && sd[i] <= tolerance[i]);
         let mut dependencies = Vec::new();
         for a in 0..N {
             for b in a + 1..N {
@@ -57,6 +68,66 @@ impl Classification {
     /// Every state determined.
     pub fn identified(&self) -> bool {
         self.determined.iter().all(|&d| d)
+    }
+
+    /// The dependency between `a` and `b`, if they form one.
+    pub fn linked(&self, a: usize, b: usize) -> Option<&Dependency> {
+        self.dependencies.iter().find(|d| (d.a, d.b) == (a.min(b), a.max(b)))
+    }
+
+    /// What P says, in plain words: the determined states, then the
+    /// combinations the dependencies pin down ("only the sum α + β + γ", a
+    /// sum where ρ < 0 and a difference where ρ > 0, "one combination of y
+    /// and z"); "nothing yet" when there is neither.
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        let known: Vec<&str> = (0..N).filter(|&i| self.determined[i]).map(|i| SYMBOLS[i]).collect();
+        if !known.is_empty() {
+            parts.push(known.join(", "));
+        }
+        let angles: Vec<usize> = [ALPHA, BETA, GAMMA].into_iter().filter(|&i| !self.determined[i]).collect();
+        match angles.as_slice() {
+            &[a, b, c] if self.linked(a, b).is_some() && self.linked(a, c).is_some() && self.linked(b, c).is_some() => {
+                parts.push("only the sum α + β + γ".to_string())
+            }
+            &[a, b] => {
+                if let Some(d) = self.linked(a, b) {
+                    let sign = if d.rho < 0.0 { '+' } else { '−' };
+                    parts.push(format!("only {} {sign} {}", SYMBOLS[a], SYMBOLS[b]));
+                }
+            }
+            _ => {}
+        }
+        if !self.determined[Y] && !self.determined[Z] && self.linked(Y, Z).is_some() {
+            parts.push("one combination of y and z (the moment arm)".to_string());
+        }
+        if parts.is_empty() {
+            "nothing yet".to_string()
+        } else {
+            parts.join("; ")
+        }
+    }
+
+    /// Each state's standing, as the states panel shows it: "determined",
+    /// "linked to β, γ", or "open".
+    pub fn standing(&self, i: usize) -> (Standing, String) {
+        if self.determined[i] {
+            return (Standing::Determined, "determined".to_string());
+        }
+        let others: Vec<&str> = self
+            .dependencies
+            .iter()
+            .filter_map(|d| match (d.a == i, d.b == i) {
+                (true, _) => Some(SYMBOLS[d.b]),
+                (_, true) => Some(SYMBOLS[d.a]),
+                _ => None,
+            })
+            .collect();
+        if others.is_empty() {
+            (Standing::Undetermined, "open".to_string())
+        } else {
+            (Standing::Dependent, format!("linked to {}", others.join(", ")))
+        }
     }
 
     /// The moves that excite an undetermined state, in state order: Tilt for
@@ -98,7 +169,7 @@ pub fn tilt_sign(alpha_estimate_deg: f64, magnitude_deg: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::{F, Y, Z};
+    use crate::state::F;
 
     #[test]
     fn reads_determined_states_and_dependencies() {
@@ -130,9 +201,12 @@ mod tests {
         // 59° could tilt +26° within the band, but −26° lands nearer its middle.
         assert_eq!(tilt_sign(59.0, 26.0), Some(-26.0));
         assert_eq!(tilt_sign(45.0, 26.0), Some(26.0));
-        // An estimate of 59° could tilt +26° within the band, but −26° lands nearer its middle.
-        assert_eq!(tilt_sign(59.0, 26.0), Some(-26.0));
-        assert_eq!(tilt_sign(45.0, 26.0), Some(26.0));
+        // Nearer the low end, the positive tilt; at either end of the band, the only sign left.
+        assert_eq!(tilt_sign(30.0, 26.0), Some(26.0));
+        assert_eq!(tilt_sign(84.0, 26.0), Some(-26.0));
+        assert_eq!(tilt_sign(6.0, 26.0), Some(26.0));
+        // A negative magnitude means the same tilt.
+        assert_eq!(tilt_sign(38.0, -26.0), Some(26.0));
     }
 
     #[test]
@@ -141,5 +215,38 @@ mod tests {
         assert_eq!(c.candidates(70.0, 26.0), vec![Move::Tilt { delta_deg: -26.0 }]);
         let done = Classification { determined: [true; N], dependencies: vec![] };
         assert!(done.candidates(40.0, 26.0).is_empty());
+    }
+
+    #[test]
+    fn a_variance_rounded_to_zero_or_below_is_not_information() {
+        let tol = State::repeat(1.0);
+        let mut P = Covariance::identity() * 1e-4;
+        P[(ALPHA, ALPHA)] = -1.4e-17;
+        P[(BETA, BETA)] = 0.0;
+        let c = Classification::of(&P, &tol);
+        assert_eq!(c.determined, [true, false, false, true, true, true]);
+        assert!(!c.identified());
+    }
+
+    #[test]
+    fn describes_what_p_says_in_words() {
+        let dep = |a, b, rho| Dependency { a, b, rho };
+        let first = Classification {
+            determined: [true, false, false, false, false, false],
+            dependencies: vec![dep(ALPHA, BETA, -0.5), dep(ALPHA, GAMMA, -0.5), dep(BETA, GAMMA, -0.5), dep(Y, Z, 0.9)],
+        };
+        assert_eq!(first.describe(), "F; only the sum α + β + γ; one combination of y and z (the moment arm)");
+        assert_eq!(first.standing(BETA), (Standing::Dependent, "linked to α, γ".to_string()));
+        assert_eq!(first.standing(F), (Standing::Determined, "determined".to_string()));
+        let turned = Classification {
+            determined: [true, false, true, false, true, true],
+            dependencies: vec![dep(ALPHA, GAMMA, -0.7)],
+        };
+        assert_eq!(turned.describe(), "F, β, y, z; only α + γ");
+        let differing = Classification { dependencies: vec![dep(ALPHA, GAMMA, 0.7)], ..turned.clone() };
+        assert_eq!(differing.describe(), "F, β, y, z; only α − γ");
+        let unlinked = Classification { determined: [false; N], dependencies: vec![] };
+        assert_eq!(unlinked.describe(), "nothing yet");
+        assert_eq!(unlinked.standing(Z), (Standing::Undetermined, "open".to_string()));
     }
 }

@@ -10,6 +10,7 @@
 
 use serde::de::value::StringDeserializer;
 use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
+use crate::error::{Error, Kind};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -19,6 +20,9 @@ pub enum Plain {
     Number(f64),
     Text(String),
     List(Vec<Plain>),
+    /// An array of numbers only (a typed array, or a plain array whose
+    /// items are all numbers), read in bulk.
+    Numbers(Vec<f64>),
     Object(Vec<(String, Plain)>),
 }
 
@@ -73,58 +77,6 @@ impl<'de> Deserialize<'de> for Plain {
     }
 }
 
-/// One step of the path to a value: a key of an object or an index of an array.
-#[derive(Clone, Debug, PartialEq)]
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-/// An error, with the path of the value it arose at.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Error {
-    path: Vec<Step>,
-    message: String,
-}
-
-impl Error {
-    fn at(mut self, step: Step) -> Self {
-        self.path.insert(0, step);
-        self
-    }
-
-    /// The same error, for a value that sits under `key`.
-    pub fn within(self, key: &str) -> Self {
-        self.at(Step::Key(key.to_string()))
-    }
-}
-
-impl fmt::Display for Error {
-    /// `truth.alpha_deg: …`, `measurements[0][3]: …`, or the bare message.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, step) in self.path.iter().enumerate() {
-            match step {
-                Step::Key(k) if i == 0 => write!(f, "{k}")?,
-                Step::Key(k) => write!(f, ".{k}")?,
-                Step::Index(n) => write!(f, "[{n}]")?,
-            }
-        }
-        if self.path.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, ": {}", self.message)
-        }
-    }
-}
-
-impl std::error::Error for Error {}
-
-impl de::Error for Error {
-    fn custom<T: fmt::Display>(msg: T) -> Self {
-        Error { path: Vec::new(), message: msg.to_string() }
-    }
-}
-
 /// An array's items, each error marked with its index.
 struct Items {
     items: std::vec::IntoIter<Plain>,
@@ -137,7 +89,7 @@ impl<'de> SeqAccess<'de> for Items {
         let Some(item) = self.items.next() else { return Ok(None) };
         let index = self.next;
         self.next += 1;
-        seed.deserialize(item).map(Some).map_err(|e| e.at(Step::Index(index)))
+        seed.deserialize(item).map(Some).map_err(|e| e.at_index(index))
     }
     fn size_hint(&self) -> Option<usize> {
         Some(self.items.len())
@@ -156,13 +108,54 @@ impl<'de> MapAccess<'de> for Entries {
         let Some((key, value)) = self.entries.next() else { return Ok(None) };
         let read = seed
             .deserialize(StringDeserializer::<Error>::new(key.clone()))
-            .map_err(|e| e.at(Step::Key(key.clone())))?;
+            .map_err(|e| e.within(&key))?;
         self.value = Some((key, value));
         Ok(Some(read))
     }
     fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, Error> {
-        let (key, value) = self.value.take().ok_or_else(|| de::Error::custom("a value without its key"))?;
-        seed.deserialize(value).map_err(|e| e.at(Step::Key(key)))
+        let (key, value) = self.value.take().ok_or_else(|| <Error as de::Error>::custom("a value without its key"))?;
+        seed.deserialize(value).map_err(|e| e.within(&key))
+    }
+}
+
+/// The numbers of a packed array, each error marked with its index.
+struct NumberItems {
+    values: std::vec::IntoIter<f64>,
+    next: usize,
+}
+
+impl<'de> SeqAccess<'de> for NumberItems {
+    type Error = Error;
+    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
+        let Some(v) = self.values.next() else { return Ok(None) };
+        let index = self.next;
+        self.next += 1;
+        seed.deserialize(Plain::Number(v)).map(Some).map_err(|e| e.at_index(index))
+    }
+    fn size_hint(&self) -> Option<usize> {
+        Some(self.values.len())
+    }
+}
+
+/// An array with more items than its reader took: `[0.2, …, 'junk']`.
+fn refuse_leftovers(total: usize, left: usize) -> Result<(), Error> {
+    if left == 0 {
+        return Ok(());
+    }
+    let took = total - left;
+    Err(Error::new(Kind::Type, "", format!("expected {took} item{}, got {total}", if took == 1 { "" } else { "s" })))
+}
+
+fn visit_number<'de, V: Visitor<'de>>(v: f64, visitor: V) -> Result<V::Value, Error> {
+    if v.fract() == 0.0 && v.abs() <= SAFE_INTEGER {
+        // Exact: |v| ≤ 2⁵³ − 1 and whole.
+        if v >= 0.0 {
+            visitor.visit_u64(v as u64)
+        } else {
+            visitor.visit_i64(v as i64)
+        }
+    } else {
+        visitor.visit_f64(v)
     }
 }
 
@@ -176,17 +169,36 @@ impl<'de> Deserializer<'de> for Plain {
         match self {
             Plain::Null => visitor.visit_unit(),
             Plain::Bool(v) => visitor.visit_bool(v),
-            Plain::Number(v) if v.fract() == 0.0 && v.abs() <= SAFE_INTEGER => {
-                if v >= 0.0 {
-                    visitor.visit_u64(v as u64)
-                } else {
-                    visitor.visit_i64(v as i64)
-                }
-            }
-            Plain::Number(v) => visitor.visit_f64(v),
+            Plain::Number(v) => visit_number(v, visitor),
             Plain::Text(v) => visitor.visit_string(v),
-            Plain::List(items) => visitor.visit_seq(Items { items: items.into_iter(), next: 0 }),
+            Plain::List(items) => {
+                let total = items.len();
+                let mut seq = Items { items: items.into_iter(), next: 0 };
+                let value = visitor.visit_seq(&mut seq)?;
+                refuse_leftovers(total, seq.items.len())?;
+                Ok(value)
+            }
+            Plain::Numbers(values) => {
+                let total = values.len();
+                let mut seq = NumberItems { values: values.into_iter(), next: 0 };
+                let value = visitor.visit_seq(&mut seq)?;
+                refuse_leftovers(total, seq.values.len())?;
+                Ok(value)
+            }
             Plain::Object(entries) => visitor.visit_map(Entries { entries: entries.into_iter(), value: None }),
+        }
+    }
+
+    /// A struct is read from an object only, never from an array by position.
+    fn deserialize_struct<V: Visitor<'de>>(
+        self,
+        _name: &'static str,
+        _fields: &'static [&'static str],
+        visitor: V,
+    ) -> Result<V::Value, Error> {
+        match self {
+            Plain::Object(_) => self.deserialize_any(visitor),
+            other => Err(de::Error::invalid_type(other.unexpected(), &"an object")),
         }
     }
 
@@ -212,7 +224,7 @@ impl<'de> Deserializer<'de> for Plain {
     serde::forward_to_deserialize_any! {
         bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
         bytes byte_buf unit unit_struct newtype_struct seq tuple
-        tuple_struct map struct identifier ignored_any
+        tuple_struct map identifier ignored_any
     }
 }
 
@@ -230,7 +242,7 @@ impl Plain {
             Plain::Bool(_) => "a boolean",
             Plain::Number(_) => "a number",
             Plain::Text(_) => "a string",
-            Plain::List(_) => "an array",
+            Plain::List(_) | Plain::Numbers(_) => "an array",
             Plain::Object(_) => "an object",
         }
     }
@@ -241,7 +253,7 @@ impl Plain {
             Plain::Bool(v) => de::Unexpected::Bool(*v),
             Plain::Number(v) => de::Unexpected::Float(*v),
             Plain::Text(v) => de::Unexpected::Str(v),
-            Plain::List(_) => de::Unexpected::Seq,
+            Plain::List(_) | Plain::Numbers(_) => de::Unexpected::Seq,
             Plain::Object(_) => de::Unexpected::Map,
         }
     }
@@ -251,5 +263,136 @@ impl<'de> IntoDeserializer<'de, Error> for Plain {
     type Deserializer = Plain;
     fn into_deserializer(self) -> Plain {
         self
+    }
+}
+
+/// How deep a value read from JavaScript may nest; a scenario needs four.
+pub const MAX_DEPTH: usize = 32;
+
+/// The codes of a value's tape: the flat form in which the WebAssembly
+/// layer hands over a JavaScript value (see `wasm::read`), one number per
+/// code, then its payload.
+pub mod tape {
+    pub const NULL: f64 = 0.0;
+    pub const FALSE: f64 = 1.0;
+    pub const TRUE: f64 = 2.0;
+    /// Then the number.
+    pub const NUMBER: f64 = 3.0;
+    /// The next string of the string list.
+    pub const TEXT: f64 = 4.0;
+    /// Then the count, then that many values.
+    pub const LIST: f64 = 5.0;
+    /// Then the count, then that many (key from the string list, value).
+    pub const OBJECT: f64 = 6.0;
+    /// Then the count, then that many numbers.
+    pub const NUMBERS: f64 = 7.0;
+}
+
+impl Plain {
+    /// The value a tape describes: `codes` as [`tape`] lays them out, and
+    /// `strings` the keys and strings in the order the tape uses them.
+    pub fn from_tape<'a>(codes: &[f64], strings: impl IntoIterator<Item = &'a str>) -> Result<Plain, Error> {
+        struct Reader<'c, S> {
+            codes: &'c [f64],
+            at: usize,
+            strings: S,
+        }
+        let broken = || Error::new(Kind::Type, "", "the value could not be read (a malformed tape)");
+        impl<'a, S: Iterator<Item = &'a str>> Reader<'_, S> {
+            fn next(&mut self) -> Option<f64> {
+                let v = self.codes.get(self.at).copied();
+                self.at += 1;
+                v
+            }
+            fn count(&mut self) -> Option<usize> {
+                let n = self.next()?;
+                // A count is whole and no larger than what is left of the tape.
+                (n >= 0.0 && n.fract() == 0.0 && n <= (self.codes.len() - self.at.min(self.codes.len())) as f64)
+                    .then_some(n as usize)
+            }
+            fn text(&mut self) -> Option<String> {
+                self.strings.next().map(str::to_string)
+            }
+            fn value(&mut self, depth: usize) -> Option<Plain> {
+                if depth > MAX_DEPTH {
+                    return None;
+                }
+                let code = self.next()?;
+                Some(match code {
+                    tape::NULL => Plain::Null,
+                    tape::FALSE => Plain::Bool(false),
+                    tape::TRUE => Plain::Bool(true),
+                    tape::NUMBER => Plain::Number(self.next()?),
+                    tape::TEXT => Plain::Text(self.text()?),
+                    tape::LIST => {
+                        let n = self.count()?;
+                        let mut items = Vec::with_capacity(n);
+                        for _ in 0..n {
+                            items.push(self.value(depth + 1)?);
+                        }
+                        Plain::List(items)
+                    }
+                    tape::OBJECT => {
+                        let n = self.count()?;
+                        let mut entries = Vec::with_capacity(n);
+                        for _ in 0..n {
+                            let key = self.text()?;
+                            entries.push((key, self.value(depth + 1)?));
+                        }
+                        Plain::Object(entries)
+                    }
+                    tape::NUMBERS => {
+                        let n = self.count()?;
+                        let values = self.codes[self.at..self.at + n].to_vec();
+                        self.at += n;
+                        Plain::Numbers(values)
+                    }
+                    _ => return None,
+                })
+            }
+        }
+        let mut reader = Reader { codes, at: 0, strings: strings.into_iter() };
+        let value = reader.value(0).ok_or_else(broken)?;
+        if reader.at != codes.len() {
+            return Err(broken());
+        }
+        Ok(value)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::ScenarioConfig;
+
+    #[test]
+    fn a_tape_reads_back_as_the_value() {
+        use tape::*;
+        let codes = [OBJECT, 2.0, NUMBER, 7.0, OBJECT, 1.0, NUMBERS, 3.0, 1.0, 2.5, f64::NAN];
+        let v = Plain::from_tape(&codes, ["seed", "x", "a"]).unwrap();
+        let Plain::Object(entries) = v else { panic!("not an object") };
+        assert_eq!(entries[0], ("seed".to_string(), Plain::Number(7.0)));
+        let Plain::Object(inner) = &entries[1].1 else { panic!("not an object") };
+        let Plain::Numbers(n) = &inner[0].1 else { panic!("not numbers") };
+        assert_eq!(&n[..2], &[1.0, 2.5]);
+        assert!(n[2].is_nan());
+        // Counts past the end, unknown codes and leftovers are refused.
+        assert!(Plain::from_tape(&[LIST, 5.0, NULL], []).is_err());
+        assert!(Plain::from_tape(&[9.0], []).is_err());
+        assert!(Plain::from_tape(&[NULL, NULL], []).is_err());
+        let deep: Vec<f64> = (0..=MAX_DEPTH).flat_map(|_| [LIST, 1.0]).chain([NULL]).collect();
+        assert!(Plain::from_tape(&deep, []).is_err());
+    }
+
+    #[test]
+    fn junk_after_the_items_and_states_by_position_are_refused() {
+        let read = |json: &str| -> Result<ScenarioConfig, Error> { serde_json::from_str::<Plain>(json).unwrap().read() };
+        let e = read(r#"{"noise_sigma": [0.2, 0.2, 0.2, 0.01, 0.01, 0.01, "junk", {}]}"#).unwrap_err();
+        assert_eq!(e.path, "noise_sigma");
+        assert!(e.to_string().contains("expected 6 items, got 8"), "{e}");
+        let e = read(r#"{"truth": [5, 38, 7, 3, 0.0093, 0.0074]}"#).unwrap_err();
+        assert!(e.to_string().contains("truth: invalid type: sequence, expected an object"), "{e}");
+        let packed = Plain::Object(vec![("noise_sigma".into(), Plain::Numbers(vec![0.2; 7]))]);
+        assert!(packed.read::<ScenarioConfig>().is_err());
     }
 }

@@ -43,6 +43,41 @@ pub fn paper_text(P: &Covariance) -> String {
     out
 }
 
+/// A number as people read it: the minus sign, not a hyphen.
+pub fn minus(text: impl Into<String>) -> String {
+    text.into().replace('-', "\u{2212}")
+}
+
+/// `10` raised to `k`, written with superscripts: "10⁻⁴".
+pub fn power_of_ten(k: i32) -> String {
+    let digits: String = k
+        .unsigned_abs()
+        .to_string()
+        .chars()
+        .map(|c| "⁰¹²³⁴⁵⁶⁷⁸⁹".chars().nth(c as usize - '0' as usize).unwrap_or(c))
+        .collect();
+    format!("10{}{digits}", if k < 0 { "⁻" } else { "" })
+}
+
+/// A state's value in the unit it is shown in: N to 3 decimals, degrees to
+/// 2, millimetres to 2.
+pub fn shown(i: usize, si: f64) -> String {
+    let v = si * crate::state::TO_DISPLAY[i];
+    minus(if i == crate::state::F { format!("{v:.3}") } else { format!("{v:.2}") })
+}
+
+/// A setting's value as its input shows it: up to ten significant digits,
+/// no trailing zeros (1000, not 1000.0000000000001).
+pub fn setting_value(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (9 - v.abs().log10().floor() as i32).clamp(0, 15) as usize;
+    let text = format!("{v:.digits$}");
+    let text = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
+    text.to_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,5 +94,17 @@ mod tests {
         let (k, rows) = paper_rows(&P);
         assert_eq!(k, -4);
         assert_eq!(rows[1][1], "0.1389");
+    }
+
+    #[test]
+    fn values_as_people_read_them() {
+        assert_eq!(setting_value(1000.0000000000001), "1000");
+        assert_eq!(setting_value(12.5), "12.5");
+        assert_eq!(setting_value(0.2), "0.2");
+        assert_eq!(setting_value(128.49999999999997), "128.5");
+        assert_eq!(setting_value(26.0), "26");
+        assert_eq!(minus("-26°"), "−26°");
+        assert_eq!(power_of_ten(-4), "10⁻⁴");
+        assert_eq!(shown(crate::state::Y, -0.0093), "−9.30");
     }
 }

@@ -7,6 +7,7 @@
 //! writes them; `covariance` is in SI units (N, rad, m).
 
 use crate::consistency::{Check, RunConsistency};
+use crate::error::{Error, Kind, Result};
 use crate::ekf::CovarianceUpdate;
 use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move};
@@ -26,6 +27,8 @@ pub const DEFAULT_SAMPLES: usize = 200;
 pub const DEFAULT_MAX_CONTACTS: usize = 10;
 /// Most samples one contact may have.
 pub const MAX_SAMPLES: usize = 1_000_000;
+/// Largest peg radius or sensor-to-contact distance, in metres.
+pub const MAX_LENGTH_M: f64 = 10.0;
 /// Largest tilt the random strategy may use, so that one sign always keeps α
 /// within its band.
 pub const MAX_RANDOM_TILT_DEG: f64 = 40.0;
@@ -77,7 +80,7 @@ pub struct ScenarioConfig {
     pub mismatch: Option<Mismatch>,
     /// Recorded data, one array of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub measurements: Option<Vec<Vec<WrenchRow>>>,
+    pub measurements: Option<Vec<RecordedContact>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub record_trace: Option<bool>,
 }
@@ -110,6 +113,89 @@ impl<'de> Deserialize<'de> for WrenchRow {
             }
         }
         d.deserialize_seq(RowVisitor)
+    }
+}
+
+/// One recorded contact: an array of `[Fx, Fy, Fz, Mx, My, Mz]` rows, or
+/// one flat array (a `Float64Array`, say) of six numbers per sample.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct RecordedContact(pub Vec<WrenchRow>);
+
+impl RecordedContact {
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    pub fn iter(&self) -> std::slice::Iter<'_, WrenchRow> {
+        self.0.iter()
+    }
+}
+
+impl<'de> Deserialize<'de> for RecordedContact {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        /// A row, or one number of a flat array.
+        enum Item {
+            Row(WrenchRow),
+            Number(f64),
+        }
+        impl<'de> Deserialize<'de> for Item {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct ItemVisitor;
+                impl<'de> Visitor<'de> for ItemVisitor {
+                    type Value = Item;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str("a row [Fx, Fy, Fz, Mx, My, Mz] or a number of a flat array")
+                    }
+                    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Item, E> {
+                        Ok(Item::Number(v))
+                    }
+                    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Item, E> {
+                        Ok(Item::Number(v as f64))
+                    }
+                    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Item, E> {
+                        Ok(Item::Number(v as f64))
+                    }
+                    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Item, A::Error> {
+                        WrenchRow::deserialize(de::value::SeqAccessDeserializer::new(seq)).map(Item::Row)
+                    }
+                }
+                d.deserialize_any(ItemVisitor)
+            }
+        }
+        struct ContactVisitor;
+        impl<'de> Visitor<'de> for ContactVisitor {
+            type Value = RecordedContact;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an array of [Fx, Fy, Fz, Mx, My, Mz] rows, or a flat array of 6 numbers per sample")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RecordedContact, A::Error> {
+                let mut rows = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(MAX_SAMPLES));
+                let mut flat: Vec<f64> = Vec::new();
+                while let Some(item) = seq.next_element::<Item>()? {
+                    match item {
+                        Item::Row(row) if flat.is_empty() => rows.push(row),
+                        Item::Number(v) if rows.is_empty() => flat.push(v),
+                        _ => return Err(de::Error::custom("mixes rows and bare numbers; give one or the other")),
+                    }
+                }
+                if !flat.is_empty() {
+                    if !flat.len().is_multiple_of(M) {
+                        return Err(de::Error::custom(format!(
+                            "a flat array holds 6 numbers per sample [Fx, Fy, Fz, Mx, My, Mz], got {} numbers",
+                            flat.len()
+                        )));
+                    }
+                    rows = flat.chunks_exact(M).map(|c| WrenchRow(std::array::from_fn(|i| c[i]))).collect();
+                }
+                Ok(RecordedContact(rows))
+            }
+        }
+        d.deserialize_seq(ContactVisitor)
     }
 }
 
@@ -173,7 +259,7 @@ pub struct TraceResult {
 }
 
 /// Run a scenario to the end.
-pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult, String> {
+pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult> {
     let setup = config.resolve()?;
     let mut session = Session::new(setup)?;
     session.run()?;
@@ -240,48 +326,78 @@ impl ContactResult {
 
 // ---------------------------------------------------------------- validation
 
-fn finite(field: &str, v: f64) -> Result<f64, String> {
+/// Largest σ (noise, R) and largest magnitude of a sensor bias or a recorded
+/// reading, in N or N·m: well past any force/torque sensor, small enough
+/// that every square and sum the filter forms stays finite.
+pub const MAX_WRENCH: f64 = 1e6;
+/// The work budget of one run: samples per contact × the contact limit (or,
+/// for recorded data, all its samples).
+pub const MAX_RUN_SAMPLES: usize = 2_000_000;
+/// The memory budget of one run that keeps its per-sample traces (the page
+/// always does): samples per contact × the contact limit.
+pub const MAX_TRACE_SAMPLES: usize = 200_000;
+/// The most contacts a run may make.
+pub const MAX_CONTACTS: usize = 1000;
+
+fn finite(field: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("{field} must be a finite number, got {v}"))
+        Err(Error::range(Kind::Range, field, "be a finite number", v))
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<f64, String> {
+fn positive(field: &str, v: f64) -> Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(format!("{field} must be a finite number > 0, got {v}"))
+        Err(Error::range(Kind::Range, field, "be a finite number > 0", v))
     }
 }
 
-fn within(field: &str, v: f64, low: f64, high: f64, unit: &str) -> Result<f64, String> {
+/// A finite number of magnitude at most [`MAX_WRENCH`].
+fn wrench_value(field: &str, v: f64) -> Result<f64> {
+    finite(field, v)?;
+    if v.abs() <= MAX_WRENCH {
+        Ok(v)
+    } else {
+        Err(Error::range(Kind::Range, field, format!("lie within ±{MAX_WRENCH:e}"), v))
+    }
+}
+
+fn within(field: &str, v: f64, low: f64, high: f64, unit: &str) -> Result<f64> {
     if v.is_finite() && v > low && v < high {
         Ok(v)
     } else {
-        Err(format!("{field} must lie in ({low}{unit}, {high}{unit}), got {v}"))
+        Err(Error::range(Kind::Range, field, format!("lie in ({low}{unit}, {high}{unit})"), v))
     }
 }
 
-fn sigmas(field: &str, values: &[f64; M]) -> Result<Wrench, String> {
+fn sigmas(field: &str, values: &[f64; M]) -> Result<Wrench> {
     for (c, &v) in values.iter().enumerate() {
-        positive(&format!("{field}[{c}] ({})", CHANNELS[c]), v)?;
+        let field = format!("{field}[{c}] ({})", CHANNELS[c]);
+        wrench_value(&field, positive(&field, v)?)?;
     }
     Ok(Wrench::from(*values))
 }
 
-fn all_positive(field: &str, s: &PerState<f64>) -> Result<State, String> {
+fn all_positive(field: &str, s: &PerState<f64>) -> Result<State> {
     for (i, v) in s.to_array().into_iter().enumerate() {
         positive(&format!("{field}.{}", KEYS[i]), v)?;
     }
-    Ok(s.to_si())
+    // Squared in user units times the SI factor: a σ of 1e200 would square to infinity.
+    let si = s.to_si();
+    if let Some(i) = (0..N).find(|&i| !(si[i] * si[i]).is_finite() || si[i] * si[i] == 0.0) {
+        return Err(Error::range(Kind::Range, format!("{field}.{}", KEYS[i]), "square to a finite, non-zero variance", s.to_array()[i]));
+    }
+    Ok(si)
 }
 
 /// A plausible contact state: F > 0, α in (0°, 90°), β and γ in (−45°, 45°),
 /// offsets within ±0.1 m.
-pub fn check_contact_state(field: &str, s: &PerState<f64>) -> Result<State, String> {
+pub fn check_contact_state(field: &str, s: &PerState<f64>) -> Result<State> {
     positive(&format!("{field}.force"), s.force)?;
+    wrench_value(&format!("{field}.force"), s.force)?;
     within(&format!("{field}.alpha_deg"), s.alpha_deg, 0.0, 90.0, "°")?;
     within(&format!("{field}.beta_deg"), s.beta_deg, -45.0, 45.0, "°")?;
     within(&format!("{field}.gamma_deg"), s.gamma_deg, -45.0, 45.0, "°")?;
@@ -290,7 +406,7 @@ pub fn check_contact_state(field: &str, s: &PerState<f64>) -> Result<State, Stri
     Ok(s.to_si())
 }
 
-fn check_moves(moves: &[ContactChange]) -> Result<(), String> {
+fn check_moves(moves: &[ContactChange]) -> Result<()> {
     for (i, change) in moves.iter().enumerate() {
         for (j, m) in change.0.iter().enumerate() {
             if let Move::Tilt { delta_deg } = m {
@@ -300,8 +416,11 @@ fn check_moves(moves: &[ContactChange]) -> Result<(), String> {
                     format!("moves[{i}][{j}].tilt_deg")
                 };
                 if !(delta_deg.is_finite() && *delta_deg != 0.0 && delta_deg.abs() < 90.0) {
-                    return Err(format!(
-                        "{field} must be a non-zero number of degrees within (−90°, 90°), got {delta_deg}"
+                    return Err(Error::range(
+                        Kind::Range,
+                        field,
+                        "be a non-zero number of degrees within (−90°, 90°)",
+                        delta_deg,
                     ));
                 }
             }
@@ -310,9 +429,36 @@ fn check_moves(moves: &[ContactChange]) -> Result<(), String> {
     Ok(())
 }
 
+/// `a × b`, refused over `limit` with an error that names the product.
+fn within_budget(path: &str, what: &str, a: usize, b: usize, limit: usize, why: &str) -> Result<()> {
+    let product = a.saturating_mul(b);
+    if product <= limit {
+        return Ok(());
+    }
+    Err(Error::range(
+        Kind::Budget,
+        path,
+        format!("keep {what} at most {} ({why})", thousands(limit)),
+        format!("{} × {} = {}", thousands(a), thousands(b), thousands(product)),
+    ))
+}
+
+/// 1234567 as "1,234,567".
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 impl ScenarioConfig {
     /// Merge over the preset and check every value; the error names the field.
-    pub fn resolve(&self) -> Result<Setup, String> {
+    pub fn resolve(&self) -> Result<Setup> {
         let preset = self.preset.unwrap_or(Preset::PaperSeq1).values();
         let PresetValues { truth, initial, prior_sigma, noise_sigma, sample_period_s, moves: preset_moves, mismatch } =
             preset;
@@ -324,16 +470,20 @@ impl ScenarioConfig {
         let measurement_sigma = self.measurement_sigma.as_ref().map(|s| sigmas("measurement_sigma", s)).transpose()?;
         let sample_period_s = positive("sample_period_s", self.sample_period_s.unwrap_or(sample_period_s))?;
         let geometry = self.geometry.unwrap_or_default();
-        positive("geometry.r", geometry.r)?;
-        positive("geometry.l", geometry.l)?;
+        for (field, v) in [("geometry.r", geometry.r), ("geometry.l", geometry.l)] {
+            if !(v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M) {
+                return Err(Error::range(Kind::Range, field, format!("be a length in (0, {MAX_LENGTH_M}] m"), v));
+            }
+        }
         let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
         if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
-            return Err(format!("tilt_deg must lie in (0°, {MAX_RANDOM_TILT_DEG}°], got {tilt_deg}"));
+            return Err(Error::range(Kind::Range, "tilt_deg", format!("lie in (0°, {MAX_RANDOM_TILT_DEG}°]"), tilt_deg));
         }
         let max_contacts = self.max_contacts.unwrap_or(DEFAULT_MAX_CONTACTS);
-        if !(1..=1000).contains(&max_contacts) {
-            return Err(format!("max_contacts must lie in 1..=1000, got {max_contacts}"));
+        if !(1..=MAX_CONTACTS).contains(&max_contacts) {
+            return Err(Error::range(Kind::Range, "max_contacts", format!("lie in 1..={MAX_CONTACTS}"), max_contacts));
         }
+        let record_trace = self.record_trace.unwrap_or(false);
         let seed = self.seed.unwrap_or(0);
 
         // Which moves, and who picks them.
@@ -352,16 +502,24 @@ impl ScenarioConfig {
         };
         check_moves(&moves)?;
         if recorded && kind != StrategyKind::Scripted {
-            return Err(format!(
-                "strategy: recorded measurements follow the moves that were made; use \"scripted\" with moves, not \"{}\"",
-                kind.name()
+            return Err(Error::new(
+                Kind::Type,
+                "strategy",
+                format!(
+                    "recorded measurements follow the moves that were made; use \"scripted\" with moves, not \"{}\"",
+                    kind.name()
+                ),
             ));
         }
         if kind == StrategyKind::Scripted && moves.len() + 1 > max_contacts {
-            return Err(format!(
-                "moves: {} moves make {} contacts, more than max_contacts ({max_contacts})",
-                moves.len(),
-                moves.len() + 1
+            return Err(Error::new(
+                Kind::Range,
+                "moves",
+                format!(
+                    "{} moves make {} contacts, more than max_contacts ({max_contacts})",
+                    moves.len(),
+                    moves.len() + 1
+                ),
             ));
         }
         let strategy = Strategy::new(kind, seed, moves.clone());
@@ -375,38 +533,76 @@ impl ScenarioConfig {
                     ("mismatch", self.mismatch.is_some()),
                 ] {
                     if given {
-                        return Err(format!(
-                            "{field}: only simulated runs take it; recorded measurements bring their own data"
+                        return Err(Error::new(
+                            Kind::Type,
+                            field,
+                            "only simulated runs take it; recorded measurements bring their own data",
                         ));
                     }
                 }
                 if contacts.is_empty() {
-                    return Err("measurements must hold at least one contact".to_string());
+                    return Err(Error::range(Kind::Range, "measurements", "hold at least one contact", "none"));
+                }
+                if contacts.len() > max_contacts {
+                    return Err(Error::new(
+                        Kind::Range,
+                        "measurements",
+                        format!("{} contacts, more than max_contacts ({max_contacts})", contacts.len()),
+                    ));
                 }
                 if moves.len() + 1 != contacts.len() {
-                    return Err(format!(
-                        "moves: recorded data with {} contacts needs {} moves (moves[m] precedes contact m+2), got {}",
-                        contacts.len(),
-                        contacts.len() - 1,
-                        moves.len()
+                    return Err(Error::new(
+                        Kind::Range,
+                        "moves",
+                        format!(
+                            "recorded data with {} contacts needs {} moves (moves[m] precedes contact m+2), got {}",
+                            contacts.len(),
+                            contacts.len() - 1,
+                            moves.len()
+                        ),
+                    ));
+                }
+                let total: usize = contacts.iter().map(RecordedContact::len).sum();
+                if total > MAX_RUN_SAMPLES {
+                    return Err(Error::range(
+                        Kind::Budget,
+                        "measurements",
+                        format!("hold at most {} samples in all", thousands(MAX_RUN_SAMPLES)),
+                        thousands(total),
+                    ));
+                }
+                if record_trace && total > MAX_TRACE_SAMPLES {
+                    return Err(Error::range(
+                        Kind::Budget,
+                        "measurements",
+                        format!("hold at most {} samples in all when record_trace is on", thousands(MAX_TRACE_SAMPLES)),
+                        thousands(total),
                     ));
                 }
                 let mut out = Vec::with_capacity(contacts.len());
                 for (m, rows) in contacts.iter().enumerate() {
                     let needed = if measurement_sigma.is_some() { 1 } else { 2 };
                     if rows.len() < needed {
-                        return Err(format!(
-                            "measurements[{m}] has {} sample(s); a contact needs at least {needed}{}",
-                            rows.len(),
-                            if needed == 2 { " to work out R from its data (or give measurement_sigma)" } else { "" }
+                        return Err(Error::new(
+                            Kind::Range,
+                            format!("measurements[{m}]"),
+                            format!(
+                                "{} sample(s); a contact needs at least {needed}{}",
+                                rows.len(),
+                                if needed == 2 { " to work out R from its data (or give measurement_sigma)" } else { "" }
+                            ),
                         ));
                     }
                     if rows.len() > MAX_SAMPLES {
-                        return Err(format!("measurements[{m}] has {} samples, more than {MAX_SAMPLES}", rows.len()));
+                        return Err(Error::new(
+                            Kind::Range,
+                            format!("measurements[{m}]"),
+                            format!("{} samples, more than {MAX_SAMPLES}", rows.len()),
+                        ));
                     }
                     for (k, row) in rows.iter().enumerate() {
                         for (c, &v) in row.0.iter().enumerate() {
-                            finite(&format!("measurements[{m}][{k}][{c}] ({})", CHANNELS[c]), v)?;
+                            wrench_value(&format!("measurements[{m}][{k}][{c}] ({})", CHANNELS[c]), v)?;
                         }
                     }
                     out.push(rows.iter().map(|r| Wrench::from(r.0)).collect());
@@ -419,19 +615,34 @@ impl ScenarioConfig {
                 let samples_per_contact = self.samples_per_contact.unwrap_or(DEFAULT_SAMPLES);
                 let needed = if measurement_sigma.is_some() { 1 } else { 2 };
                 if !(needed..=MAX_SAMPLES).contains(&samples_per_contact) {
-                    return Err(format!(
-                        "samples_per_contact must lie in {needed}..={MAX_SAMPLES}{}, got {samples_per_contact}",
-                        if needed == 2 { " (R is worked out from each contact's samples)" } else { "" }
+                    return Err(Error::range(
+                        Kind::Range,
+                        "samples_per_contact",
+                        format!(
+                            "lie in {needed}..={MAX_SAMPLES}{}",
+                            if needed == 2 { " (R is worked out from each contact's samples)" } else { "" }
+                        ),
+                        samples_per_contact,
                     ));
                 }
+                let (limit, why) = if record_trace {
+                    (MAX_TRACE_SAMPLES, "the memory of a run that records its traces")
+                } else {
+                    (MAX_RUN_SAMPLES, "the work of one run")
+                };
+                let what = "samples per contact × max_contacts";
+                within_budget("samples_per_contact", what, samples_per_contact, max_contacts, limit, why)?;
                 let mismatch = self.mismatch.unwrap_or(if self.preset == Some(Preset::Experiment) {
                     mismatch
                 } else {
                     Mismatch::default()
                 });
-                finite("mismatch.compliance_deg_per_newton", mismatch.compliance_deg_per_newton)?;
+                let c = mismatch.compliance_deg_per_newton;
+                if !(c.is_finite() && c.abs() <= 90.0) {
+                    return Err(Error::range(Kind::Range, "mismatch.compliance_deg_per_newton", "be a finite number within ±90", c));
+                }
                 for (c, &v) in mismatch.sensor_bias.iter().enumerate() {
-                    finite(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;
+                    wrench_value(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;
                 }
                 let sim = Simulator {
                     geometry,
@@ -456,7 +667,7 @@ impl ScenarioConfig {
             tilt_deg,
             sample_period_s,
             data,
-            record_trace: self.record_trace.unwrap_or(false),
+            record_trace,
         })
     }
 }

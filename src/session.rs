@@ -7,6 +7,8 @@
 #![allow(non_snake_case)]
 
 use crate::consistency::{nees, Check, RunConsistency};
+use crate::eigen::smallest_scaled_eigenvalue;
+use crate::error::{Error, Kind, Result};
 use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use crate::model::Geometry;
 use crate::model::INFORMATIVE;
@@ -63,6 +65,34 @@ impl Trace {
         self.x.push(filter.x());
         self.sd.push(filter.sd());
     }
+}
+
+fn busy() -> Error {
+    Error::new(Kind::State, "", "finish filtering the current contact first")
+}
+
+/// Smallest eigenvalue of P scaled by the prior (`Pᵢⱼ / σ₀ᵢσ₀ⱼ`) that still
+/// counts as ≥ 0: rounding leaves a well-determined state's scaled variance
+/// near 1e-12, never below −1e-12.
+pub const PSD_TOLERANCE: f64 = 1e-12;
+
+/// P after a contact must be a covariance: every variance positive and the
+/// matrix scaled by the prior positive semi-definite. A P that is not says
+/// that rounding has eaten the information (data far from the model), so the
+/// run stops with an error rather than count it as knowledge.
+pub fn check_covariance(P: &Covariance, prior_sigma: &State) -> Result<()> {
+    let smallest = smallest_scaled_eigenvalue(P, prior_sigma);
+    if (0..N).all(|i| P[(i, i)] > 0.0) && smallest >= -PSD_TOLERANCE {
+        return Ok(());
+    }
+    Err(Error::new(
+        Kind::Numerical,
+        "",
+        format!(
+            "P is no longer a covariance (smallest eigenvalue of P scaled by the prior: {smallest:.3e}): \
+             the readings are too far from the model for the filter (check the units, a sensor bias, R)"
+        ),
+    ))
 }
 
 pub fn standard_deviations(P: &Covariance) -> State {
@@ -146,7 +176,7 @@ pub struct Session {
 
 impl Session {
     /// A session with its first contact made and ready to filter.
-    pub fn new(setup: Setup) -> Result<Self, String> {
+    pub fn new(setup: Setup) -> Result<Self> {
         let P = Covariance::from_diagonal(&setup.prior_sigma.component_mul(&setup.prior_sigma));
         let mut session = Session {
             geometry: setup.geometry,
@@ -200,7 +230,7 @@ impl Session {
 
     /// Whether the strategy would make another contact now.
     pub fn can_advance(&self) -> bool {
-        self.next_choice().is_some()
+        self.next_choice().is_ok_and(|c| c.is_some())
     }
 
     /// The tilt a hand-chosen "Tilt α" makes now: the configured magnitude,
@@ -243,31 +273,49 @@ impl Session {
 
     /// Filter up to `n` samples of the active contact; returns how many were
     /// filtered. The contact's report is made when its last sample is in.
-    pub fn step(&mut self, n: usize) -> Result<usize, String> {
+    /// On an error nothing is kept: the session is as it was before the call.
+    pub fn step(&mut self, n: usize) -> Result<usize> {
         let Some(active) = self.active.as_mut() else {
             return Ok(0);
         };
-        let end = active.samples.len().min(active.next.saturating_add(n));
-        let start = active.next;
-        for k in start..end {
-            active.nis_sum += active
-                .filter
-                .update(&active.samples[k], &active.r, self.turn_sign, &self.geometry)
-                .map_err(|e| format!("contact {}, sample {}: {e}", active.index, k + 1))?;
+        let (filter, next, nis_sum, traced) = (active.filter, active.next, active.nis_sum, active.trace.x.len());
+        let undo = |active: &mut Active| {
+            active.filter = filter;
+            active.next = next;
+            active.nis_sum = nis_sum;
+            active.trace.x.truncate(traced);
+            active.trace.sd.truncate(traced);
+        };
+        let end = active.samples.len().min(next.saturating_add(n));
+        for k in next..end {
+            match active.filter.update(&active.samples[k], &active.r, self.turn_sign, &self.geometry) {
+                Ok(nis) => active.nis_sum += nis,
+                Err(e) => {
+                    let e = Error::from(e).context(&format!("contact {}, sample {}", active.index, k + 1));
+                    undo(active);
+                    return Err(e);
+                }
+            }
             if self.record_trace {
                 active.trace.push(&active.filter);
             }
             active.next = k + 1;
         }
         if active.next == active.samples.len() {
+            let ekf = active.filter.ekf();
+            if let Err(e) = check_covariance(&ekf.P, &self.prior_sigma) {
+                let e = e.context(&format!("contact {}", active.index));
+                undo(active);
+                return Err(e);
+            }
             self.finish_contact();
         }
-        Ok(end - start)
+        Ok(end - next)
     }
 
     /// Filter the rest of the active contact, then let the strategy choose and
     /// make contacts until it has nothing left to do.
-    pub fn run(&mut self) -> Result<(), String> {
+    pub fn run(&mut self) -> Result<()> {
         loop {
             self.step(usize::MAX)?;
             if !self.advance()? {
@@ -278,14 +326,13 @@ impl Session {
 
     /// What the strategy would do next, on a copy of it: the copy after the
     /// choice, and the choice. `None` when it would make no contact.
-    fn next_choice(&self) -> Option<(Strategy, Choice)> {
+    fn next_choice(&self) -> Result<Option<(Strategy, Choice)>> {
         if self.active.is_some() || self.contacts.len() >= self.max_contacts {
-            return None;
+            return Ok(None);
         }
-        let last = self.contacts.last()?;
+        let Some(last) = self.contacts.last() else { return Ok(None) };
         let mut strategy = self.strategy.clone();
-        let choice = strategy.choose(&self.context(last))?;
-        Some((strategy, choice))
+        Ok(strategy.choose(&self.context(last))?.map(|choice| (strategy, choice)))
     }
 
     /// What a strategy sees after the contact `last`.
@@ -330,16 +377,16 @@ impl Session {
 
     /// Let the strategy choose the next contact and make it. `Ok(false)` when
     /// it chooses none (identified, script done, or contact limit reached).
-    pub fn advance(&mut self) -> Result<bool, String> {
+    pub fn advance(&mut self) -> Result<bool> {
         if self.active.is_some() {
-            return Err("finish filtering the current contact first".to_string());
+            return Err(busy());
         }
         let position = self.strategy.script_position();
-        let Some((strategy, choice)) = self.next_choice() else {
+        let Some((strategy, choice)) = self.next_choice()? else {
             return Ok(false);
         };
         self.begin(Some(choice.change), choice.reason).map_err(|e| match position {
-            Some(i) => format!("moves[{i}]: {e}"),
+            Some(i) => e.context(&format!("moves[{i}]")),
             None => e,
         })?;
         self.strategy = strategy;
@@ -347,9 +394,9 @@ impl Session {
     }
 
     /// Make the next contact with a change chosen by hand.
-    pub fn apply(&mut self, change: ContactChange) -> Result<(), String> {
+    pub fn apply(&mut self, change: ContactChange) -> Result<()> {
         if self.active.is_some() {
-            return Err("finish filtering the current contact first".to_string());
+            return Err(busy());
         }
         self.begin(Some(change), "chosen by hand".to_string())
     }
@@ -357,8 +404,8 @@ impl Session {
     /// Make again a change a run made before: through the strategy when it
     /// would choose that change (so it keeps its state and its reason), else
     /// by hand.
-    pub fn redo(&mut self, change: ContactChange) -> Result<(), String> {
-        match self.next_choice() {
+    pub fn redo(&mut self, change: ContactChange) -> Result<()> {
+        match self.next_choice()? {
             Some((strategy, choice)) if choice.change == change => {
                 self.begin(Some(choice.change), choice.reason)?;
                 self.strategy = strategy;
@@ -368,9 +415,9 @@ impl Session {
         }
     }
 
-    fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<(), String> {
+    fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<()> {
         if self.contacts.len() >= self.max_contacts {
-            return Err(format!("max_contacts ({}) reached", self.max_contacts));
+            return Err(Error::new(Kind::State, "", format!("max_contacts ({}) reached", self.max_contacts)));
         }
         let index = self.contacts.len() + 1;
         let mut ekf = self.ekf;
@@ -394,9 +441,10 @@ impl Session {
             };
             let alpha_deg = alpha * TO_USER[ALPHA];
             if !(alpha_deg > 0.0 && alpha_deg < 90.0) {
-                return Err(format!(
-                    "{} takes the {whose} contact angle α to {alpha_deg:.1}°, outside (0°, 90°)",
-                    change.label()
+                return Err(Error::new(
+                    Kind::State,
+                    "",
+                    format!("{} takes the {whose} contact angle α to {alpha_deg:.1}°, outside (0°, 90°)", change.label()),
                 ));
             }
         }
@@ -407,20 +455,19 @@ impl Session {
                     Data::Recorded { contacts } => contacts.get(index - 1),
                     Data::Simulated { .. } => None,
                 };
-                (recorded.ok_or_else(|| format!("there is no recorded data for contact {index}"))?.clone(), None)
+                let recorded = recorded.ok_or_else(|| {
+                    Error::new(Kind::State, "", format!("there is no recorded data for contact {index}"))
+                })?;
+                (recorded.clone(), None)
             }
         };
         let r = match self.measurement_sigma {
             Some(sigma) => sigma.component_mul(&sigma),
-            None => variance_from_samples(&samples).ok_or_else(|| {
-                format!(
-                    "contact {index} has {} sample(s): working out R from the data needs at least 2 (or give measurement_sigma)",
-                    samples.len()
-                )
-            })?,
+            None => variance_from_samples(&samples).map_err(|e| e.context(&format!("contact {index}")))?,
         };
-        let filter = ContactFilter::new(&ekf)
-            .map_err(|e| format!("contact {index}: the carried-over covariance cannot start a contact: {e}"))?;
+        let filter = ContactFilter::new(&ekf).map_err(|e| {
+            Error::new(Kind::Numerical, format!("contact {index}"), format!("the carried-over covariance cannot start a contact: {e}"))
+        })?;
         let trace = if self.record_trace { Trace::with_capacity(samples.len()) } else { Trace::default() };
         self.active =
             Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });

@@ -34,9 +34,28 @@ pub const SYMBOLS: [&str; N] = ["F", "α", "β", "γ", "y", "z"];
 /// Wrench channel names, in channel order.
 pub const CHANNELS: [&str; M] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
 
-/// Factor from SI to the user-facing unit of each state.
-pub const TO_USER: [f64; N] =
-    [1.0, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 1.0, 1.0];
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// Factor from SI to the unit of each state's API key (`alpha_deg` in
+/// degrees, `y` in metres).
+pub const TO_USER: [f64; N] = [1.0, DEG, DEG, DEG, 1.0, 1.0];
+/// Factor from SI to the unit each state is shown in on screen: N, degrees, mm.
+pub const TO_DISPLAY: [f64; N] = [1.0, DEG, DEG, DEG, 1000.0, 1000.0];
+/// The unit each state is shown in on screen.
+pub const DISPLAY_UNITS: [&str; N] = ["N", "°", "°", "°", "mm", "mm"];
+/// The unit of each state's API key.
+pub const USER_UNITS: [&str; N] = ["N", "°", "°", "°", "m", "m"];
+/// The SI unit of each state, as P and the covariance CSV use it.
+pub const SI_UNITS: [&str; N] = ["N", "rad", "rad", "rad", "m", "m"];
+/// What each state is, in words.
+pub const MEANINGS: [&str; N] = [
+    "magnitude of the contact force",
+    "contact angle between the peg and the surface",
+    "grasping angle error (peg tilt in the gripper)",
+    "friction angle (force tilt away from the surface normal)",
+    "lateral offset of the real contact point",
+    "axial offset of the real contact point",
+];
 
 /// One value per state, keyed as the API names them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

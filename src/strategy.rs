@@ -19,6 +19,7 @@
 #![allow(non_snake_case)]
 
 use crate::eigen::symmetric_eigen;
+use crate::error::{Error, Kind, Result};
 use crate::ekf::{predicted_covariance, CovarianceUpdate, Ekf};
 use crate::model::{measure_with_jacobian, Geometry};
 use crate::moves::{ContactChange, Move};
@@ -114,22 +115,25 @@ fn log_det(P: &Covariance, indices: &[usize]) -> Option<f64> {
         }
     }
     let L = block.cholesky()?.unpack();
-    Some(2.0 * (0..N).map(|i| L[(i, i)].ln()).sum::<f64>())
+    Some(2.0 * (0..N).map(|i| libm::log(L[(i, i)])).sum::<f64>())
 }
 
 /// The information gain (nats) each candidate change is predicted to bring
-/// over the undetermined states, in the order of [`candidate_changes`].
+/// over the undetermined states, in the order of [`candidate_changes`]. A
+/// change whose covariance cannot be predicted (a factorisation fails) is
+/// left out, so every gain is finite.
 pub fn predicted_gains(ctx: &Context) -> Vec<(ContactChange, f64)> {
     let open = ctx.undetermined();
     let Some(before) = log_det(ctx.P, &open) else { return Vec::new() };
     candidate_changes(ctx.candidates)
         .into_iter()
-        .map(|change| {
+        .filter_map(|change| {
             let map = change.map();
             let prior = Ekf { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
             let after = predicted_covariance(&prior, ctx.r, ctx.samples, ctx.turn_sign * map.sign_factor, ctx.geometry)
-                .and_then(|P| log_det(&P, &open));
-            (change, after.map_or(f64::NEG_INFINITY, |a| before - a))
+                .and_then(|P| log_det(&P, &open))?;
+            let gain = before - after;
+            gain.is_finite().then_some((change, gain))
         })
         .collect()
 }
@@ -148,8 +152,9 @@ pub fn eigen_alignment(ctx: &Context) -> (Vec<(ContactChange, f64)>, State) {
             let map = change.map();
             let (_, H) = measure_with_jacobian(&map.state(ctx.x), ctx.turn_sign * map.sign_factor, ctx.geometry);
             let u = H * map.T * direction;
-            (change, (0..M).map(|k| u[k] * u[k] / ctx.r[k]).sum())
+            (change, (0..M).map(|k| u[k] * u[k] / ctx.r[k]).sum::<f64>())
         })
+        .filter(|(_, score)| score.is_finite())
         .collect();
     (scores, v)
 }
@@ -188,11 +193,22 @@ impl Strategy {
         }
     }
 
-    /// The next change, or `None` when there is nothing left to do.
-    pub fn choose(&mut self, ctx: &Context) -> Option<Choice> {
-        match self {
+    /// The next change, or `None` when there is nothing left to do. An
+    /// error when moves are left but the strategy cannot rank them.
+    pub fn choose(&mut self, ctx: &Context) -> Result<Option<Choice>> {
+        let unranked = |name: &str| {
+            Error::new(
+                Kind::Numerical,
+                "",
+                format!(
+                    "the {name} strategy cannot rank any candidate move: the covariance it would predict is not \
+                     positive definite (the readings may not fit the model, or R is far off)"
+                ),
+            )
+        };
+        Ok(match self {
             Strategy::Scripted { moves, next } => {
-                let change = moves.get(*next)?.clone();
+                let Some(change) = moves.get(*next).cloned() else { return Ok(None) };
                 let reason = format!("scripted move {} of {}", *next + 1, moves.len());
                 *next += 1;
                 Some(Choice { change, reason })
@@ -212,20 +228,20 @@ impl Strategy {
             }
             Strategy::Greedy => {
                 let gains = predicted_gains(ctx);
-                let i = best(&gains)?;
+                let i = best(&gains).ok_or_else(|| unranked("greedy"))?;
                 let reason = format!("largest predicted information gain ({})", list(&gains, " nats"));
                 Some(Choice { change: gains[i].0.clone(), reason })
             }
             Strategy::Eigen => {
                 let (scores, _) = eigen_alignment(ctx);
-                let i = best(&scores)?;
+                let i = best(&scores).ok_or_else(|| unranked("eigen"))?;
                 let reason = format!(
                     "most information along the largest-variance direction of P/σ₀² (per sample: {})",
                     list(&scores, "")
                 );
                 Some(Choice { change: scores[i].0.clone(), reason })
             }
-        }
+        })
     }
 
     /// Index of the next scripted move (for error messages).

@@ -10,7 +10,7 @@ use contact_ekf::scenario::{run_scenario, ScenarioConfig};
 fn run(config: &serde_json::Value) -> Result<(), String> {
     let plain: Plain = serde_json::from_value(config.clone()).unwrap();
     let config: ScenarioConfig = plain.read().map_err(|e| format!("config: {e}"))?;
-    run_scenario(&config).map(|_| ())
+    run_scenario(&config).map(|_| ()).map_err(|e| e.to_string())
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use contact_ekf::csv::{covariance_csv, parse_wrench_csv, readings_csv, traces_csv, MAX_BYTES};
 use contact_ekf::moves::{ContactChange, Move};
 use contact_ekf::presets::Preset;
-use contact_ekf::scenario::{run_scenario, ScenarioConfig, WrenchRow};
+use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::session::Session;
 
 fn data(name: &str) -> String {
@@ -15,7 +15,7 @@ fn data(name: &str) -> String {
 fn recorded(measurements: Vec<Vec<[f64; 6]>>, moves: Vec<ContactChange>, preset: Preset) -> ScenarioConfig {
     ScenarioConfig {
         preset: Some(preset),
-        measurements: Some(measurements.into_iter().map(|c| c.into_iter().map(WrenchRow).collect()).collect()),
+        measurements: Some(measurements.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect()),
         moves: Some(moves),
         ..Default::default()
     }
@@ -28,21 +28,16 @@ fn every_bad_file_gives_its_message() {
     for case in table {
         let file = case["file"].as_str().unwrap();
         let err = parse_wrench_csv(&data(file)).expect_err(file);
-        assert_eq!(err, case["error"].as_str().unwrap(), "{file}");
+        assert_eq!(err.to_string(), case["error"].as_str().unwrap(), "{file}");
     }
 }
 
 #[test]
 fn files_too_big_or_too_long_are_refused_with_the_reason() {
     let big = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(MAX_BYTES / 12 + 10);
-    assert!(parse_wrench_csv(&big)
-        .unwrap_err()
-        .starts_with("the file is 50.0 MB, more than the 50 MB this tool reads"));
+    assert_eq!(parse_wrench_csv(&big).unwrap_err().to_string(), "the file must be at most 50 MB, as this tool reads, got 50.0 MB");
     let long = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(1_000_001);
-    assert_eq!(
-        parse_wrench_csv(&long).unwrap_err(),
-        "the file has more than 1000000 data rows, more than this tool reads"
-    );
+    assert_eq!(parse_wrench_csv(&long).unwrap_err().to_string(), "the file has more than 1000000 data rows, more than this tool reads");
 }
 
 #[test]

@@ -193,19 +193,24 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
 fn monte_carlo_refuses_what_it_cannot_do() {
     let parse = |v: serde_json::Value| -> Result<MonteCarloConfig, String> {
         let plain: contact_ekf::plain::Plain = serde_json::from_value(v).unwrap();
-        plain.read().map_err(|e| e.to_string())
+        MonteCarloConfig::from_plain(plain).map_err(|e| e.to_string())
     };
     let cases = [
         (serde_json::json!({ "runs": 0 }), "runs must lie in 1..=100000, got 0"),
         (serde_json::json!({ "runs": 200000 }), "runs must lie in 1..=100000, got 200000"),
-        (serde_json::json!({ "strategies": [] }), "strategies must name at least one strategy"),
+        (serde_json::json!({ "strategies": [] }), "strategies must name from 1 to 4 strategies, got 0"),
+        (serde_json::json!({ "strategies": ["random", "greedy", "random"] }), "strategies: \"random\" appears twice"),
+        (
+            serde_json::json!({ "runs": 100000, "strategies": ["random", "greedy"], "samples_per_contact": 20000, "max_contacts": 100 }),
+            "runs must keep runs × strategies × samples per contact × max_contacts at most 1,000,000,000 (the work of one batch), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
+        ),
         (
             serde_json::json!({ "truth": { "force": 5 } }),
             "truth: a Monte Carlo batch draws each run's truth from truth_ranges",
         ),
         (
             serde_json::json!({ "truth_ranges": { "force": [8, 3] } }),
-            "truth_ranges.force: expected [low, high] with low ≤ high, got [8, 3]",
+            "truth_ranges.force must be [low, high] with low ≤ high, got [8, 3]",
         ),
         (
             serde_json::json!({ "truth_ranges": { "alpha_deg": [10, 95] } }),
@@ -213,7 +218,7 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         ),
     ];
     for (json, want) in cases {
-        let err = parse(json.clone()).and_then(|c| run_monte_carlo(&c).map(|_| ())).expect_err(&json.to_string());
+        let err = parse(json.clone()).and_then(|c| run_monte_carlo(&c).map(|_| ()).map_err(|e| e.to_string())).expect_err(&json.to_string());
         assert!(err.contains(want), "{json}: {err}");
     }
     for (json, want) in [

@@ -154,11 +154,11 @@ fn monte_carlo_as_plain_objects() {
     let mut batch =
         contact_ekf::wasm::MonteCarloBatch::new(js(r#"{ runs: 50, strategies: ["random", "greedy"], seed: 4 }"#))
             .unwrap();
-    assert_eq!(batch.total(), 100);
-    while batch.step(7) < 100 {}
+    assert_eq!(batch.total(), 100.0);
+    while batch.step(JsValue::from(7)).unwrap() < 100.0 {}
     let stepped = batch.result().unwrap();
     assert_eq!(String::from(JSON::stringify(&stepped).unwrap()), String::from(JSON::stringify(&r).unwrap()));
-    assert!(batch.csv().starts_with("strategy,contacts,runs,share\n"));
+    assert!(batch.csv().unwrap().starts_with("strategy,contacts,runs,share\n"));
     let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }")).map_err(|e| {
         let e: JsValue = e.into();
         String::from(e.unchecked_into::<js_sys::Error>().message())
@@ -168,7 +168,7 @@ fn monte_carlo_as_plain_objects() {
 
 #[wasm_bindgen_test]
 fn wrench_csv_parses_into_measurements_runscenario_takes() {
-    let m = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/paper-seq1.csv")).unwrap();
+    let m = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/paper-seq1.csv").into()).unwrap();
     let contacts: Array = m.clone().unchecked_into();
     assert_eq!(contacts.length(), 4);
     assert_eq!(get(&m, "0").unchecked_into::<Array>().length(), 200);
@@ -179,7 +179,7 @@ fn wrench_csv_parses_into_measurements_runscenario_takes() {
     let r = run(config.into()).unwrap();
     assert_eq!(get(&r, "identified"), JsValue::TRUE);
     assert!(get(&r, "contacts.0.truth").is_undefined());
-    let err = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/bad/not-a-number.csv")).map_err(|e| {
+    let err = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/bad/not-a-number.csv").into()).map_err(|e| {
         let e: JsValue = e.into();
         String::from(e.unchecked_into::<js_sys::Error>().message())
     });

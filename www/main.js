@@ -1,24 +1,24 @@
 // The page: drives the frame loop, turns clicks and keys into calls on the
 // WebAssembly App, and shows what it says. All estimation and drawing of the
 // charts happens in Rust; the scene is drawn by scene.js.
-import init, { App, drawMonteCarlo, parseWrenchCsv } from '../pkg/contact_ekf.js';
+import init, { App, catalogue, drawMonteCarlo, hasPanicked, panicMessage, parseWrenchCsv } from '../pkg/contact_ekf.js';
 import { blend, drawScene } from './scene.js';
 
 const $ = (id) => document.getElementById(id);
 const DEG = Math.PI / 180;
-const KEYS = ['force', 'alpha_deg', 'beta_deg', 'gamma_deg', 'y', 'z'];
-const SYMBOLS = ['F', 'α', 'β', 'γ', 'y', 'z'];
-const UNIT = { force: 'N', alpha_deg: '°', beta_deg: '°', gamma_deg: '°', y: 'mm', z: 'mm' };
-const VIEWS = ['raw', 'correlation', 'relative'];
-const MOVE_NAMES = { turn: 'Turning the peg 180°…', tilt: 'Tilting the end effector…', reverse: 'Reversing the sliding direction…' };
-const COMBINED = 'Making a combined move…';
+/** The names, units, moves, settings and limits, from Rust (catalogue()). */
+let names;
 
-const minus = (text) => text.replace(/-/g, '−');
-/** A value in the unit it is shown in: N, degrees, mm. */
-function shown(key, v) {
-  if (key === 'force') return minus(v.toFixed(3));
-  if (key === 'y' || key === 'z') return minus((v * 1000).toFixed(2));
-  return minus(v.toFixed(2));
+/** An element with attributes and children (strings become text nodes). */
+function el(tag, attributes = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attributes)) {
+    if (v === false || v === null || v === undefined) continue;
+    if (k === 'dataset') Object.assign(node.dataset, v);
+    else node.setAttribute(k, v === true ? '' : String(v));
+  }
+  node.append(...children.filter((c) => c !== null && c !== undefined));
+  return node;
 }
 
 let app;
@@ -37,13 +37,25 @@ function showError(message) {
   $('status-error').textContent = message;
 }
 
+/** The module trapped or panicked: nothing more can be done but reload. */
+let broken = false;
+function checkBroken(err) {
+  if (broken || !(err instanceof WebAssembly.RuntimeError || hasPanicked())) return false;
+  broken = true;
+  const why = panicMessage() ?? (err && err.message) ?? 'a fault';
+  showError(`The estimator stopped working (${why}). Please reload the page; the last link copied replays the run.`);
+  document.body.dataset.broken = 'true';
+  return true;
+}
+
 /** Run a call on the app; an error is shown and the app stays as it was.
  *  The message stays until the next action clears it. */
 function attempt(f) {
+  if (broken) return { ok: false };
   try {
     return { ok: true, result: f() };
   } catch (err) {
-    showError(err && err.message ? err.message : String(err));
+    if (!checkBroken(err)) showError(err && err.message ? err.message : String(err));
     return { ok: false };
   }
 }
@@ -64,160 +76,57 @@ const truthPose = () => pose(snap.truth ?? snap.estimate);
 const ghostPose = () => pose(snap.estimate);
 
 // ------------------------------------------------------------------ status
-
-function listNames(indices) {
-  return indices.map((i) => SYMBOLS[i]).join(', ');
-}
-
-function dependencyText(deps) {
-  return deps
-    .map((d) => `${SYMBOLS[KEYS.indexOf(d.a)]}–${SYMBOLS[KEYS.indexOf(d.b)]} (ρ ${minus(d.rho.toFixed(2))})`)
-    .join(', ');
-}
-
-/** What the filter knows, in plain words: the determined states, and the
- *  combinations its dependencies pin down (a sum where ρ < 0, a
- *  difference where ρ > 0). */
-function knowledge(s) {
-  const name = (k) => SYMBOLS[KEYS.indexOf(k)];
-  const linked = (a, b) => s.dependencies.find((d) => (d.a === a && d.b === b) || (d.a === b && d.b === a));
-  const parts = [];
-  const known = KEYS.filter((k) => s.determined[k]);
-  if (known.length) parts.push(known.map(name).join(', '));
-  const angles = ['alpha_deg', 'beta_deg', 'gamma_deg'].filter((k) => !s.determined[k]);
-  if (angles.length === 3 && linked(angles[0], angles[1]) && linked(angles[0], angles[2]) && linked(angles[1], angles[2])) {
-    parts.push('only the sum α + β + γ');
-  } else if (angles.length === 2 && linked(angles[0], angles[1])) {
-    const sign = linked(angles[0], angles[1]).rho < 0 ? '+' : '−';
-    parts.push(`only ${name(angles[0])} ${sign} ${name(angles[1])}`);
-  }
-  if (!s.determined.y && !s.determined.z && linked('y', 'z')) parts.push('one combination of y and z (the moment arm)');
-  return parts.length ? parts.join('; ') : 'nothing yet';
-}
-
-function statusLines(s) {
-  const what = s.change ?? 'first contact';
-  if (s.filtering) {
-    return [`Contact ${s.contact}: ${minus(what)} — filtering sample ${s.sample} of ${s.samples}`, minus(s.reason)];
-  }
-  const open = KEYS.map((k, i) => (s.determined[k] ? -1 : i)).filter((i) => i >= 0);
-  if (s.identified && !s.can_advance) {
-    return [
-      `Identified: all six uncertainties determined after ${s.identified_at} contact${s.identified_at === 1 ? '' : 's'}`,
-      `${s.contacts_done} contacts made (${s.mode}). The log below shows P after each one.`,
-    ];
-  }
-  if (s.identified) {
-    return [`All six determined after contact ${s.contact}`, 'The paper’s sequence continues with its next move.'];
-  }
-  const main = `Contact ${s.contact} done. Known: ${knowledge(s)}`;
-  let detail;
-  if (!s.can_advance && s.contacts_done >= s.max_contacts) {
-    detail = `The contact limit (${s.max_contacts}) is reached. Reset or pick another scenario.`;
-  } else if (s.scripted && s.can_advance) {
-    detail = 'The next move of the sequence follows.';
-  } else if (s.scripted) {
-    detail = 'The sequence is done. Choose a move by hand, or Reset.';
-  } else {
-    detail = `Still open: ${listNames(open)}. Press Next contact (it picks a marked move at random), or pick one yourself.`;
-  }
-  return [main, detail];
-}
+// Every word here comes from the app's snapshot; this only puts it on the page.
 
 function updateStates(s) {
-  const dependents = new Map();
-  for (const d of s.dependencies) {
-    for (const [a, b] of [[d.a, d.b], [d.b, d.a]]) {
-      if (!dependents.has(a)) dependents.set(a, []);
-      dependents.get(a).push(SYMBOLS[KEYS.indexOf(b)]);
-    }
-  }
-  const rows = KEYS.map((k, i) => {
-    const status = s.determined[k] ? 'determined' : dependents.has(k) ? 'dependent' : 'undetermined';
-    const label = status === 'dependent' ? `linked to ${dependents.get(k).join(', ')}` : status === 'determined' ? 'determined' : 'open';
-    return `<tr data-status="${status}"><td class="sym">${SYMBOLS[i]}</td>` +
-      `<td>${shown(k, s.estimate[k])} ± ${shown(k, s.std[k]).replace('−', '')} ${UNIT[k]}</td>` +
-      `<td class="status">${label}</td></tr>`;
-  });
-  $('states').tBodies[0].innerHTML = rows.join('');
-  $('candidates').textContent = s.candidates.length
-    ? `Marked (●): ${minus(s.candidates.join(', '))}; + nats = predicted gain`
-    : 'Every state is determined.';
+  $('states').tBodies[0].replaceChildren(...s.states.map((row) =>
+    el('tr', { dataset: { status: row.standing } },
+      el('td', { class: 'sym' }, row.symbol), el('td', {}, row.value), el('td', { class: 'status' }, row.label))));
+  $('candidates').textContent = s.candidates;
   const c = s.consistency;
-  $('consistency').textContent = c ? consistencyText(c) : '';
-  $('consistency').title = c ? [c.nees ? checkText('NEES', c.nees) : null, checkText('NIS', c.nis)].filter(Boolean).join(', ') : '';
+  $('consistency').textContent = c ? c.text : '';
+  $('consistency').title = c ? c.detail : '';
   $('consistency').dataset.consistent = String(c ? c.consistent : true);
 }
 
 function updateControls(s) {
-  const room = s.contacts_done + (s.filtering ? 1 : 0) < s.max_contacts;
-  const gain = new Map(s.gains.map((g) => [g.moves, g.nats]));
-  const shownGain = (moves) => (gain.has(moves) ? `+${gain.get(moves).toFixed(1)}` : '');
-  $('next').disabled = !(s.filtering || s.can_advance);
-  for (const [id, key] of [['move-turn', 'turn'], ['move-tilt', 'tilt'], ['move-reverse', 'reverse']]) {
-    const b = $(id);
-    b.dataset.excites = String(s.excites[key]);
-    b.disabled = !room || (key === 'tilt' && s.tilt_now === null);
-    b.querySelector('.gain').textContent = shownGain(key);
-    const predicted = gain.has(key) ? `; predicted information gain ${gain.get(key).toFixed(1)} nats` : '';
-    b.setAttribute('aria-description', (s.excites[key] ? 'excites an undetermined state' : 'excites nothing undetermined') + predicted);
+  $('next').disabled = !s.can_next;
+  for (const m of s.moves) {
+    const b = $(`move-${m.key}`);
+    b.dataset.excites = String(m.excites);
+    b.disabled = m.change === null;
+    b.querySelector('.gain').textContent = m.gain;
+    b.setAttribute('aria-description', m.description);
+    b.title = `${m.description} — key ${names.moves.find((n) => n.key === m.key).shortcut}`;
   }
   for (const option of $('combined').options) {
-    const base = option.textContent.replace(/\s*\(.*\)$/, '');
-    option.textContent = gain.has(option.value) ? `${base} (${shownGain(option.value)})` : base;
+    const o = s.combined.find((c) => c.key === option.value);
+    option.textContent = o.label;
+    option.disabled = o.change === null;
   }
-  $('move-combined').disabled = !room || s.tilt_now === null;
-  $('move-tilt').title = s.tilt_now === null ? 'No tilt keeps α in band' : `Rotate the end effector by ${minus((s.tilt_now >= 0 ? '+' : '') + s.tilt_now)}°: excites α — key A`;
-  $('step').disabled = !s.filtering;
+  $('move-combined').disabled = s.combined.every((c) => c.change === null);
+  $('step').disabled = !s.can_step;
   $('play').textContent = player.playing ? 'Pause' : 'Play';
 }
 
-function checkText(name, c) {
-  return `${name} ${c.value.toFixed(2)} ${c.within ? '∈' : '∉'} [${c.low.toFixed(2)}, ${c.high.toFixed(2)}]`;
-}
-
-/** The short verdict the states panel shows; the log has the bounds. */
-function consistencyText(c) {
-  const mark = (name, k, digits) => `${name} ${k.value.toFixed(digits)} ${k.within ? '✓' : '✗'}`;
-  const parts = [c.nees ? mark('NEES', c.nees, 1) : null, mark('NIS', c.nis, 2)].filter(Boolean).join(' · ');
-  return c.consistent ? `${parts} (95% bounds)` : `${parts}: the model does not fit`;
-}
-
 function updateStatus() {
-  const [main, detail] = statusLines(snap);
-  $('status-main').textContent = main;
-  $('status-detail').textContent = detail;
+  $('status-main').textContent = snap.status.main;
+  $('status-detail').textContent = snap.status.detail;
   $('status').dataset.identified = String(snap.identified);
 }
 
-function cell(text) {
-  return `<td>${text}</td>`;
-}
-
 function updateLog() {
-  const { contacts, paper_final } = app.log();
-  shownContacts = contacts.length;
-  $('log').innerHTML = contacts.map((c, n) => {
-    const r = c.result;
-    const head = `<tr><th></th>${KEYS.map((k, i) => `<th>${SYMBOLS[i]} (${UNIT[k]})</th>`).join('')}</tr>`;
-    const row = (name, values, f = shown) => `<tr><td>${name}</td>${KEYS.map((k) => cell(values ? f(k, values[k]) : '—')).join('')}</tr>`;
-    const rows = [
-      row('estimate', r.estimate),
-      row('σ', r.std),
-      r.truth ? row('truth', r.truth) : '',
-      row('status', r.determined, (k, d) => (d ? 'determined' : 'open')),
-      paper_final && n === contacts.length - 1 ? row('paper’s final', paper_final) : '',
-    ].join('');
-    const factor = c.p_factor ? `  ${c.p_factor}` : '';
-    const p = `P${factor}\n` + SYMBOLS.map((s) => s.padStart(9)).join('') + '\n' +
-      c.p_rows.map((rowValues) => rowValues.map((v) => minus(v).padStart(9)).join('')).join('\n');
-    const deps = r.dependencies.length ? `Dependencies: ${dependencyText(r.dependencies)}. ` : '';
-    const checks = [r.nees ? checkText('NEES', r.nees) : null, checkText('NIS', r.nis)].filter(Boolean).join(', ');
-    const next = c.candidates.length ? `Moves that would help next: ${minus(c.candidates.join(', '))}.` : 'Everything determined.';
-    return `<li><h3>Contact ${r.index} — ${c.label}</h3><p class="reason">${r.reason}</p>` +
-      `<table>${head}${rows}</table><pre aria-label="P after contact ${r.index}">${p}</pre><p>${deps}${next}</p>` +
-      `<p class="checks">Consistency (95% bounds): ${checks}.</p></li>`;
-  }).join('');
+  const entries = app.log();
+  shownContacts = entries.length;
+  $('log').replaceChildren(...entries.map((c) => el('li', {},
+    el('h3', {}, c.title),
+    el('p', { class: 'reason' }, c.reason),
+    el('table', {},
+      el('thead', {}, el('tr', {}, ...c.header.map((h, i) => (i === 0 ? el('td', {}) : el('th', { scope: 'col' }, h))))),
+      el('tbody', {}, ...c.rows.map((r) => el('tr', {}, el('th', { scope: 'row' }, r[0]), ...r.slice(1).map((v) => el('td', {}, v)))))),
+    el('pre', { 'aria-label': `P after contact ${c.result.index}` }, c.p_text),
+    el('p', {}, c.notes),
+    el('p', { class: 'checks' }, c.checks))));
 }
 
 /** Read the app's state and mark what needs redrawing. */
@@ -231,38 +140,56 @@ function refresh() {
 }
 
 // ---------------------------------------------------------------- settings
+// Built from the catalogue: one labelled input per setting, its error beside it.
+
+function buildSettings() {
+  for (const setting of names.settings) {
+    const label = setting.unit ? `${setting.label} (${setting.unit})` : setting.label;
+    const error = el('span', { class: 'error', role: 'alert' });
+    let input;
+    if (setting.kind === 'choice') {
+      input = el('select', { name: setting.name, form: 'settings' },
+        ...setting.choices.map((c) => el('option', { value: c.name, title: c.description }, c.label)));
+    } else {
+      input = el('input', { name: setting.name, form: 'settings', inputmode: setting.kind === 'whole' ? 'numeric' : 'decimal', size: 5 });
+    }
+    const field = el('label', {}, `${label} `, input, error);
+    const home = setting.name === 'strategy' ? $('strategy-setting') : setting.group === 'setup' ? $('setup-settings') : $('settings');
+    home.append(field);
+  }
+}
+
+/** Every input of the settings form, wherever it sits on the page. */
+const settingInputs = () => [...document.querySelectorAll('[form="settings"]')];
 
 function fillSettings() {
   const values = app.settings();
-  for (const el of $('settings').elements) {
-    if (!el.name) continue;
-    const value = values[el.name];
-    el.value = value === null ? '' : String(value);
-    el.disabled = value === null; // recorded data has no simulated noise or sample count
-    el.removeAttribute('aria-invalid');
-    el.parentElement.querySelector('.error').textContent = '';
+  for (const input of settingInputs()) {
+    const value = values[input.name];
+    input.value = value === null ? '' : value;
+    input.disabled = value === null; // recorded data has no simulated noise or sample count
+    input.removeAttribute('aria-invalid');
+    input.parentElement.querySelector('.error').textContent = '';
   }
 }
 
 function settingChanged(event) {
-  const el = event.target;
-  if (!el.name) return;
-  const error = el.parentElement.querySelector('.error');
+  const input = event.target;
+  if (!input.name || input.form !== $('settings')) return;
+  const error = input.parentElement.querySelector('.error');
+  if (broken) return;
   try {
-    app.set_setting(el.name, el.value);
+    app.set_setting(input.name, input.value);
     error.textContent = '';
-    el.removeAttribute('aria-invalid');
+    input.removeAttribute('aria-invalid');
     startScenario();
   } catch (err) {
+    if (checkBroken(err)) return;
     error.textContent = err.message;
-    el.setAttribute('aria-invalid', 'true');
+    input.setAttribute('aria-invalid', 'true');
   }
 }
-// Inputs of the settings form that sit elsewhere on the page (form="settings").
-for (const el of $('settings').elements) {
-  if (el.form === $('settings') && !$('settings').contains(el)) el.addEventListener('change', settingChanged);
-}
-$('settings').addEventListener('change', settingChanged);
+document.addEventListener('change', settingChanged);
 $('settings').addEventListener('submit', (event) => event.preventDefault());
 
 // ------------------------------------------------------------------ player
@@ -271,22 +198,20 @@ function animationMs() {
   return Math.max(150, Math.min(900, 900 * 200 / player.speed));
 }
 
-/** Make the next contact: the strategy's choice, or a move by hand. */
+/** Make the next contact: the strategy's choice, a move button's
+ *  (`turn`, `tilt`, `reverse`), or the combined move chosen. */
 function makeContact(kind) {
   const from = { truth: truthPose(), ghost: ghostPose() };
   const outcome = attempt(() => {
-    if (snap.filtering) app.finish_contact();
     if (kind === 'next') return app.next_contact();
-    app.apply_move(kind);
+    const option = kind === 'combined' ? snap.combined.find((c) => c.key === $('combined').value) : snap.moves.find((m) => m.key === kind);
+    if (!option || option.change === null) return false;
+    app.apply_move(option.change);
     return true;
   });
   refresh();
   if (!outcome.ok || !outcome.result) return;
-  const moved = snap.change ?? '';
-  const label = moved.includes(' + ')
-    ? COMBINED
-    : Object.entries(MOVE_NAMES).find(([k]) => moved.toLowerCase().startsWith(k))?.[1] ?? `${moved}…`;
-  player.anim = { from, start: performance.now(), duration: animationMs(), label };
+  player.anim = { from, start: performance.now(), duration: animationMs(), label: snap.doing ?? '' };
   player.carry = 0;
   player.waitUntil = 0;
 }
@@ -300,7 +225,7 @@ function startScenario() {
   shownContacts = -1;
   fillSettings();
   refresh();
-  player.auto = snap.scripted;
+  player.auto = snap.auto_play;
 }
 
 function setSpeed(v) {
@@ -323,7 +248,7 @@ function frame(now) {
       attempt(() => app.step(n));
       refresh();
     }
-  } else if (player.playing && player.auto && snap.can_advance) {
+  } else if (player.playing && player.auto && snap.can_next) {
     if (!player.waitUntil) player.waitUntil = now + animationMs();
     else if (now >= player.waitUntil) makeContact('next');
   }
@@ -341,7 +266,7 @@ function draw(now) {
   if (dirty.scene) {
     let truth = truthPose();
     let ghost = ghostPose();
-    let caption = `Contact ${snap.contact}${snap.turn_sign < 0 ? ' · peg turned 180°' : ''}`;
+    let caption = snap.caption;
     if (player.anim) {
       const t = Math.min(1, (now - player.anim.start) / player.anim.duration);
       const eased = t < 0.5 ? 2 * t * t : 1 - Math.pow(-2 * t + 2, 2) / 2;
@@ -349,8 +274,6 @@ function draw(now) {
       ghost = blend(player.anim.from.ghost, ghost, eased);
       caption = player.anim.label;
       if (t >= 1) player.anim = null;
-    } else if (!snap.truth) {
-      caption += ' · recorded data: the pose shown is the estimate';
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
     drawScene(canvases.scene.getContext('2d'), dpr, truth, view.ghost && snap.truth ? ghost : null);
@@ -388,7 +311,7 @@ function fitCanvases() {
 
 function setView(name) {
   view.heat = name;
-  for (const b of document.querySelectorAll('.views button')) b.setAttribute('aria-pressed', String(b.dataset.view === name));
+  for (const b of $('views').children) b.setAttribute('aria-pressed', String(b.dataset.view === name));
   dirty.heat = true;
 }
 
@@ -414,7 +337,7 @@ const actions = {
   turn: () => makeContact('turn'),
   tilt: () => makeContact('tilt'),
   reverse: () => makeContact('reverse'),
-  combined: () => makeContact($('combined').value),
+  combined: () => makeContact('combined'),
   play: togglePlay,
   step,
   seq1: () => loadPreset('paper-seq1'),
@@ -423,7 +346,10 @@ const actions = {
   randomise: () => attempt(() => app.randomise_truth()).ok && startScenario(),
   reset: () => attempt(() => app.reset()).ok && startScenario(),
   help: () => ($('help').open ? $('help').close() : $('help').showModal()),
-  view: () => setView(VIEWS[(VIEWS.indexOf(view.heat) + 1) % VIEWS.length]),
+  view: () => {
+    const views = names.views.map((v) => v.name);
+    setView(views[(views.indexOf(view.heat) + 1) % views.length]);
+  },
   ghost: () => {
     $('ghost').checked = !$('ghost').checked;
     view.ghost = $('ghost').checked;
@@ -434,7 +360,7 @@ const actions = {
 };
 
 const buttons = {
-  next: 'next', 'move-turn': 'turn', 'move-tilt': 'tilt', 'move-reverse': 'reverse', 'move-combined': 'combined', play: 'play', step: 'step',
+  next: 'next', 'move-combined': 'combined', play: 'play', step: 'step',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'help-open': 'help',
 };
@@ -444,7 +370,23 @@ function act(action) {
   actions[action]();
 }
 for (const [id, action] of Object.entries(buttons)) $(id).addEventListener('click', () => act(action));
-for (const b of document.querySelectorAll('.views button')) b.addEventListener('click', () => setView(b.dataset.view));
+
+/** The move buttons, the combined list and the heatmap views, from the catalogue. */
+function buildControls() {
+  $('moves').replaceChildren(...names.moves.map((m) => {
+    const b = el('button', { type: 'button', id: `move-${m.key}`, class: 'move' }, m.label, el('span', { class: 'gain', 'aria-hidden': 'true' }));
+    b.addEventListener('click', () => act(m.key));
+    return b;
+  }));
+  $('combined').replaceChildren(...names.combined.map((c) => el('option', { value: c.key }, c.label)));
+  $('views').replaceChildren(...names.views.map((v) => {
+    const b = el('button', { type: 'button', dataset: { view: v.name }, 'aria-pressed': String(v.name === view.heat), title: v.description }, v.label);
+    b.addEventListener('click', () => setView(v.name));
+    return b;
+  }));
+  $('mc-strategies').append(...names.strategies.map((k) =>
+    el('label', {}, el('input', { type: 'checkbox', value: k.name, checked: true }), ` ${k.name}`)));
+}
 $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; dirty.scene = true; });
 $('speed').addEventListener('input', () => setSpeed(Number($('speed').value)));
 
@@ -476,13 +418,18 @@ function mcButtons(running) {
 }
 
 function mcTable(result) {
-  $('mc-table').tBodies[0].innerHTML = result.strategies.map((s) => {
+  $('mc-table').tBodies[0].replaceChildren(...result.strategies.map((s) => {
     const worst = Math.max(...Object.values(s.error_sigma));
     const nees = `${s.nees.value.toFixed(2)} (${s.nees.low.toFixed(2)}–${s.nees.high.toFixed(2)}) ${s.nees.within ? '✓' : '✗'}`;
-    return `<tr><td>${s.strategy}</td><td>${s.mean_contacts === null ? '—' : s.mean_contacts.toFixed(2)}</td>` +
-      `<td>${s.median_contacts}</td><td>${s.max_contacts_needed}</td><td>${(100 * s.not_identified).toFixed(2)}%</td>` +
-      `<td class="${s.nees.within ? '' : 'bad'}">${nees}</td><td>≤ ${worst.toFixed(2)}</td></tr>`;
-  }).join('');
+    return el('tr', {},
+      el('th', { scope: 'row' }, s.strategy),
+      el('td', {}, s.mean_contacts === null ? '—' : s.mean_contacts.toFixed(2)),
+      el('td', {}, String(s.median_contacts)),
+      el('td', {}, String(s.max_contacts_needed)),
+      el('td', {}, `${(100 * s.not_identified).toFixed(2)}%`),
+      el('td', { class: s.nees.within ? null : 'bad' }, nees),
+      el('td', {}, `≤ ${worst.toFixed(2)}`));
+  }));
 }
 
 function drawHistogram() {
@@ -518,7 +465,8 @@ function runMonteCarlo() {
       mc.csv = data.csv;
       mc.worker.terminate();
       mc.worker = null;
-      $('mc-status').textContent = `Done: ${mc.total.toLocaleString('en')} runs.`;
+      const n = data.result.strategies.length;
+      $('mc-status').textContent = `Done: ${data.result.runs.toLocaleString('en')} runs × ${n} strateg${n === 1 ? 'y' : 'ies'}.`;
       mcTable(data.result);
       drawHistogram();
       mcButtons(false);
@@ -560,7 +508,6 @@ new ResizeObserver(drawHistogram).observe($('mc-histogram').parentElement);
 
 // ------------------------------------------------------- data and exports
 
-const MAX_FILE_BYTES = 50 * 1024 * 1024;
 const imported = { contacts: [] }; // { rows, file }
 
 function download(name, text, type) {
@@ -572,30 +519,35 @@ function download(name, text, type) {
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
+/** The move that came before contact `index + 1`, and its tilt. */
 function moveSelect(index) {
-  const options = [['turn', 'Turn 180°'], ['tilt', 'Tilt by'], ['reverse', 'Reverse sliding'], ['turn+reverse', 'Turn + Reverse'],
-    ['tilt+turn', 'Tilt + Turn'], ['tilt+reverse', 'Tilt + Reverse'], ['tilt+turn+reverse', 'Tilt + Turn + Reverse']];
-  return `<select data-contact="${index}" aria-label="Move before contact ${index + 1}">` +
-    options.map(([v, t]) => `<option value="${v}">${t}</option>`).join('') + '</select> ' +
-    `<input data-tilt="${index}" value="26" inputmode="decimal" aria-label="Tilt before contact ${index + 1} (degrees)"> °`;
+  const options = [...names.moves, ...names.combined].map((m) => el('option', { value: m.key }, m.label));
+  return [
+    el('select', { dataset: { contact: index }, 'aria-label': `Move before contact ${index + 1}` }, ...options), ' ',
+    el('input', { dataset: { tilt: index }, value: '26', inputmode: 'decimal', 'aria-label': `Tilt before contact ${index + 1} (degrees)` }), ' °',
+  ];
 }
 
 function showImport() {
   const table = $('import-table');
   table.hidden = imported.contacts.length === 0;
   $('import-run').hidden = imported.contacts.length === 0;
-  table.tBodies[0].innerHTML = imported.contacts.map((c, i) =>
-    `<tr><td>${i + 1}</td><td>${c.rows.length}</td><td>${c.file}</td><td>${i === 0 ? 'first contact' : moveSelect(i)}</td></tr>`).join('');
+  table.tBodies[0].replaceChildren(...imported.contacts.map((c, i) => el('tr', {},
+    el('td', {}, String(i + 1)), el('td', {}, String(c.rows.length)), el('td', {}, c.file),
+    el('td', {}, ...(i === 0 ? ['first contact'] : moveSelect(i))))));
 }
 
 /** Read the chosen files in name order; one bad file refuses them all. */
 async function importFiles(files) {
   $('import-error').textContent = '';
+  imported.contacts = [];
+  showImport();
   const sorted = [...files].sort((a, b) => a.name.localeCompare(b.name, 'en', { numeric: true }));
   const contacts = [];
   for (const file of sorted) {
-    if (file.size > MAX_FILE_BYTES) {
-      $('import-error').textContent = `${file.name}: the file is ${(file.size / 1048576).toFixed(1)} MB, more than the 50 MB this tool reads`;
+    const limit = names.limits.max_file_bytes;
+    if (file.size > limit) {
+      $('import-error').textContent = `${file.name}: the file is ${(file.size / 1048576).toFixed(1)} MB, more than the ${limit / 1048576} MB this tool reads`;
       return;
     }
     try {
@@ -612,9 +564,10 @@ async function importFiles(files) {
 function runImported() {
   const moves = imported.contacts.slice(1).map((_, k) => {
     const i = k + 1;
-    const names = document.querySelector(`select[data-contact="${i}"]`).value.split('+');
+    const key = document.querySelector(`select[data-contact="${i}"]`).value;
     const tilt = Number(document.querySelector(`input[data-tilt="${i}"]`).value);
-    const change = names.map((n) => (n === 'tilt' ? { tilt_deg: tilt } : n));
+    const keys = names.combined.find((c) => c.key === key)?.moves ?? [key];
+    const change = keys.map((n) => (n === 'tilt' ? { tilt_deg: tilt } : n));
     return change.length === 1 ? change[0] : change;
   });
   const measurements = imported.contacts.map((c) => c.rows);
@@ -623,7 +576,7 @@ function runImported() {
     $('import-error').textContent = '';
     startScenario();
   } catch (err) {
-    $('import-error').textContent = err.message;
+    if (!checkBroken(err)) $('import-error').textContent = err.message;
   }
 }
 
@@ -713,10 +666,15 @@ const wasmModule = () => globalThis.contactEkfWasm;
 
 async function start() {
   await init(wasmModule() ? { module_or_path: wasmModule() } : undefined);
+  names = catalogue();
+  buildSettings();
+  buildControls();
   app = new App();
   setSpeed(Number($('speed').value));
   startScenario();
   openLink();
+  // A link pasted into this tab changes only the fragment: open it too.
+  window.addEventListener('hashchange', openLink);
   new ResizeObserver(fitCanvases).observe(document.querySelector('.board'));
   fitCanvases();
   draw(performance.now());

@@ -17,8 +17,17 @@ self.onmessage = async (event) => {
   const chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
   let done = 0;
   while (done < total) {
-    done = batch.step(chunk);
+    try {
+      done = batch.step(chunk);
+    } catch (err) {
+      self.postMessage({ type: 'error', message: err.message });
+      return;
+    }
     self.postMessage({ type: 'progress', done, total });
   }
-  self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv() });
+  try {
+    self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv() });
+  } catch (err) {
+    self.postMessage({ type: 'error', message: err.message });
+  }
 };

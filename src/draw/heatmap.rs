@@ -24,12 +24,34 @@ pub enum View {
 }
 
 impl View {
+    pub const ALL: [View; 3] = [View::Raw, View::Correlation, View::Relative];
+
     pub fn parse(name: &str) -> Option<View> {
-        match name {
-            "raw" => Some(View::Raw),
-            "correlation" => Some(View::Correlation),
-            "relative" => Some(View::Relative),
-            _ => None,
+        View::ALL.into_iter().find(|v| v.name() == name)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Raw => "raw",
+            View::Correlation => "correlation",
+            View::Relative => "relative",
+        }
+    }
+
+    /// The label of its button.
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Raw => "Raw P",
+            View::Correlation => "Correlation",
+            View::Relative => "Relative to prior",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            View::Raw => "P in SI units (N, rad, m), printed as the paper prints it",
+            View::Correlation => "ρᵢⱼ = Pᵢⱼ / √(Pᵢᵢ Pⱼⱼ)",
+            View::Relative => "Pᵢⱼ / (σ₀ᵢ σ₀ⱼ): the share of the prior left",
         }
     }
 
@@ -135,7 +157,7 @@ pub fn draw<DB: DrawingBackend>(
             let luminance = 0.299 * fill.0 as f64 + 0.587 * fill.1 as f64 + 0.114 * fill.2 as f64;
             let ink = if luminance < 140.0 { WHITE } else { INK };
             let font = (FONT, value_px).into_font().color(&ink).pos(centre);
-            root.draw(&Text::new(minus(rows[i][j].clone()), (x0 + cell / 2, y0 + cell / 2), font))?;
+            root.draw(&Text::new(minus(rows[i][j].as_str()), (x0 + cell / 2, y0 + cell / 2), font))?;
         }
     }
 
@@ -151,8 +173,8 @@ pub fn draw<DB: DrawingBackend>(
         root.draw(&Rectangle::new([(x0, ly), (x1, ly + bar)], colour(v).filled()))?;
     }
     let (low, mid, high) = match view {
-        View::Correlation => (minus("-1".to_string()), "0".to_string(), "+1".to_string()),
-        _ => (minus("-max".to_string()), format!("0   (signed log, {} decades)", DECADES as i32), "+max".to_string()),
+        View::Correlation => (minus("-1"), "0".to_string(), "+1".to_string()),
+        _ => (minus("-max"), format!("0   (signed log, {} decades)", DECADES as i32), "+max".to_string()),
     };
     let below = ly + bar + px(2.0);
     root.draw(&Text::new(low, (lx, below), small.clone().pos(Pos::new(HPos::Left, VPos::Top))))?;

@@ -6,6 +6,8 @@ pub mod heatmap;
 pub mod histogram;
 pub mod traces;
 
+pub use crate::print::{minus, power_of_ten};
+
 use plotters::style::RGBColor;
 
 /// Okabe–Ito blue: the estimate and its ±2σ band.
@@ -17,24 +19,3 @@ pub const MUTED: RGBColor = RGBColor(96, 96, 96);
 pub const GRID: RGBColor = RGBColor(226, 226, 226);
 pub const FONT: &str = "sans-serif";
 
-/// Factor from SI to the unit each state is shown in: N, degrees, mm.
-pub const DISPLAY: [f64; 6] =
-    [1.0, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 1000.0, 1000.0];
-/// The unit each state is shown in.
-pub const UNITS: [&str; 6] = ["N", "°", "°", "°", "mm", "mm"];
-
-/// A number as people read it: the minus sign, not a hyphen.
-pub fn minus(text: String) -> String {
-    text.replace('-', "\u{2212}")
-}
-
-/// `10` raised to `k`, written with superscripts: "10⁻⁴".
-pub fn power_of_ten(k: i32) -> String {
-    let digits: String = k
-        .unsigned_abs()
-        .to_string()
-        .chars()
-        .map(|c| "⁰¹²³⁴⁵⁶⁷⁸⁹".chars().nth(c as usize - '0' as usize).unwrap_or(c))
-        .collect();
-    format!("10{}{digits}", if k < 0 { "⁻" } else { "" })
-}

@@ -3,7 +3,8 @@
 //! estimate, its ±2σ band, the truth dashed, and a separator at each contact
 //! labelled with its move.
 
-use super::{minus, DISPLAY, ESTIMATE, FONT, GRID, INK, MUTED, TRUTH, UNITS};
+use super::{minus, ESTIMATE, FONT, GRID, INK, MUTED, TRUTH};
+use crate::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
 use crate::moves::ContactChange;
 use crate::session::{standard_deviations, Session, Trace};
 use crate::state::{State, N, SYMBOLS};

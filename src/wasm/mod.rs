@@ -1,79 +1,172 @@
-//! The one module that speaks to JavaScript. Everything here is a thin
-//! wrapper: parse a plain JS object into the core's serde types, call the
-//! core, hand back a plain object. Errors become JS `Error`s whose message
-//! names the field; nothing panics across the boundary.
+//! The one module that speaks to JavaScript, and a thin one: every export
+//! checks its arguments' types (a `TypeError` naming the argument), reads
+//! structured values through [`read`] (which never lets JS code run inside
+//! a WebAssembly frame), calls the core, and hands back plain objects built
+//! by one `JSON.parse`. Core errors become JS `Error`s in one place,
+//! [`js_error`], with `path`, `kind`, `expected` and `actual` as properties.
+//! Nothing panics across the boundary; if a bug ever does, `hasPanicked()`
+//! says so and `panicMessage()` says where.
 
 mod app;
+mod read;
 
 pub use app::App;
 
 use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
+use crate::error::{Error, Kind};
 use crate::model::Geometry;
 use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
 use crate::plain::Plain;
 use crate::scenario::{run_scenario, ScenarioConfig};
 use crate::state::{Covariance, State, Wrench, M, N};
-use serde::Deserialize;
+use js_sys::{Reflect, JSON};
+use serde::de::DeserializeOwned;
 use serde::Serialize;
+use std::sync::OnceLock;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
+static PANIC: OnceLock<String> = OnceLock::new();
+
 #[wasm_bindgen(start)]
 pub fn start() {
-    console_error_panic_hook::set_once();
+    std::panic::set_hook(Box::new(|info| {
+        let _ = PANIC.set(info.to_string());
+        console_error_panic_hook::hook(info);
+    }));
 }
 
-/// Read a JS scenario config whole, then as a [`ScenarioConfig`], naming the
-/// path of whatever does not fit. `undefined` and `null` mean "all defaults".
-pub(crate) fn read_config(value: JsValue) -> Result<ScenarioConfig, JsError> {
+/// Whether the module has panicked: it should not be used again, and the
+/// page should say "reload".
+#[wasm_bindgen(js_name = hasPanicked)]
+pub fn has_panicked() -> bool {
+    PANIC.get().is_some()
+}
+
+/// The message of the panic, if one happened.
+#[wasm_bindgen(js_name = panicMessage)]
+pub fn panic_message() -> Option<String> {
+    PANIC.get().cloned()
+}
+
+/// A core error as a JS `Error` (a `TypeError` for a value of the wrong
+/// kind), with its `path`, `kind`, `expected` and `actual`.
+pub(crate) fn js_error(e: Error) -> JsValue {
+    let err: js_sys::Error =
+        if e.kind == Kind::Type { js_sys::TypeError::new(&e.to_string()).into() } else { js_sys::Error::new(&e.to_string()) };
+    let set = |key: &str, value: JsValue| {
+        let _ = Reflect::set(&err, &key.into(), &value);
+    };
+    set("path", e.path.as_str().into());
+    set("kind", e.kind.name().into());
+    set("expected", e.expected.as_deref().map_or(JsValue::NULL, JsValue::from));
+    set("actual", e.actual.as_deref().map_or(JsValue::NULL, JsValue::from));
+    err.into()
+}
+
+/// `value` read as `T`; `what` names it when the value as a whole is wrong.
+pub(crate) fn read_value<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsValue> {
+    let plain = read::plain(value, what).map_err(js_error)?;
+    plain.read().map_err(|e| js_error(e.within(what)))
+}
+
+/// A scenario config; `undefined` and `null` mean "all defaults".
+pub(crate) fn read_config(value: &JsValue) -> Result<ScenarioConfig, JsValue> {
     if value.is_undefined() || value.is_null() {
         return Ok(ScenarioConfig::default());
     }
-    read_plain(value, "config")?.read().map_err(|e| JsError::new(&format!("config: {e}")))
+    read_object(value, "config")
 }
 
-/// A JS value read whole, then as `T`, naming the path of whatever does not fit.
-pub(crate) fn read_value<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
-    read_any(value, what)?.read().map_err(|e| JsError::new(&e.within(what).to_string()))
-}
-
-/// A JS value read whole.
-fn read_any(value: JsValue, what: &str) -> Result<Plain, JsError> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
-        let e: JsValue = e.into();
-        let message = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message()));
-        JsError::new(&format!("{what}: {}", message.unwrap_or_else(|| "could not be read".to_string())))
-    })
-}
-
-/// A JS object read whole.
-fn read_plain(value: JsValue, what: &str) -> Result<Plain, JsError> {
-    let plain = read_any(value, what)?;
+/// A value that must be an object.
+pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsValue> {
+    let plain = read::plain(value, what).map_err(js_error)?;
     if !matches!(plain, Plain::Object(_)) {
-        return Err(JsError::new(&format!("{what}: invalid type: expected an object, got {}", plain.kind())));
+        return Err(js_error(Error::new(
+            Kind::Type,
+            what,
+            format!("invalid type: expected an object, got {}", plain.kind()),
+        )));
     }
-    Ok(plain)
+    plain.read().map_err(js_error)
 }
 
-pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&format!("could not build the result: {e}")))
+fn type_error(name: &str, expected: &str, got: &JsValue) -> JsValue {
+    let kind = if got.is_null() { "null".to_string() } else { got.js_typeof().as_string().unwrap_or_default() };
+    js_error(Error::range(Kind::Type, name, format!("be {expected}"), format!("a {kind}")))
+}
+
+/// A string argument, refused before it is copied when it is longer than `max`.
+pub(crate) fn text_arg(value: &JsValue, name: &str, max: usize) -> Result<String, JsValue> {
+    if !value.is_string() {
+        return Err(type_error(name, "a string", value));
+    }
+    let length = value.unchecked_ref::<js_sys::JsString>().length() as usize;
+    if length > max {
+        return Err(js_error(Error::range(
+            Kind::Budget,
+            name,
+            format!("be at most {max} characters long"),
+            format!("{length} characters"),
+        )));
+    }
+    Ok(value.as_string().unwrap_or_default())
+}
+
+/// A number argument.
+pub(crate) fn number_arg(value: &JsValue, name: &str) -> Result<f64, JsValue> {
+    value.as_f64().ok_or_else(|| type_error(name, "a number", value))
+}
+
+/// A count argument: a whole number ≥ 0; counts past what this machine
+/// holds mean "all".
+pub(crate) fn count_arg(value: &JsValue, name: &str) -> Result<usize, JsValue> {
+    let v = number_arg(value, name)?;
+    if !(v >= 0.0 && (v.fract() == 0.0 || v.is_infinite())) {
+        return Err(js_error(Error::range(Kind::Range, name, "be a whole number ≥ 0", v)));
+    }
+    Ok(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
+}
+
+/// A plain object built from `value` in one `JSON.parse`.
+pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    let text = serde_json::to_string(value)
+        .map_err(|e| js_error(Error::new(Kind::Numerical, "", format!("could not build the result: {e}"))))?;
+    JSON::parse(&text).map_err(|_| js_error(Error::new(Kind::Numerical, "", "could not build the result")))
+}
+
+/// The names, units, moves, settings and limits the page lists.
+#[wasm_bindgen]
+pub fn catalogue() -> Result<JsValue, JsValue> {
+    to_js(&crate::catalogue::catalogue())
 }
 
 /// Run a scenario to the end: `runScenario(config) → result`. See the README
 /// for the fields.
 #[wasm_bindgen(js_name = runScenario)]
-pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsError> {
-    let config = read_config(config)?;
-    let result = run_scenario(&config).map_err(|e| JsError::new(&e))?;
+pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
+    let config = read_config(&config)?;
+    let result = run_scenario(&config).map_err(js_error)?;
     to_js(&result)
+}
+
+/// Numbers given as a `Float64Array` or an array, at most `max` of them.
+fn numbers_arg(value: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, JsValue> {
+    if !(value.is_object() && (js_sys::Array::is_array(value) || value.is_instance_of::<js_sys::Float64Array>())) {
+        return Err(type_error(name, "a Float64Array or an array of numbers", value));
+    }
+    let numbers: Vec<f64> = read_value(value, name)?;
+    if numbers.len() > max {
+        return Err(js_error(Error::range(Kind::Range, name, format!("hold at most {max} numbers"), numbers.len())));
+    }
+    Ok(numbers)
 }
 
 /// Filter one contact's samples, numbers in and out as `Float64Array`s (SI
 /// units, state order F, α, β, γ, y, z):
 ///
-/// - `prior`: 42 numbers, the estimate x (6) then P row by row (36);
+/// - `prior`: 42 numbers, the estimate x (6) then P row by row (36), P
+///   symmetric positive semi-definite;
 /// - `samples`: 6 numbers per sample, `Fx, Fy, Fz, Mx, My, Mz`;
 /// - `variances`: the diagonal of R (6 numbers), or empty for R from the data;
 /// - `turn_sign`: +1 or −1; `r`, `l`: geometry in metres;
@@ -81,55 +174,70 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsError> {
 ///
 /// Returns 42 numbers: x then P.
 #[wasm_bindgen(js_name = filterContact)]
-#[allow(clippy::too_many_arguments)]
+#[allow(non_snake_case)]
 pub fn filter_contact_js(
-    prior: &[f64],
-    samples: &[f64],
-    variances: &[f64],
-    turn_sign: f64,
-    r: f64,
-    l: f64,
-    joseph: bool,
-) -> Result<Vec<f64>, JsError> {
-    let fail = |m: String| JsError::new(&m);
+    prior: JsValue,
+    samples: JsValue,
+    variances: JsValue,
+    turn_sign: JsValue,
+    r: JsValue,
+    l: JsValue,
+    joseph: JsValue,
+) -> Result<Vec<f64>, JsValue> {
+    let fail = |path: &str, expected: &str, actual: String| js_error(Error::range(Kind::Range, path, expected, actual));
+    let prior = numbers_arg(&prior, "prior", N + N * N)?;
+    let samples = numbers_arg(&samples, "samples", M * crate::scenario::MAX_SAMPLES)?;
+    let variances = numbers_arg(&variances, "variances", M)?;
+    let turn_sign = number_arg(&turn_sign, "turn_sign")?;
+    let (r, l) = (number_arg(&r, "r")?, number_arg(&l, "l")?);
+    let joseph = joseph.as_bool().ok_or_else(|| type_error("joseph", "a boolean", &joseph))?;
     if prior.len() != N + N * N {
-        return Err(fail(format!("prior: expected 42 numbers (x then P), got {}", prior.len())));
+        return Err(fail("prior", "hold 42 numbers (x then P)", prior.len().to_string()));
     }
     if samples.is_empty() || !samples.len().is_multiple_of(M) {
-        return Err(fail(format!("samples: expected 6 numbers per sample, got {}", samples.len())));
+        return Err(fail("samples", "hold 6 numbers per sample", samples.len().to_string()));
     }
-    if let Some(i) = prior.iter().chain(samples).chain(variances).position(|v| !v.is_finite()) {
-        return Err(fail(format!("value {i} of prior, samples and variances is not a finite number")));
+    for (name, values) in [("prior", &prior), ("samples", &samples), ("variances", &variances)] {
+        if let Some(i) = values.iter().position(|v| !(v.is_finite() && v.abs() <= 1e12)) {
+            return Err(fail(&format!("{name}[{i}]"), "be a finite number within ±1e12", values[i].to_string()));
+        }
     }
     if !(turn_sign == 1.0 || turn_sign == -1.0) {
-        return Err(fail(format!("turn_sign: expected 1 or -1, got {turn_sign}")));
+        return Err(fail("turn_sign", "be 1 or -1", turn_sign.to_string()));
     }
-    if !(r > 0.0 && l > 0.0) {
-        return Err(fail(format!("geometry: r and l must be > 0, got r = {r}, l = {l}")));
+    for (name, v) in [("r", r), ("l", l)] {
+        if !(v > 0.0 && v <= crate::scenario::MAX_LENGTH_M) {
+            return Err(fail(name, "be a length in (0, 10] m", v.to_string()));
+        }
     }
     let variances = match variances.len() {
         0 => None,
-        6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(variances)),
-        _ => return Err(fail("variances: expected 6 numbers > 0, or none for R from the data".to_string())),
+        6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(&variances)),
+        _ => return Err(fail("variances", "hold 6 numbers > 0, or none for R from the data", format!("{variances:?}"))),
     };
+    let P = Covariance::from_row_slice(&prior[N..]);
+    crate::ekf::check_prior(&P).map_err(|e| js_error(e.context("prior")))?;
     let prior = Ekf {
         x: State::from_row_slice(&prior[..N]),
-        P: Covariance::from_row_slice(&prior[N..]),
+        P,
         form: if joseph { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard },
     };
     let samples: Vec<Wrench> = samples.chunks_exact(M).map(Wrench::from_row_slice).collect();
-    let out = filter_contact(&prior, &samples, variances, turn_sign, &Geometry { r, l }).map_err(fail)?;
+    let out = filter_contact(&prior, &samples, variances, turn_sign, &Geometry { r, l }).map_err(js_error)?;
     let mut flat = out.x.as_slice().to_vec();
     flat.extend(out.P.transpose().iter());
+    if flat.iter().any(|v| !v.is_finite()) {
+        return Err(js_error(Error::new(Kind::Numerical, "", "the result is not finite: the data are too extreme")));
+    }
     Ok(flat)
 }
 
 /// Run a Monte Carlo batch to the end: `runMonteCarlo(config) → result`,
 /// the fields of `runScenario` plus `runs`, `strategies`, `truth_ranges`.
 #[wasm_bindgen(js_name = runMonteCarlo)]
-pub fn run_monte_carlo_js(config: JsValue) -> Result<JsValue, JsError> {
+pub fn run_monte_carlo_js(config: JsValue) -> Result<JsValue, JsValue> {
     let mut batch = MonteCarloBatch::new(config)?;
-    batch.step(u32::MAX);
+    batch.0.step(usize::MAX);
     batch.result()
 }
 
@@ -141,56 +249,72 @@ pub struct MonteCarloBatch(MonteCarlo);
 #[wasm_bindgen(js_class = MonteCarlo)]
 impl MonteCarloBatch {
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsError> {
-        // The config splits itself and names paths: read it without a second tracker.
+    pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsValue> {
         let config = if config.is_undefined() || config.is_null() {
             MonteCarloConfig::default()
         } else {
-            MonteCarloConfig::deserialize(read_plain(config, "config")?)
-                .map_err(|e| JsError::new(&format!("config: {e}")))?
+            let plain = read::plain(&config, "config").map_err(js_error)?;
+            MonteCarloConfig::from_plain(plain).map_err(|e| js_error(if e.path.is_empty() { e.context("config") } else { e }))?
         };
-        MonteCarlo::new(&config).map(MonteCarloBatch).map_err(|e| JsError::new(&e))
+        MonteCarlo::new(&config).map(MonteCarloBatch).map_err(js_error)
     }
 
     /// Runs to do in all (runs × strategies).
-    pub fn total(&self) -> u32 {
-        self.0.total() as u32
+    pub fn total(&self) -> f64 {
+        self.0.total() as f64
     }
 
     /// Do up to `n` more runs; returns how many are done in all.
-    pub fn step(&mut self, n: u32) -> u32 {
-        self.0.step(n as usize) as u32
+    pub fn step(&mut self, n: JsValue) -> Result<f64, JsValue> {
+        Ok(self.0.step(count_arg(&n, "n")?) as f64)
     }
 
     /// The statistics of the runs done so far.
-    pub fn result(&self) -> Result<JsValue, JsError> {
-        to_js(&self.0.result())
+    pub fn result(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.0.result().map_err(js_error)?)
     }
 
     /// The statistics as CSV.
-    pub fn csv(&self) -> String {
-        self.0.result().to_csv()
+    pub fn csv(&self) -> Result<String, JsValue> {
+        self.0.result().map(|r| r.to_csv()).map_err(js_error)
+    }
+}
+
+/// A canvas argument with its 2-D context, as plotters draws on it.
+pub(crate) fn canvas_arg(value: JsValue, name: &str) -> Result<plotters_canvas::CanvasBackend, JsValue> {
+    let canvas: web_sys::HtmlCanvasElement =
+        value.dyn_into().map_err(|v: JsValue| type_error(name, "an HTMLCanvasElement", &v))?;
+    plotters_canvas::CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| js_error(Error::new(Kind::State, name, "has no 2-D context")))
+}
+
+/// A drawing scale: the device-pixel ratio, within (0, 16].
+pub(crate) fn scale_arg(value: &JsValue) -> Result<f64, JsValue> {
+    let v = number_arg(value, "scale")?;
+    if v > 0.0 && v <= 16.0 {
+        Ok(v)
+    } else {
+        Err(js_error(Error::range(Kind::Range, "scale", "lie in (0, 16]", v)))
     }
 }
 
 /// Draw a Monte Carlo result as a histogram of contacts needed, per strategy.
 #[wasm_bindgen(js_name = drawMonteCarlo)]
-pub fn draw_monte_carlo(canvas: web_sys::HtmlCanvasElement, result: JsValue, scale: f64) -> Result<(), JsError> {
+pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, scale: JsValue) -> Result<(), JsValue> {
     use plotters::prelude::IntoDrawingArea;
-    // Our own output coming back: no path tracking needed to read it.
-    let result: crate::montecarlo::MonteCarloResult =
-        serde_wasm_bindgen::from_value(result).map_err(|e| JsError::new(&format!("result: {e}")))?;
-    let backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas)
-        .ok_or_else(|| JsError::new("the histogram canvas has no 2-D context"))?;
+    let result: crate::montecarlo::MonteCarloResult = read_object(&result, "result")?;
+    let scale = scale_arg(&scale)?;
+    let backend = canvas_arg(canvas, "canvas")?;
     crate::draw::histogram::draw(&backend.into_drawing_area(), &result, scale)
-        .map_err(|e| JsError::new(&format!("drawing the histogram: {e}")))
+        .map_err(|e| js_error(Error::new(Kind::State, "", format!("drawing the histogram: {e}"))))
 }
 
 /// Read a wrench CSV file: `parseWrenchCsv(text) → measurements`, one array
 /// of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact, or an `Error` naming the
 /// line and column.
 #[wasm_bindgen(js_name = parseWrenchCsv)]
-pub fn parse_wrench_csv_js(text: &str) -> Result<JsValue, JsError> {
-    let contacts = crate::csv::parse_wrench_csv(text).map_err(|e| JsError::new(&e))?;
+pub fn parse_wrench_csv_js(text: JsValue) -> Result<JsValue, JsValue> {
+    let text = text_arg(&text, "text", crate::csv::MAX_BYTES)?;
+    let contacts = crate::csv::parse_wrench_csv(&text).map_err(js_error)?;
     to_js(&contacts)
 }

@@ -102,7 +102,7 @@ for (const [name, moves, shot] of [
     if (name === 'Paper sequence 2') {
       // γ is determined right after the Reverse (paper Fig. 10).
       const second = await page.locator('#log > li').nth(1).locator('tr').filter({ hasText: 'status' }).locator('td').allTextContents();
-      assert.equal(second[4], 'determined');
+      assert.equal(second[3], 'determined');
     }
     await page.screenshot({ path: join(output, shot) });
     assert.deepEqual(problems, []);
@@ -136,9 +136,9 @@ test('a bad value in an input shows an error beside it and the session keeps its
   const force = page.getByLabel('Force σ (N)');
   const error = force.locator('xpath=following-sibling::span[1]');
   for (const [value, message] of [
-    ['-1', 'noise_sigma[0] (Fx) must be a finite number > 0, got -1'],
-    ['abc', 'force noise σ: "abc" is not a number'],
-    ['0', 'noise_sigma[0] (Fx) must be a finite number > 0, got 0'],
+    ['-1', 'Force σ must be a number above 0 N and at most 1000000 N, got "-1"'],
+    ['abc', 'Force σ must be a number above 0 N and at most 1000000 N, got "abc"'],
+    ['0', 'Force σ must be a number above 0 N and at most 1000000 N, got "0"'],
   ]) {
     await force.fill(value);
     await force.press('Tab');
@@ -151,11 +151,22 @@ test('a bad value in an input shows an error beside it and the session keeps its
   const samples = page.getByLabel('Samples per contact');
   await samples.fill('1.5');
   await samples.press('Tab');
-  assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'samples per contact: expected a whole number ≥ 0, got 1.5');
+  assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'Samples per contact must be a whole number from 2 to 1000000, got "1.5"');
+  // Each field is in range, but not the two together: the budget names the product.
+  await samples.fill('500000');
+  await samples.press('Tab');
+  assert.equal(
+    await samples.locator('xpath=following-sibling::span[1]').textContent(),
+    'Samples per contact must keep samples per contact × max_contacts at most 200,000 (the memory of a run that records its traces), got 500,000 × 10 = 5,000,000',
+  );
+  // A count past 2³² does not wrap around to a small one.
+  await samples.fill('4294967496');
+  await samples.press('Tab');
+  assert.match(await samples.locator('xpath=following-sibling::span[1]').textContent(), /^Samples per contact must be a whole number from 2 to 1000000, got "4294967496"$/);
   const radius = page.getByLabel('Peg radius r (mm)');
   await radius.fill('-3');
   await radius.press('Tab');
-  assert.equal(await radius.locator('xpath=following-sibling::span[1]').textContent(), 'peg radius r: expected a length > 0 mm, got -3');
+  assert.equal(await radius.locator('xpath=following-sibling::span[1]').textContent(), 'Peg radius r must be a number above 0 mm and at most 10000 mm, got "-3"');
   assert.equal(await logCount(page), 2);
   // A good value clears the error and starts again with it.
   await force.fill('0.3');
@@ -353,7 +364,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
   for (const [hash, why] of [
     ['#run=1&config=%7Bbad', 'The link was ignored (its config or moves are not JSON); this is the default run.'],
     ['#run=0&config=%7B%7D', 'The link was ignored (it was made by another version: run=0); this is the default run.'],
-    ['#run=1&config=%7B%22noise%22%3A1%7D&moves=%5B%5D', 'The link was ignored (config: noise: unknown field `noise`'],
+    ['#run=1&config=%7B%22noise%22%3A1%7D&moves=%5B%5D', 'The link was ignored (noise: unknown field `noise`'],
     ['#run=1&config=%7B%7D&moves=%5B%22spin%22%5D', 'The link was ignored (moves[0]: unknown move "spin"'],
   ]) {
     const bad = await openApp(browser, server.url + hash);

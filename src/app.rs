@@ -1,0 +1,808 @@
+//! The app's controller: one session, the scenario it came from, and what
+//! the page shows of it. The page drives the frame loop and forwards clicks
+//! and keys here; everything it prints (the status in plain words, the
+//! states panel, the move buttons, the contact log) comes back as plain
+//! serde structs, decided here and tested natively.
+//!
+//! Every method that fails leaves the app as it was.
+
+use crate::catalogue::{self, InputKind, SettingEntry};
+use crate::consistency::{Check, RunConsistency};
+use crate::csv;
+use crate::ekf::CovarianceUpdate;
+use crate::error::{Error, Kind, Result};
+use crate::model::Geometry;
+use crate::moves::{ContactChange, Move};
+use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
+use crate::print::{minus, paper_rows, power_of_ten, setting_value, shown};
+use crate::rng::Rng;
+use crate::scenario::{ContactResult, ScenarioConfig, ScenarioResult};
+use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
+use crate::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS, TO_USER};
+use crate::strategy::StrategyKind;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// What the page is running.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// The paper's set-up, contacts chosen by a strategy.
+    Default,
+    Preset(Preset),
+    /// A drawn truth, contacts chosen by a strategy.
+    RandomTruth,
+    /// Recorded wrench data, following the moves that were made.
+    Recorded,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Default => "default",
+            Mode::Preset(p) => p.name(),
+            Mode::RandomTruth => "random-truth",
+            Mode::Recorded => "recorded",
+        }
+    }
+}
+
+pub struct App {
+    config: ScenarioConfig,
+    mode: Mode,
+    session: Session,
+    truth_draws: u64,
+}
+
+/// A snapshot of what the page shows, every text ready to print.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Snapshot {
+    pub mode: &'static str,
+    /// The scenario in words: "Paper sequence 1", "random truth, greedy strategy".
+    pub scenario: String,
+    /// A scripted run plays through by itself.
+    pub auto_play: bool,
+    /// The contact being filtered, or the last one.
+    pub contact: usize,
+    pub filtering: bool,
+    pub sample: usize,
+    pub samples: usize,
+    /// The change that led to this contact, as the API writes it.
+    pub change: Option<ContactChange>,
+    /// What the robot does while that change animates.
+    pub doing: Option<&'static str>,
+    pub status: Status,
+    /// The caption over the scene.
+    pub caption: String,
+    pub turn_sign: i32,
+    /// User units (degrees, metres), for drawing the scene.
+    pub truth: Option<PerState<f64>>,
+    pub estimate: PerState<f64>,
+    pub states: Vec<StateRow>,
+    /// The marked moves and what the numbers on the buttons mean.
+    pub candidates: String,
+    pub moves: Vec<MoveButton>,
+    pub combined: Vec<CombinedOption>,
+    pub can_next: bool,
+    pub can_step: bool,
+    pub identified: bool,
+    pub contacts_done: usize,
+    pub r: f64,
+    pub l: f64,
+    pub strategy: &'static str,
+    pub consistency: Option<ConsistencyLine>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Status {
+    pub main: String,
+    pub detail: String,
+}
+
+/// One row of the states panel.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StateRow {
+    pub key: &'static str,
+    pub symbol: &'static str,
+    /// "5.000 ± 0.012 N"
+    pub value: String,
+    pub standing: crate::observability::Standing,
+    /// "determined", "linked to β, γ", "open".
+    pub label: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MoveButton {
+    pub key: &'static str,
+    /// What pressing it makes, as `apply_move` takes it; `None` when the move
+    /// cannot be made now.
+    pub change: Option<ContactChange>,
+    /// It excites an undetermined state (the button is marked ●).
+    pub excites: bool,
+    /// "+17.1": the predicted information gain in nats, or empty.
+    pub gain: String,
+    /// For screen readers and the tooltip.
+    pub description: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CombinedOption {
+    pub key: String,
+    /// "Tilt + Turn (+21.4)".
+    pub label: String,
+    pub change: Option<ContactChange>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConsistencyLine {
+    /// "NEES 5.8 ✓ · NIS 1.01 ✓ (95% bounds)".
+    pub text: String,
+    /// The bounds, "NEES 5.83 ∈ [1.24, 14.45], NIS 1.01 ∈ [0.96, 1.04]".
+    pub detail: String,
+    pub consistent: bool,
+}
+
+/// One contact of the log.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LogEntry {
+    /// "Contact 2 — Turn 180°".
+    pub title: String,
+    pub reason: String,
+    /// The table: a header row, then estimate, σ, truth, status (and the
+    /// paper's final estimates after the experiment's last contact).
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+    /// P as the paper prints it, as a text block.
+    pub p_text: String,
+    /// "Dependencies: α–β (ρ −0.50), …. Moves that would help next: …".
+    pub notes: String,
+    /// "Consistency (95% bounds): NEES …, NIS …."
+    pub checks: String,
+    pub result: ContactResult,
+}
+
+/// What a shareable link holds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Link {
+    pub config: ScenarioConfig,
+    pub moves: Vec<ContactChange>,
+    /// The run was on recorded data, which the link does not hold.
+    pub recorded: bool,
+}
+
+/// The page always keeps the per-sample traces: it draws them.
+fn session_for(config: &ScenarioConfig) -> Result<Session> {
+    let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
+    Session::new(setup)
+}
+
+/// The setting called `name`.
+fn setting(name: &str) -> Result<SettingEntry> {
+    catalogue::settings().into_iter().find(|s| s.name == name).ok_or_else(|| {
+        let names: Vec<&str> = catalogue::settings().iter().map(|s| s.name).collect();
+        Error::new(Kind::Type, "name", format!("unknown setting \"{name}\", expected one of {}", names.join(", ")))
+    })
+}
+
+/// The number a setting's text holds, within the setting's bounds.
+fn read_number(s: &SettingEntry, text: &str) -> Result<f64> {
+    let text = text.trim();
+    let unit = if s.unit.is_empty() { String::new() } else { format!(" {}", s.unit) };
+    let (low, high) = (setting_value(s.min), setting_value(s.max));
+    let expected = match (s.kind, s.min_open) {
+        (InputKind::Whole, _) => format!("be a whole number from {low} to {high}"),
+        (_, true) => format!("be a number above {low}{unit} and at most {high}{unit}"),
+        (_, false) => format!("be a number from {low}{unit} to {high}{unit}"),
+    };
+    let refuse = || Error::range(Kind::Range, s.name, expected.clone(), format!("\"{text}\"")).labelled(s.label);
+    let v: f64 = text.parse().map_err(|_| refuse())?;
+    let whole_ok = s.kind != InputKind::Whole || v.fract() == 0.0;
+    let low_ok = if s.min_open { v > s.min } else { v >= s.min };
+    if v.is_finite() && whole_ok && low_ok && v <= s.max {
+        Ok(v)
+    } else {
+        Err(refuse())
+    }
+}
+
+/// An error from the scenario, shown with the setting's label when it is
+/// about the field the setting writes.
+fn about(s: &SettingEntry, e: Error) -> Error {
+    if e.path.starts_with(s.path) {
+        let mut e = e.labelled(s.label);
+        e.path = s.name.to_string();
+        e
+    } else {
+        e
+    }
+}
+
+fn check_text(name: &str, c: &Check) -> String {
+    format!("{name} {:.2} {} [{:.2}, {:.2}]", c.value, if c.within { '∈' } else { '∉' }, c.low, c.high)
+}
+
+fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
+    let mark = |name: &str, k: &Check, digits: usize| format!("{name} {:.digits$} {}", k.value, if k.within { '✓' } else { '✗' });
+    let parts: Vec<String> = c.nees.iter().map(|k| mark("NEES", k, 1)).chain([mark("NIS", &c.nis, 2)]).collect();
+    let parts = parts.join(" · ");
+    let text = if c.consistent { format!("{parts} (95% bounds)") } else { format!("{parts}: the model does not fit") };
+    let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
+    ConsistencyLine { text, detail: detail.join(", "), consistent: c.consistent }
+}
+
+fn plural(n: usize, word: &str) -> String {
+    format!("{n} {word}{}", if n == 1 { "" } else { "s" })
+}
+
+fn dependency_text(c: &ContactReport) -> String {
+    c.classification
+        .dependencies
+        .iter()
+        .map(|d| format!("{}–{} (ρ {})", SYMBOLS[d.a], SYMBOLS[d.b], minus(format!("{:.2}", d.rho))))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn labels(moves: &[Move]) -> String {
+    minus(moves.iter().map(Move::label).collect::<Vec<_>>().join(", "))
+}
+
+impl App {
+    /// The paper's set-up with contacts chosen at random, first contact made.
+    pub fn new() -> Result<App> {
+        let config = ScenarioConfig { strategy: Some(StrategyKind::Random), ..Default::default() };
+        let session = session_for(&config)?;
+        Ok(App { config, mode: Mode::Default, session, truth_draws: 0 })
+    }
+
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Replace the scenario, keeping everything as it was if it fails.
+    fn restart(&mut self, config: ScenarioConfig, mode: Mode) -> Result<()> {
+        self.session = session_for(&config)?;
+        self.config = config;
+        self.mode = mode;
+        Ok(())
+    }
+
+    /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
+    pub fn load_preset(&mut self, name: &str) -> Result<()> {
+        let preset = Preset::ALL.into_iter().find(|p| p.name() == name).ok_or_else(|| {
+            Error::new(Kind::Type, "name", format!("unknown preset \"{name}\", expected paper-seq1, paper-seq2 or experiment"))
+        })?;
+        let config = ScenarioConfig {
+            preset: Some(preset),
+            truth: None,
+            strategy: None,
+            moves: None,
+            mismatch: None,
+            measurements: None,
+            ..self.config.clone()
+        };
+        self.restart(config, Mode::Preset(preset))
+    }
+
+    /// Start again from the first contact with the same scenario and seed.
+    pub fn reset(&mut self) -> Result<()> {
+        self.restart(self.config.clone(), self.mode)
+    }
+
+    /// A new truth drawn within the default ranges (seeded by the seed and
+    /// the number of draws so far), contacts chosen by the current strategy
+    /// (random when the current one follows a script).
+    pub fn randomise_truth(&mut self) -> Result<()> {
+        let mut rng = Rng::new(self.config.seed.unwrap_or(0).wrapping_add(self.truth_draws), TRUTH_STREAM);
+        let t = TruthRanges::default().draw(&mut rng);
+        let truth = PartialState {
+            force: Some(t.force),
+            alpha_deg: Some(t.alpha_deg),
+            beta_deg: Some(t.beta_deg),
+            gamma_deg: Some(t.gamma_deg),
+            y: Some(t.y),
+            z: Some(t.z),
+        };
+        let strategy = match self.session.strategy().kind() {
+            StrategyKind::Scripted => StrategyKind::Random,
+            other => other,
+        };
+        let config = ScenarioConfig {
+            preset: None,
+            truth: Some(truth),
+            strategy: Some(strategy),
+            moves: None,
+            mismatch: None,
+            measurements: None,
+            ..self.config.clone()
+        };
+        self.restart(config, Mode::RandomTruth)?;
+        self.truth_draws += 1;
+        Ok(())
+    }
+
+    /// Change one setting from the text of its input and start again with
+    /// it; an error names the setting by its screen label and changes nothing.
+    pub fn set_setting(&mut self, name: &str, text: &str) -> Result<()> {
+        let s = setting(name)?;
+        let mut config = self.config.clone();
+        let current = config.resolve()?;
+        let recorded = matches!(current.data, Data::Recorded { .. });
+        if recorded && matches!(name, "noise_force" | "noise_moment" | "samples") {
+            return Err(Error::new(Kind::State, name, "recorded data has no simulated noise or sample count")
+                .labelled(s.label));
+        }
+        if s.kind == InputKind::Choice {
+            let text = text.trim();
+            if !s.choices.iter().any(|c| c.name == text) {
+                let names: Vec<&str> = s.choices.iter().map(|c| c.name).collect();
+                return Err(Error::range(Kind::Type, name, format!("be one of {}", names.join(", ")), format!("\"{text}\""))
+                    .labelled(s.label));
+            }
+            match name {
+                "strategy" => {
+                    config.strategy = StrategyKind::CHOOSING
+                        .into_iter()
+                        .chain([StrategyKind::Scripted])
+                        .find(|k| k.name() == text)
+                }
+                _ => {
+                    config.covariance_update =
+                        Some(if text == "standard" { CovarianceUpdate::Standard } else { CovarianceUpdate::Joseph })
+                }
+            }
+            return self.restart(config, self.mode).map_err(|e| about(&s, e));
+        }
+        let v = read_number(&s, text)?;
+        match name {
+            "seed" => config.seed = Some(v as u64),
+            "tilt_deg" => config.tilt_deg = Some(v),
+            "noise_force" | "noise_moment" => {
+                let mut noise = match &current.data {
+                    Data::Simulated { sim, .. } => sim.noise_sigma.into(),
+                    Data::Recorded { .. } => [0.0; 6],
+                };
+                let channels = if name == "noise_force" { 0..3 } else { 3..6 };
+                noise[channels].fill(v);
+                config.noise_sigma = Some(noise);
+            }
+            "prior_angle_deg" => {
+                let p = config.prior_sigma.unwrap_or_default();
+                config.prior_sigma =
+                    Some(PartialState { alpha_deg: Some(v), beta_deg: Some(v), gamma_deg: Some(v), ..p });
+            }
+            "prior_offset_mm" => {
+                let p = config.prior_sigma.unwrap_or_default();
+                config.prior_sigma = Some(PartialState { y: Some(v / 1000.0), z: Some(v / 1000.0), ..p });
+            }
+            "samples" => {
+                config.samples_per_contact = Some(usize::try_from(v as u64).map_err(|_| {
+                    Error::range(Kind::Range, name, "fit this machine's counts", v).labelled(s.label)
+                })?)
+            }
+            "r_mm" | "l_mm" => {
+                let g = config.geometry.unwrap_or_default();
+                let m = v / 1000.0;
+                config.geometry = Some(if name == "r_mm" { Geometry { r: m, ..g } } else { Geometry { l: m, ..g } });
+            }
+            _ => {
+                let p = config.initial.unwrap_or_default();
+                let v = Some(v);
+                config.initial = Some(match name {
+                    "initial_force" => PartialState { force: v, ..p },
+                    "initial_alpha_deg" => PartialState { alpha_deg: v, ..p },
+                    "initial_beta_deg" => PartialState { beta_deg: v, ..p },
+                    _ => PartialState { gamma_deg: v, ..p },
+                });
+            }
+        }
+        self.restart(config, self.mode).map_err(|e| about(&s, e))
+    }
+
+    /// The text each settings input shows, by setting name; `None` for a
+    /// setting that does not apply (noise and samples of recorded data).
+    pub fn settings(&self) -> Result<BTreeMap<&'static str, Option<String>>> {
+        let setup = self.config.resolve()?;
+        let (noise, samples) = match &setup.data {
+            Data::Simulated { sim, .. } => (Some(sim.noise_sigma), Some(sim.samples_per_contact)),
+            Data::Recorded { .. } => (None, None),
+        };
+        let v = |x: f64| Some(setting_value(x));
+        let deg = TO_USER[1];
+        Ok(BTreeMap::from([
+            ("seed", Some(self.config.seed.unwrap_or(0).to_string())),
+            ("tilt_deg", v(setup.tilt_deg)),
+            ("noise_force", noise.map(|n| setting_value(n[0]))),
+            ("noise_moment", noise.map(|n| setting_value(n[3]))),
+            ("prior_angle_deg", v(setup.prior_sigma[1] * deg)),
+            ("prior_offset_mm", v(setup.prior_sigma[4] * 1000.0)),
+            ("samples", samples.map(|n| n.to_string())),
+            ("covariance_update", Some(setup.form.name().to_string())),
+            ("strategy", Some(setup.strategy.kind().name().to_string())),
+            ("r_mm", v(setup.geometry.r * 1000.0)),
+            ("l_mm", v(setup.geometry.l * 1000.0)),
+            ("initial_force", v(setup.initial[0])),
+            ("initial_alpha_deg", v(setup.initial[1] * deg)),
+            ("initial_beta_deg", v(setup.initial[2] * deg)),
+            ("initial_gamma_deg", v(setup.initial[3] * deg)),
+        ]))
+    }
+
+    /// Filter up to `n` samples of the current contact; returns how many.
+    pub fn step(&mut self, n: usize) -> Result<usize> {
+        self.session.step(n)
+    }
+
+    /// Filter the rest of the current contact.
+    pub fn finish_contact(&mut self) -> Result<()> {
+        self.session.step(usize::MAX).map(|_| ())
+    }
+
+    /// Let the strategy choose the next contact and make it (finishing the
+    /// current one first); `false` when it has nothing left to do.
+    pub fn next_contact(&mut self) -> Result<bool> {
+        let before = self.session.clone();
+        let outcome = self.finish_contact().and_then(|_| self.session.advance());
+        if outcome.is_err() {
+            self.session = before;
+        }
+        outcome
+    }
+
+    /// Make the next contact with a change chosen by hand (finishing the
+    /// current one first). Recorded data follows the moves that were made.
+    pub fn apply_move(&mut self, change: ContactChange) -> Result<()> {
+        if self.mode == Mode::Recorded {
+            return Err(Error::new(
+                Kind::State,
+                "",
+                "recorded data follows the moves that were made with it; Next contact plays the next one",
+            ));
+        }
+        let before = self.session.clone();
+        let outcome = self.finish_contact().and_then(|_| self.session.apply(change));
+        if outcome.is_err() {
+            self.session = before;
+        }
+        outcome
+    }
+
+    /// What the page shows now.
+    pub fn snapshot(&self) -> Snapshot {
+        let s = &self.session;
+        let ekf = s.filter();
+        let (c, candidates) = s.classification();
+        let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
+            (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.clone(), a.reason.clone()),
+            (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.clone(), r.reason.clone()),
+            (None, None) => (0, false, 0, 0, None, String::new()),
+        };
+        let sd = standard_deviations(&ekf.P);
+        let states = (0..N)
+            .map(|i| {
+                let (standing, label) = c.standing(i);
+                StateRow {
+                    key: KEYS[i],
+                    symbol: SYMBOLS[i],
+                    value: format!("{} ± {} {}", shown(i, ekf.x[i]), shown(i, sd[i]), DISPLAY_UNITS[i]),
+                    standing,
+                    label,
+                }
+            })
+            .collect();
+        let room = s.contacts().len() + usize::from(filtering) < s.max_contacts() && self.mode != Mode::Recorded;
+        let gains: BTreeMap<String, f64> =
+            s.predicted_gains().into_iter().map(|(change, nats)| (change.key(), nats)).collect();
+        let gain_text = |key: &str| gains.get(key).map_or(String::new(), |g| format!("+{g:.1}"));
+        let tilt = s.tilt_now().map(|delta_deg| Move::Tilt { delta_deg });
+        let single = |key: &str| match key {
+            "turn" => Some(Move::Turn),
+            "reverse" => Some(Move::Reverse),
+            _ => tilt,
+        };
+        let moves = catalogue::catalogue()
+            .moves
+            .into_iter()
+            .map(|m| {
+                let made = single(m.key).filter(|_| room);
+                let excites = candidates.iter().any(|c| c.key() == m.key);
+                let mut description = format!(
+                    "{}: {}",
+                    made.map_or(m.label.to_string(), |mv| minus(mv.label())),
+                    if excites { "excites an undetermined state" } else { "excites nothing undetermined" }
+                );
+                if let Some(g) = gains.get(m.key) {
+                    description.push_str(&format!("; predicted information gain {g:.1} nats"));
+                }
+                if m.key == "tilt" && tilt.is_none() {
+                    description = "No tilt of Δα keeps the estimated α within [5°, 85°]".to_string();
+                }
+                MoveButton {
+                    key: m.key,
+                    change: made.map(ContactChange::single),
+                    excites,
+                    gain: gain_text(m.key),
+                    description,
+                }
+            })
+            .collect();
+        let combined = catalogue::catalogue()
+            .combined
+            .into_iter()
+            .map(|entry| {
+                let parts: Option<Vec<Move>> = entry.moves.iter().map(|k| single(k)).collect();
+                let g = gain_text(&entry.key);
+                CombinedOption {
+                    label: if g.is_empty() { entry.label } else { format!("{} ({g})", entry.label) },
+                    change: parts.filter(|_| room).map(ContactChange),
+                    key: entry.key,
+                }
+            })
+            .collect();
+        let candidates_text = if candidates.is_empty() {
+            "Every state is determined.".to_string()
+        } else {
+            let mut t = format!("Marked (●): {}", labels(&candidates));
+            if !gains.is_empty() {
+                t.push_str("; +n on a button: its predicted information gain in nats");
+            }
+            t
+        };
+        let mut caption = format!("Contact {contact}{}", if s.turn_sign() < 0.0 { " · peg turned 180°" } else { "" });
+        if s.truth().is_none() {
+            caption.push_str(" · recorded data: the pose shown is the estimate");
+        }
+        let geometry = s.geometry();
+        Snapshot {
+            mode: self.mode.name(),
+            scenario: self.scenario_words(),
+            auto_play: s.strategy().kind() == StrategyKind::Scripted,
+            contact,
+            filtering,
+            sample,
+            samples,
+            doing: change.as_ref().map(ContactChange::doing),
+            change: change.clone(),
+            status: self.status(filtering, contact, sample, samples, change.as_ref(), &reason, &c),
+            caption,
+            turn_sign: s.turn_sign() as i32,
+            truth: s.truth().map(PerState::from_si),
+            estimate: PerState::from_si(&ekf.x),
+            states,
+            candidates: candidates_text,
+            moves,
+            combined,
+            can_next: filtering || s.can_advance(),
+            can_step: filtering,
+            identified: !filtering && s.identified(),
+            contacts_done: s.contacts().len(),
+            r: geometry.r,
+            l: geometry.l,
+            strategy: s.strategy().kind().name(),
+            consistency: s.consistency().as_ref().map(consistency_line),
+        }
+    }
+
+    /// The scenario in words, for the status line.
+    fn scenario_words(&self) -> String {
+        let strategy = self.session.strategy().kind();
+        match self.mode {
+            Mode::Preset(p) if strategy == StrategyKind::Scripted => p.label().to_string(),
+            Mode::Preset(p) => format!("{}, {} strategy", p.label(), strategy.name()),
+            Mode::Recorded => "recorded data".to_string(),
+            Mode::RandomTruth => format!("random truth, {} strategy", strategy.name()),
+            Mode::Default => format!("the paper’s set-up, {} strategy", strategy.name()),
+        }
+    }
+
+    /// The status line: what the filter is doing or knows, and what comes next.
+    #[allow(clippy::too_many_arguments)]
+    fn status(
+        &self,
+        filtering: bool,
+        contact: usize,
+        sample: usize,
+        samples: usize,
+        change: Option<&ContactChange>,
+        reason: &str,
+        c: &crate::observability::Classification,
+    ) -> Status {
+        let s = &self.session;
+        let what = change.map_or("first contact".to_string(), |c| minus(c.label()));
+        if filtering {
+            return Status {
+                main: format!("Contact {contact}: {what} — filtering sample {sample} of {samples}"),
+                detail: minus(reason),
+            };
+        }
+        let identified_at = s.contacts().iter().find(|r| r.classification.identified()).map(|r| r.index);
+        let can_advance = s.can_advance();
+        let strategy = s.strategy().kind();
+        match (s.identified(), can_advance, identified_at) {
+            (true, false, Some(at)) => {
+                return Status {
+                    main: format!("Identified: all six uncertainties determined after {}", plural(at, "contact")),
+                    detail: format!(
+                        "{} made ({}). The log below shows P after each one.",
+                        plural(s.contacts().len(), "contact"),
+                        self.scenario_words()
+                    ),
+                }
+            }
+            (true, true, _) => {
+                return Status {
+                    main: format!("All six determined after contact {contact}"),
+                    detail: "The sequence continues with its next move.".to_string(),
+                }
+            }
+            _ => {}
+        }
+        let open: Vec<&str> = (0..N).filter(|&i| !c.determined[i]).map(|i| SYMBOLS[i]).collect();
+        let detail = if !can_advance && s.contacts().len() >= s.max_contacts() {
+            format!("The contact limit ({}) is reached. Reset or pick another scenario.", s.max_contacts())
+        } else if self.mode == Mode::Recorded && !can_advance {
+            "The recording is done: every contact it holds is filtered.".to_string()
+        } else if strategy == StrategyKind::Scripted && can_advance {
+            "The next move of the sequence follows.".to_string()
+        } else if strategy == StrategyKind::Scripted {
+            "The sequence is done. Choose a move by hand, or Reset.".to_string()
+        } else {
+            format!(
+                "Still open: {}. Press Next contact ({}), or pick one yourself.",
+                open.join(", "),
+                strategy.picks()
+            )
+        };
+        Status { main: format!("Contact {contact} done. Known: {}", c.describe()), detail }
+    }
+
+    /// The scenario as `runScenario` would take it, without its truth: the
+    /// base of a Monte Carlo batch.
+    pub fn scenario_config(&self) -> ScenarioConfig {
+        ScenarioConfig { truth: None, ..self.config.clone() }
+    }
+
+    /// Run recorded wrench data, `{ measurements, moves }` as `runScenario`
+    /// takes them, keeping the current prior, geometry, tolerances and R.
+    pub fn load_recorded(&mut self, given: ScenarioConfig) -> Result<()> {
+        let ScenarioConfig { measurements, moves, .. } = given;
+        if measurements.is_none() {
+            return Err(Error::new(Kind::Type, "measurements", "recorded data needs its measurements"));
+        }
+        let config = ScenarioConfig {
+            measurements,
+            moves,
+            preset: None,
+            truth: None,
+            strategy: None,
+            noise_sigma: None,
+            samples_per_contact: None,
+            mismatch: None,
+            ..self.config.clone()
+        };
+        self.restart(config, Mode::Recorded)
+    }
+
+    /// The run as `runScenario` returns it, with the per-sample traces.
+    pub fn result(&self) -> ScenarioResult {
+        ScenarioResult::of(&self.session, true)
+    }
+
+    pub fn readings_csv(&self) -> String {
+        csv::readings_csv(&self.session)
+    }
+
+    pub fn traces_csv(&self) -> String {
+        csv::traces_csv(&self.session)
+    }
+
+    pub fn covariance_csv(&self) -> String {
+        csv::covariance_csv(&self.session)
+    }
+
+    /// What a shareable link holds: the scenario (without recorded data) and
+    /// the changes of contact made so far.
+    pub fn link_state(&self) -> Link {
+        Link {
+            config: ScenarioConfig { measurements: None, ..self.config.clone() },
+            moves: self.session.contacts().iter().filter_map(|c| c.change.clone()).collect(),
+            recorded: self.mode == Mode::Recorded,
+        }
+    }
+
+    /// Open a shared link: start `config` and make `moves` again, one
+    /// contact after the other. Fails as a whole, leaving the app as it was.
+    pub fn replay(&mut self, config: ScenarioConfig, moves: Vec<ContactChange>) -> Result<()> {
+        let mut session = session_for(&config)?;
+        for (i, change) in moves.into_iter().enumerate() {
+            session.step(usize::MAX)?;
+            session.redo(change).map_err(|e| e.context(&format!("moves[{i}]")))?;
+        }
+        let mode = match config.preset {
+            _ if config.measurements.is_some() => Mode::Recorded,
+            _ if config.truth.is_some() => Mode::RandomTruth,
+            Some(p) => Mode::Preset(p),
+            None => Mode::Default,
+        };
+        self.session = session;
+        self.config = config;
+        self.mode = mode;
+        Ok(())
+    }
+
+    /// Every finished contact, for the contact log.
+    pub fn log(&self) -> Vec<LogEntry> {
+        let contacts = self.session.contacts();
+        let header: Vec<String> = std::iter::once(String::new())
+            .chain((0..N).map(|i| format!("{} ({})", SYMBOLS[i], DISPLAY_UNITS[i])))
+            .collect();
+        contacts
+            .iter()
+            .map(|c| {
+                let row = |name: &str, values: &State| {
+                    std::iter::once(name.to_string()).chain((0..N).map(|i| shown(i, values[i]))).collect::<Vec<_>>()
+                };
+                let mut rows = vec![row("estimate", &c.x), row("σ", &standard_deviations(&c.P))];
+                rows.extend(c.truth.map(|t| row("truth", &t)));
+                rows.push(
+                    std::iter::once("status".to_string())
+                        .chain(c.classification.determined.iter().map(|&d| if d { "determined" } else { "open" }.to_string()))
+                        .collect(),
+                );
+                let last = c.index == contacts.len();
+                if last && self.mode == Mode::Preset(Preset::Experiment) {
+                    rows.push(row("paper’s final", &PAPER_EXPERIMENT_FINAL.to_si()));
+                }
+                let (k, p_rows) = paper_rows(&c.P);
+                let factor = if k == 0 { String::new() } else { format!("  × {}", power_of_ten(k)) };
+                let mut p_text = format!("P{factor}\n{}\n", SYMBOLS.iter().map(|s| format!("{s:>9}")).collect::<String>());
+                let printed: Vec<String> =
+                    p_rows.iter().map(|r| r.iter().map(|v| format!("{:>9}", minus(v.as_str()))).collect()).collect();
+                p_text.push_str(&printed.join("\n"));
+                let deps = dependency_text(c);
+                let mut notes = if deps.is_empty() { String::new() } else { format!("Dependencies: {deps}. ") };
+                notes.push_str(&if c.candidates.is_empty() {
+                    "Everything determined.".to_string()
+                } else {
+                    format!("Moves that would help next: {}.", labels(&c.candidates))
+                });
+                let result = ContactResult::of(c, false);
+                let checks: Vec<String> =
+                    result.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &result.nis)]).collect();
+                LogEntry {
+                    title: format!(
+                        "Contact {} — {}",
+                        c.index,
+                        c.change.as_ref().map_or("First contact".to_string(), |ch| minus(ch.label()))
+                    ),
+                    reason: minus(c.reason.as_str()),
+                    header: header.clone(),
+                    rows,
+                    p_text,
+                    notes,
+                    checks: format!("Consistency (95% bounds): {}.", checks.join(", ")),
+                    result,
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::F;
+
+    #[test]
+    fn the_default_app_has_made_its_first_contact() {
+        let app = App::new().unwrap();
+        let s = app.snapshot();
+        assert!(s.filtering);
+        assert_eq!((s.contact, s.sample, s.samples), (1, 0, 200));
+        assert_eq!(s.states[F].symbol, "F");
+        assert!(s.status.main.starts_with("Contact 1: first contact — filtering sample 0 of 200"));
+    }
+}

@@ -1,0 +1,171 @@
+//! The one error type of the core. Every fallible call returns an [`Error`]
+//! that names where the problem is (the field path of a config,
+//! `truth.alpha_deg`, `measurements[0][3]`; a line and column of a CSV
+//! file; a contact and sample of a run), what kind of problem it is, and,
+//! for a value out of range, what was expected and what was given.
+//!
+//! The WebAssembly layer turns it into a JS `Error` in one place, with
+//! `path`, `kind`, `expected` and `actual` as properties, so a page can mark
+//! the input at fault. A page shows it with a screen label in place of the
+//! path ([`Error::labelled`]); the API keeps the path.
+
+use serde::Serialize;
+use std::fmt;
+
+/// What kind of problem an [`Error`] reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// A value of the wrong type, an unknown field, a malformed move.
+    Type,
+    /// A number or count outside what the field allows.
+    Range,
+    /// A config whose fields are each fine but that together ask for more
+    /// work or memory than the budget allows.
+    Budget,
+    /// A CSV file that cannot be read.
+    Format,
+    /// The filter cannot take the data: a covariance that is not positive
+    /// definite, a result that is not finite.
+    Numerical,
+    /// A call that does not fit the state of the run (a move while a contact
+    /// is being filtered, a contact past the limit).
+    State,
+}
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Type => "type",
+            Kind::Range => "range",
+            Kind::Budget => "budget",
+            Kind::Format => "format",
+            Kind::Numerical => "numerical",
+            Kind::State => "state",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Error {
+    pub kind: Kind,
+    /// Where: a field path (`noise_sigma[2]`), `line 4, column 2 (Fy)`,
+    /// `contact 3, sample 17`; empty when the whole input is at fault.
+    pub path: String,
+    /// For a value out of range: what the field takes ("lie in (0°, 90°)").
+    pub expected: Option<String>,
+    /// For a value out of range: what was given.
+    pub actual: Option<String>,
+    /// The message after the subject, when there is no expected/actual pair.
+    message: String,
+    /// Shown in place of the path (a page's screen label).
+    label: Option<String>,
+}
+
+impl Error {
+    /// `{path} must {expected}, got {actual}`.
+    pub fn range(kind: Kind, path: impl Into<String>, expected: impl Into<String>, actual: impl fmt::Display) -> Self {
+        Error {
+            kind,
+            path: path.into(),
+            expected: Some(expected.into()),
+            actual: Some(actual.to_string()),
+            message: String::new(),
+            label: None,
+        }
+    }
+
+    /// `{path}: {message}`, or the bare message when the path is empty.
+    pub fn new(kind: Kind, path: impl Into<String>, message: impl Into<String>) -> Self {
+        Error { kind, path: path.into(), expected: None, actual: None, message: message.into(), label: None }
+    }
+
+    /// The same error, for a value that sits under `key` of an object.
+    pub fn within(mut self, key: &str) -> Self {
+        self.path = match self.path.chars().next() {
+            None => key.to_string(),
+            Some('[') => format!("{key}{}", self.path),
+            Some(_) => format!("{key}.{}", self.path),
+        };
+        self
+    }
+
+    /// The same error, for a value that sits at `index` of an array.
+    pub fn at_index(mut self, index: usize) -> Self {
+        self.path = match self.path.chars().next() {
+            None => format!("[{index}]"),
+            Some('[') => format!("[{index}]{}", self.path),
+            Some(_) => format!("[{index}].{}", self.path),
+        };
+        self
+    }
+
+    /// The same error under a prefix that is not a field, such as
+    /// `contact 3` or `strategies: greedy`: `{prefix}: {message}`.
+    pub fn context(mut self, prefix: &str) -> Self {
+        if self.expected.is_some() {
+            self.message = self.to_string();
+            self.expected = None;
+            self.actual = None;
+        } else if !self.path.is_empty() {
+            self.message = format!("{}: {}", self.path, self.message);
+        }
+        self.path = prefix.to_string();
+        self
+    }
+
+    /// The same error shown with `label` as its subject (the path stays).
+    pub fn labelled(mut self, label: &str) -> Self {
+        self.label = Some(label.to_string());
+        self
+    }
+
+    /// The message without its subject.
+    pub fn message(&self) -> String {
+        match (&self.expected, &self.actual) {
+            (Some(e), Some(a)) => format!("must {e}, got {a}"),
+            _ => self.message.clone(),
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let subject = self.label.as_deref().unwrap_or(&self.path);
+        match (&self.expected, &self.actual, subject.is_empty()) {
+            (Some(e), Some(a), false) => write!(f, "{subject} must {e}, got {a}"),
+            (Some(e), Some(a), true) => write!(f, "must {e}, got {a}"),
+            (_, _, false) => write!(f, "{subject}: {}", self.message),
+            (_, _, true) => f.write_str(&self.message),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl serde::de::Error for Error {
+    fn custom<T: fmt::Display>(msg: T) -> Self {
+        Error::new(Kind::Type, "", msg.to_string())
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_and_labels() {
+        let e = Error::range(Kind::Range, "alpha_deg", "lie in (0°, 90°)", 95).within("truth");
+        assert_eq!(e.to_string(), "truth.alpha_deg must lie in (0°, 90°), got 95");
+        assert_eq!(e.path, "truth.alpha_deg");
+        assert_eq!(e.clone().labelled("True α").to_string(), "True α must lie in (0°, 90°), got 95");
+        let e = Error::new(Kind::Type, "", "expected f64").at_index(3).at_index(0).within("measurements");
+        assert_eq!(e.to_string(), "measurements[0][3]: expected f64");
+        let e = Error::new(Kind::Numerical, "", "S is not positive definite").context("contact 2, sample 5");
+        assert_eq!(e.to_string(), "contact 2, sample 5: S is not positive definite");
+        let e = Error::range(Kind::Range, "moves[0].tilt_deg", "be non-zero", 0).context("contact 2");
+        assert_eq!(e.to_string(), "contact 2: moves[0].tilt_deg must be non-zero, got 0");
+    }
+}

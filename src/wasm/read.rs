@@ -1,0 +1,133 @@
+//! Reading what JavaScript hands over, without ever running its code inside
+//! a WebAssembly frame.
+//!
+//! A getter that throws, a Proxy trap, a revoked Proxy: any JS exception
+//! raised while Rust code is on the stack would unwind through WebAssembly
+//! without cleanup, leaving the instance poisoned. So a value is first
+//! copied into a flat tape by a small JavaScript function (below), called
+//! through a binding that catches: it reads every getter and trap, refuses
+//! what is too deep or too large before copying it, and hands back plain
+//! data only: one `Float64Array` of codes and numbers and one string of keys
+//! (see [`crate::plain::tape`]). Two copies cross the boundary, however many
+//! numbers the value holds.
+//!
+//! The JavaScript function is compiled once, with `Function`; a page whose
+//! Content-Security-Policy forbids that cannot use the package.
+
+use crate::error::{Error, Kind};
+use crate::plain::{Plain, MAX_DEPTH};
+use js_sys::{Array, Float64Array, Function, Reflect};
+use wasm_bindgen::{JsCast, JsValue};
+
+/// The most values (numbers, strings, items, keys) one argument may hold:
+/// room for the largest recorded run, 2,000,000 samples of six numbers.
+pub const MAX_VALUES: usize = 15_000_000;
+/// The longest string a config may hold (names and moves are short).
+pub const MAX_STRING: usize = 10_000;
+
+const COPY: &str = r#"
+const codes = [];
+const strings = [];
+const stack = [];
+let count = 0;
+const where = () => stack.join('');
+const fail = (message) => ({ walker: true, message, path: where() });
+const take = (n) => {
+  count += n;
+  if (count > maxValues) throw fail(`holds more than ${maxValues} values in all`);
+};
+const text = (s) => {
+  if (s.length > maxString) throw fail(`a string of ${s.length} characters, more than the ${maxString} it can take`);
+  if (s.indexOf('\u0000') >= 0) throw fail('a string holds a NUL character');
+  strings.push(s);
+};
+const walk = (v, depth) => {
+  if (v === null || v === undefined) { codes.push(0); return; }
+  const t = typeof v;
+  if (t === 'boolean') { codes.push(v ? 2 : 1); return; }
+  if (t === 'number') { codes.push(3, v); take(1); return; }
+  if (t === 'string') { codes.push(4); text(v); take(1); return; }
+  if (t !== 'object') {
+    throw fail(`${t === 'bigint' ? 'a BigInt' : 'a ' + t} cannot be read; expected a number, a string, a boolean, an array or an object`);
+  }
+  if (depth >= maxDepth) throw fail(`nested deeper than ${maxDepth} levels`);
+  if (ArrayBuffer.isView(v)) {
+    if (v instanceof DataView) throw fail('a DataView cannot be read; give a Float64Array or an array of numbers');
+    const n = v.length;
+    take(n);
+    codes.push(7, n);
+    for (let i = 0; i < n; i++) codes.push(Number(v[i]));
+    return;
+  }
+  if (Array.isArray(v)) {
+    const n = v.length;
+    take(n);
+    const items = new Array(n);
+    let numbers = true;
+    for (let i = 0; i < n; i++) {
+      const x = v[i];
+      items[i] = x;
+      if (typeof x !== 'number') numbers = false;
+    }
+    if (numbers) {
+      codes.push(7, n);
+      for (let i = 0; i < n; i++) codes.push(items[i]);
+      return;
+    }
+    codes.push(5, n);
+    for (let i = 0; i < n; i++) {
+      stack.push(`[${i}]`);
+      walk(items[i], depth + 1);
+      stack.pop();
+    }
+    return;
+  }
+  const keys = Object.keys(v);
+  take(keys.length);
+  codes.push(6, keys.length);
+  for (const k of keys) {
+    stack.push(stack.length ? `.${k}` : k);
+    text(k);
+    walk(v[k], depth + 1);
+    stack.pop();
+  }
+};
+try {
+  walk(value, 0);
+} catch (e) {
+  let walker = false;
+  let message = 'an exception';
+  try {
+    walker = e !== null && typeof e === 'object' && e.walker === true;
+    message = walker ? e.message : `reading it threw ${String(e && e.message !== undefined ? e.message : e)}`;
+  } catch (_) {
+    message = 'reading it threw an exception';
+  }
+  return { message, path: walker ? e.path : where() };
+}
+return [new Float64Array(codes), strings.join('\u0000')];
+"#;
+
+thread_local! {
+    static COPIER: Function = Function::new_with_args("value, maxDepth, maxValues, maxString", COPY);
+}
+
+/// `value` as a plain value, or an error naming where (under `what`) it
+/// could not be read. Never lets a JS exception through.
+pub fn plain(value: &JsValue, what: &str) -> Result<Plain, Error> {
+    let args = Array::of4(value, &(MAX_DEPTH as f64).into(), &(MAX_VALUES as f64).into(), &(MAX_STRING as f64).into());
+    let copied = COPIER
+        .with(|f| f.apply(&JsValue::NULL, &args))
+        .map_err(|_| Error::new(Kind::Type, what, "could not be read: it threw an exception"))?;
+    if !Array::is_array(&copied) {
+        // Our own plain object: { message, path }.
+        let field = |key: &str| Reflect::get(&copied, &key.into()).ok().and_then(|v| v.as_string()).unwrap_or_default();
+        let path = field("path");
+        let path = if path.is_empty() { what.to_string() } else { path };
+        return Err(Error::new(Kind::Type, path, field("message")));
+    }
+    let copied: Array = copied.unchecked_into();
+    let codes: Float64Array = copied.get(0).unchecked_into();
+    let strings = copied.get(1).as_string().unwrap_or_default();
+    Plain::from_tape(&codes.to_vec(), strings.split('\u{0}'))
+}
