@@ -77,22 +77,41 @@ impl<'de> Deserialize<'de> for Plain {
     }
 }
 
-/// An array's items, each error marked with its index.
-struct Items {
-    items: std::vec::IntoIter<Plain>,
+/// An array's items (plain values, or the numbers of a packed array), each
+/// error marked with its index.
+enum Items {
+    Values(std::vec::IntoIter<Plain>),
+    Numbers(std::vec::IntoIter<f64>),
+}
+
+struct Seq {
+    items: Items,
     next: usize,
 }
 
-impl<'de> SeqAccess<'de> for Items {
+impl Seq {
+    fn left(&self) -> usize {
+        match &self.items {
+            Items::Values(v) => v.len(),
+            Items::Numbers(n) => n.len(),
+        }
+    }
+}
+
+impl<'de> SeqAccess<'de> for Seq {
     type Error = Error;
     fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
-        let Some(item) = self.items.next() else { return Ok(None) };
+        let item = match &mut self.items {
+            Items::Values(v) => v.next(),
+            Items::Numbers(n) => n.next().map(Plain::Number),
+        };
+        let Some(item) = item else { return Ok(None) };
         let index = self.next;
         self.next += 1;
         seed.deserialize(item).map(Some).map_err(|e| e.at_index(index))
     }
     fn size_hint(&self) -> Option<usize> {
-        Some(self.items.len())
+        Some(self.left())
     }
 }
 
@@ -118,25 +137,6 @@ impl<'de> MapAccess<'de> for Entries {
     }
 }
 
-/// The numbers of a packed array, each error marked with its index.
-struct NumberItems {
-    values: std::vec::IntoIter<f64>,
-    next: usize,
-}
-
-impl<'de> SeqAccess<'de> for NumberItems {
-    type Error = Error;
-    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
-        let Some(v) = self.values.next() else { return Ok(None) };
-        let index = self.next;
-        self.next += 1;
-        seed.deserialize(Plain::Number(v)).map(Some).map_err(|e| e.at_index(index))
-    }
-    fn size_hint(&self) -> Option<usize> {
-        Some(self.values.len())
-    }
-}
-
 /// An array with more items than its reader took: `[0.2, …, 'junk']`.
 fn refuse_leftovers(total: usize, left: usize) -> Result<(), Error> {
     if left == 0 {
@@ -144,6 +144,14 @@ fn refuse_leftovers(total: usize, left: usize) -> Result<(), Error> {
     }
     let took = total - left;
     Err(Error::new(Kind::Type, "", format!("expected {took} item{}, got {total}", if took == 1 { "" } else { "s" })))
+}
+
+fn visit_seq<'de, V: Visitor<'de>>(items: Items, visitor: V) -> Result<V::Value, Error> {
+    let mut seq = Seq { items, next: 0 };
+    let total = seq.left();
+    let value = visitor.visit_seq(&mut seq)?;
+    refuse_leftovers(total, seq.left())?;
+    Ok(value)
 }
 
 fn visit_number<'de, V: Visitor<'de>>(v: f64, visitor: V) -> Result<V::Value, Error> {
@@ -171,20 +179,8 @@ impl<'de> Deserializer<'de> for Plain {
             Plain::Bool(v) => visitor.visit_bool(v),
             Plain::Number(v) => visit_number(v, visitor),
             Plain::Text(v) => visitor.visit_string(v),
-            Plain::List(items) => {
-                let total = items.len();
-                let mut seq = Items { items: items.into_iter(), next: 0 };
-                let value = visitor.visit_seq(&mut seq)?;
-                refuse_leftovers(total, seq.items.len())?;
-                Ok(value)
-            }
-            Plain::Numbers(values) => {
-                let total = values.len();
-                let mut seq = NumberItems { values: values.into_iter(), next: 0 };
-                let value = visitor.visit_seq(&mut seq)?;
-                refuse_leftovers(total, seq.values.len())?;
-                Ok(value)
-            }
+            Plain::List(items) => visit_seq(Items::Values(items.into_iter()), visitor),
+            Plain::Numbers(values) => visit_seq(Items::Numbers(values.into_iter()), visitor),
             Plain::Object(entries) => visitor.visit_map(Entries { entries: entries.into_iter(), value: None }),
         }
     }

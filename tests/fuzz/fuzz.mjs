@@ -32,6 +32,8 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
   --timeout SEC    a case running longer is a hang (default 20)
   --slow SEC       a case running longer is listed as slow (default 2)
   --examples N     examples kept per target and class (default 5)
+  --reuse-worker   after a trap, load a fresh instance in the same worker
+                   instead of starting a new worker (faster when traps are many)
   --no-rerun       do not rerun each new trap / bad result alone in a fresh worker
   --full           with --case: print the inputs whole (every array element)
   --json FILE      also write the full report as JSON
@@ -69,6 +71,7 @@ function parseArgs(argv) {
       case '--json': o.json = next(); break;
       case '--quiet': o.quiet = true; break;
       case '--full': o.full = true; break;
+      case '--reuse-worker': o.reuseWorker = true; break;
       case '-h': case '--help': console.log(USAGE); process.exit(0); break;
       default: throw new Error(`unknown option ${a}\n${USAGE}`);
     }
@@ -1310,9 +1313,11 @@ function describeStep(s) {
 
 // ---------------------------------------------------------------- the worker: running cases
 
-function loadPackage(dir) {
+function loadPackage(dir, fresh = false) {
   const require = createRequire(import.meta.url);
-  return require(path.join(dir, 'contact_ekf.js'));
+  const file = path.join(dir, 'contact_ekf.js');
+  if (fresh) delete require.cache[require.resolve(file)];
+  return require(file);
 }
 
 function makeRunner(pkg) {
@@ -1423,24 +1428,31 @@ async function workerMain() {
   console.warn = console.error;
   // Catch the package's WebAssembly instance to read its memory size (the
   // glue does not export it).
-  const instances = [];
-  const OrigInstance = WebAssembly.Instance;
-  WebAssembly.Instance = function Instance(module, imports) {
-    const inst = new OrigInstance(module, imports);
-    instances.push(inst);
-    return inst;
+  let memory = null;
+  const load = (fresh) => {
+    const instances = [];
+    const OrigInstance = WebAssembly.Instance;
+    WebAssembly.Instance = function Instance(module, imports) {
+      const inst = new OrigInstance(module, imports);
+      instances.push(inst);
+      return inst;
+    };
+    WebAssembly.Instance.prototype = OrigInstance.prototype;
+    try {
+      const r = makeRunner(loadPackage(opts.pkg, fresh));
+      memory = instances.map((i) => i.exports?.memory).find((m) => m instanceof WebAssembly.Memory) ?? null;
+      return r;
+    } finally {
+      WebAssembly.Instance = OrigInstance;
+    }
   };
-  WebAssembly.Instance.prototype = OrigInstance.prototype;
   let runner;
   try {
-    runner = makeRunner(loadPackage(opts.pkg));
+    runner = load(false);
   } catch (e) {
     parentPort.postMessage({ type: 'fatal', message: `could not load ${opts.pkg}: ${messageOf(e)}\n${e?.stack ?? ''}` });
     return;
-  } finally {
-    WebAssembly.Instance = OrigInstance;
   }
-  const memory = instances.map((i) => i.exports?.memory).find((m) => m instanceof WebAssembly.Memory);
   const mem = () => ({ rss: process.memoryUsage().rss, wasm: memory ? memory.buffer.byteLength : null });
   panicText.length = 0;
   parentPort.postMessage({ type: 'ready', exports: runner.exports, baseline: runner.baseline, ...mem() });
@@ -1475,8 +1487,18 @@ async function workerMain() {
     }
     panicText.length = 0;
     if ((k % 1000) === 0) parentPort.postMessage({ type: 'mem', k, ...mem() });
+    if (opts.reuseWorker) { msg.restart = false; msg.reinstantiated = restart; }
     parentPort.postMessage(msg);
-    if (restart) return; // the parent moves on to a fresh worker
+    if (restart && !opts.reuseWorker) return; // the parent moves on to a fresh worker
+    if (restart) {
+      // --reuse-worker: a fresh instance of the package in this worker
+      try {
+        runner = load(true);
+      } catch (e) {
+        parentPort.postMessage({ type: 'fatal', message: `could not reload ${opts.pkg}: ${messageOf(e)}` });
+        return;
+      }
+    }
   }
   parentPort.postMessage({ type: 'done', ...mem() });
 }
