@@ -47,19 +47,16 @@ pub fn draw<DB: DrawingBackend>(
         .bold_line_style(GRID)
         .axis_style(MUTED)
         .label_style(label_font.clone())
-        .x_labels(groups + 1)
-        .x_label_formatter(&|v| {
-            let g = v.floor() as usize;
-            if (v - g as f64 - 0.5).abs() > 1e-9 {
-                String::new()
-            } else if g + 1 < groups {
-                (g + 1).to_string()
-            } else {
-                "none".to_string()
-            }
-        })
+        .x_labels(0)
         .y_label_formatter(&|v| format!("{v:.0}%"))
         .draw()?;
+    // One label under each group's middle: its number of contacts, or "none".
+    let under = label_font.clone().pos(Pos::new(HPos::Center, VPos::Top));
+    for g in 0..groups {
+        let text = if g + 1 < groups { (g + 1).to_string() } else { "none".to_string() };
+        let (x, y) = chart.backend_coord(&(g as f64 + 0.5, 0.0));
+        root.draw(&Text::new(text, (x, y + px(4.0)), under.clone()))?;
+    }
     let n = result.strategies.len().max(1) as f64;
     let width = 0.8 / n;
     for (k, s) in result.strategies.iter().enumerate() {

@@ -1,0 +1,310 @@
+//! The app's controller, natively: what the page shows and does, without a
+//! browser. Settings good and bad, every move, links, recorded data, and
+//! the words of the status line contact by contact.
+#![cfg(not(target_arch = "wasm32"))]
+
+use contact_ekf::app::{App, Mode, Snapshot};
+use contact_ekf::catalogue::{catalogue, settings, InputKind};
+use contact_ekf::csv::parse_wrench_csv;
+use contact_ekf::error::Kind;
+use contact_ekf::moves::{ContactChange, Move};
+use contact_ekf::scenario::{RecordedContact, ScenarioConfig, WrenchRow};
+
+fn finished(app: &mut App) -> Snapshot {
+    app.finish_contact().unwrap();
+    app.snapshot()
+}
+
+/// The status line after every contact of a preset.
+fn statuses(preset: &str) -> Vec<(String, String)> {
+    let mut app = App::new().unwrap();
+    app.load_preset(preset).unwrap();
+    let mut out = Vec::new();
+    loop {
+        let s = finished(&mut app);
+        out.push((s.status.main, s.status.detail));
+        if !app.next_contact().unwrap() {
+            return out;
+        }
+    }
+}
+
+#[test]
+fn the_status_line_of_each_preset_contact_by_contact() {
+    let next = "The next move of the sequence follows.";
+    let first = "Contact 1 done. Known: F; only the sum α + β + γ; one combination of y and z (the moment arm)";
+    let want = |rows: &[(&str, &str)]| rows.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect::<Vec<_>>();
+    assert_eq!(
+        statuses("paper-seq1"),
+        want(&[
+            (first, next),
+            ("Contact 2 done. Known: F, β, y, z; only α + γ", next),
+            // The Tilt adds no angle information: the same words after it.
+            ("Contact 3 done. Known: F, β, y, z; only α + γ", next),
+            (
+                "Identified: all six uncertainties determined after 4 contacts",
+                "4 contacts made (Paper sequence 1). The log below shows P after each one."
+            ),
+        ])
+    );
+    assert_eq!(
+        statuses("paper-seq2"),
+        want(&[
+            (first, next),
+            // γ right after the Reverse (paper Fig. 10).
+            ("Contact 2 done. Known: F, γ; only α + β; one combination of y and z (the moment arm)", next),
+            ("All six determined after contact 3", "The sequence continues with its next move."),
+            (
+                "Identified: all six uncertainties determined after 3 contacts",
+                "4 contacts made (Paper sequence 2). The log below shows P after each one."
+            ),
+        ])
+    );
+    assert_eq!(
+        statuses("experiment"),
+        want(&[
+            (first, next),
+            ("Contact 2 done. Known: F, γ, y; only α + β", next),
+            ("Contact 3 done. Known: F, α, β, γ, y", next),
+            (
+                "Identified: all six uncertainties determined after 4 contacts",
+                "4 contacts made (Experiment). The log below shows P after each one."
+            ),
+        ])
+    );
+}
+
+#[test]
+fn the_status_line_names_the_strategy_that_picks() {
+    let mut app = App::new().unwrap();
+    for (strategy, picks) in [
+        ("random", "it picks a marked move at random"),
+        ("greedy", "it picks the move with the largest predicted gain"),
+        ("eigen", "it picks the move that informs the least certain direction of P"),
+    ] {
+        app.set_setting("strategy", strategy).unwrap();
+        let s = finished(&mut app);
+        assert!(s.status.detail.ends_with(&format!("Press Next contact ({picks}), or pick one yourself.")), "{}", s.status.detail);
+        assert_eq!(s.strategy, strategy);
+        // Randomise truth keeps the strategy chosen.
+        app.randomise_truth().unwrap();
+        assert_eq!(app.snapshot().strategy, strategy);
+        assert!(app.snapshot().scenario.ends_with(&format!("{strategy} strategy")));
+    }
+    let s = app.snapshot();
+    assert!(s.filtering && s.status.main.starts_with("Contact 1: first contact — filtering sample 0 of 200"));
+}
+
+/// A good text for each setting, and the value `settings()` then shows.
+fn good(name: &str) -> (&'static str, &'static str) {
+    match name {
+        "seed" => ("17", "17"),
+        "tilt_deg" => ("30", "30"),
+        "noise_force" => ("0.3", "0.3"),
+        "noise_moment" => ("0.02", "0.02"),
+        "prior_angle_deg" => ("1000", "1000"),
+        "prior_offset_mm" => ("5", "5"),
+        "samples" => ("150", "150"),
+        "covariance_update" => ("standard", "standard"),
+        "strategy" => ("greedy", "greedy"),
+        "r_mm" => ("10", "10"),
+        "l_mm" => ("120", "120"),
+        "initial_force" => ("4", "4"),
+        "initial_alpha_deg" => ("40", "40"),
+        "initial_beta_deg" => ("-2", "-2"),
+        "initial_gamma_deg" => ("1.5", "1.5"),
+        other => panic!("no good value for {other}"),
+    }
+}
+
+#[test]
+fn every_setting_takes_a_good_value_and_refuses_bad_ones_without_loss() {
+    for s in settings() {
+        let mut app = App::new().unwrap();
+        finished(&mut app);
+        app.apply_move(ContactChange::single(Move::Reverse)).unwrap();
+        let before = finished(&mut app);
+        let before_settings = app.settings().unwrap();
+        let mut bad: Vec<String> = ["", "abc", "NaN", "Infinity", "1e400"].map(String::from).to_vec();
+        if s.kind != InputKind::Choice {
+            bad.extend(["-1e9".to_string(), "4294967496e10".to_string(), format!("{}", s.max * 1.5 + 1.0)]);
+        }
+        if s.kind == InputKind::Whole {
+            bad.push("2.5".to_string());
+        }
+        if s.min_open {
+            bad.push(format!("{}", s.min));
+        }
+        for text in &bad {
+            let e = app.set_setting(s.name, text).expect_err(&format!("{} accepted {text:?}", s.name));
+            assert_eq!(e.path, s.name, "{}: {e}", s.name);
+            assert!(e.to_string().starts_with(s.label), "{}: {e}", s.name);
+            assert_eq!(app.snapshot(), before, "{} = {text:?} changed the session", s.name);
+            assert_eq!(app.settings().unwrap(), before_settings);
+        }
+        let (text, shown) = good(s.name);
+        app.set_setting(s.name, text).unwrap_or_else(|e| panic!("{} refused {text}: {e}", s.name));
+        assert_eq!(app.settings().unwrap()[s.name].as_deref(), Some(shown), "{}", s.name);
+        // A good value starts the run again with it.
+        assert_eq!(app.snapshot().contact, 1, "{}", s.name);
+    }
+    let mut app = App::new().unwrap();
+    let e = app.set_setting("colour", "red").unwrap_err();
+    assert_eq!((e.kind, e.path.as_str()), (Kind::Type, "name"));
+}
+
+#[test]
+fn settings_within_range_but_over_budget_together_are_refused_by_their_label() {
+    let mut app = App::new().unwrap();
+    let e = app.set_setting("samples", "500000").unwrap_err();
+    assert_eq!(e.kind, Kind::Budget);
+    assert_eq!(e.path, "samples");
+    assert_eq!(
+        e.to_string(),
+        "Samples per contact must keep samples per contact × max_contacts at most 200,000 \
+         (the memory of a run that records its traces), got 500,000 × 10 = 5,000,000"
+    );
+    app.set_setting("samples", "20000").unwrap();
+    assert_eq!(app.snapshot().samples, 20000);
+}
+
+#[test]
+fn every_move_and_every_combined_move_makes_its_change() {
+    let names = catalogue();
+    let tilt = Move::Tilt { delta_deg: 26.0 };
+    for (key, change) in names.moves.iter().map(|m| m.key).zip([vec![Move::Turn], vec![tilt], vec![Move::Reverse]]).chain(
+        names.combined.iter().map(|c| c.key.as_str()).zip([
+            vec![Move::Turn, Move::Reverse],
+            vec![tilt, Move::Turn],
+            vec![tilt, Move::Reverse],
+            vec![tilt, Move::Turn, Move::Reverse],
+        ]),
+    ) {
+        let mut app = App::new().unwrap();
+        let s = finished(&mut app);
+        // The button the page shows carries the change it makes.
+        let offered = s.moves.iter().find(|m| m.key == key).map(|m| m.change.clone()).or_else(|| {
+            s.combined.iter().find(|c| c.key == key).map(|c| c.change.clone())
+        });
+        assert_eq!(offered, Some(Some(ContactChange(change.clone()))), "{key}");
+        app.apply_move(ContactChange(change.clone())).unwrap();
+        let s = app.snapshot();
+        assert_eq!((s.contact, s.filtering), (2, true));
+        assert_eq!(s.change, Some(ContactChange(change.clone())));
+        let turns = change.iter().filter(|m| **m == Move::Turn).count();
+        assert_eq!(s.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
+        assert_eq!(s.doing.is_some(), true);
+    }
+    // Gains are shown once a contact is done, and name the unit.
+    let mut app = App::new().unwrap();
+    let s = finished(&mut app);
+    assert!(s.moves.iter().all(|m| m.gain.starts_with('+')));
+    assert!(s.candidates.contains("predicted information gain in nats"));
+    assert!(s.combined.iter().all(|c| c.label.ends_with(')')));
+}
+
+#[test]
+fn a_move_mid_contact_finishes_the_contact_first_and_a_failed_one_changes_nothing() {
+    let mut app = App::new().unwrap();
+    app.step(5).unwrap();
+    app.apply_move(ContactChange::single(Move::Turn)).unwrap();
+    assert_eq!(app.snapshot().contact, 2);
+    assert_eq!(app.session().contacts()[0].samples(), 200);
+    // A tilt that takes the true α out of (0°, 90°) is refused as a whole.
+    app.finish_contact().unwrap();
+    app.step(3).unwrap_or(0);
+    let before = app.snapshot();
+    let e = app.apply_move(ContactChange::single(Move::Tilt { delta_deg: 80.0 })).unwrap_err();
+    assert_eq!(e.kind, Kind::State);
+    assert_eq!(app.snapshot(), before);
+}
+
+#[test]
+fn a_link_replays_the_run_step_for_step() {
+    let mut app = App::new().unwrap();
+    app.set_setting("seed", "17").unwrap();
+    finished(&mut app);
+    app.next_contact().unwrap();
+    finished(&mut app);
+    app.apply_move(ContactChange::single(Move::Turn)).unwrap();
+    finished(&mut app);
+    app.next_contact().unwrap();
+    finished(&mut app);
+    let link = app.link_state();
+    assert!(!link.recorded);
+    assert_eq!(link.moves.len(), 3);
+    // The link as the page writes it: JSON, read back as the API reads it.
+    let json = serde_json::to_string(&link.config).unwrap();
+    let config: ScenarioConfig = serde_json::from_str(&json).unwrap();
+    let mut other = App::new().unwrap();
+    other.replay(config, link.moves.clone()).unwrap();
+    other.finish_contact().unwrap();
+    assert_eq!(other.log(), app.log());
+    assert_eq!(other.snapshot().status, app.snapshot().status);
+    // A bad move fails as a whole and names its place.
+    let before = other.snapshot();
+    let mut moves = link.moves;
+    moves.insert(1, ContactChange::single(Move::Tilt { delta_deg: 80.0 }));
+    let e = other.replay(app.scenario_config(), moves).unwrap_err();
+    assert!(e.to_string().starts_with("moves[1]: "), "{e}");
+    assert_eq!(other.snapshot(), before);
+}
+
+fn recorded(file: &str) -> Vec<RecordedContact> {
+    let text = std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    parse_wrench_csv(&text).unwrap().into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect()
+}
+
+#[test]
+fn recorded_data_plays_the_moves_it_was_made_with() {
+    let mut app = App::new().unwrap();
+    let moves = vec![
+        ContactChange::single(Move::Turn),
+        ContactChange::single(Move::Tilt { delta_deg: 26.0 }),
+        ContactChange::single(Move::Reverse),
+    ];
+    let given = ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), moves: Some(moves), ..Default::default() };
+    app.load_recorded(given).unwrap();
+    assert_eq!(app.mode(), Mode::Recorded);
+    let settings = app.settings().unwrap();
+    assert_eq!(settings["noise_force"], None);
+    assert_eq!(settings["samples"], None);
+    assert_eq!(app.set_setting("samples", "100").unwrap_err().kind, Kind::State);
+    let s = finished(&mut app);
+    assert!(s.truth.is_none());
+    assert!(s.caption.ends_with("recorded data: the pose shown is the estimate"));
+    // The recording decides the moves: none by hand.
+    assert!(s.moves.iter().all(|m| m.change.is_none()) && s.combined.iter().all(|c| c.change.is_none()));
+    assert_eq!(app.apply_move(ContactChange::single(Move::Turn)).unwrap_err().kind, Kind::State);
+    while app.next_contact().unwrap() {
+        app.finish_contact().unwrap();
+    }
+    let s = app.snapshot();
+    assert_eq!(s.contacts_done, 4);
+    assert!(s.identified);
+    assert!(app.link_state().recorded);
+    assert!(s.consistency.unwrap().text.starts_with("NIS "));
+    // A link made from recorded data replays as recorded data when the data come with it.
+    let config = ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), ..app.link_state().config };
+    let mut other = App::new().unwrap();
+    other.replay(config, app.link_state().moves).unwrap();
+    assert_eq!(other.mode(), Mode::Recorded);
+}
+
+#[test]
+fn the_log_prints_p_as_the_paper_does_and_names_what_helps_next() {
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    finished(&mut app);
+    let log = app.log();
+    assert_eq!(log[0].title, "Contact 1 — First contact");
+    assert_eq!(log[0].header[1], "F (N)");
+    let names: Vec<&str> = log[0].rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(names, ["estimate", "σ", "truth", "status"]);
+    let angle_rows: Vec<&str> = log[0].p_text.lines().skip(3).take(3).collect();
+    assert_eq!(angle_rows.iter().map(|r| r.matches("0.0203").count()).sum::<usize>(), 3, "{}", log[0].p_text);
+    assert_eq!(angle_rows.iter().map(|r| r.matches("−0.0102").count()).sum::<usize>(), 6, "{}", log[0].p_text);
+    assert!(log[0].notes.starts_with("Dependencies: α–β (ρ −0.50)"), "{}", log[0].notes);
+    assert!(log[0].notes.ends_with("Moves that would help next: Tilt +26°, Turn 180°, Reverse sliding."), "{}", log[0].notes);
+    assert!(log[0].checks.starts_with("Consistency (95% bounds): NEES "));
+}
