@@ -4,11 +4,10 @@
 PORT ?= 8080
 CARGO_TEST = cargo test --release
 
-.PHONY: run test test-native test-wasm test-node test-browser bench setup pkg pkg-node dist clean
+.PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz fuzz bench setup pkg pkg-node dist clean
 
 run: pkg
-	@echo "contact-ekf: serving http://127.0.0.1:$(PORT)/"
-	python3 -m http.server $(PORT) --bind 127.0.0.1
+	node scripts/serve.mjs $(PORT)
 
 setup:
 	scripts/setup.sh all
@@ -28,7 +27,13 @@ pkg-node:
 	$(WASM_OPT) pkg-node/contact_ekf_bg.wasm -o pkg-node/contact_ekf_bg.wasm
 
 test: setup
-	$(MAKE) test-native test-wasm test-node test-browser
+	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz
+
+# Clippy natively and for the browser, and the API docs, warnings as errors.
+lint:
+	cargo clippy --release --all-targets -- -D warnings
+	cargo clippy --release --all-targets --target wasm32-unknown-unknown -- -D warnings
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 
 test-native:
 	$(CARGO_TEST)
@@ -42,7 +47,19 @@ test-node: pkg-node
 test-browser: pkg dist
 	node --test --test-concurrency=1 tests/browser/
 
+# A seeded share of the fuzzer, light cases only: a few minutes.
+test-fuzz: pkg-node
+	node tests/fuzz/fuzz.mjs --cases 3000 --seed 1 --light
+
+# The whole fuzzer: 100,000 cases (SEED=n for another seed).
+SEED ?= 1
+fuzz: pkg-node
+	node tests/fuzz/fuzz.mjs --cases 100000 --seed $(SEED)
+
+# The worker of the single-file page is a classic script: the same compiled
+# .wasm, bound by wasm-bindgen for its no-modules target.
 dist: pkg
+	wasm-bindgen --target no-modules --no-typescript --out-dir pkg-worker target/wasm32-unknown-unknown/release/contact_ekf.wasm
 	node scripts/dist.mjs
 
 bench: setup pkg pkg-node
@@ -54,4 +71,4 @@ bench: setup pkg pkg-node
 	node bench/browser.mjs
 
 clean:
-	rm -rf target pkg pkg-node node_modules test-output dist
+	rm -rf target pkg pkg-node pkg-worker node_modules test-output dist

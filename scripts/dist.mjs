@@ -3,8 +3,9 @@
 // The page's modules become blob: URLs at load, their imports rewritten to
 // point at one another; the .wasm, base64 in the page, is compiled once and
 // handed to the Monte Carlo worker. A file:// page cannot start a module
-// worker, so the worker becomes a classic script: the package with its
-// `export`s removed, then the worker's own code.
+// worker, so the worker is a classic script: the package as wasm-bindgen
+// builds it for its `no-modules` target (pkg-worker/, made by `make dist`
+// from the same compiled .wasm), then the worker's own code.
 import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -12,13 +13,14 @@ import { fileURLToPath } from 'node:url';
 const root = fileURLToPath(new URL('..', import.meta.url));
 const read = (path) => readFile(join(root, path), 'utf8');
 
-const [html, css, main, scene, worker, pkg, wasm] = await Promise.all([
+const [html, css, main, scene, worker, pkg, classicPkg, wasm] = await Promise.all([
   read('index.html'),
   read('www/style.css'),
   read('www/main.js'),
   read('www/scene.js'),
   read('www/montecarlo.js'),
   read('pkg/contact_ekf.js'),
+  read('pkg-worker/contact_ekf.js'),
   readFile(join(root, 'pkg/contact_ekf_bg.wasm')),
 ]);
 
@@ -30,15 +32,10 @@ function replaceOnce(text, what, by, where) {
 // Inline text must not close its own element early.
 const safe = (text) => text.replace(/<\/(script|style)/gi, '<\\/$1');
 
-/** The package as a classic script: declarations without `export`. */
-function classic(module) {
-  let out = replaceOnce(module, 'export { initSync, __wbg_init as default };', '', 'pkg/contact_ekf.js');
-  out = replaceOnce(out, "new URL('contact_ekf_bg.wasm', import.meta.url)", "new URL('contact_ekf_bg.wasm', self.location.href)", 'pkg/contact_ekf.js');
-  out = out.replace(/^export (class|function|const) /gm, '$1 ');
-  if (/^export /m.test(out) || out.includes('import.meta')) throw new Error('dist: pkg/contact_ekf.js has exports this script does not know');
-  return out;
-}
-const workerScript = classic(pkg) + replaceOnce(worker, "import init, { MonteCarlo } from '../pkg/contact_ekf.js';", 'const init = __wbg_init;', 'www/montecarlo.js');
+// The no-modules package defines one global, `wasm_bindgen`: the init
+// function with the exports as its properties.
+const workerScript = `${classicPkg}\nconst init = wasm_bindgen;\nconst { MonteCarlo } = wasm_bindgen;\n` +
+  replaceOnce(worker, "import init, { MonteCarlo } from '../pkg/contact_ekf.js';", '', 'www/montecarlo.js');
 
 const bootstrap = `
 const sources = ${safe(JSON.stringify({ pkg, scene, worker: workerScript, main }))};

@@ -295,7 +295,7 @@ pub fn check_prior(P: &Covariance) -> Result<()> {
         }
     }
     let smallest = crate::eigen::smallest_scaled_eigenvalue(P, &sd);
-    if !(smallest >= -1e-9) {
+    if smallest.is_nan() || smallest < -1e-9 {
         return Err(Error::new(
             Kind::Numerical,
             "P",

@@ -52,14 +52,13 @@ pub struct Error {
     /// Where: a field path (`noise_sigma[2]`), `line 4, column 2 (Fy)`,
     /// `contact 3, sample 17`; empty when the whole input is at fault.
     pub path: String,
-    /// For a value out of range: what the field takes ("lie in (0°, 90°)").
-    pub expected: Option<String>,
-    /// For a value out of range: what was given.
-    pub actual: Option<String>,
+    /// For a value out of range: what the field takes ("lie in (0°, 90°)")
+    /// and what was given. Boxed, with the label, to keep `Result`s small.
+    range: Option<Box<(String, String)>>,
     /// The message after the subject, when there is no expected/actual pair.
     message: String,
     /// Shown in place of the path (a page's screen label).
-    label: Option<String>,
+    label: Option<Box<str>>,
 }
 
 impl Error {
@@ -68,8 +67,7 @@ impl Error {
         Error {
             kind,
             path: path.into(),
-            expected: Some(expected.into()),
-            actual: Some(actual.to_string()),
+            range: Some(Box::new((expected.into(), actual.to_string()))),
             message: String::new(),
             label: None,
         }
@@ -77,7 +75,7 @@ impl Error {
 
     /// `{path}: {message}`, or the bare message when the path is empty.
     pub fn new(kind: Kind, path: impl Into<String>, message: impl Into<String>) -> Self {
-        Error { kind, path: path.into(), expected: None, actual: None, message: message.into(), label: None }
+        Error { kind, path: path.into(), range: None, message: message.into(), label: None }
     }
 
     /// The same error, for a value that sits under `key` of an object.
@@ -103,10 +101,9 @@ impl Error {
     /// The same error under a prefix that is not a field, such as
     /// `contact 3` or `strategies: greedy`: `{prefix}: {message}`.
     pub fn context(mut self, prefix: &str) -> Self {
-        if self.expected.is_some() {
+        if self.range.is_some() {
             self.message = self.to_string();
-            self.expected = None;
-            self.actual = None;
+            self.range = None;
         } else if !self.path.is_empty() {
             self.message = format!("{}: {}", self.path, self.message);
         }
@@ -116,27 +113,29 @@ impl Error {
 
     /// The same error shown with `label` as its subject (the path stays).
     pub fn labelled(mut self, label: &str) -> Self {
-        self.label = Some(label.to_string());
+        self.label = Some(label.into());
         self
     }
 
-    /// The message without its subject.
-    pub fn message(&self) -> String {
-        match (&self.expected, &self.actual) {
-            (Some(e), Some(a)) => format!("must {e}, got {a}"),
-            _ => self.message.clone(),
-        }
+    /// For a value out of range: what the field takes.
+    pub fn expected(&self) -> Option<&str> {
+        self.range.as_ref().map(|r| r.0.as_str())
+    }
+
+    /// For a value out of range: what was given.
+    pub fn actual(&self) -> Option<&str> {
+        self.range.as_ref().map(|r| r.1.as_str())
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let subject = self.label.as_deref().unwrap_or(&self.path);
-        match (&self.expected, &self.actual, subject.is_empty()) {
-            (Some(e), Some(a), false) => write!(f, "{subject} must {e}, got {a}"),
-            (Some(e), Some(a), true) => write!(f, "must {e}, got {a}"),
-            (_, _, false) => write!(f, "{subject}: {}", self.message),
-            (_, _, true) => f.write_str(&self.message),
+        match (self.range.as_deref(), subject.is_empty()) {
+            (Some((e, a)), false) => write!(f, "{subject} must {e}, got {a}"),
+            (Some((e, a)), true) => write!(f, "must {e}, got {a}"),
+            (None, false) => write!(f, "{subject}: {}", self.message),
+            (None, true) => f.write_str(&self.message),
         }
     }
 }

@@ -164,7 +164,7 @@ impl MonteCarlo {
         let ranges = config.truth_ranges.unwrap_or_default();
         let (low, high) = (ranges.0.to_array().map(|r| r[0]), ranges.0.to_array().map(|r| r[1]));
         for (i, [a, b]) in ranges.0.to_array().into_iter().enumerate() {
-            if !(a <= b) {
+            if a.partial_cmp(&b).is_none_or(|o| o.is_gt()) {
                 return Err(Error::range(
                     Kind::Range,
                     format!("truth_ranges.{}", crate::state::KEYS[i]),

@@ -86,11 +86,11 @@ impl Classification {
             parts.push(known.join(", "));
         }
         let angles: Vec<usize> = [ALPHA, BETA, GAMMA].into_iter().filter(|&i| !self.determined[i]).collect();
-        match angles.as_slice() {
-            &[a, b, c] if self.linked(a, b).is_some() && self.linked(a, c).is_some() && self.linked(b, c).is_some() => {
+        match *angles.as_slice() {
+            [a, b, c] if self.linked(a, b).is_some() && self.linked(a, c).is_some() && self.linked(b, c).is_some() => {
                 parts.push("only the sum α + β + γ".to_string())
             }
-            &[a, b] => {
+            [a, b] => {
                 if let Some(d) = self.linked(a, b) {
                     let sign = if d.rho < 0.0 { '+' } else { '−' };
                     parts.push(format!("only {} {sign} {}", SYMBOLS[a], SYMBOLS[b]));

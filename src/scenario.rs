@@ -259,6 +259,25 @@ pub struct TraceResult {
 }
 
 /// Run a scenario to the end.
+///
+/// ```
+/// use contact_ekf::presets::Preset;
+/// use contact_ekf::scenario::{run_scenario, ScenarioConfig};
+///
+/// // The paper's first sequence: Turn, Tilt +26°, Reverse.
+/// let config = ScenarioConfig { preset: Some(Preset::PaperSeq1), ..Default::default() };
+/// let result = run_scenario(&config).unwrap();
+/// assert!(result.identified);
+/// assert_eq!(result.contacts_used, 4);
+/// // Eq. (15): after the first contact only the sum α + β + γ is seen.
+/// let p = result.contacts[0].covariance;
+/// assert!((p[1][1] - 0.0203).abs() < 5e-5 && (p[1][2] + 0.0102).abs() < 5e-5);
+///
+/// // A bad value is an error naming the field; nothing runs.
+/// let bad = ScenarioConfig { samples_per_contact: Some(1), ..Default::default() };
+/// let e = run_scenario(&bad).unwrap_err();
+/// assert_eq!(e.path, "samples_per_contact");
+/// ```
 pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult> {
     let setup = config.resolve()?;
     let mut session = Session::new(setup)?;
@@ -448,7 +467,7 @@ pub fn thousands(n: usize) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(c);

@@ -8,7 +8,7 @@
 //!   last contact's R and sample count, no new data) and take the largest
 //!   information gain over the undetermined states, the drop in log det of
 //!   their block of P;
-//! - `eigen`: the idea of the paper's reference [1]: the eigenvector v of P
+//! - `eigen`: the idea of the paper's reference \[1\]: the eigenvector v of P
 //!   scaled by the prior with the largest eigenvalue, and the change after
 //!   which the sensor reading is most sensitive along v (the information a
 //!   sample of the next contact carries along v, `Σ (H′ T D v)ₖ² / rₖ`, with

@@ -193,7 +193,7 @@ fn every_move_and_every_combined_move_makes_its_change() {
         assert_eq!(s.change, Some(ContactChange(change.clone())));
         let turns = change.iter().filter(|m| **m == Move::Turn).count();
         assert_eq!(s.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
-        assert_eq!(s.doing.is_some(), true);
+        assert!(s.doing.is_some());
     }
     // Gains are shown once a contact is done, and name the unit.
     let mut app = App::new().unwrap();

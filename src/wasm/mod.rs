@@ -1,9 +1,9 @@
 //! The one module that speaks to JavaScript, and a thin one: every export
 //! checks its arguments' types (a `TypeError` naming the argument), reads
-//! structured values through [`read`] (which never lets JS code run inside
+//! structured values through `read` (which never lets JS code run inside
 //! a WebAssembly frame), calls the core, and hands back plain objects built
 //! by one `JSON.parse`. Core errors become JS `Error`s in one place,
-//! [`js_error`], with `path`, `kind`, `expected` and `actual` as properties.
+//! `js_error`, with `path`, `kind`, `expected` and `actual` as properties.
 //! Nothing panics across the boundary; if a bug ever does, `hasPanicked()`
 //! says so and `panicMessage()` says where.
 
@@ -59,8 +59,8 @@ pub(crate) fn js_error(e: Error) -> JsValue {
     };
     set("path", e.path.as_str().into());
     set("kind", e.kind.name().into());
-    set("expected", e.expected.as_deref().map_or(JsValue::NULL, JsValue::from));
-    set("actual", e.actual.as_deref().map_or(JsValue::NULL, JsValue::from));
+    set("expected", e.expected().map_or(JsValue::NULL, JsValue::from));
+    set("actual", e.actual().map_or(JsValue::NULL, JsValue::from));
     err.into()
 }
 

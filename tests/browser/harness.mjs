@@ -1,44 +1,8 @@
-// What the browser tests and the browser benchmark share: a static server
-// for the repository root, and Debian's Chromium driven by playwright-core.
-import { createServer } from 'node:http';
-import { readFile } from 'node:fs/promises';
-import { extname, join, normalize } from 'node:path';
-import { fileURLToPath } from 'node:url';
+// What the browser tests and the browser benchmark share: the static server
+// of `make run`, and Debian's Chromium driven by playwright-core.
 import { chromium } from 'playwright-core';
 
-export const root = fileURLToPath(new URL('../..', import.meta.url));
-
-const TYPES = {
-  '.html': 'text/html; charset=utf-8',
-  '.js': 'text/javascript; charset=utf-8',
-  '.mjs': 'text/javascript; charset=utf-8',
-  '.css': 'text/css; charset=utf-8',
-  '.wasm': 'application/wasm',
-  '.json': 'application/json',
-  '.csv': 'text/csv',
-  '.png': 'image/png',
-};
-
-/** Serve the repository root on a free port of 127.0.0.1. */
-export async function serve() {
-  const server = createServer(async (req, res) => {
-    const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname));
-    const file = join(root, path.endsWith('/') ? `${path}index.html` : path);
-    if (!file.startsWith(root)) {
-      res.writeHead(403).end();
-      return;
-    }
-    try {
-      const body = await readFile(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' });
-      res.end(body);
-    } catch {
-      res.writeHead(404).end();
-    }
-  });
-  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-  return { url: `http://127.0.0.1:${server.address().port}/`, close: () => new Promise((r) => server.close(r)) };
-}
+export { root, serve } from '../../scripts/serve.mjs';
 
 /** Debian's Chromium, headless, with no background traffic. */
 export function launch() {

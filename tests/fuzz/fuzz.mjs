@@ -1486,7 +1486,7 @@ async function workerMain() {
       msg.calls.find((x) => x.cls === 'trap').message += ` [console.error: ${text.slice(0, 300)}]`;
     }
     panicText.length = 0;
-    if ((k % 1000) === 0) parentPort.postMessage({ type: 'mem', k, ...mem() });
+    if ((idx + 1) % 1000 === 0) parentPort.postMessage({ type: 'mem', k, ...mem() });
     if (opts.reuseWorker) { msg.restart = false; msg.reinstantiated = restart; }
     parentPort.postMessage(msg);
     if (restart && !opts.reuseWorker) return; // the parent moves on to a fresh worker
@@ -1784,12 +1784,19 @@ function report(opts, { stats, kinds, memSamples, elapsed, workers, exportsSeen,
     }
     const wasmAll = samples.map((m) => m.wasm).filter((x) => x != null);
     const peakRss = Math.max(...samples.map((m) => m.rss));
-    p(`memory (sampled at each worker's start and every 1000 cases; rss is the whole process, parent and spare worker included):`);
+    p(`memory (sampled when a worker starts and after every 1000 cases it runs; rss is the whole process, parent and spare worker included):`);
     p(`  rss: first ${mb(samples[0].rss)} MB, last ${mb(samples[samples.length - 1].rss)} MB, peak ${mb(peakRss)} MB; ${workers} worker(s) started`);
     if (wasmAll.length) p(`  wasm linear memory: ${mb(Math.min(...wasmAll))} MB on a fresh instance, at most ${mb(Math.max(...wasmAll))} MB in any worker`);
-    if (longest && longest.length > 1) {
+    if (!longest || longest[longest.length - 1].k - longest[0].k < 1000) {
+      p(`  no worker ran 1000 cases (each trap starts a fresh one), so there is no growth to report; run a target that rarely traps (--only …) or --reuse-worker for a trend`);
+    } else {
       const a = longest[0], b = longest[longest.length - 1];
-      const per = b.k > a.k ? 1000 / (b.k - a.k) : 0;
+      const per = 1000 / (b.k - a.k);
+      if (longest.length > 2) {
+        const c = longest[1];
+        const per2 = 1000 / Math.max(1, b.k - c.k);
+        if (b.k > c.k) p(`  after its first 1000 cases (one-off growth excluded): wasm ${c.wasm != null ? `${mb(c.wasm)} → ${mb(b.wasm)} MB (${((b.wasm - c.wasm) / 2 ** 20 * per2).toFixed(2)} MB per 1000 cases)` : 'n/a'}, rss ${mb(c.rss)} → ${mb(b.rss)} MB (${((b.rss - c.rss) / 2 ** 20 * per2).toFixed(2)} MB per 1000 cases)`);
+      }
       p(`  longest-lived worker, cases ${a.k}..${b.k}: wasm ${a.wasm != null ? `${mb(a.wasm)} → ${mb(b.wasm)} MB (${((b.wasm - a.wasm) / 2 ** 20 * per).toFixed(2)} MB per 1000 cases)` : 'n/a'}, rss ${mb(a.rss)} → ${mb(b.rss)} MB (${((b.rss - a.rss) / 2 ** 20 * per).toFixed(2)} MB per 1000 cases)`);
       p(`  its samples (case:wasm MB/rss MB): ${longest.slice(0, 24).map((m) => `${m.k}:${m.wasm != null ? mb(m.wasm) : '?'}/${mb(m.rss)}`).join(' ')}${longest.length > 24 ? ' …' : ''}`);
     }
