@@ -239,9 +239,14 @@ impl ContactFilter {
         })
     }
 
-    /// The current estimate and covariance `P₀ − B (P_w₀ − P_w) Bᵀ`.
+    /// `P₀ − B (P_w₀ − P_w) Bᵀ` as computed, before it is symmetrised.
+    pub fn raw_covariance(&self) -> Covariance {
+        self.prior.P - self.B * (self.pw0 - self.pw) * self.B.transpose()
+    }
+
+    /// The current estimate and covariance, P symmetrised.
     pub fn ekf(&self) -> Ekf {
-        let P = self.prior.P - self.B * (self.pw0 - self.pw) * self.B.transpose();
+        let P = self.raw_covariance();
         Ekf { x: self.x(), P: (P + P.transpose()) * 0.5, form: self.prior.form }
     }
 }

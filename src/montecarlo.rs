@@ -99,6 +99,9 @@ pub struct MonteCarloResult {
     pub max_contacts: usize,
     pub truth_ranges: TruthRanges,
     pub strategies: Vec<StrategyStats>,
+    /// Hash of the bits of every statistic: equal fingerprints mean the
+    /// same batch, natively and in WebAssembly.
+    pub fingerprint: String,
 }
 
 /// Running sums for one strategy.
@@ -292,7 +295,7 @@ impl MonteCarlo {
                 format!("every run of the batch failed; the first: {first}"),
             ));
         }
-        let strategies = self
+        let strategies: Vec<StrategyStats> = self
             .kinds
             .iter()
             .zip(&self.tallies)
@@ -324,7 +327,19 @@ impl MonteCarlo {
                 }
             })
             .collect();
-        Ok(MonteCarloResult { runs: self.runs, max_contacts: self.max_contacts, truth_ranges: self.ranges, strategies })
+        let numbers = strategies.iter().flat_map(|s: &StrategyStats| {
+            let counts = s.histogram.iter().chain([&s.identified, &s.errors]).map(|&c| c as f64);
+            let values = s.error_sigma.to_array().into_iter().chain([s.nees.value, s.mean_contacts.unwrap_or(0.0)]);
+            counts.chain(values).collect::<Vec<f64>>()
+        });
+        let fingerprint = crate::scenario::fingerprint(numbers);
+        Ok(MonteCarloResult {
+            runs: self.runs,
+            max_contacts: self.max_contacts,
+            truth_ranges: self.ranges,
+            strategies,
+            fingerprint,
+        })
     }
 }
 

@@ -290,23 +290,27 @@ impl ScenarioResult {
         let contacts: Vec<ContactResult> =
             session.contacts().iter().map(|c| ContactResult::of(c, with_trace)).collect();
         let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
-        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-        for c in session.contacts() {
-            for v in c.x.iter().chain(c.P.iter()) {
-                for byte in v.to_bits().to_le_bytes() {
-                    hash = (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3);
-                }
-            }
-        }
         ScenarioResult {
             consistency: session.consistency(),
             identified: session.identified(),
             identified_at,
             contacts_used: contacts.len(),
             contacts,
-            fingerprint: format!("{hash:016x}"),
+            fingerprint: fingerprint(session.contacts().iter().flat_map(|c| c.x.iter().chain(c.P.iter()).copied())),
         }
     }
+}
+
+/// FNV-1a hash of the bits of `values`, as 16 hex digits: equal
+/// fingerprints mean bit-for-bit equal numbers.
+pub fn fingerprint(values: impl IntoIterator<Item = f64>) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for v in values {
+        for byte in v.to_bits().to_le_bytes() {
+            hash = (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    format!("{hash:016x}")
 }
 
 fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {

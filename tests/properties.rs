@@ -4,10 +4,12 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
-use contact_ekf::ekf::{variance_from_samples, CovarianceUpdate, Ekf};
+use contact_ekf::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use contact_ekf::presets::Preset;
 use contact_ekf::rng::Rng;
-use contact_ekf::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::csv::parse_wrench_csv;
+use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
+use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::session::{Data, Session};
 use contact_ekf::state::PartialState;
 use nalgebra::SymmetricEigen;
@@ -39,21 +41,37 @@ fn random_config(rng: &mut Rng, form: CovarianceUpdate) -> ScenarioConfig {
     }
 }
 
+/// P as the filter computes it, before the symmetrising step: nearly
+/// symmetric by itself, and positive semi-definite.
 #[test]
 fn covariance_stays_symmetric_positive_semi_definite() {
     let mut rng = Rng::new(2024, 0);
+    let mut worst_asymmetry = 0.0f64;
     for run in 0..300 {
         let form = if run % 2 == 0 { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard };
         let config = random_config(&mut rng, form);
-        let mut session = Session::new(config.resolve().unwrap()).unwrap();
+        let setup = config.resolve().unwrap();
+        let geometry = setup.geometry;
+        let mut session = Session::new(setup).unwrap();
         session.run().unwrap();
         for c in session.contacts() {
-            assert_eq!(c.P, c.P.transpose(), "run {run}, contact {}: P not symmetric", c.index);
-            let eig = SymmetricEigen::new(c.P).eigenvalues;
-            let largest = eig.max();
-            assert!(eig.min() >= -1e-12 * largest, "run {run}, contact {}: eigenvalues {eig:?}", c.index);
+            let mut filter = ContactFilter::new(&Ekf { x: c.prior_x, P: c.prior_P, form }).unwrap();
+            for z in &c.readings {
+                filter.update(z, &c.r, c.turn_sign, &geometry).unwrap();
+            }
+            let raw = filter.raw_covariance();
+            let asymmetry = (raw - raw.transpose()).norm() / raw.norm();
+            worst_asymmetry = worst_asymmetry.max(asymmetry);
+            assert!(asymmetry < 1e-12, "run {run}, contact {}: ‖P − Pᵀ‖/‖P‖ = {asymmetry:e}", c.index);
+            // xᵀ P x ≥ 0 for every x is the symmetric part being PSD; scaled by
+            // the prior so that millimetres and newtons weigh alike.
+            let d = nalgebra::DMatrix::from_fn(6, 6, |i, j| raw[(i, j)] / (c.prior_P[(i, i)] * c.prior_P[(j, j)]).sqrt());
+            let eig = SymmetricEigen::new((&d + d.transpose()) * 0.5).eigenvalues;
+            assert!(eig.min() >= -1e-12, "run {run}, contact {}: eigenvalues {eig:?}", c.index);
+            assert_eq!(c.P, filter.ekf().P, "the session keeps the symmetrised P");
         }
     }
+    eprintln!("worst asymmetry before symmetrising: {worst_asymmetry:e}");
 }
 
 #[test]
@@ -92,6 +110,29 @@ fn running_filter_equals_the_literal_equations_in_every_contact() {
     assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "worst relative difference: x {:e}, P {:e}", worst.0, worst.1);
 }
 
+/// The fingerprints of twenty random configs, as lines `fingerprint <i> <hex>`.
+fn fingerprint_lines() -> Vec<String> {
+    let mut rng = Rng::new(9, 0);
+    (0..20)
+        .map(|i| {
+            let config = random_config(&mut rng, CovarianceUpdate::Joseph);
+            format!("fingerprint {i} {}", run_scenario(&config).unwrap().fingerprint)
+        })
+        .collect()
+}
+
+/// Run by `same_seed_same_run_bit_for_bit` in a second process.
+#[test]
+fn print_fingerprints_for_a_second_process() {
+    if std::env::var_os("CONTACT_EKF_SECOND_PROCESS").is_some() {
+        // The harness prints the test's name on the line the output starts.
+        println!();
+        for line in fingerprint_lines() {
+            println!("{line}");
+        }
+    }
+}
+
 #[test]
 fn same_seed_same_run_bit_for_bit() {
     let mut rng = Rng::new(9, 0);
@@ -103,12 +144,24 @@ fn same_seed_same_run_bit_for_bit() {
         let other = ScenarioConfig { seed: Some(config.seed.unwrap() + 1), ..config };
         assert_ne!(run_scenario(&other).unwrap().fingerprint, a.fingerprint);
     }
+    // And in another process, which starts from nothing this one has set up.
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "print_fingerprints_for_a_second_process", "--nocapture", "--test-threads=1"])
+        .env("CONTACT_EKF_SECOND_PROCESS", "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let theirs: Vec<String> =
+        String::from_utf8(out.stdout).unwrap().lines().filter(|l| l.starts_with("fingerprint ")).map(String::from).collect();
+    assert_eq!(theirs, fingerprint_lines());
 }
 
-/// The runs whose fingerprints are pinned in `tests/data/fingerprints.json`;
-/// the WebAssembly tests check the same file, so native and WASM agree bit
-/// for bit. `CONTACT_EKF_BLESS=1 cargo test` rewrites it after a deliberate
-/// change to the numbers.
+/// The runs whose fingerprints are pinned in `tests/data/fingerprints.json`:
+/// scenarios (with `csv`: recorded data read from that file under
+/// `tests/data`) and Monte Carlo batches (`monte_carlo`). The Node tests run
+/// the same file through the WebAssembly package, so native and WebAssembly
+/// agree bit for bit. `CONTACT_EKF_BLESS=1 cargo test` rewrites it after a
+/// deliberate change to the numbers.
 #[test]
 fn fingerprints_match_the_pinned_runs() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fingerprints.json");
@@ -116,12 +169,25 @@ fn fingerprints_match_the_pinned_runs() {
     let bless = std::env::var_os("CONTACT_EKF_BLESS").is_some();
     let mut out = Vec::new();
     for entry in &pinned {
-        let config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
-        let got = run_scenario(&config).unwrap().fingerprint;
+        let got = if let Some(mc) = entry.get("monte_carlo") {
+            let plain: contact_ekf::plain::Plain = serde_json::from_value(mc.clone()).unwrap();
+            run_monte_carlo(&MonteCarloConfig::from_plain(plain).unwrap()).unwrap().fingerprint
+        } else {
+            let mut config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
+            if let Some(file) = entry.get("csv").and_then(|f| f.as_str()) {
+                let text = std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+                let contacts = parse_wrench_csv(&text).unwrap();
+                config.measurements =
+                    Some(contacts.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect());
+            }
+            run_scenario(&config).unwrap().fingerprint
+        };
         if !bless {
-            assert_eq!(got, entry["fingerprint"].as_str().unwrap(), "config {}", entry["config"]);
+            assert_eq!(got, entry["fingerprint"].as_str().unwrap(), "{entry}");
         }
-        out.push(serde_json::json!({ "config": entry["config"], "fingerprint": got }));
+        let mut blessed = entry.clone();
+        blessed["fingerprint"] = got.into();
+        out.push(blessed);
     }
     if bless {
         std::fs::write(path, serde_json::to_string_pretty(&out).unwrap() + "\n").unwrap();

@@ -78,7 +78,8 @@ fn traces_hold_one_value_per_sample() {
 fn same_bits_as_native() {
     let pinned: Array = JSON::parse(include_str!("data/fingerprints.json")).unwrap().unchecked_into();
     assert!(pinned.length() >= 5);
-    for entry in pinned.iter() {
+    // Recorded data and Monte Carlo entries are checked from Node (tests/node).
+    for entry in pinned.iter().filter(|e| get(e, "csv").is_undefined() && get(e, "monte_carlo").is_undefined()) {
         let config = get(&entry, "config");
         let r = run(config.clone()).unwrap();
         assert_eq!(

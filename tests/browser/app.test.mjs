@@ -111,18 +111,20 @@ for (const [name, moves, shot] of [
 }
 
 test('the traces and the heatmap change between contacts', async () => {
-  const { page } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(browser, server.url);
   await fastest(page);
   await contactsDone(page, 1);
   const before = { traces: await pixels(page, 'traces'), heatmap: await pixels(page, 'heatmap'), scene: await pixels(page, 'scene') };
   await button(page, 'Turn 180°').click();
   await contactsDone(page, 2);
-  await page.waitForFunction(() => !document.querySelector('#scene-caption').textContent.includes('…'));
+  // The Turn's animation has ended when the caption names the turned peg.
+  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · peg turned 180°');
   assert.notEqual(await pixels(page, 'traces'), before.traces, 'traces did not change');
   assert.notEqual(await pixels(page, 'heatmap'), before.heatmap, 'heatmap did not change');
   assert.notEqual(await pixels(page, 'scene'), before.scene, 'scene did not change');
   // The Turn determined β: its move is no longer marked.
   assert.equal(await button(page, 'Turn 180°').getAttribute('data-excites'), 'false');
+  assert.deepEqual(problems, []);
   await page.close();
 });
 
@@ -178,7 +180,7 @@ test('a bad value in an input shows an error beside it and the session keeps its
 });
 
 test('pause, step and the keyboard', async () => {
-  const { page } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(browser, server.url);
   await contactsDone(page, 1);
   await button(page, 'Pause').click();
   await button(page, 'Play').waitFor();
@@ -189,10 +191,15 @@ test('pause, step and the keyboard', async () => {
   await page.keyboard.press('s');
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.includes('filtering sample 2 of 200'));
   await page.keyboard.press('?');
-  assert.equal(await page.locator('#help').getAttribute('open'), '');
+  await page.locator('#help').waitFor({ state: 'visible' });
   await page.keyboard.press('Escape');
+  await page.locator('#help').waitFor({ state: 'hidden' });
+  assert.equal(await page.locator('#help').getAttribute('open'), null);
+  // Key 2 starts paper sequence 2 from its first contact, which clears the log.
   await page.keyboard.press('2');
-  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 1'));
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 1: first contact')
+    && document.querySelectorAll('#log > li').length === 0);
+  assert.deepEqual(problems, []);
   await page.close();
 });
 

@@ -1320,8 +1320,26 @@ function loadPackage(dir, fresh = false) {
   return require(file);
 }
 
-function makeRunner(pkg) {
+// Nesting that a fresh instance reads without trouble (this build traps
+// above ~9300 levels: ~110 bytes of its 1 MB wasm stack per level). A trap on
+// it later means the wasm stack pointer leaked, e.g. after exceptions
+// unwound through the wasm frames without restoring it.
+const PROBE_DEPTH = 4000;
+let probeValue = null;
+
+function makeRunner(pkg, { probe = true } = {}) {
   const has = (n) => typeof pkg[n] === 'function';
+  const stackProbe = () => {
+    if (!probe || !has('runScenario')) return null;
+    if (!probeValue) { probeValue = []; for (let i = 0; i < PROBE_DEPTH; i++) probeValue = [probeValue]; }
+    try {
+      pkg.runScenario({ bogus: probeValue });
+      return null;
+    } catch (e) {
+      const c = classifyThrow(e);
+      return c.cls === 'trap' ? `stack probe runScenario({bogus: arrays nested ${PROBE_DEPTH} deep}), fine on a fresh instance, now traps (${c.message}): the wasm stack has leaked` : null;
+    }
+  };
   let baseline = null;
   if (has('runScenario')) {
     const res = pkg.runScenario({ preset: 'paper-seq1' });
@@ -1401,6 +1419,7 @@ function makeRunner(pkg) {
           try { obj.total(); } catch (e) { poison = `mc.total() after the error threw ${messageOf(e)}`; }
         }
         poison = poison ?? canary();
+        if (!poison && out.note?.startsWith('the exception a hostile input threw')) poison = stackProbe();
         if (poison) Object.assign(rec, { cls: 'trap', poisoned: true, message: `poisoned: ${poison} (after ${out.message})` });
       }
       if (panicked()) Object.assign(rec, { cls: 'trap', message: `hasPanicked() is true${rec.message ? ` (after ${rec.message})` : ''}` });
@@ -1412,7 +1431,7 @@ function makeRunner(pkg) {
     }
     return { calls, restart };
   }
-  return { runCase, baseline, exports: Object.keys(pkg).filter((k) => !k.startsWith('__')) };
+  return { runCase, baseline, stackProbe, exports: Object.keys(pkg).filter((k) => !k.startsWith('__')) };
 }
 
 function worst(calls) {
@@ -1429,6 +1448,7 @@ async function workerMain() {
   // Catch the package's WebAssembly instance to read its memory size (the
   // glue does not export it).
   let memory = null;
+  let probeOk = true;
   const load = (fresh) => {
     const instances = [];
     const OrigInstance = WebAssembly.Instance;
@@ -1439,7 +1459,13 @@ async function workerMain() {
     };
     WebAssembly.Instance.prototype = OrigInstance.prototype;
     try {
-      const r = makeRunner(loadPackage(opts.pkg, fresh));
+      let r = makeRunner(loadPackage(opts.pkg, fresh), { probe: probeOk });
+      // the stack probe must pass on a fresh instance, else this build cannot use it
+      if (probeOk && r.stackProbe()) {
+        probeOk = false;
+        instances.length = 0;
+        r = makeRunner(loadPackage(opts.pkg, true), { probe: false });
+      }
       memory = instances.map((i) => i.exports?.memory).find((m) => m instanceof WebAssembly.Memory) ?? null;
       return r;
     } finally {
@@ -1471,8 +1497,12 @@ async function workerMain() {
     }
     parentPort.postMessage({ type: 'begin', k });
     const t0 = performance.now();
-    const { calls, restart } = runner.runCase(c);
+    let { calls, restart } = runner.runCase(c);
     const ms = performance.now() - t0;
+    if (!restart && (idx + 1) % 250 === 0) {
+      const why = runner.stackProbe();
+      if (why) { calls.push({ i: calls.length, label: 'stack probe', cls: 'trap', message: `poisoned: ${why} (noticed after case ${k})` }); restart = true; }
+    }
     const cls = worst(calls);
     const msg = { type: 'case', k, target: c.target, mode: c.mode, heavy: c.heavy, cls, ms, restart, calls: calls.map((x) => ({ i: x.i, label: x.label, cls: x.cls, message: x.message, note: x.note, ms: x.ms })) };
     // Descriptions only where they are needed (they can be long).
@@ -1842,4 +1872,4 @@ if (isMainThread && isEntry) {
   workerMain();
 }
 
-export { Rng, jacobiEigenvalues, covarianceProblem, describe, makeCase };
+export { Rng, jacobiEigenvalues, covarianceProblem, describe, makeCase, makeRunner };
