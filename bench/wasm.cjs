@@ -1,10 +1,13 @@
-// One contact through filterContact in WebAssembly under Node, on the data
-// that `cargo bench --bench contact` wrote. Prints the median time of one
-// call (typed arrays in and out included) and writes it beside the data.
+// One contact in WebAssembly under Node, on the data that `cargo bench
+// --bench contact` wrote: through filterContact (typed arrays in and out),
+// and through runScenario end to end as recorded data (config read, filter,
+// classification, result object), with the samples as nested arrays and as
+// one Float64Array. Prints the median time of one call of each and writes
+// them beside the data.
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { filterContact } = require('../pkg-node/contact_ekf.js');
+const { filterContact, runScenario } = require(process.env.CONTACT_EKF_PKG ?? '../pkg-node/contact_ekf.js');
 
 const file = path.join(__dirname, '..', 'target', 'bench', 'contact.json');
 const data = JSON.parse(fs.readFileSync(file, 'utf8'));
@@ -24,20 +27,40 @@ const dx = rel(out.slice(0, 6), data.literal.slice(0, 6));
 const dP = rel(out.slice(6), data.literal.slice(6));
 const sameBits = out.every((v, i) => Object.is(v, data.native[i]));
 
-for (let i = 0; i < 2000; i++) run(); // warm up the JIT tiers
-const times = [];
-for (let b = 0; b < 31; b++) {
-  const n = 2000;
-  const t = process.hrtime.bigint();
-  for (let i = 0; i < n; i++) run();
-  times.push(Number(process.hrtime.bigint() - t) / 1e3 / n);
+/** The median time of one call of `f`, in µs, over 31 batches of `n`. */
+function median(f, n) {
+  for (let i = 0; i < n; i++) f(); // warm up the JIT tiers
+  const times = [];
+  for (let b = 0; b < 31; b++) {
+    const t = process.hrtime.bigint();
+    for (let i = 0; i < n; i++) f();
+    times.push(Number(process.hrtime.bigint() - t) / 1e3 / n);
+  }
+  times.sort((a, b) => a - b);
+  return times[15];
 }
-times.sort((a, b) => a - b);
-const us = times[15];
+
+// The same contact as recorded data: R fixed to the same variances, the
+// default prior (which is the one the data were filtered from).
+const rows = [];
+for (let k = 0; k < samples.length; k += 6) rows.push(Array.from(samples.subarray(k, k + 6)));
+const sigma = Array.from(variances, (v) => Math.sqrt(v));
+const nested = { measurements: [rows], moves: [], measurement_sigma: sigma };
+const typed = { measurements: [samples], moves: [], measurement_sigma: sigma };
+const scenario = runScenario(typed);
+const fromScenario = [...Object.values(scenario.contacts[0].estimate)];
+const sameEstimate = Math.abs(fromScenario[0] - out[0]) < 1e-9 * Math.abs(out[0]);
+
+const us = median(run, 2000);
+const nestedUs = median(() => runScenario(nested), 1000);
+const typedUs = median(() => runScenario(typed), 1000);
 console.log(`wasm (Node ${process.version}), one contact of ${samples.length / 6} samples:`);
 console.log(`  filterContact         ${us.toFixed(2).padStart(8)} µs  (budget 25 µs)`);
+console.log(`  runScenario, arrays   ${nestedUs.toFixed(2).padStart(8)} µs  end to end, ${(nestedUs / us).toFixed(2)}× the filter (budget ≤ 3×)`);
+console.log(`  runScenario, typed    ${typedUs.toFixed(2).padStart(8)} µs  end to end, ${(typedUs / us).toFixed(2)}× the filter (budget ≤ 3×)`);
 console.log(`  relative difference   x ${dx.toExponential(1)}, P ${dP.toExponential(1)} against the literal equations`);
-console.log(`  same bits as native   ${sameBits}`);
+console.log(`  same bits as native   ${sameBits}; runScenario's estimate the same: ${sameEstimate}`);
 data.wasm_us = us;
+data.scenario_us = Math.max(nestedUs, typedUs);
 data.wasm = Array.from(out);
 fs.writeFileSync(file, JSON.stringify(data));

@@ -30,13 +30,34 @@ impl Check {
     /// The mean of `count` values that are each χ² with `dof_each` degrees
     /// of freedom when the filter is consistent.
     pub fn mean_of(value: f64, dof_each: usize, count: usize) -> Self {
-        let dof = dof_each * count.max(1);
+        let dof = dof_each.saturating_mul(count.max(1));
         let n = count.max(1) as f64;
-        let tail = (1.0 - CONFIDENCE) / 2.0;
-        let low = chi2_quantile(tail, dof) / n;
-        let high = chi2_quantile(1.0 - tail, dof) / n;
+        let (low, high) = bounds(dof);
+        let (low, high) = (low / n, high / n);
         Check { value, low, high, dof, within: value >= low && value <= high }
     }
+}
+
+/// The two-sided [`CONFIDENCE`] bounds of χ²(dof), remembered: a run asks
+/// for the same few degrees of freedom again and again, and each costs a
+/// Newton iteration over the incomplete gamma function.
+fn bounds(dof: usize) -> (f64, f64) {
+    thread_local! {
+        static KNOWN: std::cell::RefCell<Vec<(usize, f64, f64)>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    KNOWN.with(|known| {
+        if let Some(&(_, low, high)) = known.borrow().iter().find(|k| k.0 == dof) {
+            return (low, high);
+        }
+        let tail = (1.0 - CONFIDENCE) / 2.0;
+        let (low, high) = (chi2_quantile(tail, dof), chi2_quantile(1.0 - tail, dof));
+        let mut known = known.borrow_mut();
+        if known.len() >= 64 {
+            known.clear();
+        }
+        known.push((dof, low, high));
+        (low, high)
+    })
 }
 
 /// A run's verdict: the final estimate against the truth (when there is

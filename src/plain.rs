@@ -280,17 +280,25 @@ pub mod tape {
     pub const LIST: f64 = 5.0;
     /// Then the count, then that many (key from the string list, value).
     pub const OBJECT: f64 = 6.0;
-    /// Then the count, then that many numbers.
+    /// Then the count: that many numbers, taken in turn from the numbers
+    /// that come with the tape.
     pub const NUMBERS: f64 = 7.0;
 }
 
 impl Plain {
-    /// The value a tape describes: `codes` as [`tape`] lays them out, and
-    /// `strings` the keys and strings in the order the tape uses them.
-    pub fn from_tape<'a>(codes: &[f64], strings: impl IntoIterator<Item = &'a str>) -> Result<Plain, Error> {
+    /// The value a tape describes: `codes` as [`tape`] lays them out,
+    /// `numbers` the numbers of its packed arrays in order, and `strings`
+    /// the keys and strings in the order the tape uses them.
+    pub fn from_tape<'a>(
+        codes: &[f64],
+        numbers: &[f64],
+        strings: impl IntoIterator<Item = &'a str>,
+    ) -> Result<Plain, Error> {
         struct Reader<'c, S> {
             codes: &'c [f64],
             at: usize,
+            numbers: &'c [f64],
+            taken: usize,
             strings: S,
         }
         let broken = || Error::new(Kind::Type, "", "the value could not be read (a malformed tape)");
@@ -338,18 +346,23 @@ impl Plain {
                         Plain::Object(entries)
                     }
                     tape::NUMBERS => {
-                        let n = self.count()?;
-                        let values = self.codes[self.at..self.at + n].to_vec();
-                        self.at += n;
+                        let n = self.next()?;
+                        let left = self.numbers.len() - self.taken;
+                        if !(n >= 0.0 && n.fract() == 0.0 && n <= left as f64) {
+                            return None;
+                        }
+                        let n = n as usize;
+                        let values = self.numbers[self.taken..self.taken + n].to_vec();
+                        self.taken += n;
                         Plain::Numbers(values)
                     }
                     _ => return None,
                 })
             }
         }
-        let mut reader = Reader { codes, at: 0, strings: strings.into_iter() };
+        let mut reader = Reader { codes, at: 0, numbers, taken: 0, strings: strings.into_iter() };
         let value = reader.value(0).ok_or_else(broken)?;
-        if reader.at != codes.len() {
+        if reader.at != codes.len() || reader.taken != numbers.len() {
             return Err(broken());
         }
         Ok(value)
@@ -364,8 +377,8 @@ mod tests {
     #[test]
     fn a_tape_reads_back_as_the_value() {
         use tape::*;
-        let codes = [OBJECT, 2.0, NUMBER, 7.0, OBJECT, 1.0, NUMBERS, 3.0, 1.0, 2.5, f64::NAN];
-        let v = Plain::from_tape(&codes, ["seed", "x", "a"]).unwrap();
+        let codes = [OBJECT, 2.0, NUMBER, 7.0, OBJECT, 1.0, NUMBERS, 3.0];
+        let v = Plain::from_tape(&codes, &[1.0, 2.5, f64::NAN], ["seed", "x", "a"]).unwrap();
         let Plain::Object(entries) = v else { panic!("not an object") };
         assert_eq!(entries[0], ("seed".to_string(), Plain::Number(7.0)));
         let Plain::Object(inner) = &entries[1].1 else { panic!("not an object") };
@@ -373,11 +386,13 @@ mod tests {
         assert_eq!(&n[..2], &[1.0, 2.5]);
         assert!(n[2].is_nan());
         // Counts past the end, unknown codes and leftovers are refused.
-        assert!(Plain::from_tape(&[LIST, 5.0, NULL], []).is_err());
-        assert!(Plain::from_tape(&[9.0], []).is_err());
-        assert!(Plain::from_tape(&[NULL, NULL], []).is_err());
+        assert!(Plain::from_tape(&[LIST, 5.0, NULL], &[], []).is_err());
+        assert!(Plain::from_tape(&[9.0], &[], []).is_err());
+        assert!(Plain::from_tape(&[NULL, NULL], &[], []).is_err());
+        assert!(Plain::from_tape(&[NUMBERS, 2.0], &[1.0], []).is_err(), "more numbers than given");
+        assert!(Plain::from_tape(&[NUMBERS, 1.0], &[1.0, 2.0], []).is_err(), "numbers left over");
         let deep: Vec<f64> = (0..=MAX_DEPTH).flat_map(|_| [LIST, 1.0]).chain([NULL]).collect();
-        assert!(Plain::from_tape(&deep, []).is_err());
+        assert!(Plain::from_tape(&deep, &[], []).is_err());
     }
 
     #[test]

@@ -623,9 +623,10 @@ impl ScenarioConfig {
                             format!("{} samples, more than {MAX_SAMPLES}", rows.len()),
                         ));
                     }
+                    // The field is named only when a value is refused: this runs per number.
                     for (k, row) in rows.iter().enumerate() {
-                        for (c, &v) in row.0.iter().enumerate() {
-                            wrench_value(&format!("measurements[{m}][{k}][{c}] ({})", CHANNELS[c]), v)?;
+                        if let Some(c) = row.0.iter().position(|v| !(v.is_finite() && v.abs() <= MAX_WRENCH)) {
+                            wrench_value(&format!("measurements[{m}][{k}][{c}] ({})", CHANNELS[c]), row.0[c])?;
                         }
                     }
                     out.push(rows.iter().map(|r| Wrench::from(r.0)).collect());

@@ -93,7 +93,8 @@ pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> R
 
 fn type_error(name: &str, expected: &str, got: &JsValue) -> JsValue {
     let kind = if got.is_null() { "null".to_string() } else { got.js_typeof().as_string().unwrap_or_default() };
-    js_error(Error::range(Kind::Type, name, format!("be {expected}"), format!("a {kind}")))
+    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+    js_error(Error::range(Kind::Type, name, format!("be {expected}"), format!("{article} {kind}")))
 }
 
 /// A string argument, refused before it is copied when it is longer than `max`.
@@ -152,7 +153,17 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
 
 /// Numbers given as a `Float64Array` or an array, at most `max` of them.
 fn numbers_arg(value: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, JsValue> {
-    if !(value.is_object() && (js_sys::Array::is_array(value) || value.is_instance_of::<js_sys::Float64Array>())) {
+    // A real Float64Array (a Proxy of one is not a view) is copied in one go;
+    // anything else goes through the reader, which runs no JS in here.
+    if js_sys::ArrayBuffer::is_view(value) && value.is_instance_of::<js_sys::Float64Array>() {
+        let array: &js_sys::Float64Array = value.unchecked_ref();
+        let n = array.length() as usize;
+        if n > max {
+            return Err(js_error(Error::range(Kind::Range, name, format!("hold at most {max} numbers"), n)));
+        }
+        return Ok(array.to_vec());
+    }
+    if !(value.is_object() && js_sys::Array::is_array(value)) {
         return Err(type_error(name, "a Float64Array or an array of numbers", value));
     }
     let numbers: Vec<f64> = read_value(value, name)?;

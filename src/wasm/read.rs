@@ -7,9 +7,10 @@
 //! copied into a flat tape by a small JavaScript function (below), called
 //! through a binding that catches: it reads every getter and trap, refuses
 //! what is too deep or too large before copying it, and hands back plain
-//! data only: one `Float64Array` of codes and numbers and one string of keys
-//! (see [`crate::plain::tape`]). Two copies cross the boundary, however many
-//! numbers the value holds.
+//! data only: a `Float64Array` of codes, a `Float64Array` of the numbers of
+//! every array of numbers (a typed array is copied in with one `set`), and
+//! one string of keys (see [`crate::plain::tape`]). Three copies cross the
+//! boundary, however many numbers the value holds.
 //!
 //! The JavaScript function is compiled once, with `Function`; a page whose
 //! Content-Security-Policy forbids that cannot use the package.
@@ -28,6 +29,11 @@ pub const MAX_STRING: usize = 10_000;
 const COPY: &str = r#"
 const codes = [];
 const strings = [];
+// The packed numbers in order: typed arrays, and between them one plain
+// array that collects the numbers of plain arrays.
+const parts = [];
+let loose = [];
+let packed = 0;
 const stack = [];
 let count = 0;
 const where = () => stack.join('');
@@ -51,12 +57,20 @@ const walk = (v, depth) => {
     throw fail(`${t === 'bigint' ? 'a BigInt' : 'a ' + t} cannot be read; expected a number, a string, a boolean, an array or an object`);
   }
   if (depth >= maxDepth) throw fail(`nested deeper than ${maxDepth} levels`);
+  // A real typed array (a Proxy of one is not a view): its numbers in one copy.
   if (ArrayBuffer.isView(v)) {
-    if (v instanceof DataView) throw fail('a DataView cannot be read; give a Float64Array or an array of numbers');
+    if (v instanceof DataView || v instanceof BigInt64Array || v instanceof BigUint64Array) {
+      throw fail('this kind of typed array cannot be read; give a Float64Array or an array of numbers');
+    }
     const n = v.length;
     take(n);
     codes.push(7, n);
-    for (let i = 0; i < n; i++) codes.push(Number(v[i]));
+    if (loose.length) {
+      parts.push(loose);
+      loose = [];
+    }
+    parts.push(v);
+    packed += n;
     return;
   }
   if (Array.isArray(v)) {
@@ -71,7 +85,8 @@ const walk = (v, depth) => {
     }
     if (numbers) {
       codes.push(7, n);
-      for (let i = 0; i < n; i++) codes.push(items[i]);
+      for (let i = 0; i < n; i++) loose.push(items[i]);
+      packed += n;
       return;
     }
     codes.push(5, n);
@@ -105,7 +120,14 @@ try {
   }
   return { message, path: walker ? e.path : where() };
 }
-return [new Float64Array(codes), strings.join('\u0000')];
+if (loose.length) parts.push(loose);
+const numbers = new Float64Array(packed);
+let at = 0;
+for (const p of parts) {
+  numbers.set(p, at);
+  at += p.length;
+}
+return [new Float64Array(codes), numbers, strings.join('\u0000')];
 "#;
 
 thread_local! {
@@ -128,6 +150,7 @@ pub fn plain(value: &JsValue, what: &str) -> Result<Plain, Error> {
     }
     let copied: Array = copied.unchecked_into();
     let codes: Float64Array = copied.get(0).unchecked_into();
-    let strings = copied.get(1).as_string().unwrap_or_default();
-    Plain::from_tape(&codes.to_vec(), strings.split('\u{0}'))
+    let numbers: Float64Array = copied.get(1).unchecked_into();
+    let strings = copied.get(2).as_string().unwrap_or_default();
+    Plain::from_tape(&codes.to_vec(), &numbers.to_vec(), strings.split('\u{0}'))
 }

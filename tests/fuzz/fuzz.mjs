@@ -471,7 +471,7 @@ function weirdValue(r, depth = 0) {
 }
 
 // Hostile JS values. `base` is a plain object to wrap (a config or part of one).
-function hostile(r, base = {}, { allowSlow = true } = {}) {
+function hostile(r, base = {}, { allowSlow = true, cheap = false } = {}) {
   const keys = Object.keys(base);
   const key = keys.length ? r.pick(keys) : 'preset';
   const how = r.weighted([[8, 'Error'], [1, 'TypeError'], [1, 'string'], [0.5, 'number'], [0.5, 'symbol'], [0.5, 'object']]);
@@ -507,7 +507,7 @@ function hostile(r, base = {}, { allowSlow = true } = {}) {
       o[r.pick(['truth', 'initial', key, 'self'])] = o;
       return tag(o, `cyclic object ${JSON.stringify(keys)} with a key pointing at itself`);
     }],
-    [2, () => {
+    [cheap ? 0 : 2, () => {
       const depth = r.pick([500, 1000, 3000, 5000]);
       const arrays = r.chance(0.5);
       let v = arrays ? [] : {};
@@ -537,8 +537,8 @@ function hostile(r, base = {}, { allowSlow = true } = {}) {
       const it = { *[Symbol.iterator]() { yield 1; yield 2; } , length: 2 };
       return tag(it, 'iterable non-array object');
     }],
-    [1, () => tag({ length: r.pick([2 ** 28, 2 ** 32 - 1, 2 ** 32 + 1, -1, NaN, '6', 1e308]) }, 'array-like {length: huge/odd}')],
-    [1, () => {
+    [1, () => { const length = r.pick([2 ** 28, 2 ** 32 - 1, 2 ** 32 + 1, -1, NaN, '6', 1e308]); return tag({ length }, `array-like {length: ${describe(length)}}`); }],
+    [cheap ? 0 : 1, () => {
       const a = [];
       a[r.pick([1e5, 1e6])] = 1;
       return tag({ ...base, [r.pick(['bogus', 'measurements', 'moves', 'noise_sigma'])]: a }, `${describe(base)} with a sparse array of length ~${a.length}`);
@@ -894,7 +894,7 @@ function nonStringText(r) {
     [1, () => tag({ toString() { return 'Fx,Fy,Fz,Mx,My,Mz\n1,2,3,4,5,6\n'; } }, 'object with toString returning a valid file')],
     [1, () => tag({ get length() { hostileThrow('length getter'); } }, 'object whose length getter throws')],
     [0.6, () => tag({ length: -1 }, '{length: -1}')],
-    [0.3, () => tag({ length: r.pick([2 ** 28, 2 ** 31, 2 ** 32 - 1, 2 ** 32 + 16]) }, '{length: huge}')],
+    [0.3, () => { const length = r.pick([2 ** 28, 2 ** 31, 2 ** 32 - 1, 2 ** 32 + 16]); return tag({ length }, `{length: ${length}}`); }],
   ]);
 }
 
@@ -1000,7 +1000,7 @@ function genFilter(r, heavy) {
             [1, () => { const a = new Float64Array(new SharedArrayBuffer(src.length * 8)); a.set(src); return tag(a, `Float64Array(${src.length}) over a SharedArrayBuffer`); }],
             [1, () => (src.length > 1 ? new Float64Array(src.buffer, src.byteOffset + 8, src.length - 1) : src)],
             [1, () => { const a = Array.from(src); a.length = src.length + 3; return a; }],
-            [0.2, () => tag({ length: r.pick([2 ** 29 + 6, 2 ** 32 / 8 + 1, -1, NaN, 2 ** 53]) }, 'array-like {length: huge or odd}')],
+            [0.2, () => { const length = r.pick([2 ** 29 + 6, 2 ** 32 / 8 + 1, -1, NaN, 2 ** 53]); return tag({ length }, `array-like {length: ${length}}`); }],
           ]);
           break;
         }
@@ -1145,7 +1145,12 @@ function call(name, args, check, extra = {}) { return { label: name, kind: 'call
 
 function genRunScenario(r, heavy) {
   if (heavy) return { mode: 'heavy', steps: [call('runScenario', [heavyScenario(r)], 'scenario')] };
-  const mode = r.weighted([[30, 'valid'], [40, 'mutated'], [12, 'hostile'], [8, 'weird'], [8, 'edge']]);
+  const mode = r.weighted([[30, 'valid'], [40, 'mutated'], [12, 'hostile'], [8, 'weird'], [8, 'edge'], [1, 'repeat']]);
+  if (mode === 'repeat') {
+    const times = 300;
+    const cfg = r.chance(0.8) ? hostile(r, validScenario(r), { allowSlow: false, cheap: true }) : mutate(r, validScenario(r), { valid: validScenario });
+    return { mode, steps: [{ label: `runScenario ×${times}`, kind: 'repeat', name: 'runScenario', times, args: [cfg], describe: null }] };
+  }
   let cfg;
   switch (mode) {
     case 'valid': cfg = validScenario(r); break;
@@ -1304,6 +1309,7 @@ function describeStep(s) {
   switch (s.kind) {
     case 'new': return `${s.name === 'App' ? 'app' : 'mc'} = new ${s.name}(${args})`;
     case 'method': return `.${s.name}(${args})`;
+    case 'repeat': return `${s.times} × ${s.name}(${args}), then the stack probe`;
     case 'special':
       if (s.name === 'replay_own_link') return '.replay(<.link_state().config>, <.link_state().moves>)';
       return `${s.name}(${args})`;
@@ -1327,7 +1333,7 @@ function loadPackage(dir, fresh = false) {
 const PROBE_DEPTH = 4000;
 let probeValue = null;
 
-function makeRunner(pkg, { probe = true } = {}) {
+function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
   const has = (n) => typeof pkg[n] === 'function';
   const stackProbe = () => {
     if (!probe || !has('runScenario')) return null;
@@ -1373,6 +1379,34 @@ function makeRunner(pkg, { probe = true } = {}) {
     for (let i = 0; i < c.steps.length && !stop; i++) {
       const s = c.steps[i];
       const rec = { i, label: s.label };
+      if (s.kind === 'repeat') {
+        // the same failing call many times on one instance: error paths must not leak
+        if (!has(s.name)) { rec.cls = 'skipped'; calls.push(rec); continue; }
+        let before = null; // after the first call: one-off growth of the memory is no leak
+        const t0 = performance.now();
+        let trapped = null;
+        let errors = 0;
+        for (let j = 0; j < s.times && !trapped; j++) {
+          if (j === 1) before = memBytes();
+          try { pkg[s.name](...s.args); } catch (e) {
+            const c = classifyThrow(e);
+            if (c.cls === 'trap') trapped = `${c.message} on call ${j + 1} of ${s.times}`;
+            else errors++;
+          }
+        }
+        rec.ms = performance.now() - t0;
+        if (trapped) Object.assign(rec, { cls: 'trap', message: trapped });
+        else {
+          const why = stackProbe();
+          const grew = before != null ? memBytes() - before : 0;
+          if (why) Object.assign(rec, { cls: 'trap', message: `poisoned: ${why} (after ${s.times} calls, ${errors} errors)` });
+          else if (grew > 16 * 2 ** 20) Object.assign(rec, { cls: 'bad', message: `wasm memory grew by ${(grew / 2 ** 20).toFixed(1)} MB over calls 2..${s.times} (${errors} errors): a leak` });
+          else Object.assign(rec, errors ? { cls: 'error', message: `${errors} of ${s.times} calls threw` } : { cls: 'result' });
+        }
+        calls.push(rec);
+        if (rec.cls === 'trap') { stop = true; restart = true; }
+        continue;
+      }
       let fn;
       let args = s.args;
       if (s.kind === 'call') {
@@ -1459,12 +1493,13 @@ async function workerMain() {
     };
     WebAssembly.Instance.prototype = OrigInstance.prototype;
     try {
-      let r = makeRunner(loadPackage(opts.pkg, fresh), { probe: probeOk });
+      const memBytes = () => (memory ? memory.buffer.byteLength : null);
+      let r = makeRunner(loadPackage(opts.pkg, fresh), { probe: probeOk, memBytes });
       // the stack probe must pass on a fresh instance, else this build cannot use it
       if (probeOk && r.stackProbe()) {
         probeOk = false;
         instances.length = 0;
-        r = makeRunner(loadPackage(opts.pkg, true), { probe: false });
+        r = makeRunner(loadPackage(opts.pkg, true), { probe: false, memBytes });
       }
       memory = instances.map((i) => i.exports?.memory).find((m) => m instanceof WebAssembly.Memory) ?? null;
       return r;
@@ -1643,9 +1678,6 @@ async function parentMain(opts) {
   };
   const kill = (rec) => { if (rec && !rec.dead) { rec.dead = true; rec.handler = null; rec.w.terminate(); } };
 
-  let restartAt = 0;
-  const gaps = [];
-  process.on("exit", () => { if (gaps.length) { gaps.sort((a, b) => a - b); console.log("restart gaps ms: median", gaps[gaps.length >> 1].toFixed(1), "p90", gaps[Math.floor(gaps.length * 0.9)].toFixed(1), "n", gaps.length); } });
   const runRange = (range, { useSpare = true } = {}) => new Promise((resolve, reject) => {
     let next = 0; // index of the next case to run
     const ks = range.list ?? null;
@@ -1682,13 +1714,13 @@ async function parentMain(opts) {
       me.handler = (m) => {
         if (me !== active) return;
         if (m.type === 'fatal') finish(new Error(m.message));
-        else if (m.type === 'begin') { if (restartAt) { gaps.push(performance.now() - restartAt); restartAt = 0; } current = m.k; arm(opts.timeout * 1000, 'case'); }
+        else if (m.type === 'begin') { current = m.k; arm(opts.timeout * 1000, 'case'); }
         else if (m.type === 'mem') memSamples.push({ worker: me.id, ...m });
         else if (m.type === 'case') {
           current = null;
           range.onCase(m);
           next = ks ? ks.indexOf(m.k) + 1 : m.k - range.from + 1;
-          if (m.restart) { if (process.env.FUZZ_DEBUG) restartAt = performance.now(); kill(me); active = null; startNext(); }
+          if (m.restart) { kill(me); active = null; startNext(); }
           else arm(opts.timeout * 1000, 'case');
         } else if (m.type === 'done') {
           memSamples.push({ worker: me.id, end: true, k: kAt(end - 1), rss: m.rss, wasm: m.wasm });
