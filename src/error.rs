@@ -150,6 +150,23 @@ impl serde::de::Error for Error {
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// A number as an error message shows what was given: as typed for
+/// everyday magnitudes, in exponent form for huge and tiny ones (1e308,
+/// not 309 digits).
+#[derive(Clone, Copy, Debug)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v.is_finite() && v != 0.0 && !(1e-4..1e9).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,5 +183,10 @@ mod tests {
         assert_eq!(e.to_string(), "contact 2, sample 5: S is not positive definite");
         let e = Error::range(Kind::Range, "moves[0].tilt_deg", "be non-zero", 0).context("contact 2");
         assert_eq!(e.to_string(), "contact 2: moves[0].tilt_deg must be non-zero, got 0");
+        assert_eq!(Num(1e308).to_string(), "1e308");
+        assert_eq!(Num(-2.5e-7).to_string(), "-2.5e-7");
+        assert_eq!(Num(95.0).to_string(), "95");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        assert_eq!(Num(f64::INFINITY).to_string(), "inf");
     }
 }

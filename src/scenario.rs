@@ -7,7 +7,7 @@
 //! writes them; `covariance` is in SI units (N, rad, m).
 
 use crate::consistency::{Check, RunConsistency};
-use crate::error::{Error, Kind, Result};
+use crate::error::{Error, Kind, Num, Result};
 use crate::ekf::CovarianceUpdate;
 use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move};
@@ -366,7 +366,7 @@ fn finite(field: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(Error::range(Kind::Range, field, "be a finite number", v))
+        Err(Error::range(Kind::Range, field, "be a finite number", Num(v)))
     }
 }
 
@@ -374,7 +374,7 @@ fn positive(field: &str, v: f64) -> Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(Error::range(Kind::Range, field, "be a finite number > 0", v))
+        Err(Error::range(Kind::Range, field, "be a finite number > 0", Num(v)))
     }
 }
 
@@ -384,7 +384,7 @@ fn wrench_value(field: &str, v: f64) -> Result<f64> {
     if v.abs() <= MAX_WRENCH {
         Ok(v)
     } else {
-        Err(Error::range(Kind::Range, field, format!("lie within ±{MAX_WRENCH:e}"), v))
+        Err(Error::range(Kind::Range, field, format!("lie within ±{MAX_WRENCH:e}"), Num(v)))
     }
 }
 
@@ -392,7 +392,7 @@ fn within(field: &str, v: f64, low: f64, high: f64, unit: &str) -> Result<f64> {
     if v.is_finite() && v > low && v < high {
         Ok(v)
     } else {
-        Err(Error::range(Kind::Range, field, format!("lie in ({low}{unit}, {high}{unit})"), v))
+        Err(Error::range(Kind::Range, field, format!("lie in ({low}{unit}, {high}{unit})"), Num(v)))
     }
 }
 
@@ -411,7 +411,7 @@ fn all_positive(field: &str, s: &PerState<f64>) -> Result<State> {
     // Squared in user units times the SI factor: a σ of 1e200 would square to infinity.
     let si = s.to_si();
     if let Some(i) = (0..N).find(|&i| !(si[i] * si[i]).is_finite() || si[i] * si[i] == 0.0) {
-        return Err(Error::range(Kind::Range, format!("{field}.{}", KEYS[i]), "square to a finite, non-zero variance", s.to_array()[i]));
+        return Err(Error::range(Kind::Range, format!("{field}.{}", KEYS[i]), "square to a finite, non-zero variance", Num(s.to_array()[i])));
     }
     Ok(si)
 }
@@ -443,7 +443,7 @@ fn check_moves(moves: &[ContactChange]) -> Result<()> {
                         Kind::Range,
                         field,
                         "be a non-zero number of degrees within (−90°, 90°)",
-                        delta_deg,
+                        Num(*delta_deg),
                     ));
                 }
             }
@@ -495,12 +495,12 @@ impl ScenarioConfig {
         let geometry = self.geometry.unwrap_or_default();
         for (field, v) in [("geometry.r", geometry.r), ("geometry.l", geometry.l)] {
             if !(v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M) {
-                return Err(Error::range(Kind::Range, field, format!("be a length in (0, {MAX_LENGTH_M}] m"), v));
+                return Err(Error::range(Kind::Range, field, format!("be a length in (0, {MAX_LENGTH_M}] m"), Num(v)));
             }
         }
         let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
         if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
-            return Err(Error::range(Kind::Range, "tilt_deg", format!("lie in (0°, {MAX_RANDOM_TILT_DEG}°]"), tilt_deg));
+            return Err(Error::range(Kind::Range, "tilt_deg", format!("lie in (0°, {MAX_RANDOM_TILT_DEG}°]"), Num(tilt_deg)));
         }
         let max_contacts = self.max_contacts.unwrap_or(DEFAULT_MAX_CONTACTS);
         if !(1..=MAX_CONTACTS).contains(&max_contacts) {
@@ -663,7 +663,7 @@ impl ScenarioConfig {
                 });
                 let c = mismatch.compliance_deg_per_newton;
                 if !(c.is_finite() && c.abs() <= 90.0) {
-                    return Err(Error::range(Kind::Range, "mismatch.compliance_deg_per_newton", "be a finite number within ±90", c));
+                    return Err(Error::range(Kind::Range, "mismatch.compliance_deg_per_newton", "be a finite number within ±90", Num(c)));
                 }
                 for (c, &v) in mismatch.sensor_bias.iter().enumerate() {
                     wrench_value(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;

@@ -13,7 +13,7 @@ mod read;
 pub use app::App;
 
 use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
-use crate::error::{Error, Kind};
+use crate::error::{Error, Kind, Num};
 use crate::model::Geometry;
 use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
 use crate::plain::Plain;
@@ -124,7 +124,7 @@ pub(crate) fn number_arg(value: &JsValue, name: &str) -> Result<f64, JsValue> {
 pub(crate) fn count_arg(value: &JsValue, name: &str) -> Result<usize, JsValue> {
     let v = number_arg(value, name)?;
     if !(v >= 0.0 && (v.fract() == 0.0 || v.is_infinite())) {
-        return Err(js_error(Error::range(Kind::Range, name, "be a whole number ≥ 0", v)));
+        return Err(js_error(Error::range(Kind::Range, name, "be a whole number ≥ 0", Num(v))));
     }
     Ok(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
 }
@@ -210,15 +210,15 @@ pub fn filter_contact_js(
     }
     for (name, values) in [("prior", &prior), ("samples", &samples), ("variances", &variances)] {
         if let Some(i) = values.iter().position(|v| !(v.is_finite() && v.abs() <= 1e12)) {
-            return Err(fail(&format!("{name}[{i}]"), "be a finite number within ±1e12", values[i].to_string()));
+            return Err(fail(&format!("{name}[{i}]"), "be a finite number within ±1e12", Num(values[i]).to_string()));
         }
     }
     if !(turn_sign == 1.0 || turn_sign == -1.0) {
-        return Err(fail("turn_sign", "be 1 or -1", turn_sign.to_string()));
+        return Err(fail("turn_sign", "be 1 or -1", Num(turn_sign).to_string()));
     }
     for (name, v) in [("r", r), ("l", l)] {
         if !(v > 0.0 && v <= crate::scenario::MAX_LENGTH_M) {
-            return Err(fail(name, "be a length in (0, 10] m", v.to_string()));
+            return Err(fail(name, "be a length in (0, 10] m", Num(v).to_string()));
         }
     }
     let variances = match variances.len() {
@@ -305,7 +305,7 @@ pub(crate) fn scale_arg(value: &JsValue) -> Result<f64, JsValue> {
     if v > 0.0 && v <= 16.0 {
         Ok(v)
     } else {
-        Err(js_error(Error::range(Kind::Range, "scale", "lie in (0, 16]", v)))
+        Err(js_error(Error::range(Kind::Range, "scale", "lie in (0, 16]", Num(v))))
     }
 }
 
