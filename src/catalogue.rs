@@ -86,8 +86,11 @@ pub enum InputKind {
 pub struct SettingEntry {
     /// The name `set_setting` takes.
     pub name: &'static str,
-    /// The screen label, which error messages on the page use.
+    /// The screen label, which error messages on the page use and screen
+    /// readers read.
     pub label: &'static str,
+    /// The label printed beside the input, where space is short.
+    pub short: &'static str,
     pub unit: &'static str,
     pub kind: InputKind,
     /// Bounds, in the setting's unit; `min_open`: the bound itself is refused.
@@ -210,6 +213,7 @@ pub fn settings() -> Vec<SettingEntry> {
     let number = |name, label, unit, min, min_open, max, path, group| SettingEntry {
         name,
         label,
+        short: label,
         unit,
         kind: InputKind::Number,
         min,
@@ -222,6 +226,7 @@ pub fn settings() -> Vec<SettingEntry> {
     let choice = |name, label, choices, path| SettingEntry {
         name,
         label,
+        short: label,
         unit: "",
         kind: InputKind::Choice,
         min: 0.0,
@@ -244,6 +249,7 @@ pub fn settings() -> Vec<SettingEntry> {
         number("prior_offset_mm", "Prior σ y z", "mm", 0.0, true, 1e5, "prior_sigma", "run"),
         SettingEntry {
             kind: InputKind::Whole,
+            short: "Samples",
             ..number("samples", "Samples per contact", "", 2.0, false, MAX_SAMPLES as f64, "samples_per_contact", "run")
         },
         choice(
@@ -266,11 +272,20 @@ pub fn settings() -> Vec<SettingEntry> {
             "strategy",
         ),
         number("r_mm", "Peg radius r", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.r", "setup"),
-        number("l_mm", "Sensor-to-contact distance L", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.l", "setup"),
+        SettingEntry {
+            short: "L",
+            ..number("l_mm", "Sensor-to-contact distance L", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.l", "setup")
+        },
         number("initial_force", "Initial F", "N", 0.0, true, MAX_WRENCH, "initial.force", "setup"),
-        number("initial_alpha_deg", "Initial α", "°", 0.0, true, 90.0, "initial.alpha_deg", "setup"),
-        number("initial_beta_deg", "Initial β", "°", -45.0, true, 45.0, "initial.beta_deg", "setup"),
-        number("initial_gamma_deg", "Initial γ", "°", -45.0, true, 45.0, "initial.gamma_deg", "setup"),
+        SettingEntry { short: "α₀", ..number("initial_alpha_deg", "Initial α", "°", 0.0, true, 90.0, "initial.alpha_deg", "setup") },
+        SettingEntry {
+            short: "β₀",
+            ..number("initial_beta_deg", "Initial β", "°", -45.0, true, 45.0, "initial.beta_deg", "setup")
+        },
+        SettingEntry {
+            short: "γ₀",
+            ..number("initial_gamma_deg", "Initial γ", "°", -45.0, true, 45.0, "initial.gamma_deg", "setup")
+        },
     ]
 }
 

@@ -144,16 +144,17 @@ function refresh() {
 
 function buildSettings() {
   for (const setting of names.settings) {
-    const label = setting.unit ? `${setting.label} (${setting.unit})` : setting.label;
+    const unit = setting.unit ? ` (${setting.unit})` : '';
+    // The full label names the input for screen readers; the short one is printed.
+    const named = { name: setting.name, form: 'settings', 'aria-label': setting.short === setting.label ? null : setting.label + unit };
     const error = el('span', { class: 'error', role: 'alert' });
     let input;
     if (setting.kind === 'choice') {
-      input = el('select', { name: setting.name, form: 'settings' },
-        ...setting.choices.map((c) => el('option', { value: c.name, title: c.description }, c.label)));
+      input = el('select', named, ...setting.choices.map((c) => el('option', { value: c.name, title: c.description }, c.label)));
     } else {
-      input = el('input', { name: setting.name, form: 'settings', inputmode: setting.kind === 'whole' ? 'numeric' : 'decimal', size: 5 });
+      input = el('input', { ...named, inputmode: setting.kind === 'whole' ? 'numeric' : 'decimal', size: 5 });
     }
-    const field = el('label', {}, `${label} `, input, error);
+    const field = el('label', {}, `${setting.short}${unit} `, input, error);
     const home = setting.name === 'strategy' ? $('strategy-setting') : setting.group === 'setup' ? $('setup-settings') : $('settings');
     home.append(field);
   }

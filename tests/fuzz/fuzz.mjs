@@ -34,6 +34,8 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
   --examples N     examples kept per target and class (default 5)
   --reuse-worker   after a trap, load a fresh instance in the same worker
                    instead of starting a new worker (faster when traps are many)
+  --warmup N       valid cases a new worker runs (unrecorded, own seed) before it
+                   takes over, so that restarts do not run cold code (default 40)
   --no-rerun       do not rerun each new trap / bad result alone in a fresh worker
   --full           with --case: print the inputs whole (every array element)
   --json FILE      also write the full report as JSON
@@ -42,7 +44,7 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
 function parseArgs(argv) {
   const o = {
     cases: 3000, from: 1, seed: 1, caseList: [], pkg: null, only: null, light: false,
-    heavyRate: 1 / 8000, timeout: 20, slow: 2, examples: 5, rerun: true, json: null, quiet: false,
+    heavyRate: 1 / 8000, timeout: 20, slow: 2, examples: 5, rerun: true, json: null, quiet: false, warmup: 40,
   };
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
@@ -72,6 +74,7 @@ function parseArgs(argv) {
       case '--quiet': o.quiet = true; break;
       case '--full': o.full = true; break;
       case '--reuse-worker': o.reuseWorker = true; break;
+      case '--warmup': o.warmup = int(next()); break;
       case '-h': case '--help': console.log(USAGE); process.exit(0); break;
       default: throw new Error(`unknown option ${a}\n${USAGE}`);
     }
@@ -1516,6 +1519,21 @@ async function workerMain() {
   }
   const mem = () => ({ rss: process.memoryUsage().rss, wasm: memory ? memory.buffer.byteLength : null });
   panicText.length = 0;
+  // Warm up (while the active worker runs, this one is the spare): valid
+  // inputs of every target from a separate seed, so that a fresh worker does
+  // not pay for cold code on the cases that count. They are not recorded; if
+  // one of them traps, the package is loaded afresh.
+  if (opts.warmup > 0) {
+    const warm = { ...opts, seed: 0x5eed, light: true, heavyRate: 0, only: null };
+    let bad = false;
+    for (let k = 1, n = 0; n < opts.warmup && k < opts.warmup * 20; k++) {
+      const c = makeCase(warm, k);
+      if (c.mode !== 'valid' && c.mode !== 'sequence') continue;
+      n++;
+      if (runner.runCase(c).restart) { bad = true; break; }
+    }
+    if (bad) runner = load(true);
+  }
   parentPort.postMessage({ type: 'ready', exports: runner.exports, baseline: runner.baseline, ...mem() });
   const { from, to, list } = await new Promise((resolve) => parentPort.once('message', resolve));
   parentPort.postMessage({ type: 'mem', start: true, k: list ? list[0] : from, ...mem() });
