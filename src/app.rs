@@ -165,6 +165,8 @@ pub struct LogEntry {
 pub struct Link {
     pub config: ScenarioConfig,
     pub moves: Vec<ContactChange>,
+    /// For each move, whether it was made by hand (else the strategy chose it).
+    pub by_hand: Vec<bool>,
     /// The run was on recorded data, which the link does not hold.
     pub recorded: bool,
 }
@@ -709,17 +711,21 @@ impl App {
         Link {
             config: ScenarioConfig { measurements: None, ..self.config.clone() },
             moves: self.session.contacts().iter().filter_map(|c| c.change.clone()).collect(),
+            by_hand: self.session.contacts().iter().filter(|c| c.change.is_some()).map(|c| c.by_hand).collect(),
             recorded: self.mode == Mode::Recorded,
         }
     }
 
     /// Open a shared link: start `config` and make `moves` again, one
-    /// contact after the other. Fails as a whole, leaving the app as it was.
-    pub fn replay(&mut self, config: ScenarioConfig, moves: Vec<ContactChange>) -> Result<()> {
+    /// contact after the other, each by hand where `by_hand` says so (else
+    /// through the strategy when it would choose it). Fails as a whole,
+    /// leaving the app as it was.
+    pub fn replay(&mut self, config: ScenarioConfig, moves: Vec<ContactChange>, by_hand: &[bool]) -> Result<()> {
         let mut session = session_for(&config)?;
         for (i, change) in moves.into_iter().enumerate() {
             session.step(usize::MAX)?;
-            session.redo(change).map_err(|e| e.context(&format!("moves[{i}]")))?;
+            let made = if by_hand.get(i) == Some(&true) { session.apply(change) } else { session.redo(change) };
+            made.map_err(|e| e.context(&format!("moves[{i}]")))?;
         }
         let mode = match config.preset {
             _ if config.measurements.is_some() => Mode::Recorded,

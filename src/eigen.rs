@@ -1,6 +1,10 @@
-//! Symmetric eigendecomposition by cyclic Jacobi rotations: only +, −, ×, ÷
-//! and √, so the same matrix gives the same bits natively and in
-//! WebAssembly (the eigen strategy's choices depend on it).
+//! Symmetric eigendecomposition of a 6×6 matrix by cyclic Jacobi rotations.
+//!
+//! Written here rather than taken from nalgebra's `SymmetricEigen`, which
+//! gives the same eigenvalues (the test below holds the two together) but
+//! adds 9.5 KB to the `.wasm` for a routine of a few dozen lines. Like
+//! everything in the model it uses only +, −, ×, ÷ and √, so the eigen
+//! strategy's choices are the same bits natively and in WebAssembly.
 #![allow(non_snake_case)]
 
 use crate::state::{Covariance, State, N};

@@ -1,83 +1,30 @@
-//! A small seeded generator (xoshiro256++ seeded through SplitMix64) with
-//! uniform and normal draws (Marsaglia and Tsang's ziggurat). Integer
-//! arithmetic and `libm` keep every draw the same bits natively and in
+//! The seeded generator: xoshiro256++ (`rand_xoshiro`) seeded through
+//! SplitMix64, with uniform draws from `rand` and standard normal draws from
+//! `rand_distr`'s ziggurat. Integer arithmetic, portable ranges (`u32`, never
+//! `usize`) and `libm` keep every draw the same bits natively and in
 //! WebAssembly.
 
-use std::sync::OnceLock;
+use rand::{Rng as _, RngCore, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Rng {
-    s: [u64; 4],
-}
-
-/// The 128-layer ziggurat of the standard normal (Marsaglia and Tsang 2000).
-struct Ziggurat {
-    k: [u32; 128],
-    w: [f64; 128],
-    f: [f64; 128],
-}
-
-/// Where the ziggurat's base strip ends and the tail begins.
-const ZIGGURAT_R: f64 = 3.442619855899;
-
-fn ziggurat() -> &'static Ziggurat {
-    static TABLES: OnceLock<Ziggurat> = OnceLock::new();
-    TABLES.get_or_init(|| {
-        let m = 2_147_483_648.0;
-        let v = 9.912_563_035_262_17e-3;
-        let mut d = ZIGGURAT_R;
-        let mut t = d;
-        let q = v / libm::exp(-0.5 * d * d);
-        let mut z = Ziggurat { k: [0; 128], w: [0.0; 128], f: [0.0; 128] };
-        z.k[0] = ((d / q) * m) as u32;
-        z.k[1] = 0;
-        z.w[0] = q / m;
-        z.w[127] = d / m;
-        z.f[0] = 1.0;
-        z.f[127] = libm::exp(-0.5 * d * d);
-        for i in (1..=126).rev() {
-            d = libm::sqrt(-2.0 * libm::log(v / d + libm::exp(-0.5 * d * d)));
-            z.k[i + 1] = ((d / t) * m) as u32;
-            t = d;
-            z.f[i] = libm::exp(-0.5 * d * d);
-            z.w[i] = d / m;
-        }
-        z
-    })
-}
-
-fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub struct Rng(Xoshiro256PlusPlus);
 
 impl Rng {
     /// A generator for `seed`; `stream` separates independent uses of one seed
     /// (sensor noise, the strategy's choices, random truths).
     pub fn new(seed: u64, stream: u64) -> Self {
-        let mut sm = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03);
-        Rng { s: std::array::from_fn(|_| splitmix64(&mut sm)) }
+        Rng(Xoshiro256PlusPlus::seed_from_u64(seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03)))
     }
 
     pub fn next_u64(&mut self) -> u64 {
-        let s = &mut self.s;
-        let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
-        let t = s[1] << 17;
-        s[2] ^= s[0];
-        s[3] ^= s[1];
-        s[1] ^= s[2];
-        s[0] ^= s[3];
-        s[2] ^= t;
-        s[3] = s[3].rotate_left(45);
-        result
+        self.0.next_u64()
     }
 
-    /// Uniform in [0, 1).
+    /// Uniform in [0, 1): the top 53 bits of a draw.
     pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.random()
     }
 
     /// Uniform in [low, high).
@@ -85,42 +32,15 @@ impl Rng {
         low + (high - low) * self.uniform()
     }
 
-    /// Uniform integer in `0..n` (n > 0), without modulo bias.
+    /// Uniform integer in `0..n` (0 < n ≤ 2³²), without bias.
     pub fn below(&mut self, n: usize) -> usize {
-        let n = n as u64;
-        let zone = u64::MAX - u64::MAX % n;
-        loop {
-            let v = self.next_u64();
-            if v < zone {
-                return (v % n) as usize;
-            }
-        }
+        let n = u32::try_from(n).unwrap_or(u32::MAX).max(1);
+        self.0.random_range(0..n) as usize
     }
 
-    /// Standard normal draw (ziggurat).
+    /// Standard normal draw.
     pub fn normal(&mut self) -> f64 {
-        let z = ziggurat();
-        loop {
-            let hz = (self.next_u64() >> 32) as u32 as i32;
-            let i = (hz & 127) as usize;
-            let x = hz as f64 * z.w[i];
-            if hz.unsigned_abs() < z.k[i] {
-                return x;
-            }
-            if i == 0 {
-                // The tail beyond R.
-                loop {
-                    let x = -libm::log(1.0 - self.uniform()) / ZIGGURAT_R;
-                    let y = -libm::log(1.0 - self.uniform());
-                    if y + y >= x * x {
-                        return if hz > 0 { ZIGGURAT_R + x } else { -ZIGGURAT_R - x };
-                    }
-                }
-            }
-            if z.f[i] + self.uniform() * (z.f[i - 1] - z.f[i]) < libm::exp(-0.5 * x * x) {
-                return x;
-            }
-        }
+        StandardNormal.sample(&mut self.0)
     }
 }
 
@@ -138,6 +58,32 @@ mod tests {
         let xc: Vec<u64> = (0..8).map(|_| c.next_u64()).collect();
         assert_eq!(xa, xb);
         assert_ne!(xa, xc);
+    }
+
+    #[test]
+    fn the_stream_is_xoshiro256_plus_plus_seeded_by_splitmix64() {
+        // xoshiro256++ from the state SplitMix64 gives for the seed, written out.
+        let mut sm = 42u64 ^ 1u64.wrapping_mul(0xD1B5_4A32_D192_ED03);
+        let mut splitmix = || {
+            sm = sm.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = sm;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        let mut s: [u64; 4] = std::array::from_fn(|_| splitmix());
+        let mut r = Rng::new(42, 1);
+        for _ in 0..16 {
+            let want = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+            let t = s[1] << 17;
+            s[2] ^= s[0];
+            s[3] ^= s[1];
+            s[1] ^= s[2];
+            s[0] ^= s[3];
+            s[2] ^= t;
+            s[3] = s[3].rotate_left(45);
+            assert_eq!(r.next_u64(), want);
+        }
     }
 
     #[test]

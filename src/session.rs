@@ -108,6 +108,8 @@ pub struct ContactReport {
     pub change: Option<ContactChange>,
     /// Why that change was made.
     pub reason: String,
+    /// The change was chosen by hand, not by the strategy.
+    pub by_hand: bool,
     pub turn_sign: f64,
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact (`T x + b`, `T P Tᵀ`).
@@ -144,6 +146,7 @@ pub struct Active {
     pub index: usize,
     pub change: Option<ContactChange>,
     pub reason: String,
+    pub by_hand: bool,
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact.
     pub prior: Ekf,
@@ -194,7 +197,7 @@ impl Session {
             contacts: Vec::new(),
             active: None,
         };
-        session.begin(None, "first contact: every uncertainty unknown".to_string())?;
+        session.begin(None, "first contact: every uncertainty unknown".to_string(), false)?;
         Ok(session)
     }
 
@@ -385,7 +388,7 @@ impl Session {
         let Some((strategy, choice)) = self.next_choice()? else {
             return Ok(false);
         };
-        self.begin(Some(choice.change), choice.reason).map_err(|e| match position {
+        self.begin(Some(choice.change), choice.reason, false).map_err(|e| match position {
             Some(i) => e.context(&format!("moves[{i}]")),
             None => e,
         })?;
@@ -398,7 +401,7 @@ impl Session {
         if self.active.is_some() {
             return Err(busy());
         }
-        self.begin(Some(change), "chosen by hand".to_string())
+        self.begin(Some(change), "chosen by hand".to_string(), true)
     }
 
     /// Make again a change a run made before: through the strategy when it
@@ -407,7 +410,7 @@ impl Session {
     pub fn redo(&mut self, change: ContactChange) -> Result<()> {
         match self.next_choice()? {
             Some((strategy, choice)) if choice.change == change => {
-                self.begin(Some(choice.change), choice.reason)?;
+                self.begin(Some(choice.change), choice.reason, false)?;
                 self.strategy = strategy;
                 Ok(())
             }
@@ -415,7 +418,7 @@ impl Session {
         }
     }
 
-    fn begin(&mut self, change: Option<ContactChange>, reason: String) -> Result<()> {
+    fn begin(&mut self, change: Option<ContactChange>, reason: String, by_hand: bool) -> Result<()> {
         if self.contacts.len() >= self.max_contacts {
             return Err(Error::new(Kind::State, "", format!("max_contacts ({}) reached", self.max_contacts)));
         }
@@ -470,7 +473,7 @@ impl Session {
         })?;
         let trace = if self.record_trace { Trace::with_capacity(samples.len()) } else { Trace::default() };
         self.active =
-            Some(Active { index, change, reason, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });
+            Some(Active { index, change, reason, by_hand, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });
         self.ekf = ekf;
         self.turn_sign = turn_sign;
         if let (Data::Simulated { sim, truth }, Some((new_sim, new_truth))) = (&mut self.data, simulated) {
@@ -490,6 +493,7 @@ impl Session {
             index: active.index,
             change: active.change,
             reason: active.reason,
+            by_hand: active.by_hand,
             turn_sign: self.turn_sign,
             truth: active.truth,
             prior_x: active.prior.x,

@@ -237,7 +237,8 @@ fn a_link_replays_the_run_step_for_step() {
     let json = serde_json::to_string(&link.config).unwrap();
     let config: ScenarioConfig = serde_json::from_str(&json).unwrap();
     let mut other = App::new().unwrap();
-    other.replay(config, link.moves.clone()).unwrap();
+    assert_eq!(link.by_hand, [false, true, false]);
+    other.replay(config, link.moves.clone(), &link.by_hand).unwrap();
     other.finish_contact().unwrap();
     assert_eq!(other.log(), app.log());
     assert_eq!(other.snapshot().status, app.snapshot().status);
@@ -245,7 +246,7 @@ fn a_link_replays_the_run_step_for_step() {
     let before = other.snapshot();
     let mut moves = link.moves;
     moves.insert(1, ContactChange::single(Move::Tilt { delta_deg: 80.0 }));
-    let e = other.replay(app.scenario_config(), moves).unwrap_err();
+    let e = other.replay(app.scenario_config(), moves, &[]).unwrap_err();
     assert!(e.to_string().starts_with("moves[1]: "), "{e}");
     assert_eq!(other.snapshot(), before);
 }
@@ -287,7 +288,7 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     // A link made from recorded data replays as recorded data when the data come with it.
     let config = ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), ..app.link_state().config };
     let mut other = App::new().unwrap();
-    other.replay(config, app.link_state().moves).unwrap();
+    other.replay(config, app.link_state().moves, &[]).unwrap();
     assert_eq!(other.mode(), Mode::Recorded);
 }
 

@@ -614,7 +614,9 @@ $('export-png').addEventListener('click', () => {
 const LINK_VERSION = '1';
 
 function linkFor(state) {
-  const params = new URLSearchParams({ run: LINK_VERSION, config: JSON.stringify(state.config), moves: JSON.stringify(state.moves) });
+  const params = new URLSearchParams({
+    run: LINK_VERSION, config: JSON.stringify(state.config), moves: JSON.stringify(state.moves), hand: JSON.stringify(state.by_hand),
+  });
   return `${location.origin}${location.pathname}#${params}`;
 }
 
@@ -644,14 +646,16 @@ function openLink() {
   if (params.get('run') !== LINK_VERSION) return fail(params.has('run') ? `it was made by another version: run=${params.get('run')}` : 'it is not a link to a run');
   let config;
   let moves;
+  let hand;
   try {
     config = JSON.parse(params.get('config') ?? '');
     moves = JSON.parse(params.get('moves') ?? '[]');
+    hand = JSON.parse(params.get('hand') ?? '[]');
   } catch {
     return fail('its config or moves are not JSON');
   }
   try {
-    app.replay(config, moves);
+    app.replay(config, moves, hand);
   } catch (err) {
     return fail(err.message);
   }

@@ -113,12 +113,15 @@ impl App {
         to_js(&self.0.link_state())
     }
 
-    /// Open a shared link: start `config` and make `moves` again. Fails as a
+    /// Open a shared link: start `config` and make `moves` again, by hand
+    /// where `by_hand` (optional, one boolean per move) says so. Fails as a
     /// whole, leaving the app as it was.
-    pub fn replay(&mut self, config: JsValue, moves: JsValue) -> Result<(), JsValue> {
+    pub fn replay(&mut self, config: JsValue, moves: JsValue, by_hand: JsValue) -> Result<(), JsValue> {
         let config = read_config(&config)?;
         let moves: Vec<ContactChange> = read_value(&moves, "moves")?;
-        self.0.replay(config, moves).map_err(js_error)
+        let by_hand: Vec<bool> =
+            if by_hand.is_undefined() || by_hand.is_null() { Vec::new() } else { read_value(&by_hand, "by_hand")? };
+        self.0.replay(config, moves, &by_hand).map_err(js_error)
     }
 
     /// Every finished contact, for the contact log.

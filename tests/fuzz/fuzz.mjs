@@ -35,7 +35,7 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
   --reuse-worker   after a trap, load a fresh instance in the same worker
                    instead of starting a new worker (faster when traps are many)
   --warmup N       valid cases a new worker runs (unrecorded, own seed) before it
-                   takes over, so that restarts do not run cold code (default 40)
+                   takes over, so that restarts run less cold code (default 0)
   --no-rerun       do not rerun each new trap / bad result alone in a fresh worker
   --full           with --case: print the inputs whole (every array element)
   --json FILE      also write the full report as JSON
@@ -44,7 +44,7 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
 function parseArgs(argv) {
   const o = {
     cases: 3000, from: 1, seed: 1, caseList: [], pkg: null, only: null, light: false,
-    heavyRate: 1 / 8000, timeout: 20, slow: 2, examples: 5, rerun: true, json: null, quiet: false, warmup: 40,
+    heavyRate: 1 / 8000, timeout: 20, slow: 2, examples: 5, rerun: true, json: null, quiet: false, warmup: 0,
   };
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
@@ -1485,10 +1485,20 @@ async function workerMain() {
   // Catch the package's WebAssembly instance to read its memory size (the
   // glue does not export it).
   let memory = null;
-  let probeOk = true;
+  let probeOk = workerData.probeOk ?? true;
+  let calibrated = workerData.probeOk !== undefined;
   const load = (fresh) => {
     const instances = [];
     const OrigInstance = WebAssembly.Instance;
+    const OrigModule = WebAssembly.Module;
+    if (workerData.module instanceof OrigModule) {
+      WebAssembly.Module = function Module(bytes) {
+        // the parent's compilation of the same file
+        return bytes?.byteLength === workerData.moduleBytes ? workerData.module : new OrigModule(bytes);
+      };
+      Object.assign(WebAssembly.Module, { exports: OrigModule.exports, imports: OrigModule.imports, customSections: OrigModule.customSections });
+      WebAssembly.Module.prototype = OrigModule.prototype;
+    }
     WebAssembly.Instance = function Instance(module, imports) {
       const inst = new OrigInstance(module, imports);
       instances.push(inst);
@@ -1499,15 +1509,19 @@ async function workerMain() {
       const memBytes = () => (memory ? memory.buffer.byteLength : null);
       let r = makeRunner(loadPackage(opts.pkg, fresh), { probe: probeOk, memBytes });
       // the stack probe must pass on a fresh instance, else this build cannot use it
-      if (probeOk && r.stackProbe()) {
-        probeOk = false;
-        instances.length = 0;
-        r = makeRunner(loadPackage(opts.pkg, true), { probe: false, memBytes });
+      if (probeOk && !calibrated) {
+        calibrated = true;
+        if (r.stackProbe()) {
+          probeOk = false;
+          instances.length = 0;
+          r = makeRunner(loadPackage(opts.pkg, true), { probe: false, memBytes });
+        }
       }
       memory = instances.map((i) => i.exports?.memory).find((m) => m instanceof WebAssembly.Memory) ?? null;
       return r;
     } finally {
       WebAssembly.Instance = OrigInstance;
+      WebAssembly.Module = OrigModule;
     }
   };
   let runner;
@@ -1534,7 +1548,7 @@ async function workerMain() {
     }
     if (bad) runner = load(true);
   }
-  parentPort.postMessage({ type: 'ready', exports: runner.exports, baseline: runner.baseline, ...mem() });
+  parentPort.postMessage({ type: 'ready', exports: runner.exports, baseline: runner.baseline, probeOk, ...mem() });
   const { from, to, list } = await new Promise((resolve) => parentPort.once('message', resolve));
   parentPort.postMessage({ type: 'mem', start: true, k: list ? list[0] : from, ...mem() });
   const ks = list ?? null;
@@ -1677,14 +1691,25 @@ async function parentMain(opts) {
   // Run cases [from..to] (or the list) in workers, moving to a fresh worker
   // after a trap or a hang. A spare worker loads the package meanwhile, so
   // that a restart costs nothing on the critical path.
+  // The compiled package, shared with every worker (V8 shares its code, so
+  // a new worker does not compile and tier up the module again).
+  let sharedModule = null;
+  let moduleBytes = null;
+  try {
+    const bytes = fs.readFileSync(path.join(opts.pkg, 'contact_ekf_bg.wasm'));
+    sharedModule = new WebAssembly.Module(bytes);
+    moduleBytes = bytes.byteLength;
+  } catch { /* each worker compiles it itself */ }
+  let probeOkSeen; // the first worker finds out whether this build passes the stack probe
   const spawn = () => {
     workers++;
     const rec = { id: workers, ready: false, dead: false, onReady: null, handler: null };
-    rec.w = new Worker(fileURLToPath(import.meta.url), { workerData: { fuzzWorker: true, opts: { ...opts, caseList: [] } }, resourceLimits: { maxOldGenerationSizeMb: 8192 }, stderr: true });
+    rec.w = new Worker(fileURLToPath(import.meta.url), { workerData: { fuzzWorker: true, opts: { ...opts, caseList: [] }, module: sharedModule, moduleBytes, probeOk: probeOkSeen }, resourceLimits: { maxOldGenerationSizeMb: 8192 }, stderr: true });
     rec.w.stderr.on('data', () => {});
     rec.w.on('message', (m) => {
       if (m.type === 'ready') {
         rec.ready = true;
+        probeOkSeen = m.probeOk;
         exportsSeen = exportsSeen ?? m.exports;
         baselineSeen = baselineSeen ?? m.baseline;
         rec.onReady?.();
