@@ -351,6 +351,30 @@ pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {
 }
 
 impl MonteCarloResult {
+    /// The table the app shows, one row per strategy, every cell as printed:
+    /// strategy, mean contacts, median, most, share not identified, mean
+    /// NEES with its band and verdict, and the worst final error in σ. The
+    /// last item of each row is "bad" when the NEES lies outside its band.
+    pub fn table(&self) -> Vec<Vec<String>> {
+        self.strategies
+            .iter()
+            .map(|s| {
+                let worst = s.error_sigma.to_array().into_iter().fold(0.0f64, f64::max);
+                let n = &s.nees;
+                vec![
+                    s.strategy.name().to_string(),
+                    s.mean_contacts.map_or("—".to_string(), |m| format!("{m:.2}")),
+                    s.median_contacts.to_string(),
+                    s.max_contacts_needed.to_string(),
+                    format!("{:.2}%", 100.0 * s.not_identified),
+                    format!("{:.2} ({:.2}–{:.2}) {}", n.value, n.low, n.high, if n.within { '✓' } else { '✗' }),
+                    format!("≤ {worst:.2}"),
+                    if n.within { String::new() } else { "bad".to_string() },
+                ]
+            })
+            .collect()
+    }
+
     /// One row per strategy and number of contacts, then a summary row per
     /// strategy: what the app's "Export CSV" writes.
     pub fn to_csv(&self) -> String {

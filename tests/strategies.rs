@@ -184,6 +184,12 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
     assert!(greedy.mean_contacts.unwrap() < random.mean_contacts.unwrap());
     assert!(random.max_contacts_needed >= 8, "random's longest run took {}", random.max_contacts_needed);
     assert_eq!(greedy.median_contacts, 3);
+    let table = r.table();
+    assert_eq!(table.len(), 3);
+    assert_eq!(table[1][0], "greedy");
+    assert_eq!(table[1][2], "3");
+    assert!(table[0][5].ends_with('✓') || table[0][5].ends_with('✗'), "{:?}", table[0]);
+    assert!(table.iter().all(|row| row.len() == 8 && row[6].starts_with("≤ ")));
     let csv = r.to_csv();
     assert!(csv.starts_with("strategy,contacts,runs,share\nrandom,1,0,0.000000\n"), "{csv}");
     assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,")).count(), 10 + 1 + 1);

@@ -418,18 +418,12 @@ function mcButtons(running) {
   $('mc-export').disabled = running || !mc.csv;
 }
 
-function mcTable(result) {
-  $('mc-table').tBodies[0].replaceChildren(...result.strategies.map((s) => {
-    const worst = Math.max(...Object.values(s.error_sigma));
-    const nees = `${s.nees.value.toFixed(2)} (${s.nees.low.toFixed(2)}–${s.nees.high.toFixed(2)}) ${s.nees.within ? '✓' : '✗'}`;
-    return el('tr', {},
-      el('th', { scope: 'row' }, s.strategy),
-      el('td', {}, s.mean_contacts === null ? '—' : s.mean_contacts.toFixed(2)),
-      el('td', {}, String(s.median_contacts)),
-      el('td', {}, String(s.max_contacts_needed)),
-      el('td', {}, `${(100 * s.not_identified).toFixed(2)}%`),
-      el('td', { class: s.nees.within ? null : 'bad' }, nees),
-      el('td', {}, `≤ ${worst.toFixed(2)}`));
+/** The table as the batch prints it; the last cell of a row marks a NEES out of its band. */
+function mcTable(rows) {
+  $('mc-table').tBodies[0].replaceChildren(...rows.map(([strategy, ...cells]) => {
+    const bad = cells.pop();
+    return el('tr', {}, el('th', { scope: 'row' }, strategy),
+      ...cells.map((c, i) => el('td', { class: i === 4 && bad ? 'bad' : null }, c)));
   }));
 }
 
@@ -468,7 +462,7 @@ function runMonteCarlo() {
       mc.worker = null;
       const n = data.result.strategies.length;
       $('mc-status').textContent = `Done: ${data.result.runs.toLocaleString('en')} runs × ${n} strateg${n === 1 ? 'y' : 'ies'}.`;
-      mcTable(data.result);
+      mcTable(data.table);
       drawHistogram();
       mcButtons(false);
     } else {

@@ -26,7 +26,7 @@ self.onmessage = async (event) => {
     self.postMessage({ type: 'progress', done, total });
   }
   try {
-    self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv() });
+    self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv(), table: batch.table() });
   } catch (err) {
     self.postMessage({ type: 'error', message: err.message });
   }

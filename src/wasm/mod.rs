@@ -289,6 +289,11 @@ impl MonteCarloBatch {
     pub fn csv(&self) -> Result<String, JsValue> {
         self.0.result().map(|r| r.to_csv()).map_err(js_error)
     }
+
+    /// The table the app shows, every cell as printed (see `MonteCarloResult::table`).
+    pub fn table(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.0.result().map_err(js_error)?.table())
+    }
 }
 
 /// A canvas argument with its 2-D context, as plotters draws on it.
