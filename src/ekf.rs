@@ -261,22 +261,27 @@ pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64
         None => variance_from_samples(samples)?,
     };
     let at = |k: usize| move |e: EkfError| Error::from(e).context(&format!("sample {}", k + 1));
-    match ContactFilter::new(prior) {
+    let out = match ContactFilter::new(prior) {
         Ok(mut filter) => {
             for (k, z) in samples.iter().enumerate() {
                 filter.update(z, &r, s, g).map_err(at(k))?;
             }
-            Ok(filter.ekf())
+            filter.ekf()
         }
         Err(EkfError::ReducedSingular) => {
             let mut ekf = *prior;
             for (k, z) in samples.iter().enumerate() {
                 ekf.update_batch(z, &r, s, g).map_err(at(k))?;
             }
-            Ok(ekf)
+            ekf
         }
-        Err(e) => Err(Error::from(e).context("prior")),
-    }
+        Err(e) => return Err(Error::from(e).context("prior")),
+    };
+    // Rounding can leave a P that is no longer a covariance: refuse it rather than hand it back.
+    check_prior(&out.P).map_err(|e| {
+        Error::new(Kind::Numerical, "", format!("the filtered P is no longer a covariance ({e}): the readings are too far from the model"))
+    })?;
+    Ok(out)
 }
 
 /// A covariance a caller hands in (`filterContact`'s prior): symmetric,

@@ -1084,7 +1084,9 @@ function validLinkish(r) {
   const c = validScenario(r);
   delete c.measurements;
   const alpha = c.truth?.alpha_deg ?? (c.preset === 'experiment' ? 78 : 38);
-  return [c, validMoves(r, r.int(0, 3), alpha, { tilt: false })];
+  const moves = validMoves(r, r.int(0, 3), alpha, { tilt: false });
+  // newer builds take a third argument, which moves were made by hand
+  return r.chance(0.3) ? [c, moves, moves.map(() => r.chance(0.5))] : [c, moves];
 }
 
 // name → { w: weight, ok: r → args, bad: r → args, heavy: r → args, check }
@@ -1217,7 +1219,7 @@ function genMonteCarloClass(r, heavy) {
   const steps = [{ label: 'new MonteCarlo', kind: 'new', name: 'MonteCarlo', args: [cfg], check: 'any' }];
   const n = heavy ? 2 : r.int(1, 8);
   for (let i = 0; i < n; i++) {
-    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [0.3, 'free'], [0.3, 'draw']]);
+    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [1, 'table'], [0.3, 'free'], [0.3, 'draw']]);
     if (m === 'step') steps.push({ label: 'step', kind: 'method', name: 'step', args: [heavy ? 2 ** 32 - 1 : r.pick([0, 1, 2, 5, 10, 100, -1, NaN, 2 ** 32 + 3, 1e308, '3', undefined, -0, 0.5])], check: 'any' });
     else if (m === 'draw') steps.push({ label: 'drawMonteCarlo', kind: 'special', name: 'drawMonteCarlo', args: [fakeCanvas(r), r.chance(0.5) ? '<this.result()>' : weirdValue(r), r.pick([1, 2, 0, NaN])], check: 'any' });
     else steps.push({ label: m, kind: 'method', name: m, args: [], check: 'any' });
@@ -1370,6 +1372,10 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
     if (!has('hasPanicked')) return false;
     try { return pkg.hasPanicked() === true; } catch { return true; }
   };
+  const panicMessage = () => {
+    if (!has('panicMessage')) return '';
+    try { const m = pkg.panicMessage(); return m ? `: ${String(m).slice(0, 300)}` : ''; } catch { return ''; }
+  };
 
   function runCase(c) {
     const calls = [];
@@ -1406,6 +1412,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
           else if (grew > 16 * 2 ** 20) Object.assign(rec, { cls: 'bad', message: `wasm memory grew by ${(grew / 2 ** 20).toFixed(1)} MB over calls 2..${s.times} (${errors} errors): a leak` });
           else Object.assign(rec, errors ? { cls: 'error', message: `${errors} of ${s.times} calls threw` } : { cls: 'result' });
         }
+        if (panicked()) Object.assign(rec, { cls: 'trap', message: `hasPanicked() is true${panicMessage()}${rec.message ? ` (after ${rec.message})` : ''}` });
         calls.push(rec);
         if (rec.cls === 'trap') { stop = true; restart = true; }
         continue;
@@ -1424,7 +1431,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
         fn = () => obj[s.name](...args);
       } else if (s.name === 'replay_own_link') {
         if (!obj || typeof obj.replay !== 'function' || typeof obj.link_state !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
-        fn = () => { const ls = obj.link_state(); return obj.replay(ls.config, ls.moves); };
+        fn = () => { const ls = obj.link_state(); return obj.replay(ls.config, ls.moves, ...(ls.by_hand !== undefined ? [ls.by_hand] : [])); };
       } else if (s.name === 'drawMonteCarlo') {
         if (!has('drawMonteCarlo')) { rec.cls = 'skipped'; calls.push(rec); continue; }
         args = args.map((a) => (a === '<this.result()>' ? lastResult : a));
@@ -1459,7 +1466,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
         if (!poison && out.note?.startsWith('the exception a hostile input threw')) poison = stackProbe();
         if (poison) Object.assign(rec, { cls: 'trap', poisoned: true, message: `poisoned: ${poison} (after ${out.message})` });
       }
-      if (panicked()) Object.assign(rec, { cls: 'trap', message: `hasPanicked() is true${rec.message ? ` (after ${rec.message})` : ''}` });
+      if (panicked()) Object.assign(rec, { cls: 'trap', message: `hasPanicked() is true${panicMessage()}${rec.message ? ` (after ${rec.message})` : ''}` });
       calls.push(rec);
       if (rec.cls === 'trap') { stop = true; restart = true; }
     }
