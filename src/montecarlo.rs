@@ -58,7 +58,7 @@ impl MonteCarloConfig {
             return Err(Error::new(Kind::Type, "", format!("expected an object, got {}", value.kind())));
         };
         let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
-        let scenario = Plain::Object(rest).read()?;
+        let scenario = ScenarioConfig::from_plain(Plain::Object(rest))?;
         let own: Own = Plain::Object(own).read()?;
         Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
     }

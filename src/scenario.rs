@@ -11,6 +11,7 @@ use crate::error::{Error, Kind, Num, Result};
 use crate::ekf::CovarianceUpdate;
 use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move};
+use crate::plain::Plain;
 use crate::presets::{Preset, PresetValues, PAPER_TILT_DEG};
 use crate::rng::Rng;
 use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
@@ -197,6 +198,31 @@ impl<'de> Deserialize<'de> for RecordedContact {
         }
         d.deserialize_seq(ContactVisitor)
     }
+}
+
+/// Measurements given as packed numbers, read without serde's element by
+/// element walk; `None` for any other shape (which serde then reads, and
+/// refuses with a path where it is wrong).
+fn bulk_measurements(value: &Plain) -> Option<Vec<RecordedContact>> {
+    let Plain::List(contacts) = value else { return None };
+    let row = |c: &[f64]| WrenchRow(std::array::from_fn(|i| c[i]));
+    contacts
+        .iter()
+        .map(|contact| match contact {
+            Plain::Numbers(flat) if flat.len().is_multiple_of(M) => {
+                Some(RecordedContact(flat.chunks_exact(M).map(row).collect()))
+            }
+            Plain::List(rows) => rows
+                .iter()
+                .map(|r| match r {
+                    Plain::Numbers(n) if n.len() == M => Some(row(n)),
+                    _ => None,
+                })
+                .collect::<Option<Vec<WrenchRow>>>()
+                .map(RecordedContact),
+            _ => None,
+        })
+        .collect()
 }
 
 /// What `runScenario` returns.
@@ -480,6 +506,30 @@ pub fn thousands(n: usize) -> String {
 }
 
 impl ScenarioConfig {
+    /// Read a config from a plain value, as `runScenario` does. Recorded
+    /// measurements that come as packed numbers (a `Float64Array` per
+    /// contact, or rows of six numbers) are taken in bulk; everything else,
+    /// and any measurements of another shape, is read field by field, so that
+    /// an error names its path.
+    pub fn from_plain(value: Plain) -> Result<Self> {
+        let Plain::Object(mut entries) = value else {
+            return Err(Error::new(Kind::Type, "", format!("invalid type: expected an object, got {}", value.kind())));
+        };
+        let bulk = entries
+            .iter()
+            .position(|(k, _)| k == "measurements")
+            .and_then(|i| bulk_measurements(&entries[i].1).map(|m| (i, m)));
+        let measurements = bulk.map(|(i, m)| {
+            entries.remove(i);
+            m
+        });
+        let mut config: ScenarioConfig = Plain::Object(entries).read()?;
+        if measurements.is_some() {
+            config.measurements = measurements;
+        }
+        Ok(config)
+    }
+
     /// Merge over the preset and check every value; the error names the field.
     pub fn resolve(&self) -> Result<Setup> {
         let preset = self.preset.unwrap_or(Preset::PaperSeq1).values();

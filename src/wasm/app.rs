@@ -2,11 +2,10 @@
 //! type-checked, values converted, errors turned into JS `Error`s; the
 //! decisions are all the controller's.
 
-use super::{canvas_arg, count_arg, js_error, read_config, read_object, read_value, scale_arg, text_arg, to_js};
+use super::{canvas_arg, count_arg, js_error, read_config, read_value, scale_arg, text_arg, to_js};
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
 use crate::moves::ContactChange;
-use crate::scenario::ScenarioConfig;
 use plotters::prelude::IntoDrawingArea;
 use wasm_bindgen::prelude::*;
 
@@ -87,7 +86,10 @@ impl App {
 
     /// Run recorded wrench data: `{ measurements, moves }` as `runScenario` takes them.
     pub fn load_recorded(&mut self, recorded: JsValue) -> Result<(), JsValue> {
-        let given: ScenarioConfig = read_object(&recorded, "recorded")?;
+        if recorded.is_undefined() || recorded.is_null() {
+            return Err(js_error(Error::new(Kind::Type, "recorded", "expected { measurements, moves }")));
+        }
+        let given = read_config(&recorded, "recorded")?;
         self.0.load_recorded(given).map_err(js_error)
     }
 
@@ -117,7 +119,7 @@ impl App {
     /// where `by_hand` (optional, one boolean per move) says so. Fails as a
     /// whole, leaving the app as it was.
     pub fn replay(&mut self, config: JsValue, moves: JsValue, by_hand: JsValue) -> Result<(), JsValue> {
-        let config = read_config(&config)?;
+        let config = read_config(&config, "config")?;
         let moves: Vec<ContactChange> = read_value(&moves, "moves")?;
         let by_hand: Vec<bool> =
             if by_hand.is_undefined() || by_hand.is_null() { Vec::new() } else { read_value(&by_hand, "by_hand")? };

@@ -70,12 +70,14 @@ pub(crate) fn read_value<T: DeserializeOwned>(value: &JsValue, what: &str) -> Re
     plain.read().map_err(|e| js_error(e.within(what)))
 }
 
-/// A scenario config; `undefined` and `null` mean "all defaults".
-pub(crate) fn read_config(value: &JsValue) -> Result<ScenarioConfig, JsValue> {
+/// A scenario config; `undefined` and `null` mean "all defaults". `what`
+/// names it when the value as a whole is wrong.
+pub(crate) fn read_config(value: &JsValue, what: &str) -> Result<ScenarioConfig, JsValue> {
     if value.is_undefined() || value.is_null() {
         return Ok(ScenarioConfig::default());
     }
-    read_object(value, "config")
+    let plain = read::plain(value, what).map_err(js_error)?;
+    ScenarioConfig::from_plain(plain).map_err(|e| js_error(if e.path.is_empty() { e.context(what) } else { e }))
 }
 
 /// A value that must be an object.
@@ -146,7 +148,7 @@ pub fn catalogue() -> Result<JsValue, JsValue> {
 /// for the fields.
 #[wasm_bindgen(js_name = runScenario)]
 pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
-    let config = read_config(&config)?;
+    let config = read_config(&config, "config")?;
     let result = run_scenario(&config).map_err(js_error)?;
     to_js(&result)
 }

@@ -36,7 +36,8 @@ let loose = [];
 let packed = 0;
 const stack = [];
 let count = 0;
-const where = () => stack.join('');
+// The path is kept as keys and indices, and spelt out only for an error.
+const where = () => stack.map((p, i) => (typeof p === 'number' ? `[${p}]` : i ? `.${p}` : p)).join('');
 const fail = (message) => ({ walker: true, message, path: where() });
 const take = (n) => {
   count += n;
@@ -91,7 +92,7 @@ const walk = (v, depth) => {
     }
     codes.push(5, n);
     for (let i = 0; i < n; i++) {
-      stack.push(`[${i}]`);
+      stack.push(i);
       walk(items[i], depth + 1);
       stack.pop();
     }
@@ -101,7 +102,7 @@ const walk = (v, depth) => {
   take(keys.length);
   codes.push(6, keys.length);
   for (const k of keys) {
-    stack.push(stack.length ? `.${k}` : k);
+    stack.push(k);
     text(k);
     walk(v[k], depth + 1);
     stack.pop();
