@@ -60,12 +60,18 @@ pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
     (values, vectors)
 }
 
-/// The smallest eigenvalue of `P` scaled by `sigma` (`Pᵢⱼ / σᵢσⱼ`): at or
-/// above a small negative tolerance when `P` is positive semi-definite.
-pub fn smallest_scaled_eigenvalue(P: &Covariance, sigma: &State) -> f64 {
+/// Whether `P` scaled by `sigma` (`Pᵢⱼ / σᵢσⱼ`) has no eigenvalue below
+/// `−tolerance`: a Cholesky factorisation of the scaled matrix plus
+/// `tolerance · I`, which succeeds exactly then, and costs a fraction of an
+/// eigendecomposition. `Err` carries the smallest eigenvalue, for the message.
+pub fn positive_semi_definite(P: &Covariance, sigma: &State, tolerance: f64) -> Result<(), f64> {
     let scaled = Covariance::from_fn(|i, j| P[(i, j)] / (sigma[i] * sigma[j]));
+    let shifted = scaled + Covariance::identity() * tolerance;
+    if shifted.iter().all(|v| v.is_finite()) && shifted.cholesky().is_some() {
+        return Ok(());
+    }
     let (values, _) = symmetric_eigen(&scaled);
-    values.iter().copied().fold(f64::INFINITY, |m, v| if v.is_nan() { f64::NAN } else { m.min(v) })
+    Err(values.iter().copied().fold(f64::INFINITY, |m, v| if v.is_nan() { f64::NAN } else { m.min(v) }))
 }
 
 #[cfg(test)]
@@ -87,5 +93,14 @@ mod tests {
         for (got, want) in values.iter().zip(&sorted) {
             assert!((got - want).abs() < 1e-9 * want.abs().max(1.0));
         }
+        // The Cholesky test agrees with the eigenvalues on either side of the tolerance.
+        let sigma = State::repeat(1.0);
+        let smallest = values[N - 1];
+        let shifted = A - Covariance::identity() * (smallest + 1e-6);
+        assert!(positive_semi_definite(&shifted, &sigma, 1e-9).is_err());
+        let barely = A - Covariance::identity() * (smallest - 1e-6);
+        assert!(positive_semi_definite(&barely, &sigma, 1e-9).is_ok());
+        let e = positive_semi_definite(&shifted, &sigma, 1e-9).unwrap_err();
+        assert!((e + 1e-6).abs() < 1e-8, "{e}");
     }
 }

@@ -304,15 +304,13 @@ pub fn check_prior(P: &Covariance) -> Result<()> {
             }
         }
     }
-    let smallest = crate::eigen::smallest_scaled_eigenvalue(P, &sd);
-    if smallest.is_nan() || smallest < -1e-9 {
-        return Err(Error::new(
+    crate::eigen::positive_semi_definite(P, &sd, 1e-9).map_err(|smallest| {
+        Error::new(
             Kind::Numerical,
             "P",
             format!("must be positive semi-definite: its smallest eigenvalue, scaled, is {smallest:.3e}"),
-        ));
-    }
-    Ok(())
+        )
+    })
 }
 
 /// The covariance a contact would leave without taking its data: `n`

@@ -7,7 +7,7 @@
 #![allow(non_snake_case)]
 
 use crate::consistency::{nees, Check, RunConsistency};
-use crate::eigen::smallest_scaled_eigenvalue;
+use crate::eigen::positive_semi_definite;
 use crate::error::{Error, Kind, Result};
 use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use crate::model::Geometry;
@@ -15,7 +15,7 @@ use crate::model::INFORMATIVE;
 use crate::moves::{ContactChange, Move};
 use crate::observability::Classification;
 use crate::simulate::Simulator;
-use crate::state::{Covariance, State, Wrench, ALPHA, N, TO_USER};
+use crate::state::{Covariance, State, Wrench, ALPHA, N, SYMBOLS, TO_USER};
 use crate::strategy::{predicted_gains, Choice, Context, Strategy};
 
 /// Where each contact's samples come from.
@@ -81,16 +81,19 @@ pub const PSD_TOLERANCE: f64 = 1e-12;
 /// that rounding has eaten the information (data far from the model), so the
 /// run stops with an error rather than count it as knowledge.
 pub fn check_covariance(P: &Covariance, prior_sigma: &State) -> Result<()> {
-    let smallest = smallest_scaled_eigenvalue(P, prior_sigma);
-    if (0..N).all(|i| P[(i, i)] > 0.0) && smallest >= -PSD_TOLERANCE {
-        return Ok(());
-    }
+    let why = match positive_semi_definite(P, prior_sigma, PSD_TOLERANCE) {
+        Ok(()) => match (0..N).find(|&i| P[(i, i)] <= 0.0) {
+            None => return Ok(()),
+            Some(i) => format!("the variance of {} is {:.3e}", SYMBOLS[i], P[(i, i)]),
+        },
+        Err(smallest) => format!("smallest eigenvalue of P scaled by the prior: {smallest:.3e}"),
+    };
     Err(Error::new(
         Kind::Numerical,
         "",
         format!(
-            "P is no longer a covariance (smallest eigenvalue of P scaled by the prior: {smallest:.3e}): \
-             the readings are too far from the model for the filter (check the units, a sensor bias, R)"
+            "P is no longer a covariance ({why}): the readings are too far from the model for the filter \
+             (check the units, a sensor bias, R)"
         ),
     ))
 }

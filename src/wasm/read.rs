@@ -48,6 +48,42 @@ const text = (s) => {
   if (s.indexOf('\u0000') >= 0) throw fail('a string holds a NUL character');
   strings.push(s);
 };
+// Each item of an array is read once. Numbers go straight to the packed
+// numbers (and `null` comes back); at the first item that is not one, the
+// items read so far and the rest come back, to be read as a list.
+const read = (v) => {
+  const n = v.length;
+  take(n);
+  const start = loose.length;
+  for (let i = 0; i < n; i++) {
+    const x = v[i];
+    if (typeof x !== 'number') {
+      const items = loose.splice(start);
+      items.push(x);
+      for (let k = i + 1; k < n; k++) items.push(v[k]);
+      return items;
+    }
+    loose.push(x);
+  }
+  codes.push(7, n);
+  packed += n;
+  return null;
+};
+// A list's items; rows of numbers (recorded measurements) without a call of walk each.
+const list = (items, depth) => {
+  codes.push(5, items.length);
+  for (let j = 0; j < items.length; j++) {
+    const x = items[j];
+    stack.push(j);
+    if (Array.isArray(x) && depth + 1 < maxDepth) {
+      const rest = read(x);
+      if (rest !== null) list(rest, depth + 1);
+    } else {
+      walk(x, depth + 1);
+    }
+    stack.pop();
+  }
+};
 const walk = (v, depth) => {
   if (v === null || v === undefined) { codes.push(0); return; }
   const t = typeof v;
@@ -75,27 +111,8 @@ const walk = (v, depth) => {
     return;
   }
   if (Array.isArray(v)) {
-    const n = v.length;
-    take(n);
-    const items = new Array(n);
-    let numbers = true;
-    for (let i = 0; i < n; i++) {
-      const x = v[i];
-      items[i] = x;
-      if (typeof x !== 'number') numbers = false;
-    }
-    if (numbers) {
-      codes.push(7, n);
-      for (let i = 0; i < n; i++) loose.push(items[i]);
-      packed += n;
-      return;
-    }
-    codes.push(5, n);
-    for (let i = 0; i < n; i++) {
-      stack.push(i);
-      walk(items[i], depth + 1);
-      stack.pop();
-    }
+    const rest = read(v);
+    if (rest !== null) list(rest, depth);
     return;
   }
   const keys = Object.keys(v);
