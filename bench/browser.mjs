@@ -1,6 +1,7 @@
 // The app in headless Chromium at 1280×720: time to interactive, the median
 // time of an animated frame (scene, traces and heatmap), and the .wasm size.
-import { stat } from 'node:fs/promises';
+import { readFile, stat } from 'node:fs/promises';
+import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { launch, openApp, root, serve } from '../tests/browser/harness.mjs';
 
@@ -44,7 +45,8 @@ console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samp
 console.log(`  frames drawn           ${frames.length}`);
 console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
 console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);
-console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB (budget 500 KB)`);
+const gzipped = gzipSync(await readFile(join(root, 'pkg', 'contact_ekf_bg.wasm')), { level: 9 }).length;
+console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB, ${wasm.toLocaleString('en')} bytes; ${(gzipped / 1024).toFixed(0)} KiB gzipped (budget 650 KB)`);
 console.log(`  Monte Carlo worker     10,000 random-strategy runs in ${mcSeconds.toFixed(2)} s (budget 2 s), click to table`);
 console.log(`  meanwhile              ${during.length} frames drawn, median ${quantile(during, 0.5).toFixed(2)} ms`);
 if (problems.length) console.log(`  problems: ${problems.join('; ')}`);

@@ -25,8 +25,10 @@ pub const MAX_RUNS: usize = 100_000;
 /// The most strategies one batch compares (each may appear once).
 pub const MAX_STRATEGIES: usize = 4;
 /// The work budget of a batch: runs × strategies × samples per contact ×
-/// the contact limit, in filtered samples (about a minute in WebAssembly).
-pub const MAX_BATCH_SAMPLES: usize = 1_000_000_000;
+/// the contact limit, in filtered samples at most. 100,000 runs of one
+/// strategy at the defaults (about 10 s in WebAssembly; any batch within
+/// the budget ends within about that), or 33,000 runs of three.
+pub const MAX_BATCH_SAMPLES: usize = 200_000_000;
 
 /// `runMonteCarlo`'s config: every field of a scenario, plus these.
 #[derive(Clone, Debug, Default, PartialEq)]

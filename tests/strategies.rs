@@ -208,7 +208,7 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         (serde_json::json!({ "strategies": ["random", "greedy", "random"] }), "strategies: \"random\" appears twice"),
         (
             serde_json::json!({ "runs": 100000, "strategies": ["random", "greedy"], "samples_per_contact": 20000, "max_contacts": 100 }),
-            "runs must keep runs × strategies × samples per contact × max_contacts at most 1,000,000,000 (the work of one batch), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
+            "runs must keep runs × strategies × samples per contact × max_contacts at most 200,000,000 (the work of one batch), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
         ),
         (
             serde_json::json!({ "truth": { "force": 5 } }),

@@ -186,8 +186,10 @@ function settingChanged(event) {
     startScenario();
   } catch (err) {
     if (checkBroken(err)) return;
-    error.textContent = err.message;
-    input.setAttribute('aria-invalid', 'true');
+    // The error's path names the setting at fault.
+    const at = settingInputs().find((i) => i.name === err.path) ?? input;
+    at.parentElement.querySelector('.error').textContent = err.message;
+    at.setAttribute('aria-invalid', 'true');
   }
 }
 document.addEventListener('change', settingChanged);

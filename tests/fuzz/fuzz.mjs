@@ -181,7 +181,13 @@ function isOurThrow(e) {
 const DESCRIBE = { full: false };
 
 function describe(v, depth = 0, seen = new Set(), budget = { n: DESCRIBE.full ? 5e7 : 700 }) {
-  const out = describeInner(v, depth, seen, budget);
+  // A hostile value may throw while it is being described (a Proxy of a Map, say).
+  let out;
+  try {
+    out = describeInner(v, depth, seen, budget);
+  } catch {
+    out = '<a value that throws when described>';
+  }
   budget.n -= out.length;
   return out;
 }
