@@ -71,6 +71,7 @@ print(f"filterpy {filterpy.__version__} ExtendedKalmanFilter (Joseph form, numpy
 print(f"  filterpy              {us:8.0f} µs")
 print(f"  contact-ekf is        {us / data['wasm_us']:8.0f}× faster in WebAssembly (budget ≥ 200×), "
       f"{us / data['native_us']:.0f}× natively")
-print(f"  runScenario end to end {us / data['scenario_us']:6.0f}× faster than filterpy (budget ≥ 100×)")
+print(f"  runScenario end to end {us / data['scenario_us']:6.0f}× faster than filterpy (budget ≥ 100×), "
+      f"{us / data['scenario_nested_us']:.0f}× with the samples as nested arrays")
 print(f"  filterpy vs equations x {rel(ekf.x[:, 0], literal[:6]):.1e}, P {rel(ekf.P, literal[6:].reshape(6, 6)):.1e}")
 print(f"  wasm vs filterpy      x {rel(wasm[:6], ekf.x[:, 0]):.1e}, P {rel(wasm[6:].reshape(6, 6), ekf.P):.1e}")

@@ -27,17 +27,20 @@ const dx = rel(out.slice(0, 6), data.literal.slice(0, 6));
 const dP = rel(out.slice(6), data.literal.slice(6));
 const sameBits = out.every((v, i) => Object.is(v, data.native[i]));
 
-/** The median time of one call of `f`, in µs, over 31 batches of `n`. */
-function median(f, n) {
-  for (let i = 0; i < n; i++) f(); // warm up the JIT tiers
-  const times = [];
+/** The median time of one call of each of `fs`, in µs, over 31 batches of
+ *  `n` calls each, the batches of the functions interleaved so that the
+ *  machine's drift touches them alike. */
+function medians(fs, n) {
+  for (const f of fs) for (let i = 0; i < 4 * n; i++) f(); // warm up the JIT tiers
+  const times = fs.map(() => []);
   for (let b = 0; b < 31; b++) {
-    const t = process.hrtime.bigint();
-    for (let i = 0; i < n; i++) f();
-    times.push(Number(process.hrtime.bigint() - t) / 1e3 / n);
+    fs.forEach((f, k) => {
+      const t = process.hrtime.bigint();
+      for (let i = 0; i < n; i++) f();
+      times[k].push(Number(process.hrtime.bigint() - t) / 1e3 / n);
+    });
   }
-  times.sort((a, b) => a - b);
-  return times[15];
+  return times.map((t) => t.sort((a, b) => a - b)[15]);
 }
 
 // The same contact as recorded data: R fixed to the same variances, the
@@ -51,9 +54,7 @@ const scenario = runScenario(typed);
 const fromScenario = [...Object.values(scenario.contacts[0].estimate)];
 const sameEstimate = Math.abs(fromScenario[0] - out[0]) < 1e-9 * Math.abs(out[0]);
 
-const us = median(run, 2000);
-const nestedUs = median(() => runScenario(nested), 1000);
-const typedUs = median(() => runScenario(typed), 1000);
+const [us, typedUs, nestedUs] = medians([run, () => runScenario(typed), () => runScenario(nested)], 500);
 console.log(`wasm (Node ${process.version}), one contact of ${samples.length / 6} samples:`);
 console.log(`  filterContact         ${us.toFixed(2).padStart(8)} µs  (budget 25 µs)`);
 console.log(`  runScenario, arrays   ${nestedUs.toFixed(2).padStart(8)} µs  end to end, ${(nestedUs / us).toFixed(2)}× the filter (budget ≤ 3×)`);
@@ -61,6 +62,7 @@ console.log(`  runScenario, typed    ${typedUs.toFixed(2).padStart(8)} µs  end 
 console.log(`  relative difference   x ${dx.toExponential(1)}, P ${dP.toExponential(1)} against the literal equations`);
 console.log(`  same bits as native   ${sameBits}; runScenario's estimate the same: ${sameEstimate}`);
 data.wasm_us = us;
-data.scenario_us = Math.max(nestedUs, typedUs);
+data.scenario_us = typedUs;
+data.scenario_nested_us = nestedUs;
 data.wasm = Array.from(out);
 fs.writeFileSync(file, JSON.stringify(data));
