@@ -38,6 +38,17 @@ impl Check {
     }
 }
 
+impl Check {
+    /// One run's NEES, held to the upper end of its [`CONFIDENCE`] band only:
+    /// a filter that claims too much shows as a large NEES, while a single
+    /// small one is a lucky estimate, no evidence against the model (a batch
+    /// of runs is held to both ends, with [`Check::mean_of`]).
+    pub fn single(value: f64, dof: usize) -> Self {
+        let (_, high) = bounds(dof);
+        Check { value, low: 0.0, high, dof, within: value <= high }
+    }
+}
+
 /// The two-sided [`CONFIDENCE`] bounds of χ²(dof), remembered: a run asks
 /// for the same few degrees of freedom again and again, and each costs a
 /// Newton iteration over the incomplete gamma function.
@@ -197,5 +208,9 @@ mod tests {
         assert!((nees(&estimate, &truth, &P).unwrap() - 1.0).abs() < 1e-12);
         let c = Check::mean_of(6.0, 6, 1);
         assert!(c.within && (c.low - 1.2373).abs() < 1e-3 && (c.high - 14.4494).abs() < 1e-3);
+        // One run: only a NEES above the band (14.45) speaks against the model.
+        let one = Check::single(0.9, 6);
+        assert!(one.within && one.low == 0.0 && (one.high - 14.4494).abs() < 1e-3);
+        assert!(!Check::single(15.0, 6).within);
     }
 }

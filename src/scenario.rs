@@ -366,7 +366,7 @@ impl ContactResult {
             measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
             samples: c.samples(),
             nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples()),
-            nees: c.nees.map(|v| Check::mean_of(v, N, 1)),
+            nees: c.nees.map(|v| Check::single(v, N)),
             trace: with_trace
                 .then(|| TraceResult { estimate: per_state_columns(&c.trace.x), std: per_state_columns(&c.trace.sd) }),
         }

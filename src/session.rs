@@ -377,7 +377,7 @@ impl Session {
         let samples: usize = self.contacts.iter().map(ContactReport::samples).sum();
         let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.samples() as f64).sum();
         let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
-        let nees = last.nees.map(|v| Check::mean_of(v, N, 1));
+        let nees = last.nees.map(|v| Check::single(v, N));
         Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
     }
 

@@ -123,8 +123,10 @@ fn clean_runs_are_consistent_over_a_batch() {
         let mean = sum / runs as f64;
         let band = contact_ekf::consistency::Check::mean_of(mean, 6, runs as usize);
         assert!(band.within, "{preset:?}: mean NEES {mean} outside [{}, {}]", band.low, band.high);
-        // Two 95% checks per run: about 90% of clean runs pass both.
-        assert!((0.85..0.97).contains(&(within as f64 / runs as f64)), "{preset:?}: {within} of {runs} consistent");
+        // Per run NIS against its 95% band and NEES against the band's upper
+        // end (97.5%): some 93% of clean runs pass both, and at most a few
+        // per cent fewer or more by chance.
+        assert!((0.88..0.995).contains(&(within as f64 / runs as f64)), "{preset:?}: {within} of {runs} consistent");
         // The preset itself, with its default seed, passes.
         let r = run_scenario(&ScenarioConfig { preset: Some(preset), ..Default::default() }).unwrap();
         assert!(r.consistency.unwrap().consistent, "{preset:?} seed 0 flagged");
