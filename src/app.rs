@@ -505,7 +505,8 @@ impl App {
             "reverse" => Some(Move::Reverse),
             _ => tilt,
         };
-        let moves = catalogue::catalogue()
+        let names = catalogue::catalogue();
+        let moves = names
             .moves
             .into_iter()
             .map(|m| {
@@ -531,7 +532,7 @@ impl App {
                 }
             })
             .collect();
-        let combined = catalogue::catalogue()
+        let combined = names
             .combined
             .into_iter()
             .map(|entry| {
