@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what building and testing contact-ekf needs, skipping what is present:
-# the wasm32 target, wasm-pack, the wasm-bindgen CLI matching Cargo.lock, the
+# clippy, the wasm32 target, wasm-pack, the wasm-bindgen CLI matching Cargo.lock, the
 # npm packages of package-lock.json (binaryen's wasm-opt, playwright-core), and
 # Debian's Chromium.
 # Usage: scripts/setup.sh [build|browser|all]   (default: all)
@@ -11,6 +11,10 @@ what=${1:-all}
 say() { echo "setup: $*"; }
 
 rust_tools() {
+  if ! cargo clippy --version >/dev/null 2>&1; then
+    say "adding clippy (make lint)"
+    rustup component add clippy
+  fi
   if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
     say "adding the wasm32-unknown-unknown target"
     rustup target add wasm32-unknown-unknown
