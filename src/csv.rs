@@ -11,7 +11,10 @@
 use crate::error::{Error, Kind, Result};
 use crate::scenario::MAX_CONTACTS;
 use crate::session::Session;
-use crate::state::{CHANNELS, KEYS, M, N, TO_USER};
+use crate::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
+
+/// The states as the covariance CSV names them, before their SI unit.
+const SI_NAMES: [&str; N] = ["force", "alpha", "beta", "gamma", "y", "z"];
 
 /// The largest file read, in bytes, and the most data rows.
 pub const MAX_BYTES: usize = 50 * 1024 * 1024;
@@ -252,12 +255,15 @@ pub fn traces_csv(session: &Session) -> String {
     out
 }
 
-/// Each contact's P after its last sample, SI units, six rows per contact.
+/// Each contact's P after its last sample, six rows per contact, in SI
+/// units: the rows and columns are named by state and SI unit (`alpha_rad`),
+/// since the angles' entries are in rad², not degrees.
 pub fn covariance_csv(session: &Session) -> String {
-    let mut out = format!("contact,row,{}\n", KEYS.join(","));
+    let names: Vec<String> = (0..N).map(|i| format!("{}_{}", SI_NAMES[i], SI_UNITS[i])).collect();
+    let mut out = format!("contact,row,{}\n", names.join(","));
     for c in session.contacts() {
-        for (i, key) in KEYS.iter().enumerate() {
-            out.push_str(&format!("{},{key}", c.index));
+        for (i, name) in names.iter().enumerate() {
+            out.push_str(&format!("{},{name}", c.index));
             for j in 0..N {
                 out.push_str(&format!(",{}", c.P[(i, j)]));
             }

@@ -329,7 +329,7 @@ test('simulate, export the samples, import them: the same estimates', async () =
   const [traces] = await Promise.all([page.waitForEvent('download'), button(page, 'Export traces CSV').click()]);
   assert.equal((await readDownload(traces)).trim().split('\n').length, 1 + 800);
   const [p] = await Promise.all([page.waitForEvent('download'), button(page, 'Export P CSV').click()]);
-  assert.match(await readDownload(p), /^contact,row,force,alpha_deg,beta_deg,gamma_deg,y,z\n1,force,/);
+  assert.match(await readDownload(p), /^contact,row,force_N,alpha_rad,beta_rad,gamma_rad,y_m,z_m\n1,force_N,/);
   const pngs = [];
   page.on('download', (d) => pngs.push(d));
   await button(page, 'Save PNGs for slides').click();
