@@ -113,6 +113,10 @@ function updateStatus() {
   $('status-main').textContent = snap.status.main;
   $('status-detail').textContent = snap.status.detail;
   $('status').dataset.identified = String(snap.identified);
+  // Screen readers hear what a contact taught, once it is done, not every
+  // sample's count while it is filtered.
+  const news = snap.filtering ? null : `${snap.status.main}. ${snap.status.detail}`;
+  if (news !== null && $('announce').textContent !== news) $('announce').textContent = news;
 }
 
 function updateLog() {
@@ -397,16 +401,29 @@ const keys = {
   n: 'next', t: 'turn', a: 'tilt', r: 'reverse', c: 'combined', ' ': 'play', s: 'step', 1: 'seq1', 2: 'seq2', e: 'experiment',
   x: 'randomise', 0: 'reset', '?': 'help', v: 'view', g: 'ghost', '+': 'faster', '=': 'faster', '-': 'slower',
 };
+/** Where a key is text being typed: text inputs and text areas keep every key. */
+function typing(target) {
+  if (target.tagName === 'TEXTAREA') return true;
+  return target.tagName === 'INPUT' && !['checkbox', 'radio', 'range', 'button', 'file'].includes(target.type);
+}
+
 document.addEventListener('keydown', (event) => {
-  if (event.ctrlKey || event.metaKey || event.altKey) return;
-  const tag = event.target.tagName;
-  if (tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA') return;
+  if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return;
   if ($('help').open && event.key !== '?') return;
   const action = keys[event.key.toLowerCase()];
   if (!action) return;
-  if (event.key === ' ' && tag === 'BUTTON') return; // Space on a focused button presses it
+  // Space presses a button reached with the keyboard, as everywhere; after a
+  // click (or on a slider, a checkbox, a list) it is Pause / Play.
+  if (event.key === ' ' && event.target.tagName === 'BUTTON' && event.target.matches(':focus-visible')) return;
   event.preventDefault();
   act(action);
+});
+// A button clicked with the mouse lets the focus go, so that Space is then
+// Pause / Play and not that button again; a button pressed from the keyboard
+// keeps it (a keyboard click has no click count).
+document.addEventListener('click', (event) => {
+  const b = event.target.closest?.('button');
+  if (b && event.detail > 0) b.blur();
 });
 
 // ------------------------------------------------------------- Monte Carlo

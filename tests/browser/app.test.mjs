@@ -203,6 +203,48 @@ test('pause, step and the keyboard', async () => {
   await page.close();
 });
 
+test('shortcuts work after a click on a button, the slider or a checkbox; a screen reader hears each contact once', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  // Count what the live region says while the first contact is filtered.
+  await page.evaluate(() => {
+    window.announced = [];
+    new MutationObserver(() => window.announced.push(document.getElementById('announce').textContent))
+      .observe(document.getElementById('announce'), { childList: true, characterData: true, subtree: true });
+  });
+  await contactsDone(page, 1);
+  const heard = await page.evaluate(() => window.announced);
+  assert.deepEqual(heard, [await page.locator('#announce').textContent()], 'one announcement for the first contact');
+  assert.match(heard[0], /^Contact 1 done\. Known: F; only the sum α \+ β \+ γ/);
+  // After a mouse click on a button, Space is Pause / Play, not that button again.
+  await button(page, 'Paper sequence 1').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 1: first contact'));
+  await page.keyboard.press(' ');
+  await button(page, 'Play').waitFor();
+  assert.match(await statusMain(page), /^Contact 1: first contact — filtering sample \d+ of 200/, 'the sequence did not restart');
+  // After a click on the estimate checkbox or the speed slider, keys still act.
+  await page.locator('#ghost').click();
+  await page.keyboard.press(' ');
+  await button(page, 'Pause').waitFor();
+  await page.locator('#speed').click();
+  await page.keyboard.press('s');
+  await button(page, 'Play').waitFor();
+  // "Determined" is dark enough to read: 5.9:1 on white.
+  await fastest(page);
+  await page.keyboard.press(' ');
+  await contactsDone(page, 1);
+  const colour = await page.locator('#states tr[data-status="determined"] td.status').first().evaluate((td) => getComputedStyle(td).color);
+  assert.equal(colour, 'rgb(0, 115, 79)');
+  // From the keyboard, Space presses the button that has the focus, as everywhere.
+  await page.locator('#preset-seq1').focus();
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'preset-seq2');
+  await page.keyboard.press(' ');
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.includes('Reverse sliding'));
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'preset-seq2');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
   const { page, problems } = await openApp(browser, server.url);
   await contactsDone(page, 1);
