@@ -245,6 +245,21 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
   await page.close();
 });
 
+test('axe-core finds no accessibility violation, before and after a run is identified', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
+  const violations = () => page.evaluate(async () =>
+    (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
+  await contactsDone(page, 1);
+  assert.deepEqual(await violations(), []);
+  await fastest(page);
+  await button(page, 'Paper sequence 1').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
+  assert.deepEqual(await violations(), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
   const { page, problems } = await openApp(browser, server.url);
   await contactsDone(page, 1);
