@@ -201,7 +201,11 @@ $('settings').addEventListener('submit', (event) => event.preventDefault());
 
 // ------------------------------------------------------------------ player
 
+/** Whether the reader asked for less motion: moves then jump instead of swinging over. */
+const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)');
+
 function animationMs() {
+  if (reducedMotion.matches) return 0;
   return Math.max(150, Math.min(900, 900 * 200 / player.speed));
 }
 
@@ -218,7 +222,9 @@ function makeContact(kind) {
   });
   refresh();
   if (!outcome.ok || !outcome.result) return;
-  player.anim = { from, start: performance.now(), duration: animationMs(), label: snap.doing ?? '' };
+  const duration = animationMs();
+  player.anim = duration > 0 ? { from, start: performance.now(), duration, label: snap.doing ?? '' } : null;
+  dirty.scene = true;
   player.carry = 0;
   player.waitUntil = 0;
 }

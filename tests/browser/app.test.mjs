@@ -245,6 +245,23 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
   await page.close();
 });
 
+test('with reduced motion asked for, a move jumps to its new pose instead of swinging over', async () => {
+  const { page, problems } = await openApp(browser, server.url);
+  await page.emulateMedia({ reducedMotion: 'reduce' });
+  await contactsDone(page, 1);
+  await page.evaluate(() => {
+    window.captions = [];
+    new MutationObserver(() => window.captions.push(document.getElementById('scene-caption').textContent))
+      .observe(document.getElementById('scene-caption'), { childList: true, characterData: true, subtree: true });
+  });
+  await button(page, 'Turn 180°').click();
+  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · peg turned 180°');
+  const captions = await page.evaluate(() => window.captions);
+  assert.ok(captions.length > 0 && captions.every((c) => !c.includes('…')), `captions: ${captions}`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('axe-core finds no accessibility violation, before and after a run is identified', async () => {
   const { page, problems } = await openApp(browser, server.url);
   await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
