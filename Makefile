@@ -29,8 +29,9 @@ pkg-node:
 test: setup
 	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz
 
-# Clippy natively and for the browser, and the API docs, warnings as errors.
+# rustfmt, clippy natively and for the browser, and the API docs, warnings as errors.
 lint:
+	cargo fmt --check
 	cargo clippy --release --all-targets -- -D warnings
 	cargo clippy --release --all-targets --target wasm32-unknown-unknown -- -D warnings
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps

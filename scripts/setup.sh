@@ -12,10 +12,12 @@ what=${1:-all}
 say() { echo "setup: $*"; }
 
 rust_tools() {
-  if ! cargo clippy --version >/dev/null 2>&1; then
-    say "adding clippy (make lint)"
-    rustup component add clippy
-  fi
+  for tool in clippy rustfmt; do
+    if ! cargo "${tool/rustfmt/fmt}" --version >/dev/null 2>&1; then
+      say "adding $tool (make lint)"
+      rustup component add "$tool"
+    fi
+  done
   if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
     say "adding the wasm32-unknown-unknown target"
     rustup target add wasm32-unknown-unknown

@@ -223,7 +223,9 @@ fn check_text(name: &str, c: &Check) -> String {
 }
 
 fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
-    let mark = |name: &str, k: &Check, digits: usize| format!("{name} {:.digits$} {}", k.value, if k.within { '✓' } else { '✗' });
+    let mark = |name: &str, k: &Check, digits: usize| {
+        format!("{name} {:.digits$} {}", k.value, if k.within { '✓' } else { '✗' })
+    };
     let parts: Vec<String> = c.nees.iter().map(|k| mark("NEES", k, 1)).chain([mark("NIS", &c.nis, 2)]).collect();
     let parts = parts.join(" · ");
     let text = if c.consistent { format!("{parts} (95% bounds)") } else { format!("{parts}: the model does not fit") };
@@ -275,7 +277,11 @@ impl App {
     /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
     pub fn load_preset(&mut self, name: &str) -> Result<()> {
         let preset = Preset::ALL.into_iter().find(|p| p.name() == name).ok_or_else(|| {
-            Error::new(Kind::Type, "name", format!("unknown preset \"{name}\", expected paper-seq1, paper-seq2 or experiment"))
+            Error::new(
+                Kind::Type,
+                "name",
+                format!("unknown preset \"{name}\", expected paper-seq1, paper-seq2 or experiment"),
+            )
         })?;
         let config = ScenarioConfig {
             preset: Some(preset),
@@ -334,22 +340,26 @@ impl App {
         let current = config.resolve()?;
         let recorded = matches!(current.data, Data::Recorded { .. });
         if recorded && matches!(name, "noise_force" | "noise_moment" | "samples") {
-            return Err(Error::new(Kind::State, name, "recorded data has no simulated noise or sample count")
-                .labelled(s.label));
+            return Err(
+                Error::new(Kind::State, name, "recorded data has no simulated noise or sample count").labelled(s.label)
+            );
         }
         if s.kind == InputKind::Choice {
             let text = text.trim();
             if !s.choices.iter().any(|c| c.name == text) {
                 let names: Vec<&str> = s.choices.iter().map(|c| c.name).collect();
-                return Err(Error::range(Kind::Type, name, format!("be one of {}", names.join(", ")), format!("\"{text}\""))
-                    .labelled(s.label));
+                return Err(Error::range(
+                    Kind::Type,
+                    name,
+                    format!("be one of {}", names.join(", ")),
+                    format!("\"{text}\""),
+                )
+                .labelled(s.label));
             }
             match name {
                 "strategy" => {
-                    config.strategy = StrategyKind::CHOOSING
-                        .into_iter()
-                        .chain([StrategyKind::Scripted])
-                        .find(|k| k.name() == text)
+                    config.strategy =
+                        StrategyKind::CHOOSING.into_iter().chain([StrategyKind::Scripted]).find(|k| k.name() == text)
                 }
                 _ => {
                     config.covariance_update =
@@ -381,9 +391,10 @@ impl App {
                 config.prior_sigma = Some(PartialState { y: Some(v / 1000.0), z: Some(v / 1000.0), ..p });
             }
             "samples" => {
-                config.samples_per_contact = Some(usize::try_from(v as u64).map_err(|_| {
-                    Error::range(Kind::Range, name, "fit this machine's counts", v).labelled(s.label)
-                })?)
+                config.samples_per_contact =
+                    Some(usize::try_from(v as u64).map_err(|_| {
+                        Error::range(Kind::Range, name, "fit this machine's counts", v).labelled(s.label)
+                    })?)
             }
             "r_mm" | "l_mm" => {
                 let g = config.geometry.unwrap_or_default();
@@ -446,8 +457,18 @@ impl App {
     /// Let the strategy choose the next contact and make it (finishing the
     /// current one first); `false` when it has nothing left to do.
     pub fn next_contact(&mut self) -> Result<bool> {
+        self.after_contact(Session::advance)
+    }
+
+    /// Finish the contact being filtered, then `make` the next: all of it or,
+    /// on an error, nothing. Each step is itself all-or-nothing, so the
+    /// session is copied for the undo only when there are two steps.
+    fn after_contact<T>(&mut self, make: impl FnOnce(&mut Session) -> Result<T>) -> Result<T> {
+        if self.session.active().is_none() {
+            return make(&mut self.session);
+        }
         let before = self.session.clone();
-        let outcome = self.finish_contact().and_then(|_| self.session.advance());
+        let outcome = self.finish_contact().and_then(|_| make(&mut self.session));
         if outcome.is_err() {
             self.session = before;
         }
@@ -464,12 +485,7 @@ impl App {
                 "recorded data follows the moves that were made with it; Next contact plays the next one",
             ));
         }
-        let before = self.session.clone();
-        let outcome = self.finish_contact().and_then(|_| self.session.apply(change));
-        if outcome.is_err() {
-            self.session = before;
-        }
-        outcome
+        self.after_contact(|s| s.apply(change))
     }
 
     /// What the page shows now.
@@ -653,11 +669,7 @@ impl App {
         } else if strategy == StrategyKind::Scripted {
             "The sequence is done. Choose a move by hand, or Reset.".to_string()
         } else {
-            format!(
-                "Still open: {}. Press Next contact ({}), or pick one yourself.",
-                open.join(", "),
-                strategy.picks()
-            )
+            format!("Still open: {}. Press Next contact ({}), or pick one yourself.", open.join(", "), strategy.picks())
         };
         Status { main: format!("Contact {contact} done. Known: {}", c.describe()), detail }
     }
@@ -756,7 +768,12 @@ impl App {
                 rows.extend(c.truth.map(|t| row("truth", &t)));
                 rows.push(
                     std::iter::once("status".to_string())
-                        .chain(c.classification.determined.iter().map(|&d| if d { "determined" } else { "open" }.to_string()))
+                        .chain(
+                            c.classification
+                                .determined
+                                .iter()
+                                .map(|&d| if d { "determined" } else { "open" }.to_string()),
+                        )
                         .collect(),
                 );
                 let last = c.index == contacts.len();
@@ -765,7 +782,8 @@ impl App {
                 }
                 let (k, p_rows) = paper_rows(&c.P);
                 let factor = if k == 0 { String::new() } else { format!("  × {}", power_of_ten(k)) };
-                let mut p_text = format!("P{factor}\n{}\n", SYMBOLS.iter().map(|s| format!("{s:>9}")).collect::<String>());
+                let mut p_text =
+                    format!("P{factor}\n{}\n", SYMBOLS.iter().map(|s| format!("{s:>9}")).collect::<String>());
                 let printed: Vec<String> =
                     p_rows.iter().map(|r| r.iter().map(|v| format!("{:>9}", minus(v.as_str()))).collect()).collect();
                 p_text.push_str(&printed.join("\n"));

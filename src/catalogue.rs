@@ -149,7 +149,8 @@ impl ContactChange {
 }
 
 /// The moves of the combined list, in state order of what they excite.
-pub const COMBINED: [&[&str]; 4] = [&["turn", "reverse"], &["tilt", "turn"], &["tilt", "reverse"], &["tilt", "turn", "reverse"]];
+pub const COMBINED: [&[&str]; 4] =
+    [&["turn", "reverse"], &["tilt", "turn"], &["tilt", "reverse"], &["tilt", "turn", "reverse"]];
 
 const MOVE_LABELS: [(&str, &str, &str, &str, &str); 3] = [
     ("turn", "Turn 180°", "β", "T", "rotate the peg 180° about the gripper axis"),
@@ -274,10 +275,22 @@ pub fn settings() -> Vec<SettingEntry> {
         number("r_mm", "Peg radius r", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.r", "setup"),
         SettingEntry {
             short: "L",
-            ..number("l_mm", "Sensor-to-contact distance L", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.l", "setup")
+            ..number(
+                "l_mm",
+                "Sensor-to-contact distance L",
+                "mm",
+                0.0,
+                true,
+                MAX_LENGTH_M * 1000.0,
+                "geometry.l",
+                "setup",
+            )
         },
         number("initial_force", "Initial F", "N", 0.0, true, MAX_WRENCH, "initial.force", "setup"),
-        SettingEntry { short: "α₀", ..number("initial_alpha_deg", "Initial α", "°", 0.0, true, 90.0, "initial.alpha_deg", "setup") },
+        SettingEntry {
+            short: "α₀",
+            ..number("initial_alpha_deg", "Initial α", "°", 0.0, true, 90.0, "initial.alpha_deg", "setup")
+        },
         SettingEntry {
             short: "β₀",
             ..number("initial_beta_deg", "Initial β", "°", -45.0, true, 45.0, "initial.beta_deg", "setup")
@@ -326,8 +339,15 @@ pub fn catalogue() -> Catalogue {
             .collect(),
         presets: Preset::ALL.into_iter().map(|p| named(p.name(), p.label(), p.description())).collect(),
         strategies: StrategyKind::CHOOSING.into_iter().map(|k| named(k.name(), k.label(), k.picks())).collect(),
-        covariance_updates: settings().into_iter().find(|s| s.name == "covariance_update").map(|s| s.choices).unwrap_or_default(),
-        views: crate::draw::heatmap::View::ALL.into_iter().map(|v| named(v.name(), v.label(), v.description())).collect(),
+        covariance_updates: settings()
+            .into_iter()
+            .find(|s| s.name == "covariance_update")
+            .map(|s| s.choices)
+            .unwrap_or_default(),
+        views: crate::draw::heatmap::View::ALL
+            .into_iter()
+            .map(|v| named(v.name(), v.label(), v.description()))
+            .collect(),
         settings: settings(),
         limits: Limits {
             max_file_bytes: MAX_BYTES,

@@ -169,7 +169,11 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
         }
         let fields = fields(text, delimiter).map_err(|m| format_error(line, None, m))?;
         if fields.len() != columns.len() {
-            return Err(format_error(line, None, format!("{} columns, the header has {}", fields.len(), columns.len())));
+            return Err(format_error(
+                line,
+                None,
+                format!("{} columns, the header has {}", fields.len(), columns.len()),
+            ));
         }
         let mut row = [0.0; M];
         let mut contact = 1usize;
@@ -179,7 +183,8 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
             if field.is_empty() {
                 return Err(format_error(line, at, "empty, expected a number"));
             }
-            let value: f64 = field.parse().map_err(|_| format_error(line, at, format!("\"{field}\" is not a number")))?;
+            let value: f64 =
+                field.parse().map_err(|_| format_error(line, at, format!("\"{field}\" is not a number")))?;
             if !value.is_finite() {
                 return Err(format_error(line, at, format!("{field} is not a finite number")));
             }

@@ -29,8 +29,8 @@
 //!   change nothing.
 #![allow(non_snake_case)]
 
-use crate::model::{measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W};
 use crate::error::{Error, Kind, Result};
+use crate::model::{measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W};
 use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
@@ -279,7 +279,11 @@ pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64
     };
     // Rounding can leave a P that is no longer a covariance: refuse it rather than hand it back.
     check_prior(&out.P).map_err(|e| {
-        Error::new(Kind::Numerical, "", format!("the filtered P is no longer a covariance ({e}): the readings are too far from the model"))
+        Error::new(
+            Kind::Numerical,
+            "",
+            format!("the filtered P is no longer a covariance ({e}): the readings are too far from the model"),
+        )
     })?;
     Ok(out)
 }

@@ -16,7 +16,6 @@ use crate::session::{standard_deviations, Data, Session, Setup};
 use crate::simulate::NOISE_STREAM;
 use crate::state::{PerState, N};
 use crate::strategy::{Strategy, StrategyKind};
-use serde::de::{self, Deserializer};
 use serde::{Deserialize, Serialize};
 
 /// Default and largest number of runs per strategy.
@@ -63,12 +62,6 @@ impl MonteCarloConfig {
         let scenario = ScenarioConfig::from_plain(Plain::Object(rest))?;
         let own: Own = Plain::Object(own).read()?;
         Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
-    }
-}
-
-impl<'de> Deserialize<'de> for MonteCarloConfig {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        MonteCarloConfig::from_plain(Plain::deserialize(d)?).map_err(de::Error::custom)
     }
 }
 
@@ -145,7 +138,11 @@ impl MonteCarlo {
     pub fn new(config: &MonteCarloConfig) -> Result<Self> {
         let s = &config.scenario;
         if s.truth.is_some() {
-            return Err(Error::new(Kind::Type, "truth", "a Monte Carlo batch draws each run's truth from truth_ranges"));
+            return Err(Error::new(
+                Kind::Type,
+                "truth",
+                "a Monte Carlo batch draws each run's truth from truth_ranges",
+            ));
         }
         if s.measurements.is_some() {
             return Err(Error::new(Kind::Type, "measurements", "a Monte Carlo batch simulates its runs"));
@@ -291,11 +288,7 @@ impl MonteCarlo {
     pub fn result(&self) -> Result<MonteCarloResult> {
         if self.next > 0 && self.tallies.iter().all(|t| t.errors == t.done) {
             let first = self.tallies.iter().find_map(|t| t.first_error.clone()).unwrap_or_default();
-            return Err(Error::new(
-                Kind::Numerical,
-                "",
-                format!("every run of the batch failed; the first: {first}"),
-            ));
+            return Err(Error::new(Kind::Numerical, "", format!("every run of the batch failed; the first: {first}")));
         }
         let strategies: Vec<StrategyStats> = self
             .kinds

@@ -8,9 +8,9 @@
 //! read see every key and refuse what does not belong. It also lets a config
 //! be split (the Monte Carlo fields from the scenario's) before reading.
 
+use crate::error::{Error, Kind};
 use serde::de::value::StringDeserializer;
 use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
-use crate::error::{Error, Kind};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -125,9 +125,7 @@ impl<'de> MapAccess<'de> for Entries {
     type Error = Error;
     fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
         let Some((key, value)) = self.entries.next() else { return Ok(None) };
-        let read = seed
-            .deserialize(StringDeserializer::<Error>::new(key.clone()))
-            .map_err(|e| e.within(&key))?;
+        let read = seed.deserialize(StringDeserializer::<Error>::new(key.clone())).map_err(|e| e.within(&key))?;
         self.value = Some((key, value));
         Ok(Some(read))
     }
@@ -397,7 +395,8 @@ mod tests {
 
     #[test]
     fn junk_after_the_items_and_states_by_position_are_refused() {
-        let read = |json: &str| -> Result<ScenarioConfig, Error> { serde_json::from_str::<Plain>(json).unwrap().read() };
+        let read =
+            |json: &str| -> Result<ScenarioConfig, Error> { serde_json::from_str::<Plain>(json).unwrap().read() };
         let e = read(r#"{"noise_sigma": [0.2, 0.2, 0.2, 0.01, 0.01, 0.01, "junk", {}]}"#).unwrap_err();
         assert_eq!(e.path, "noise_sigma");
         assert!(e.to_string().contains("expected 6 items, got 8"), "{e}");

@@ -7,8 +7,8 @@
 //! writes them; `covariance` is in SI units (N, rad, m).
 
 use crate::consistency::{Check, RunConsistency};
-use crate::error::{Error, Kind, Num, Result};
 use crate::ekf::CovarianceUpdate;
+use crate::error::{Error, Kind, Num, Result};
 use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move};
 use crate::plain::Plain;
@@ -437,7 +437,12 @@ fn all_positive(field: &str, s: &PerState<f64>) -> Result<State> {
     // Squared in user units times the SI factor: a σ of 1e200 would square to infinity.
     let si = s.to_si();
     if let Some(i) = (0..N).find(|&i| !(si[i] * si[i]).is_finite() || si[i] * si[i] == 0.0) {
-        return Err(Error::range(Kind::Range, format!("{field}.{}", KEYS[i]), "square to a finite, non-zero variance", Num(s.to_array()[i])));
+        return Err(Error::range(
+            Kind::Range,
+            format!("{field}.{}", KEYS[i]),
+            "square to a finite, non-zero variance",
+            Num(s.to_array()[i]),
+        ));
     }
     Ok(si)
 }
@@ -550,7 +555,12 @@ impl ScenarioConfig {
         }
         let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
         if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
-            return Err(Error::range(Kind::Range, "tilt_deg", format!("lie in (0°, {MAX_RANDOM_TILT_DEG}°]"), Num(tilt_deg)));
+            return Err(Error::range(
+                Kind::Range,
+                "tilt_deg",
+                format!("lie in (0°, {MAX_RANDOM_TILT_DEG}°]"),
+                Num(tilt_deg),
+            ));
         }
         let max_contacts = self.max_contacts.unwrap_or(DEFAULT_MAX_CONTACTS);
         if !(1..=MAX_CONTACTS).contains(&max_contacts) {
@@ -662,7 +672,11 @@ impl ScenarioConfig {
                             format!(
                                 "{} sample(s); a contact needs at least {needed}{}",
                                 rows.len(),
-                                if needed == 2 { " to work out R from its data (or give measurement_sigma)" } else { "" }
+                                if needed == 2 {
+                                    " to work out R from its data (or give measurement_sigma)"
+                                } else {
+                                    ""
+                                }
                             ),
                         ));
                     }
@@ -713,7 +727,12 @@ impl ScenarioConfig {
                 });
                 let c = mismatch.compliance_deg_per_newton;
                 if !(c.is_finite() && c.abs() <= 90.0) {
-                    return Err(Error::range(Kind::Range, "mismatch.compliance_deg_per_newton", "be a finite number within ±90", Num(c)));
+                    return Err(Error::range(
+                        Kind::Range,
+                        "mismatch.compliance_deg_per_newton",
+                        "be a finite number within ±90",
+                        Num(c),
+                    ));
                 }
                 for (c, &v) in mismatch.sensor_bias.iter().enumerate() {
                     wrench_value(&format!("mismatch.sensor_bias[{c}] ({})", CHANNELS[c]), v)?;

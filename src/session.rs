@@ -8,8 +8,8 @@
 
 use crate::consistency::{nees, Check, RunConsistency};
 use crate::eigen::positive_semi_definite;
-use crate::error::{Error, Kind, Result};
 use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
+use crate::error::{Error, Kind, Result};
 use crate::model::Geometry;
 use crate::model::INFORMATIVE;
 use crate::moves::{ContactChange, Move};
@@ -450,7 +450,10 @@ impl Session {
                 return Err(Error::new(
                     Kind::State,
                     "",
-                    format!("{} takes the {whose} contact angle α to {alpha_deg:.1}°, outside (0°, 90°)", change.label()),
+                    format!(
+                        "{} takes the {whose} contact angle α to {alpha_deg:.1}°, outside (0°, 90°)",
+                        change.label()
+                    ),
                 ));
             }
         }
@@ -472,11 +475,27 @@ impl Session {
             None => variance_from_samples(&samples).map_err(|e| e.context(&format!("contact {index}")))?,
         };
         let filter = ContactFilter::new(&ekf).map_err(|e| {
-            Error::new(Kind::Numerical, format!("contact {index}"), format!("the carried-over covariance cannot start a contact: {e}"))
+            Error::new(
+                Kind::Numerical,
+                format!("contact {index}"),
+                format!("the carried-over covariance cannot start a contact: {e}"),
+            )
         })?;
         let trace = if self.record_trace { Trace::with_capacity(samples.len()) } else { Trace::default() };
-        self.active =
-            Some(Active { index, change, reason, by_hand, truth, prior: ekf, filter, samples, r, next: 0, nis_sum: 0.0, trace });
+        self.active = Some(Active {
+            index,
+            change,
+            reason,
+            by_hand,
+            truth,
+            prior: ekf,
+            filter,
+            samples,
+            r,
+            next: 0,
+            nis_sum: 0.0,
+            trace,
+        });
         self.ekf = ekf;
         self.turn_sign = turn_sign;
         if let (Data::Simulated { sim, truth }, Some((new_sim, new_truth))) = (&mut self.data, simulated) {

@@ -19,8 +19,8 @@
 #![allow(non_snake_case)]
 
 use crate::eigen::symmetric_eigen;
-use crate::error::{Error, Kind, Result};
 use crate::ekf::{predicted_covariance, CovarianceUpdate, Ekf};
+use crate::error::{Error, Kind, Result};
 use crate::model::{measure_with_jacobian, Geometry};
 use crate::moves::{ContactChange, Move};
 use crate::observability::Classification;

@@ -84,7 +84,11 @@ fn the_status_line_names_the_strategy_that_picks() {
     ] {
         app.set_setting("strategy", strategy).unwrap();
         let s = finished(&mut app);
-        assert!(s.status.detail.ends_with(&format!("Press Next contact ({picks}), or pick one yourself.")), "{}", s.status.detail);
+        assert!(
+            s.status.detail.ends_with(&format!("Press Next contact ({picks}), or pick one yourself.")),
+            "{}",
+            s.status.detail
+        );
         assert_eq!(s.strategy, strategy);
         // Randomise truth keeps the strategy chosen.
         app.randomise_truth().unwrap();
@@ -172,20 +176,25 @@ fn settings_within_range_but_over_budget_together_are_refused_by_their_label() {
 fn every_move_and_every_combined_move_makes_its_change() {
     let names = catalogue();
     let tilt = Move::Tilt { delta_deg: 26.0 };
-    for (key, change) in names.moves.iter().map(|m| m.key).zip([vec![Move::Turn], vec![tilt], vec![Move::Reverse]]).chain(
-        names.combined.iter().map(|c| c.key.as_str()).zip([
-            vec![Move::Turn, Move::Reverse],
-            vec![tilt, Move::Turn],
-            vec![tilt, Move::Reverse],
-            vec![tilt, Move::Turn, Move::Reverse],
-        ]),
-    ) {
+    for (key, change) in
+        names.moves.iter().map(|m| m.key).zip([vec![Move::Turn], vec![tilt], vec![Move::Reverse]]).chain(
+            names.combined.iter().map(|c| c.key.as_str()).zip([
+                vec![Move::Turn, Move::Reverse],
+                vec![tilt, Move::Turn],
+                vec![tilt, Move::Reverse],
+                vec![tilt, Move::Turn, Move::Reverse],
+            ]),
+        )
+    {
         let mut app = App::new().unwrap();
         let s = finished(&mut app);
         // The button the page shows carries the change it makes.
-        let offered = s.moves.iter().find(|m| m.key == key).map(|m| m.change.clone()).or_else(|| {
-            s.combined.iter().find(|c| c.key == key).map(|c| c.change.clone())
-        });
+        let offered = s
+            .moves
+            .iter()
+            .find(|m| m.key == key)
+            .map(|m| m.change.clone())
+            .or_else(|| s.combined.iter().find(|c| c.key == key).map(|c| c.change.clone()));
         assert_eq!(offered, Some(Some(ContactChange(change.clone()))), "{key}");
         app.apply_move(ContactChange(change.clone())).unwrap();
         let s = app.snapshot();
@@ -253,7 +262,11 @@ fn a_link_replays_the_run_step_for_step() {
 
 fn recorded(file: &str) -> Vec<RecordedContact> {
     let text = std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    parse_wrench_csv(&text).unwrap().into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect()
+    parse_wrench_csv(&text)
+        .unwrap()
+        .into_iter()
+        .map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect()))
+        .collect()
 }
 
 #[test]
@@ -264,7 +277,8 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
         ContactChange::single(Move::Tilt { delta_deg: 26.0 }),
         ContactChange::single(Move::Reverse),
     ];
-    let given = ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), moves: Some(moves), ..Default::default() };
+    let given =
+        ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), moves: Some(moves), ..Default::default() };
     app.load_recorded(given).unwrap();
     assert_eq!(app.mode(), Mode::Recorded);
     let settings = app.settings().unwrap();
@@ -306,6 +320,10 @@ fn the_log_prints_p_as_the_paper_does_and_names_what_helps_next() {
     assert_eq!(angle_rows.iter().map(|r| r.matches("0.0203").count()).sum::<usize>(), 3, "{}", log[0].p_text);
     assert_eq!(angle_rows.iter().map(|r| r.matches("−0.0102").count()).sum::<usize>(), 6, "{}", log[0].p_text);
     assert!(log[0].notes.starts_with("Dependencies: α–β (ρ −0.50)"), "{}", log[0].notes);
-    assert!(log[0].notes.ends_with("Moves that would help next: Tilt +26°, Turn 180°, Reverse sliding."), "{}", log[0].notes);
+    assert!(
+        log[0].notes.ends_with("Moves that would help next: Tilt +26°, Turn 180°, Reverse sliding."),
+        "{}",
+        log[0].notes
+    );
     assert!(log[0].checks.starts_with("Consistency (95% bounds): NEES "));
 }

@@ -15,7 +15,9 @@ fn data(name: &str) -> String {
 fn recorded(measurements: Vec<Vec<[f64; 6]>>, moves: Vec<ContactChange>, preset: Preset) -> ScenarioConfig {
     ScenarioConfig {
         preset: Some(preset),
-        measurements: Some(measurements.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect()),
+        measurements: Some(
+            measurements.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect(),
+        ),
         moves: Some(moves),
         ..Default::default()
     }
@@ -35,9 +37,15 @@ fn every_bad_file_gives_its_message() {
 #[test]
 fn files_too_big_or_too_long_are_refused_with_the_reason() {
     let big = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(MAX_BYTES / 12 + 10);
-    assert_eq!(parse_wrench_csv(&big).unwrap_err().to_string(), "the file must be at most 50 MB, as this tool reads, got 50.0 MB");
+    assert_eq!(
+        parse_wrench_csv(&big).unwrap_err().to_string(),
+        "the file must be at most 50 MB, as this tool reads, got 50.0 MB"
+    );
     let long = "Fx,Fy,Fz,Mx,My,Mz\n".to_string() + &"0,1,2,3,4,5\n".repeat(1_000_001);
-    assert_eq!(parse_wrench_csv(&long).unwrap_err().to_string(), "the file has more than 1000000 data rows, more than this tool reads");
+    assert_eq!(
+        parse_wrench_csv(&long).unwrap_err().to_string(),
+        "the file has more than 1000000 data rows, more than this tool reads"
+    );
 }
 
 #[test]

@@ -4,11 +4,11 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
+use contact_ekf::csv::parse_wrench_csv;
 use contact_ekf::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
+use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
 use contact_ekf::presets::Preset;
 use contact_ekf::rng::Rng;
-use contact_ekf::csv::parse_wrench_csv;
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
 use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::session::{Data, Session};
 use contact_ekf::state::PartialState;
@@ -65,7 +65,8 @@ fn covariance_stays_symmetric_positive_semi_definite() {
             assert!(asymmetry < 1e-12, "run {run}, contact {}: ‖P − Pᵀ‖/‖P‖ = {asymmetry:e}", c.index);
             // xᵀ P x ≥ 0 for every x is the symmetric part being PSD; scaled by
             // the prior so that millimetres and newtons weigh alike.
-            let d = nalgebra::DMatrix::from_fn(6, 6, |i, j| raw[(i, j)] / (c.prior_P[(i, i)] * c.prior_P[(j, j)]).sqrt());
+            let d =
+                nalgebra::DMatrix::from_fn(6, 6, |i, j| raw[(i, j)] / (c.prior_P[(i, i)] * c.prior_P[(j, j)]).sqrt());
             let eig = SymmetricEigen::new((&d + d.transpose()) * 0.5).eigenvalues;
             assert!(eig.min() >= -1e-12, "run {run}, contact {}: eigenvalues {eig:?}", c.index);
             assert_eq!(c.P, filter.ekf().P, "the session keeps the symmetrised P");
@@ -151,8 +152,12 @@ fn same_seed_same_run_bit_for_bit() {
         .output()
         .unwrap();
     assert!(out.status.success());
-    let theirs: Vec<String> =
-        String::from_utf8(out.stdout).unwrap().lines().filter(|l| l.starts_with("fingerprint ")).map(String::from).collect();
+    let theirs: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("fingerprint "))
+        .map(String::from)
+        .collect();
     assert_eq!(theirs, fingerprint_lines());
 }
 
@@ -175,10 +180,12 @@ fn fingerprints_match_the_pinned_runs() {
         } else {
             let mut config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
             if let Some(file) = entry.get("csv").and_then(|f| f.as_str()) {
-                let text = std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+                let text =
+                    std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
                 let contacts = parse_wrench_csv(&text).unwrap();
-                config.measurements =
-                    Some(contacts.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect());
+                config.measurements = Some(
+                    contacts.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect(),
+                );
             }
             run_scenario(&config).unwrap().fingerprint
         };

@@ -226,7 +226,9 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         ),
     ];
     for (json, want) in cases {
-        let err = parse(json.clone()).and_then(|c| run_monte_carlo(&c).map(|_| ()).map_err(|e| e.to_string())).expect_err(&json.to_string());
+        let err = parse(json.clone())
+            .and_then(|c| run_monte_carlo(&c).map(|_| ()).map_err(|e| e.to_string()))
+            .expect_err(&json.to_string());
         assert!(err.contains(want), "{json}: {err}");
     }
     for (json, want) in [

@@ -159,9 +159,8 @@ fn monte_carlo_as_plain_objects() {
     let stepped = batch.result().unwrap();
     assert_eq!(String::from(JSON::stringify(&stepped).unwrap()), String::from(JSON::stringify(&r).unwrap()));
     assert!(batch.csv().unwrap().starts_with("strategy,contacts,runs,share\n"));
-    let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }")).map_err(|e| {
-        String::from(e.unchecked_into::<js_sys::Error>().message())
-    });
+    let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }"))
+        .map_err(|e| String::from(e.unchecked_into::<js_sys::Error>().message()));
     assert!(err.unwrap_err().contains("runs"));
 }
 
@@ -178,8 +177,7 @@ fn wrench_csv_parses_into_measurements_runscenario_takes() {
     let r = run(config.into()).unwrap();
     assert_eq!(get(&r, "identified"), JsValue::TRUE);
     assert!(get(&r, "contacts.0.truth").is_undefined());
-    let err = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/bad/not-a-number.csv").into()).map_err(|e| {
-        String::from(e.unchecked_into::<js_sys::Error>().message())
-    });
+    let err = contact_ekf::wasm::parse_wrench_csv_js(include_str!("data/bad/not-a-number.csv").into())
+        .map_err(|e| String::from(e.unchecked_into::<js_sys::Error>().message()));
     assert_eq!(err.unwrap_err(), "line 4, column 4 (Mx): \"abc\" is not a number");
 }

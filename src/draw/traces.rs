@@ -4,10 +4,10 @@
 //! labelled with its move.
 
 use super::{minus, ESTIMATE, FONT, GRID, INK, MUTED, TRUTH};
-use crate::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
 use crate::moves::ContactChange;
 use crate::session::{standard_deviations, Session, Trace};
 use crate::state::{State, N, SYMBOLS};
+use crate::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -142,7 +142,11 @@ impl App {
     pub fn draw_heatmap(&self, canvas: JsValue, view: JsValue, scale: JsValue) -> Result<(), JsValue> {
         let name = text_arg(&view, "view", MAX_NAME)?;
         let view = View::parse(&name).ok_or_else(|| {
-            js_error(Error::new(Kind::Type, "view", format!("unknown view \"{name}\", expected raw, correlation or relative")))
+            js_error(Error::new(
+                Kind::Type,
+                "view",
+                format!("unknown view \"{name}\", expected raw, correlation or relative"),
+            ))
         })?;
         let scale = scale_arg(&scale)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();

@@ -52,8 +52,11 @@ pub fn panic_message() -> Option<String> {
 /// A core error as a JS `Error` (a `TypeError` for a value of the wrong
 /// kind), with its `path`, `kind`, `expected` and `actual`.
 pub(crate) fn js_error(e: Error) -> JsValue {
-    let err: js_sys::Error =
-        if e.kind == Kind::Type { js_sys::TypeError::new(&e.to_string()).into() } else { js_sys::Error::new(&e.to_string()) };
+    let err: js_sys::Error = if e.kind == Kind::Type {
+        js_sys::TypeError::new(&e.to_string()).into()
+    } else {
+        js_sys::Error::new(&e.to_string())
+    };
     let set = |key: &str, value: JsValue| {
         let _ = Reflect::set(&err, &key.into(), &value);
     };
@@ -70,14 +73,23 @@ pub(crate) fn read_value<T: DeserializeOwned>(value: &JsValue, what: &str) -> Re
     plain.read().map_err(|e| js_error(e.within(what)))
 }
 
-/// A scenario config; `undefined` and `null` mean "all defaults". `what`
-/// names it when the value as a whole is wrong.
-pub(crate) fn read_config(value: &JsValue, what: &str) -> Result<ScenarioConfig, JsValue> {
+/// A config read by its own `from_plain`; `undefined` and `null` mean "all
+/// defaults". `what` names it when the value as a whole is wrong.
+fn read_with<T: Default>(
+    value: &JsValue,
+    what: &str,
+    from_plain: impl FnOnce(Plain) -> crate::error::Result<T>,
+) -> Result<T, JsValue> {
     if value.is_undefined() || value.is_null() {
-        return Ok(ScenarioConfig::default());
+        return Ok(T::default());
     }
     let plain = read::plain(value, what).map_err(js_error)?;
-    ScenarioConfig::from_plain(plain).map_err(|e| js_error(if e.path.is_empty() { e.context(what) } else { e }))
+    from_plain(plain).map_err(|e| js_error(if e.path.is_empty() { e.context(what) } else { e }))
+}
+
+/// A scenario config (see [`read_with`]).
+pub(crate) fn read_config(value: &JsValue, what: &str) -> Result<ScenarioConfig, JsValue> {
+    read_with(value, what, ScenarioConfig::from_plain)
 }
 
 /// A value that must be an object.
@@ -226,7 +238,9 @@ pub fn filter_contact_js(
     let variances = match variances.len() {
         0 => None,
         6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(&variances)),
-        _ => return Err(fail("variances", "hold 6 numbers > 0, or none for R from the data", format!("{variances:?}"))),
+        _ => {
+            return Err(fail("variances", "hold 6 numbers > 0, or none for R from the data", format!("{variances:?}")))
+        }
     };
     let P = Covariance::from_row_slice(&prior[N..]);
     crate::ekf::check_prior(&P).map_err(|e| js_error(e.context("prior")))?;
@@ -263,12 +277,7 @@ pub struct MonteCarloBatch(MonteCarlo);
 impl MonteCarloBatch {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsValue> {
-        let config = if config.is_undefined() || config.is_null() {
-            MonteCarloConfig::default()
-        } else {
-            let plain = read::plain(&config, "config").map_err(js_error)?;
-            MonteCarloConfig::from_plain(plain).map_err(|e| js_error(if e.path.is_empty() { e.context("config") } else { e }))?
-        };
+        let config = read_with(&config, "config", MonteCarloConfig::from_plain)?;
         MonteCarlo::new(&config).map(MonteCarloBatch).map_err(js_error)
     }
 
