@@ -9,6 +9,7 @@
 use crate::catalogue::{self, InputKind, SettingEntry};
 use crate::consistency::{Check, RunConsistency};
 use crate::csv;
+use crate::describe::{describe, Descriptions};
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Result};
 use crate::model::Geometry;
@@ -90,6 +91,14 @@ pub struct Snapshot {
     pub l: f64,
     pub strategy: &'static str,
     pub consistency: Option<ConsistencyLine>,
+    /// Undo can take back a contact (there is one after the first).
+    pub can_undo: bool,
+    /// A sample has been filtered that Back can take back.
+    pub can_step_back: bool,
+    /// Why the move buttons are off, when they are.
+    pub moves_note: Option<&'static str>,
+    /// The canvases in words, for screen readers.
+    pub descriptions: Descriptions,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -169,6 +178,18 @@ pub struct Link {
     pub by_hand: Vec<bool>,
     /// The run was on recorded data, which the link does not hold.
     pub recorded: bool,
+}
+
+/// A session of `config` with `moves` made again, one contact after the
+/// other: by hand, or through the strategy when it would choose the same.
+fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
+    let mut session = session_for(config)?;
+    for (i, (change, by_hand)) in moves.into_iter().enumerate() {
+        session.step(usize::MAX)?;
+        let made = if by_hand { session.apply(change) } else { session.redo(change) };
+        made.map_err(|e| e.context(&format!("moves[{i}]")))?;
+    }
+    Ok(session)
 }
 
 /// The page always keeps the per-sample traces: it draws them.
@@ -283,21 +304,73 @@ impl App {
                 format!("unknown preset \"{name}\", expected paper-seq1, paper-seq2 or experiment"),
             )
         })?;
-        let config = ScenarioConfig {
-            preset: Some(preset),
-            truth: None,
-            strategy: None,
-            moves: None,
-            mismatch: None,
-            measurements: None,
-            ..self.config.clone()
-        };
+        // A preset brings its own settings, so that it always reproduces its run.
+        let config = ScenarioConfig { preset: Some(preset), ..Default::default() };
         self.restart(config, Mode::Preset(preset))
     }
 
     /// Start again from the first contact with the same scenario and seed.
     pub fn reset(&mut self) -> Result<()> {
         self.restart(self.config.clone(), self.mode)
+    }
+
+    /// Every setting, the strategy and the seed back to their defaults: the
+    /// app as it opens.
+    pub fn reset_all(&mut self) -> Result<()> {
+        *self = App::new()?;
+        Ok(())
+    }
+
+    /// The changes of contact made so far, the one being filtered included,
+    /// each with whether it was made by hand.
+    fn changes(&self) -> Vec<(ContactChange, bool)> {
+        let finished = self.session.contacts().iter().map(|c| (c.change.clone(), c.by_hand));
+        let active = self.session.active().map(|a| (a.change.clone(), a.by_hand));
+        finished.chain(active).filter_map(|(change, by_hand)| Some((change?, by_hand))).collect()
+    }
+
+    /// Where the run is: contacts made (the one being filtered included) and
+    /// samples filtered in the last of them.
+    fn position(&self) -> (usize, usize) {
+        match (self.session.active(), self.session.contacts().last()) {
+            (Some(a), _) => (a.index, a.next),
+            (None, Some(c)) => (c.index, c.samples()),
+            (None, None) => (0, 0),
+        }
+    }
+
+    /// Rebuild the run from its scenario and seed up to an earlier point:
+    /// `contacts` contacts made, the last filtered to `samples` (all of them
+    /// when that is its length). The same config and moves give the same
+    /// session bit for bit.
+    fn rebuild(&mut self, contacts: usize, samples: usize) -> Result<()> {
+        let mut session = replayed(&self.config, self.changes().into_iter().take(contacts.saturating_sub(1)))?;
+        session.step(samples)?;
+        self.session = session;
+        Ok(())
+    }
+
+    /// Take back the last contact: the run as it stood when the one before
+    /// it was done. The first contact cannot be taken back (Reset starts it again).
+    pub fn undo_contact(&mut self) -> Result<()> {
+        let (contacts, _) = self.position();
+        if contacts < 2 {
+            return Err(Error::new(Kind::State, "", "there is no contact to take back: this is the first"));
+        }
+        self.rebuild(contacts - 1, usize::MAX)
+    }
+
+    /// Take back the last sample filtered, into the contact before when this
+    /// one has none yet.
+    pub fn step_back(&mut self) -> Result<()> {
+        match self.position() {
+            (0 | 1, 0) => Err(Error::new(Kind::State, "", "no sample has been filtered yet")),
+            (contacts, 0) => {
+                let before = self.session.contacts().last().map_or(0, |c| c.samples());
+                self.rebuild(contacts - 1, before - 1)
+            }
+            (contacts, samples) => self.rebuild(contacts, samples - 1),
+        }
     }
 
     /// A new truth drawn within the default ranges (seeded by the seed and
@@ -602,6 +675,11 @@ impl App {
             l: geometry.l,
             strategy: s.strategy().kind().name(),
             consistency: s.consistency().as_ref().map(consistency_line),
+            can_undo: contact > 1,
+            can_step_back: contact > 1 || sample > 0,
+            moves_note: (self.mode == Mode::Recorded)
+                .then_some("The recording fixed the moves: Next contact plays the next recorded contact."),
+            descriptions: describe(s, &c),
         }
     }
 
@@ -734,12 +812,8 @@ impl App {
     /// through the strategy when it would choose it). Fails as a whole,
     /// leaving the app as it was.
     pub fn replay(&mut self, config: ScenarioConfig, moves: Vec<ContactChange>, by_hand: &[bool]) -> Result<()> {
-        let mut session = session_for(&config)?;
-        for (i, change) in moves.into_iter().enumerate() {
-            session.step(usize::MAX)?;
-            let made = if by_hand.get(i) == Some(&true) { session.apply(change) } else { session.redo(change) };
-            made.map_err(|e| e.context(&format!("moves[{i}]")))?;
-        }
+        let hand = |i: usize| by_hand.get(i) == Some(&true);
+        let session = replayed(&config, moves.into_iter().enumerate().map(|(i, change)| (change, hand(i))))?;
         let mode = match config.preset {
             _ if config.measurements.is_some() => Mode::Recorded,
             _ if config.truth.is_some() => Mode::RandomTruth,

@@ -28,6 +28,7 @@ pub mod app;
 pub mod catalogue;
 pub mod consistency;
 pub mod csv;
+pub mod describe;
 pub mod eigen;
 pub mod ekf;
 pub mod error;

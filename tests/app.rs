@@ -327,3 +327,100 @@ fn the_log_prints_p_as_the_paper_does_and_names_what_helps_next() {
     );
     assert!(log[0].checks.starts_with("Consistency (95% bounds): NEES "));
 }
+
+#[test]
+fn undo_takes_back_the_last_contact_bit_for_bit() {
+    let mut app = App::new().unwrap();
+    app.set_setting("seed", "17").unwrap();
+    app.next_contact().unwrap();
+    app.apply_move(ContactChange::single(Move::Turn)).unwrap();
+    app.finish_contact().unwrap();
+    let (session, fingerprint) = (app.session().clone(), app.result().fingerprint);
+    assert!(app.snapshot().can_undo);
+    // A contact by the strategy, half filtered, then one by hand, finished.
+    app.next_contact().unwrap();
+    app.step(50).unwrap();
+    app.undo_contact().unwrap();
+    assert_eq!(app.result().fingerprint, fingerprint);
+    assert!(*app.session() == session, "undo mid-contact rebuilt another session");
+    app.apply_move(ContactChange::single(Move::Reverse)).unwrap();
+    app.finish_contact().unwrap();
+    app.undo_contact().unwrap();
+    assert!(*app.session() == session, "undo of a finished contact rebuilt another session");
+    // Down to the first contact, which cannot be taken back.
+    for _ in 0..2 {
+        app.undo_contact().unwrap();
+    }
+    let first = app.snapshot();
+    assert_eq!((first.contact, first.filtering, first.can_undo), (1, false, false));
+    let err = app.undo_contact().unwrap_err();
+    assert_eq!(err.kind, Kind::State);
+    assert_eq!(app.snapshot(), first);
+}
+
+#[test]
+fn step_back_takes_back_one_sample_and_crosses_into_the_contact_before() {
+    let mut app = App::new().unwrap();
+    assert!(!app.snapshot().can_step_back);
+    assert_eq!(app.step_back().unwrap_err().kind, Kind::State);
+    app.step(10).unwrap();
+    let at9 = {
+        let mut other = App::new().unwrap();
+        other.step(9).unwrap();
+        other.session().clone()
+    };
+    app.step_back().unwrap();
+    assert!(*app.session() == at9);
+    // From sample 0 of contact 2 back into contact 1, one sample from its end.
+    app.next_contact().unwrap();
+    let s = app.snapshot();
+    assert_eq!((s.contact, s.sample), (2, 0));
+    app.step_back().unwrap();
+    let s = app.snapshot();
+    assert_eq!((s.contact, s.sample, s.samples, s.filtering), (1, 199, 200, true));
+    // Filtering that last sample again gives the contact as it was.
+    let mut again = App::new().unwrap();
+    again.finish_contact().unwrap();
+    app.step(1).unwrap();
+    assert!(*app.session() == *again.session());
+}
+
+#[test]
+fn reset_all_restores_the_defaults_and_a_preset_brings_its_own_settings() {
+    let fresh = App::new().unwrap();
+    let mut app = App::new().unwrap();
+    app.set_setting("noise_force", "0.5").unwrap();
+    app.set_setting("seed", "99").unwrap();
+    app.set_setting("strategy", "greedy").unwrap();
+    // The preset runs as the paper's, whatever was set before.
+    let mut preset = App::new().unwrap();
+    preset.load_preset("paper-seq1").unwrap();
+    preset.finish_contact().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    app.finish_contact().unwrap();
+    assert_eq!(app.result().fingerprint, preset.result().fingerprint);
+    app.reset_all().unwrap();
+    assert_eq!(app.snapshot(), fresh.snapshot());
+    assert_eq!(app.settings().unwrap(), fresh.settings().unwrap());
+}
+
+#[test]
+fn the_canvases_are_described_in_words_that_follow_the_run() {
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    app.finish_contact().unwrap();
+    let d = app.snapshot().descriptions;
+    assert!(d.scene.starts_with("Contact 1. The peg touches the surface at a contact angle α of 38.00°"), "{}", d.scene);
+    assert!(d.scene.contains("The dashed outline is the estimate: α 37.32°"), "{}", d.scene);
+    assert!(d.traces.starts_with("Estimates ± σ at contact 1, sample 200 of 200"), "{}", d.traces);
+    assert!(d.traces.contains("F 4.997 ± 0.013 N, up 0.497 N, σ down from 1.000 N"), "{}", d.traces);
+    // One contact links the three angles: ρ = −0.50 between each pair.
+    assert!(d.heatmap.contains("α–β −0.50"), "{}", d.heatmap);
+    assert!(d.heatmap.contains("only the sum α + β + γ"), "{}", d.heatmap);
+    app.next_contact().unwrap();
+    app.finish_contact().unwrap();
+    let d = app.snapshot().descriptions;
+    assert!(d.scene.starts_with("Contact 2, the peg turned 180°."), "{}", d.scene);
+    assert!(d.traces.contains("β ") && d.traces.contains("σ down from"), "{}", d.traces);
+    assert!(!d.heatmap.contains("α–β"), "the Turn separates β: {}", d.heatmap);
+}

@@ -36,6 +36,21 @@ impl App {
         self.0.reset().map_err(js_error)
     }
 
+    /// Every setting, the strategy and the seed back to their defaults.
+    pub fn reset_all(&mut self) -> Result<(), JsValue> {
+        self.0.reset_all().map_err(js_error)
+    }
+
+    /// Take back the last contact, rebuilt from the seed and the moves.
+    pub fn undo_contact(&mut self) -> Result<(), JsValue> {
+        self.0.undo_contact().map_err(js_error)
+    }
+
+    /// Take back the last sample filtered.
+    pub fn step_back(&mut self) -> Result<(), JsValue> {
+        self.0.step_back().map_err(js_error)
+    }
+
     pub fn randomise_truth(&mut self) -> Result<(), JsValue> {
         self.0.randomise_truth().map_err(js_error)
     }
