@@ -84,8 +84,11 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
     let linked = if links.is_empty() {
         "No two states are strongly correlated.".to_string()
     } else {
-        let named: Vec<String> =
-            links.iter().take(6).map(|(rho, i, j)| minus(format!("{}–{} {rho:+.2}", SYMBOLS[*i], SYMBOLS[*j]))).collect();
+        let named: Vec<String> = links
+            .iter()
+            .take(6)
+            .map(|(rho, i, j)| minus(format!("{}–{} {rho:+.2}", SYMBOLS[*i], SYMBOLS[*j])))
+            .collect();
         format!("Strongly correlated: {}.", named.join(", "))
     };
     let sigmas: Vec<String> = (0..N).map(|i| format!("{} {}", SYMBOLS[i], with_unit(i, sd[i]))).collect();

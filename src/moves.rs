@@ -55,6 +55,15 @@ impl Move {
             Move::Reverse => "Reverse sliding".to_string(),
         }
     }
+
+    /// The label cut short: "Turn", "Tilt +26°", "Rev.".
+    pub fn short(&self) -> String {
+        match self {
+            Move::Tilt { .. } => self.label(),
+            Move::Turn => "Turn".to_string(),
+            Move::Reverse => "Rev.".to_string(),
+        }
+    }
 }
 
 /// The moves made in one change of contact, applied together.
@@ -117,6 +126,11 @@ impl ContactChange {
     /// The moves' words joined by "+", for tight spaces.
     pub fn words(&self) -> String {
         self.0.iter().map(Move::word).collect::<Vec<_>>().join("+")
+    }
+
+    /// The moves' short labels joined by "+": "Turn+Rev.".
+    pub fn short(&self) -> String {
+        self.0.iter().map(Move::short).collect::<Vec<_>>().join("+")
     }
 }
 
@@ -283,5 +297,13 @@ mod tests {
         let combined = ContactChange(moves.to_vec()).map();
         assert!((combined.state(&x) - stepwise).norm() < 1e-15);
         assert_eq!(combined.sign_factor, -1.0);
+    }
+
+    #[test]
+    fn short_labels() {
+        let change = ContactChange(vec![Move::Turn, Move::Tilt { delta_deg: 26.0 }, Move::Reverse]);
+        assert_eq!(change.label(), "Turn 180° + Tilt +26° + Reverse sliding");
+        assert_eq!(change.short(), "Turn+Tilt +26°+Rev.");
+        assert_eq!(ContactChange::single(Move::Tilt { delta_deg: -35.0 }).short(), "Tilt -35°");
     }
 }

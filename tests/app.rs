@@ -410,7 +410,11 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
     app.load_preset("paper-seq1").unwrap();
     app.finish_contact().unwrap();
     let d = app.snapshot().descriptions;
-    assert!(d.scene.starts_with("Contact 1. The peg touches the surface at a contact angle α of 38.00°"), "{}", d.scene);
+    assert!(
+        d.scene.starts_with("Contact 1. The peg touches the surface at a contact angle α of 38.00°"),
+        "{}",
+        d.scene
+    );
     assert!(d.scene.contains("The dashed outline is the estimate: α 37.32°"), "{}", d.scene);
     assert!(d.traces.starts_with("Estimates ± σ at contact 1, sample 200 of 200"), "{}", d.traces);
     assert!(d.traces.contains("F 4.997 ± 0.013 N, up 0.497 N, σ down from 1.000 N"), "{}", d.traces);

@@ -3,8 +3,9 @@
 //! Monte Carlo histogram carry their labels.
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::draw::{heatmap, histogram, traces};
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
+use contact_ekf::draw::{heatmap, histogram, traces, Look, Palette};
+use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
+use contact_ekf::moves::{ContactChange, Move};
 use contact_ekf::presets::Preset;
 use contact_ekf::scenario::ScenarioConfig;
 use contact_ekf::session::Session;
@@ -39,7 +40,7 @@ fn first_contact() -> Session {
 fn the_heatmap_prints_eq_15_after_the_first_contact() {
     let session = first_contact();
     let out = svg(600, 640, |root| {
-        heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Raw, 1.0).unwrap()
+        heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Raw, &Look::at(1.0)).unwrap()
     });
     let t = texts(&out);
     assert!(t[0].starts_with("P (SI units: N, rad, m)"), "{:?}", t[0]);
@@ -50,7 +51,8 @@ fn the_heatmap_prints_eq_15_after_the_first_contact() {
         assert_eq!(t.iter().filter(|s| *s == symbol).count(), 2, "{symbol} labels a row and a column");
     }
     let correlation = svg(600, 640, |root| {
-        heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Correlation, 1.0).unwrap()
+        heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Correlation, &Look::at(1.0))
+            .unwrap()
     });
     let t = texts(&correlation);
     assert_eq!(t.iter().filter(|s| *s == "\u{2212}0.50").count(), 6, "ρ = −½ between the angles: {t:?}");
@@ -59,14 +61,14 @@ fn the_heatmap_prints_eq_15_after_the_first_contact() {
 #[test]
 fn the_traces_label_each_panel_and_each_move() {
     let mut session = first_contact();
-    session.apply(contact_ekf::moves::ContactChange::single(contact_ekf::moves::Move::Turn)).unwrap();
+    session.apply(ContactChange::single(Move::Turn)).unwrap();
     session.step(usize::MAX).unwrap();
-    let out = svg(900, 600, |root| traces::draw(root, &session, 1.0).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, &session, &Look::at(1.0)).unwrap());
     let t = texts(&out);
     for title in ["F (N)", "α (°)", "β (°)", "γ (°)", "y (mm)", "z (mm)"] {
         assert!(t.iter().any(|s| s == title), "no panel titled {title}: {t:?}");
     }
-    assert!(t.iter().any(|s| s == "Turn"), "the second contact is labelled with its move: {t:?}");
+    assert!(t.iter().any(|s| s == "Turn 180°"), "the second contact is labelled with its move: {t:?}");
     assert!(t.iter().any(|s| s == "400"), "the sample axis runs over both contacts: {t:?}");
 }
 
@@ -78,7 +80,7 @@ fn the_histogram_has_a_labelled_x_axis() {
         ..Default::default()
     };
     let result = run_monte_carlo(&config).unwrap();
-    let out = svg(800, 300, |root| histogram::draw(root, &result, 1.0).unwrap());
+    let out = svg(800, 300, |root| histogram::draw(root, &result, &Look::at(1.0)).unwrap());
     let t = texts(&out);
     assert!(t.iter().any(|s| s.starts_with("Contacts until every state was determined")), "{t:?}");
     for label in ["1", "2", "3", "10", "none"] {
@@ -86,4 +88,288 @@ fn the_histogram_has_a_labelled_x_axis() {
     }
     assert!(t.iter().any(|s| s.ends_with('%')), "the y axis is in % of runs: {t:?}");
     assert!(t.iter().any(|s| s == "random") && t.iter().any(|s| s == "greedy"), "a legend per strategy: {t:?}");
+}
+
+/// A `<text>` element as drawn: its text, size in px (the SVG backend writes
+/// `font-size` as the size / 1.24; a canvas gets the size itself), and its
+/// box as plotters measures it.
+#[derive(Debug)]
+struct Drawn {
+    text: String,
+    size: f64,
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+impl Drawn {
+    fn overlaps(&self, other: &Drawn) -> bool {
+        self.x0 < other.x1 && other.x0 < self.x1 && self.y0 < other.y1 && other.y0 < self.y1
+    }
+}
+
+fn drawn(svg: &str) -> Vec<Drawn> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let (attrs, rest) = t.split_once('>').unwrap();
+            let attr = |name: &str| {
+                let start = attrs.find(&format!(" {name}=\"")).unwrap_or_else(|| panic!("no {name} in {attrs}"));
+                attrs[start + name.len() + 3..].split('"').next().unwrap().to_string()
+            };
+            let number = |name: &str| attr(name).parse::<f64>().unwrap();
+            let text = rest.split_once("</text>").unwrap().0.trim().to_string();
+            let size = number("font-size") * 1.24;
+            let style = if attrs.contains("font-weight=\"bold\"") { FontStyle::Bold } else { FontStyle::Normal };
+            let (w, h) = FontDesc::new(FontFamily::SansSerif, size, style).box_size(&text).unwrap();
+            let (w, h, x, y) = (w as f64, h as f64, number("x"), number("y"));
+            let x0 = match attr("text-anchor").as_str() {
+                "start" => x,
+                "middle" => x - w / 2.0,
+                _ => x - w,
+            };
+            let y0 = match attr("dy").as_str() {
+                "0.76em" => y,
+                "0.5ex" => y - h / 2.0,
+                _ => y - h,
+            };
+            Drawn { text, size, x0, x1: x0 + w, y0, y1: y0 + h }
+        })
+        .collect()
+}
+
+/// The points of every polyline and polygon.
+fn points(svg: &str) -> usize {
+    svg.split("points=\"").skip(1).map(|p| p.split('"').next().unwrap().split_whitespace().count()).sum()
+}
+
+/// A session of `contacts` contacts of `samples` samples each, the moves
+/// taken in turn from turn, tilt, reverse and their combinations.
+fn session_with(contacts: usize, samples: usize) -> Session {
+    let config = ScenarioConfig {
+        preset: Some(Preset::PaperSeq1),
+        samples_per_contact: Some(samples),
+        max_contacts: Some(contacts),
+        record_trace: Some(true),
+        ..Default::default()
+    };
+    let mut session = Session::new(config.resolve().unwrap()).unwrap();
+    let tilt = |d: f64| Move::Tilt { delta_deg: d };
+    let moves = [
+        vec![Move::Turn],
+        vec![tilt(26.0)],
+        vec![Move::Reverse],
+        vec![Move::Turn, Move::Reverse],
+        vec![tilt(-35.0), Move::Reverse],
+        vec![Move::Turn, tilt(12.5), Move::Reverse],
+        vec![Move::Reverse],
+    ];
+    session.step(usize::MAX).unwrap();
+    for m in moves.iter().cycle().take(contacts - 1) {
+        session.apply(ContactChange(m.clone())).unwrap();
+        session.step(usize::MAX).unwrap();
+    }
+    session
+}
+
+fn monte_carlo(max_contacts: usize) -> MonteCarloResult {
+    let scenario = ScenarioConfig { max_contacts: Some(max_contacts), ..Default::default() };
+    let config = MonteCarloConfig {
+        scenario,
+        runs: Some(20),
+        strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen]),
+        ..Default::default()
+    };
+    run_monte_carlo(&config).unwrap()
+}
+
+#[test]
+fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
+    let look = Look { text: 1.4, contrast: true, ..Look::default() };
+    let session = session_with(8, 200);
+    let (p, sigma) = (session.filter().P, *session.prior_sigma());
+    let mc = monte_carlo(10);
+    let charts: Vec<(&str, u32, u32, String)> = vec![
+        ("traces", 900, 600, svg(900, 600, |root| traces::draw(root, &session, &look).unwrap())),
+        ("traces on a phone", 390, 1000, svg(390, 1000, |root| traces::draw(root, &session, &look).unwrap())),
+        (
+            "raw heatmap",
+            600,
+            640,
+            svg(600, 640, |root| heatmap::draw(root, &p, &sigma, heatmap::View::Raw, &look).unwrap()),
+        ),
+        (
+            "small relative heatmap",
+            300,
+            340,
+            svg(300, 340, |root| heatmap::draw(root, &p, &sigma, heatmap::View::Relative, &look).unwrap()),
+        ),
+        ("histogram", 800, 300, svg(800, 300, |root| histogram::draw(root, &mc, &look).unwrap())),
+        ("narrow histogram", 360, 300, svg(360, 300, |root| histogram::draw(root, &mc, &look).unwrap())),
+    ];
+    for (name, width, height, out) in &charts {
+        let (width, height) = (*width as f64, *height as f64);
+        let texts = drawn(out);
+        assert!(texts.len() > 10, "{name}: {texts:?}");
+        for t in &texts {
+            assert!(t.size >= 18.0, "{name}: {t:?} is smaller than 13 px × 1.4");
+            assert!(t.x0 >= 0.0 && t.y0 >= 0.0 && t.x1 <= width && t.y1 <= height, "{name}: {t:?} is clipped");
+        }
+        // Black ink: no text in the standard grey.
+        assert!(!out.contains("#1E1E1E") && out.contains("fill=\"#000000\""), "{name} has no black ink");
+    }
+    // The charts overlap no text of their own titles, legends and values.
+    for (name, _, _, out) in &charts[2..] {
+        let texts = drawn(out);
+        for (k, a) in texts.iter().enumerate() {
+            for b in &texts[k + 1..] {
+                assert!(!a.overlaps(b), "{name}: {a:?} overlaps {b:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn move_labels_never_overlap_each_other_or_the_titles() {
+    let titles = ["F (N)", "α (°)", "β (°)", "γ (°)", "y (mm)", "z (mm)"];
+    for contacts in [8, 40] {
+        let session = session_with(contacts, 200);
+        let mut labels: Vec<String> = Vec::new();
+        for c in session.contacts().iter().skip(1) {
+            let change = c.change.as_ref().unwrap();
+            let minus = |s: String| s.replace('-', "\u{2212}");
+            labels.extend([minus(change.label()), minus(change.short()), format!("#{}", c.index)]);
+        }
+        for (width, height, look) in [
+            (900, 600, Look::at(1.0)),
+            (1800, 1200, Look::at(2.0)),
+            (390, 1000, Look { text: 1.4, ..Look::default() }),
+            (3000, 900, Look { text: 1.4, line: 2.0, contrast: true, ..Look::default() }),
+        ] {
+            let out = svg(width, height, |root| traces::draw(root, &session, &look).unwrap());
+            let texts = drawn(&out);
+            let placed: Vec<&Drawn> =
+                texts.iter().filter(|t| titles.contains(&t.text.as_str()) || labels.contains(&t.text)).collect();
+            let moves = placed.len() - 6;
+            let case = format!("{contacts} contacts on {width}×{height}");
+            assert!(moves >= 1, "{case}: no move is labelled: {placed:?}");
+            if contacts == 8 && width == 900 {
+                // Room on a laptop for every move.
+                assert_eq!(moves, 7 * 2, "{case}: {placed:?}");
+            }
+            if contacts == 8 && width == 3000 {
+                // On three wide panels, short labels.
+                assert!(placed.iter().any(|t| t.text == "Turn+Rev."), "{case}: {placed:?}");
+            }
+            for (k, a) in placed.iter().enumerate() {
+                assert!(a.y0 >= 0.0, "{case}: {a:?} is clipped");
+                for b in &placed[k + 1..] {
+                    assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_cell_that_prints_zero_is_white() {
+    let session = first_contact();
+    let mut p = session.filter().P;
+    // Far below the last printed decimal, well above the colour scale's floor.
+    p[(0, 5)] = 3e-6;
+    p[(5, 0)] = 3e-6;
+    let out = svg(600, 640, |root| {
+        heatmap::draw(root, &p, session.prior_sigma(), heatmap::View::Raw, &Look::at(1.0)).unwrap()
+    });
+    let rects: Vec<(f64, f64, f64, f64, String)> = out
+        .split("<rect")
+        .skip(1)
+        .map(|r| {
+            let attr =
+                |name: &str| r.split(&format!(" {name}=\"")).nth(1).unwrap().split('"').next().unwrap().to_string();
+            let n = |name: &str| attr(name).parse::<f64>().unwrap();
+            (n("x"), n("y"), n("width"), n("height"), attr("fill"))
+        })
+        .collect();
+    let fill_under = |t: &Drawn| {
+        let (cx, cy) = ((t.x0 + t.x1) / 2.0, (t.y0 + t.y1) / 2.0);
+        let cell = rects.iter().rev().find(|r| r.0 <= cx && cx <= r.0 + r.2 && r.1 <= cy && cy <= r.1 + r.3);
+        cell.map(|r| r.4.clone()).unwrap()
+    };
+    let texts = drawn(&out);
+    let zeros: Vec<&Drawn> = texts.iter().filter(|t| t.text == "0.0000" || t.text == "\u{2212}0.0000").collect();
+    assert!(!zeros.is_empty(), "{texts:?}");
+    let white = Palette::STANDARD.heat(0.0);
+    assert_eq!(white, RGBColor(0xF7, 0xF7, 0xF7));
+    for t in zeros {
+        assert_eq!(fill_under(t), "#F7F7F7", "{t:?}");
+    }
+    let value = texts.iter().find(|t| t.text == "0.0203").unwrap();
+    assert_ne!(fill_under(value), "#F7F7F7");
+}
+
+#[test]
+fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
+    let session = first_contact();
+    let draw = |w, h, look: Look| {
+        texts(&svg(w, h, |root| {
+            heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Raw, &look).unwrap()
+        }))
+    };
+    let projector = Look { text: 1.4, contrast: true, ..Look::at(1.0) };
+    // The paper's four decimals, in smaller type in a smaller cell.
+    assert!(draw(600, 640, Look::at(1.0)).iter().any(|s| s == "0.0203"));
+    assert!(draw(400, 430, Look::at(1.0)).iter().any(|s| s == "0.0203"));
+    // A projector keeps its 18 px and prints fewer digits instead, then none.
+    let shorter = draw(500, 540, projector);
+    assert!(shorter.iter().any(|s| s == "0.020") && !shorter.iter().any(|s| s == "0.0203"), "{shorter:?}");
+    let tiny = draw(300, 330, projector);
+    assert!(!tiny.iter().any(|s| s.starts_with("0.0")), "{tiny:?}");
+    assert!(!draw(200, 220, Look::at(1.0)).iter().any(|s| s.starts_with("0.0")));
+}
+
+#[test]
+fn long_traces_draw_a_bounded_number_of_points() {
+    let long = session_with(10, 20_000);
+    assert_eq!(long.contacts().iter().map(|c| c.trace.x.len()).sum::<usize>(), 200_000);
+    let out = svg(900, 600, |root| traces::draw(root, &long, &Look::at(1.0)).unwrap());
+    let n = points(&out);
+    assert!(n <= 6 * 3_000, "{n} points for 6 panels");
+    // A first contact of 200 samples on a wide canvas: every sample drawn.
+    let short = first_contact();
+    let out = svg(1800, 1000, |root| traces::draw(root, &short, &Look::at(1.0)).unwrap());
+    let estimate = format!("stroke=\"#{:02X}{:02X}{:02X}\"", 0, 114, 178);
+    let lines: Vec<usize> = out
+        .split("<polyline")
+        .skip(1)
+        .filter(|p| p.contains(&estimate))
+        .map(|p| p.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split_whitespace().count())
+        .collect();
+    assert_eq!(lines, vec![201; 6], "the prior and 200 samples in each panel");
+}
+
+#[test]
+fn histogram_labels_fit_however_many_groups() {
+    for max_contacts in [10, 200, 1000] {
+        let result = monte_carlo(max_contacts);
+        for (width, look) in [(800, Look::at(1.0)), (360, Look { text: 1.4, ..Look::default() })] {
+            let out = svg(width, 300, |root| histogram::draw(root, &result, &look).unwrap());
+            let texts = drawn(&out);
+            let case = format!("{max_contacts} contacts on {width} px");
+            let labels: Vec<&Drawn> =
+                texts.iter().filter(|t| t.text == "none" || t.text.parse::<usize>().is_ok()).collect();
+            assert!(labels.iter().any(|t| t.text == "none"), "{case}: {labels:?}");
+            assert!(labels.len() >= 4, "{case}: {labels:?}");
+            if max_contacts == 10 && width == 800 {
+                assert_eq!(labels.len(), 11, "{case}: every bar labelled: {labels:?}");
+            }
+            for (k, a) in labels.iter().enumerate() {
+                assert!(a.x0 >= 0.0 && a.x1 <= width as f64, "{case}: {a:?} is clipped");
+                for b in &labels[k + 1..] {
+                    assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
+                }
+            }
+        }
+    }
 }

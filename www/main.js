@@ -33,6 +33,39 @@ window.contactEkf = { frameTimes };
 
 const canvases = { scene: $('scene'), traces: $('traces'), heatmap: $('heatmap') };
 
+// ------------------------------------------------------------------- display
+// Projector mode and the text size, kept across visits; `?projector` in the
+// address turns projector mode on.
+const TEXT_STEPS = [0.85, 1, 1.15, 1.3, 1.5, 1.75, 2];
+const display = { projector: false, text: 1 };
+const stored = (key) => { try { return localStorage.getItem(`contact-ekf-${key}`); } catch { return null; } };
+const store = (key, value) => { try { localStorage.setItem(`contact-ekf-${key}`, value); } catch { /* private mode: not kept */ } };
+
+/** How the charts are drawn: device pixels, text and line sizes, colours.
+ *  Projector text is 1.4× the normal, so the 13 px of a tick label becomes 18 px. */
+function look(scale = window.devicePixelRatio || 1) {
+  const p = display.projector;
+  return { scale, text: display.text * (p ? 1.4 : 1), line: p ? 1.8 : 1, contrast: p };
+}
+
+function applyDisplay() {
+  document.documentElement.classList.toggle('projector', display.projector);
+  document.documentElement.style.setProperty('--text-scale', String(display.text));
+  $('projector').setAttribute('aria-pressed', String(display.projector));
+  $('text-smaller').disabled = display.text <= TEXT_STEPS[0];
+  $('text-larger').disabled = display.text >= TEXT_STEPS[TEXT_STEPS.length - 1];
+  store('projector', display.projector ? '1' : '0');
+  store('text', String(display.text));
+  fitCanvases();
+  drawHistogram();
+}
+
+function textSize(by) {
+  const i = TEXT_STEPS.indexOf(display.text);
+  display.text = TEXT_STEPS[Math.max(0, Math.min(TEXT_STEPS.length - 1, (i < 0 ? 1 : i) + by))];
+  applyDisplay();
+}
+
 function showError(message) {
   $('status-error').textContent = message;
 }
@@ -79,9 +112,9 @@ const ghostPose = () => pose(snap.estimate);
 // Every word here comes from the app's snapshot; this only puts it on the page.
 
 function updateStates(s) {
-  $('states').tBodies[0].replaceChildren(...s.states.map((row) =>
-    el('tr', { dataset: { status: row.standing } },
-      el('td', { class: 'sym' }, row.symbol), el('td', {}, row.value), el('td', { class: 'status' }, row.label))));
+  $('states').replaceChildren(...s.states.map((row) =>
+    el('li', { dataset: { status: row.standing } },
+      el('span', { class: 'sym' }, row.symbol), ' ', el('span', { class: 'value' }, row.value), ' ', el('span', { class: 'status' }, row.label))));
   $('candidates').textContent = s.candidates;
   const c = s.consistency;
   $('consistency').textContent = c ? c.text : '';
@@ -96,8 +129,9 @@ function updateControls(s) {
     b.dataset.excites = String(m.excites);
     b.disabled = m.change === null;
     b.querySelector('.gain').textContent = m.gain;
-    b.setAttribute('aria-description', m.description);
-    b.title = `${m.description} — key ${names.moves.find((n) => n.key === m.key).shortcut}`;
+    const why = s.moves_note ? ` (${s.moves_note})` : '';
+    b.setAttribute('aria-description', m.description + why);
+    b.title = `${m.description}${why} — key ${names.moves.find((n) => n.key === m.key).shortcut}`;
   }
   for (const option of $('combined').options) {
     const o = s.combined.find((c) => c.key === option.value);
@@ -105,8 +139,18 @@ function updateControls(s) {
     option.disabled = o.change === null;
   }
   $('move-combined').disabled = s.combined.every((c) => c.change === null);
+  $('moves-note').textContent = s.moves_note ?? '';
   $('step').disabled = !s.can_step;
+  $('back').disabled = !s.can_step_back;
+  $('undo').disabled = !s.can_undo;
   $('play').textContent = player.playing ? 'Pause' : 'Play';
+}
+
+/** Each canvas's description, kept current for screen readers. */
+function updateDescriptions(s) {
+  for (const [id, text] of [['scene', s.descriptions.scene], ['traces', s.descriptions.traces], ['heatmap', s.descriptions.heatmap]]) {
+    if (canvases[id].getAttribute('aria-label') !== text) canvases[id].setAttribute('aria-label', text);
+  }
 }
 
 function updateStatus() {
@@ -125,9 +169,9 @@ function updateLog() {
   $('log').replaceChildren(...entries.map((c) => el('li', {},
     el('h3', {}, c.title),
     el('p', { class: 'reason' }, c.reason),
-    el('table', {},
+    el('div', { class: 'table-box', tabindex: 0, role: 'region', 'aria-label': `Contact ${c.result.index}: estimates, σ and status` }, el('table', {},
       el('thead', {}, el('tr', {}, ...c.header.map((h, i) => (i === 0 ? el('td', {}) : el('th', { scope: 'col' }, h))))),
-      el('tbody', {}, ...c.rows.map((r) => el('tr', {}, el('th', { scope: 'row' }, r[0]), ...r.slice(1).map((v) => el('td', {}, v)))))),
+      el('tbody', {}, ...c.rows.map((r) => el('tr', {}, el('th', { scope: 'row' }, r[0]), ...r.slice(1).map((v) => el('td', {}, v))))))),
     el('pre', { 'aria-label': `P after contact ${c.result.index}` }, c.p_text),
     el('p', {}, c.notes),
     el('p', { class: 'checks' }, c.checks))));
@@ -140,6 +184,7 @@ function refresh() {
   updateStatus();
   updateStates(snap);
   updateControls(snap);
+  updateDescriptions(snap);
   dirty.scene = dirty.traces = dirty.heat = true;
 }
 
@@ -289,17 +334,17 @@ function draw(now) {
       if (t >= 1) player.anim = null;
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
-    drawScene(canvases.scene.getContext('2d'), dpr, truth, view.ghost && snap.truth ? ghost : null);
+    drawScene(canvases.scene.getContext('2d'), look(dpr), truth, view.ghost && snap.truth ? ghost : null);
     dirty.scene = Boolean(player.anim);
     drew = true;
   }
   if (dirty.traces) {
-    attempt(() => app.draw_traces(canvases.traces, dpr));
+    attempt(() => app.draw_traces(canvases.traces, look(dpr)));
     dirty.traces = false;
     drew = true;
   }
   if (dirty.heat) {
-    attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, dpr));
+    attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, look(dpr)));
     dirty.heat = false;
     drew = true;
   }
@@ -341,8 +386,43 @@ function step() {
   refresh();
 }
 
+/** Take back one sample (pausing), or the last contact: rebuilt from the seed and the moves. */
+function takeBack(what) {
+  if (what === 'sample' ? !snap.can_step_back : !snap.can_undo) return;
+  player.playing = what !== 'sample' && player.playing;
+  player.anim = null;
+  player.waitUntil = 0;
+  player.auto = false;
+  if (attempt(() => (what === 'sample' ? app.step_back() : app.undo_contact())).ok) refresh();
+}
+
 function loadPreset(name) {
   if (attempt(() => app.load_preset(name)).ok) startScenario();
+}
+
+function setSpeedStep(by) {
+  $('speed').value = String(Math.max(0, Math.min(100, Number($('speed').value) + by)));
+  setSpeed(Number($('speed').value));
+}
+
+/** Back to the page as it opens: settings, strategy, seed, view, speed. */
+function resetAll() {
+  if (!attempt(() => app.reset_all()).ok) return;
+  setView(names.views[0].name);
+  $('speed').value = $('speed').defaultValue;
+  setSpeed(Number($('speed').value));
+  $('ghost').checked = true;
+  view.ghost = true;
+  startScenario();
+}
+
+async function fullscreen() {
+  try {
+    if (document.fullscreenElement) await document.exitFullscreen();
+    else await document.documentElement.requestFullscreen();
+  } catch (err) {
+    showError(`Full screen is not available here (${err.message}).`);
+  }
 }
 
 const actions = {
@@ -351,13 +431,16 @@ const actions = {
   tilt: () => makeContact('tilt'),
   reverse: () => makeContact('reverse'),
   combined: () => makeContact('combined'),
+  undo: () => takeBack('contact'),
   play: togglePlay,
   step,
+  back: () => takeBack('sample'),
   seq1: () => loadPreset('paper-seq1'),
   seq2: () => loadPreset('paper-seq2'),
   experiment: () => loadPreset('experiment'),
   randomise: () => attempt(() => app.randomise_truth()).ok && startScenario(),
   reset: () => attempt(() => app.reset()).ok && startScenario(),
+  resetAll,
   help: () => ($('help').open ? $('help').close() : $('help').showModal()),
   view: () => {
     const views = names.views.map((v) => v.name);
@@ -368,14 +451,58 @@ const actions = {
     view.ghost = $('ghost').checked;
     dirty.scene = true;
   },
-  faster: () => { $('speed').value = String(Math.min(100, Number($('speed').value) + 10)); setSpeed(Number($('speed').value)); },
-  slower: () => { $('speed').value = String(Math.max(0, Number($('speed').value) - 10)); setSpeed(Number($('speed').value)); },
+  faster: () => setSpeedStep(10),
+  slower: () => setSpeedStep(-10),
+  projector: () => { display.projector = !display.projector; applyDisplay(); },
+  larger: () => textSize(1),
+  smaller: () => textSize(-1),
+  fullscreen,
 };
 
+/** Every single-key shortcut: the key handler and the help dialog read this. */
+const shortcuts = [
+  [['n'], 'N', 'next', 'Next contact (the strategy picks)'],
+  [['t'], 'T', 'turn', 'Turn 180°'],
+  [['a'], 'A', 'tilt', 'Tilt α'],
+  [['r'], 'R', 'reverse', 'Reverse sliding'],
+  [['c'], 'C', 'combined', 'Make the combined move chosen'],
+  [['u'], 'U', 'undo', 'Undo the last contact'],
+  [[' '], 'Space', 'play', 'Pause / Play'],
+  [['s'], 'S', 'step', 'Step one sample'],
+  [['b'], 'B', 'back', 'Back one sample'],
+  [['+', '='], '+ / −', 'faster', 'Faster / slower'],
+  [['-'], null, 'slower', null],
+  [['1'], '1, 2, E', 'seq1', 'Paper sequence 1, 2, Experiment'],
+  [['2'], null, 'seq2', null],
+  [['e'], null, 'experiment', null],
+  [['x'], 'X', 'randomise', 'Randomise truth'],
+  [['0'], '0', 'reset', 'Reset: start again from the first contact'],
+  [['v'], 'V', 'view', 'Next heatmap view'],
+  [['g'], 'G', 'ghost', 'Show or hide the estimated pose'],
+  [['p'], 'P', 'projector', 'Projector mode on or off'],
+  [[']'], '[ / ]', 'larger', 'Smaller / larger text'],
+  [['['], null, 'smaller', null],
+  [['f'], 'F', 'fullscreen', 'Full screen'],
+  [['?'], '?', 'help', 'This help'],
+];
+const keys = Object.fromEntries(shortcuts.flatMap(([ks, , action]) => ks.map((k) => [k, action])));
+
+function buildHelp() {
+  $('keys').replaceChildren(...shortcuts.filter(([, label]) => label).flatMap(([, label, , what]) => [el('dt', {}, label), el('dd', {}, what)]));
+  $('shortcuts').checked = stored('shortcuts') !== 'off';
+  const changed = () => {
+    store('shortcuts', $('shortcuts').checked ? 'on' : 'off');
+    $('keys').dataset.off = String(!$('shortcuts').checked);
+  };
+  $('shortcuts').addEventListener('change', changed);
+  changed();
+}
+
 const buttons = {
-  next: 'next', 'move-combined': 'combined', play: 'play', step: 'step',
+  next: 'next', 'move-combined': 'combined', undo: 'undo', play: 'play', step: 'step', back: 'back',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
-  reset: 'reset', 'help-open': 'help',
+  reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', projector: 'projector',
+  'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen',
 };
 /** A person's action: the last action's error goes. */
 function act(action) {
@@ -403,33 +530,33 @@ function buildControls() {
 $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; dirty.scene = true; });
 $('speed').addEventListener('input', () => setSpeed(Number($('speed').value)));
 
-const keys = {
-  n: 'next', t: 'turn', a: 'tilt', r: 'reverse', c: 'combined', ' ': 'play', s: 'step', 1: 'seq1', 2: 'seq2', e: 'experiment',
-  x: 'randomise', 0: 'reset', '?': 'help', v: 'view', g: 'ghost', '+': 'faster', '=': 'faster', '-': 'slower',
-};
 /** Where a key is text being typed: text inputs and text areas keep every key. */
 function typing(target) {
-  if (target.tagName === 'TEXTAREA') return true;
+  if (target.tagName === 'TEXTAREA' || target.isContentEditable) return true;
   return target.tagName === 'INPUT' && !['checkbox', 'radio', 'range', 'button', 'file'].includes(target.type);
 }
 
+/** Whether the focus came with Tab, not with a pointer. */
+let keyboardFocus = false;
+document.addEventListener('pointerdown', () => { keyboardFocus = false; }, true);
+
 document.addEventListener('keydown', (event) => {
+  if (event.key === 'Tab') keyboardFocus = true;
   if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return;
+  if (!$('shortcuts').checked) return;
   if ($('help').open && event.key !== '?') return;
   const action = keys[event.key.toLowerCase()];
   if (!action) return;
-  // Space presses a button reached with the keyboard, as everywhere; after a
-  // click (or on a slider, a checkbox, a list) it is Pause / Play.
-  if (event.key === ' ' && event.target.tagName === 'BUTTON' && event.target.matches(':focus-visible')) return;
+  // Space is Pause / Play whatever has the focus (Enter presses a focused
+  // button); only a checkbox reached with Tab keeps it, to tick.
+  if (event.key === ' ' && event.target.type === 'checkbox' && keyboardFocus) return;
   event.preventDefault();
   act(action);
 });
-// A button clicked with the mouse lets the focus go, so that Space is then
-// Pause / Play and not that button again; a button pressed from the keyboard
-// keeps it (a keyboard click has no click count).
-document.addEventListener('click', (event) => {
-  const b = event.target.closest?.('button');
-  if (b && event.detail > 0) b.blur();
+// A list changed with the mouse lets the focus go, so that arrow keys do not
+// change it again by accident.
+document.addEventListener('change', (event) => {
+  if (event.target.tagName === 'SELECT' && !keyboardFocus) event.target.blur();
 });
 
 // ------------------------------------------------------------- Monte Carlo
@@ -459,7 +586,7 @@ function drawHistogram() {
   const box = c.parentElement.getBoundingClientRect();
   c.width = Math.max(1, Math.round(box.width * dpr));
   c.height = Math.max(1, Math.round(box.height * dpr));
-  attempt(() => drawMonteCarlo(c, mc.result, dpr));
+  attempt(() => drawMonteCarlo(c, mc.result, look(dpr)));
 }
 
 function runMonteCarlo() {
@@ -610,22 +737,30 @@ $('drop').addEventListener('drop', (e) => {
 });
 $('import-run').addEventListener('click', runImported);
 
-$('export-json').addEventListener('click', () => download('contact-ekf-result.json', JSON.stringify(app.result(), null, 2), 'application/json'));
-$('export-samples').addEventListener('click', () => download('contact-ekf-samples.csv', app.readings_csv(), 'text/csv'));
-$('export-traces').addEventListener('click', () => download('contact-ekf-traces.csv', app.traces_csv(), 'text/csv'));
-$('export-p').addEventListener('click', () => download('contact-ekf-covariance.csv', app.covariance_csv(), 'text/csv'));
+/** An export: what goes wrong is said on the page, never thrown. */
+function exporter(id, name, type, make) {
+  $(id).addEventListener('click', () => {
+    showError('');
+    const made = attempt(make);
+    if (made.ok) download(name, made.result, type);
+  });
+}
+exporter('export-json', 'contact-ekf-result.json', 'application/json', () => JSON.stringify(app.result(), null, 2));
+exporter('export-samples', 'contact-ekf-samples.csv', 'text/csv', () => app.readings_csv());
+exporter('export-traces', 'contact-ekf-traces.csv', 'text/csv', () => app.traces_csv());
+exporter('export-p', 'contact-ekf-covariance.csv', 'text/csv', () => app.covariance_csv());
 $('export-png').addEventListener('click', () => {
+  showError('');
   // Each canvas redrawn at 1920×1080 with text to match.
   for (const [name, draw] of [
-    ['scene', (c, s) => drawScene(c.getContext('2d'), s, truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
-    ['traces', (c, s) => app.draw_traces(c, s)],
-    ['heatmap', (c, s) => app.draw_heatmap(c, view.heat, s)],
+    ['scene', (c, s) => drawScene(c.getContext('2d'), look(s), truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
+    ['traces', (c, s) => app.draw_traces(c, look(s))],
+    ['heatmap', (c, s) => app.draw_heatmap(c, view.heat, look(s))],
   ]) {
     const c = document.createElement('canvas');
     c.width = 1920;
     c.height = 1080;
-    attempt(() => draw(c, name === 'heatmap' ? 2.6 : 2.2));
-    c.toBlob((blob) => download(`contact-ekf-${name}.png`, blob));
+    if (attempt(() => draw(c, name === 'heatmap' ? 2.6 : 2.2)).ok) c.toBlob((blob) => blob && download(`contact-ekf-${name}.png`, blob));
   }
 });
 
@@ -693,13 +828,19 @@ async function start() {
   names = catalogue();
   buildSettings();
   buildControls();
+  buildHelp();
+  const asked = new URLSearchParams(location.search).get('projector');
+  display.projector = asked !== null ? asked !== '0' : stored('projector') === '1';
+  display.text = TEXT_STEPS.includes(Number(stored('text'))) ? Number(stored('text')) : 1;
+  applyDisplay();
   app = new App();
   setSpeed(Number($('speed').value));
   startScenario();
   openLink();
   // A link pasted into this tab changes only the fragment: open it too.
   window.addEventListener('hashchange', openLink);
-  new ResizeObserver(fitCanvases).observe(document.querySelector('.board'));
+  const resized = new ResizeObserver(fitCanvases);
+  for (const c of Object.values(canvases)) resized.observe(c.parentElement);
   fitCanvases();
   draw(performance.now());
   performance.mark('contact-ekf-ready');

@@ -16,20 +16,54 @@
 // against the surface, a Reverse swings the force to the other side of the
 // normal and the sliding arrow with it. The picture is turned so that n
 // points up.
+//
+// The robot is drawn to scale, as large as the canvas allows with every mark
+// and label on it; arrows, angle marks and text are sized by a pixel unit
+// that grows with the canvas. Each label takes the first place near its mark
+// that is clear of the other labels, the arrows, the surface and the edge,
+// preferring places off the robot; a label set away from its mark gets a
+// leader line.
 
-const INK = '#1e1e1e';
-const MUTED = '#6b6b6b';
-const BLUE = '#0072b2';
-const VERMILLION = '#d55e00';
-const ORANGE = '#e69f00';
-const GREEN = '#009e73';
-const STEEL = '#8d99a6';
+// Every text colour has at least 4.5:1 contrast on white.
+const PALETTES = {
+  normal: {
+    ink: '#1e1e1e',
+    muted: '#6b6b6b',
+    blue: '#0072b2',
+    vermillion: '#c15400',
+    green: '#00734f',
+    orange: '#e69f00',
+    steel: '#8d99a6',
+    body: '#4a5560',
+    finger: 'rgba(90, 102, 114, 0.9)',
+    peg: '#d9dde2',
+  },
+  // For projectors: black ink, darker and more saturated colours.
+  contrast: {
+    ink: '#000000',
+    muted: '#3d3d3d',
+    blue: '#005a8c',
+    vermillion: '#a94400',
+    green: '#00664a',
+    orange: '#d98c00',
+    steel: '#66727f',
+    body: '#252d35',
+    finger: 'rgba(45, 54, 63, 0.95)',
+    peg: '#d4d9de',
+  },
+};
+
+const LEGEND = 'dashed = estimate';
+// An arrowhead's length, in line widths.
+const HEAD = 3.7;
 
 const rot = (v, a) => [v[0] * Math.cos(a) - v[1] * Math.sin(a), v[0] * Math.sin(a) + v[1] * Math.cos(a)];
 const add = (a, b) => [a[0] + b[0], a[1] + b[1]];
 const sub = (a, b) => [a[0] - b[0], a[1] - b[1]];
 const mul = (a, k) => [a[0] * k, a[1] * k];
 const angleOf = (v) => Math.atan2(v[1], v[0]);
+const unit = (a) => [Math.cos(a), Math.sin(a)];
+const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
 
 /// The picture in the sensor frame for parameters in SI units and radians.
 function geometry(q) {
@@ -51,219 +85,377 @@ function transform(g, anchor, k) {
   const psi = -Math.PI / 2 - angleOf(g.n);
   const point = (v) => add(anchor, mul(rot(sub(v, g.p), psi), k));
   const dir = (v) => rot(v, psi);
-  return { point, dir, psi };
+  return { point, dir };
 }
 
-function arrow(ctx, from, to, colour, width, head) {
-  const d = sub(to, from);
-  const len = Math.hypot(d[0], d[1]);
-  if (len < 1e-6) return;
-  const u = mul(d, 1 / len);
-  const side = [-u[1], u[0]];
-  const base = sub(to, mul(u, head));
-  ctx.strokeStyle = colour;
-  ctx.fillStyle = colour;
-  ctx.lineWidth = width;
-  ctx.beginPath();
-  ctx.moveTo(...from);
-  ctx.lineTo(...base);
-  ctx.stroke();
-  ctx.beginPath();
-  ctx.moveTo(...to);
-  ctx.lineTo(...add(base, mul(side, head * 0.5)));
-  ctx.lineTo(...sub(base, mul(side, head * 0.5)));
-  ctx.closePath();
-  ctx.fill();
-}
-
-function arc(ctx, centre, radius, a0, a1, colour, width, label, font) {
+/// The signed turn from angle a0 to a1, in (−π, π].
+function turn(a0, a1) {
   let d = a1 - a0;
   while (d > Math.PI) d -= 2 * Math.PI;
-  while (d < -Math.PI) d += 2 * Math.PI;
-  ctx.strokeStyle = colour;
-  ctx.lineWidth = width;
-  ctx.beginPath();
-  ctx.arc(centre[0], centre[1], radius, a0, a0 + d, d < 0);
-  ctx.stroke();
-  // A narrow angle keeps its label clear of the lines that bound it.
-  const mid = a0 + (Math.abs(d) < 0.35 ? Math.sign(d || 1) * 0.35 : d / 2);
-  ctx.fillStyle = colour;
-  ctx.font = font;
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'middle';
-  ctx.fillText(label, centre[0] + Math.cos(mid) * (radius + 12 * (width / 2)), centre[1] + Math.sin(mid) * (radius + 12 * (width / 2)));
+  while (d <= -Math.PI) d += 2 * Math.PI;
+  return d;
 }
 
-function polygon(ctx, points) {
-  ctx.beginPath();
-  ctx.moveTo(...points[0]);
-  for (const p of points.slice(1)) ctx.lineTo(...p);
-  ctx.closePath();
+function arcPoints(centre, radius, a0, d) {
+  const n = Math.max(2, Math.ceil(Math.abs(d) / 0.05));
+  return Array.from({ length: n + 1 }, (_, i) => add(centre, mul(unit(a0 + (d * i) / n), radius)));
+}
+
+/// Does the segment a–b come within `pad` of the box [x0, y0, x1, y1]?
+function segmentHits(a, b, pad, box) {
+  const d = sub(b, a);
+  let t0 = 0;
+  let t1 = 1;
+  for (const [p, q] of [[-d[0], a[0] - box[0] + pad], [d[0], box[2] + pad - a[0]], [-d[1], a[1] - box[1] + pad], [d[1], box[3] + pad - a[1]]]) {
+    if (p === 0) {
+      if (q < 0) return false;
+    } else if (p < 0) {
+      t0 = Math.max(t0, q / p);
+    } else {
+      t1 = Math.min(t1, q / p);
+    }
+  }
+  return t0 <= t1;
+}
+
+function inside(point, polygon) {
+  let odd = false;
+  for (let i = 0, j = polygon.length - 1; i < polygon.length; j = i++) {
+    const [a, b] = [polygon[i], polygon[j]];
+    if ((a[1] > point[1]) !== (b[1] > point[1]) && point[0] < a[0] + ((point[1] - a[1]) * (b[0] - a[0])) / (b[1] - a[1])) odd = !odd;
+  }
+  return odd;
+}
+
+function polygonHits(polygon, box) {
+  return inside([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2], polygon)
+    || polygon.some((a, i) => segmentHits(a, polygon[(i + 1) % polygon.length], 0, box));
+}
+
+const overlap = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+
+/// The box of size `size` just beyond `at` in the direction `dir`, `gap` away.
+function beyond(at, dir, gap, size) {
+  const d = unit(angleOf(dir));
+  const c = add(add(at, mul(d, gap)), mul([d[0] * size[0], d[1] * size[1]], 0.5 / Math.max(Math.abs(d[0]), Math.abs(d[1]))));
+  return [c[0] - size[0] / 2, c[1] - size[1] / 2, c[0] + size[0] / 2, c[1] + size[1] / 2];
+}
+
+function grow(bounds, box) {
+  bounds[0] = Math.min(bounds[0], box[0]);
+  bounds[1] = Math.min(bounds[1], box[1]);
+  bounds[2] = Math.max(bounds[2], box[2]);
+  bounds[3] = Math.max(bounds[3], box[3]);
+}
+
+/// The extent of a shape as drawn, its stroke included.
+function extent(shape) {
+  const pad = shape.stroke ? shape.width / 2 : 0;
+  const box = [Infinity, Infinity, -Infinity, -Infinity];
+  for (const [x, y] of shape.points) grow(box, [x - pad, y - pad, x + pad, y + pad]);
+  return box;
+}
+
+/**
+ * Everything drawn for a world scale `k` (pixels per metre) with the true
+ * contact point at `anchor`: the shapes in drawing order (those marked wide
+ * span the canvas at any scale); the arrows and the surface as bars
+ * (segments with a half-width) no label may cross; the robot and the angle
+ * marks as bodies a label should keep off; and the labels, each with the mark
+ * it names, the places near it to try, best first, and the side of the
+ * surface it keeps to.
+ */
+function sketch(s, k, anchor) {
+  const { u, lw, pal, g, e } = s;
+  const T = transform(g, anchor, k);
+  const shapes = [];
+  const bars = [];
+  const bodies = [];
+  const labels = [];
+  const stroke = (points, colour, width, more) => shapes.push({ points, stroke: colour, width, ...more });
+  const fill = (points, colour, more) => shapes.push({ points, closed: true, fill: colour, ...more });
+  const arrow = (from, to, colour, width) => {
+    const d = sub(to, from);
+    const len = Math.hypot(d[0], d[1]);
+    if (len < 1e-6) return;
+    const head = HEAD * width;
+    const along = mul(d, 1 / len);
+    const side = mul([-along[1], along[0]], head / 2);
+    const base = sub(to, mul(along, head));
+    stroke([from, base], colour, width);
+    fill([to, add(base, side), sub(base, side)], colour);
+    bars.push({ a: from, b: base, pad: width / 2 }, { a: base, b: to, pad: head / 2 });
+  };
+  const wedge = (centre, radius, a0, a1, colour, width) => {
+    const d = turn(a0, a1);
+    const rim = arcPoints(centre, radius, a0, d);
+    fill([centre, ...rim], colour, { alpha: 0.3 });
+    stroke(rim, colour, width);
+    bodies.push([centre, ...rim]);
+    return { at: add(centre, mul(unit(a0 + d / 2), radius)), out: unit(a0 + d / 2) };
+  };
+  const [ax, ay] = anchor;
+  const top = ay - 1.5 * lw;
+  const bottom = ay + 12 * u + 0.6 * lw;
+  // A label keeps to its mark's side of the surface where it can.
+  const label = (text, font, colour, target, near, side = [0, 0, s.w, top]) => labels.push({ text, font, colour, target, near, side });
+
+  // The surface, level, hatched below.
+  stroke([[6 * u, ay], [s.w - 6 * u, ay]], pal.ink, 3 * lw, { wide: true });
+  for (let x = 14 * u; x < s.w - 6 * u; x += 12 * u) {
+    stroke([[x, ay + 2 * u], [x - 9 * u, ay + 12 * u]], pal.muted, 1.2 * lw, { wide: true });
+  }
+  bars.push({ a: [0, (top + bottom) / 2], b: [s.w, (top + bottom) / 2], pad: (bottom - top) / 2 });
+
+  // The estimated pose, dashed, under the true one.
+  if (e) {
+    const dash = [6 * u, 5 * u];
+    stroke(e.peg.map(T.point), pal.blue, 2 * lw, { closed: true, dash });
+    const c = T.point(e.p);
+    const t = T.dir(e.tangent);
+    stroke([add(c, mul(t, -120 * u)), add(c, mul(t, 120 * u))], pal.blue, 2 * lw, { dash });
+  }
+
+  // End effector, force sensor, gripper.
+  const box = (cy, half, near, far) => [[cy - half, near], [cy + half, near], [cy + half, far], [cy - half, far]].map(T.point);
+  for (const [part, colour] of [[box(0, 0.03, -0.05, -0.018), pal.body], [box(0, 0.018, -0.018, 0), pal.orange], [box(0, 0.028, 0, 0.01), pal.steel]]) {
+    fill(part, colour);
+    bodies.push(part);
+  }
+
+  // The peg.
+  const peg = g.peg.map(T.point);
+  shapes.push({ points: peg, closed: true, fill: pal.peg, stroke: pal.ink, width: 2 * lw });
+  bodies.push(peg);
+
+  // Fingers, closed on the peg where it is held.
+  const held = g.peg[3][1] - g.p[1] ? (0.03 - g.p[1]) / (g.peg[3][1] - g.p[1]) : 0;
+  const heldAt = add(mul(add(g.peg[0], g.peg[1]), 0.5), mul(sub(mul(add(g.peg[2], g.peg[3]), 0.5), mul(add(g.peg[0], g.peg[1]), 0.5)), held));
+  const grip = s.r + 0.004;
+  for (const side of [-1, 1]) {
+    const finger = box(heldAt[0] + side * grip, 0.004, 0.01, 0.05);
+    fill(finger, pal.finger);
+    bodies.push(finger);
+  }
+
+  // Gripper axis, and β between it and the peg axis.
+  stroke([T.point([0, 0.004]), T.point([0, 0.075])], pal.muted, 1.5 * lw, { dash: [8 * u, 4 * u, 2 * u, 4 * u] });
+  const pegTopMid = mul(add(g.peg[2], g.peg[3]), 0.5);
+  const pegBottomMid = mul(add(g.peg[0], g.peg[1]), 0.5);
+  const beta = wedge(T.point(pegTopMid), 0.05 * k, angleOf(T.dir([0, 1])), angleOf(T.dir(sub(pegBottomMid, pegTopMid))), pal.green, 2.5 * lw);
+  label('β', s.symbol, pal.green, beta.at, [[beta.out, 4 * u], [[-beta.out[1], beta.out[0]], 4 * u], [[beta.out[1], -beta.out[0]], 4 * u]]);
+
+  // The normal, the force, and γ between them as a wedge out past the
+  // arrow's tip, so that a friction angle of a few degrees shows.
+  const up = -Math.PI / 2;
+  const f = T.dir(g.f);
+  const tip = add(anchor, mul(f, Math.min(110, 14 * s.F) * u));
+  const reach = 130 * u;
+  const gamma = wedge(anchor, reach, up, angleOf(f), pal.vermillion, 3 * lw);
+  stroke([tip, add(anchor, mul(f, reach))], pal.vermillion, lw);
+  const normalTop = [ax, ay - 150 * u];
+  stroke([anchor, normalTop], pal.muted, 1.5 * lw, { dash: [5 * u, 4 * u] });
+  bars.push({ a: anchor, b: normalTop, pad: 0.75 * lw });
+  const forceWidth = 3.5 * lw;
+  arrow(anchor, tip, pal.vermillion, forceWidth);
+  const clearance = (HEAD * forceWidth) / 2 + 3 * u;
+  // F beside the tip on the side away from the normal, beyond the tip, or
+  // across the normal at the tip's height.
+  const away = f[0] >= 0 ? [-f[1], f[0]] : [f[1], -f[0]];
+  label('F', s.symbol, pal.vermillion, tip, [[away, clearance], [f, clearance], [[away[0] >= 0 ? -1 : 1, 0], clearance, [ax, tip[1]]]]);
+  label('γ', s.symbol, pal.vermillion, gamma.at, [[gamma.out, 5 * u], [mul(away, -1), 5 * u], [away, 5 * u]]);
+  const lineSide = [ax, ay - 138 * u];
+  label('normal', s.small, pal.muted, normalTop, [[[-1, 0], 5 * u, lineSide], [[1, 0], 5 * u, lineSide], [[0, -1], 4 * u]]);
+
+  // α between the surface and the peg's side.
+  const side = T.dir(g.axisUp);
+  const alpha = wedge(anchor, 34 * u, side[0] >= 0 ? 0 : Math.PI, angleOf(side), pal.blue, 2 * lw);
+  label('α', s.symbol, pal.blue, alpha.at, [[alpha.out, 4 * u]]);
+
+  shapes.push({ points: arcPoints(anchor, 5 * u, 0, 2 * Math.PI), closed: true, fill: pal.ink });
+
+  // Sliding: against the tangential part of the force.
+  if (Math.abs(f[0]) > 1e-6) {
+    const dir = f[0] > 0 ? -1 : 1;
+    const y = ay + 30 * u;
+    const [from, to] = [[ax - dir * 40 * u, y], [ax + dir * 40 * u, y]];
+    arrow(from, to, pal.ink, 3 * lw);
+    label('sliding', s.small, pal.ink, [ax, y], [[[0, 1], 9 * u], [[dir, 0], 4 * u, to], [[-dir, 0], 4 * u, from]], [0, bottom, s.w, s.h]);
+  }
+
+  if (e) {
+    const m = s.margin;
+    const corners = [[[s.w - m, s.h - m], [-1, -1]], [[m, s.h - m], [1, -1]], [[s.w - m, m], [-1, 1]], [[m, m], [1, 1]]];
+    labels.push({ text: LEGEND, font: s.small, colour: pal.blue, target: corners[0][0], near: corners.map(([at, d]) => [d, 0, at]), side: [0, 0, s.w, s.h], legend: true });
+  }
+  return { shapes, bars, bodies, labels };
+}
+
+/**
+ * The drawing laid out on the canvas, a strip `reserve` high left free along
+ * its bottom: the largest world scale at which everything, each label in its
+ * first place, fits inside the margin, the drawing centred; then each label
+ * in the first clear place. `clear` is false where some label found none;
+ * `k` is the world scale.
+ */
+function layout(s, size, reserve) {
+  const { w, h, u, margin } = s;
+  const firstBox = (l) => beyond(l.near[0][2] ?? l.target, l.near[0][0], l.near[0][1], size(l));
+  const spread = (k) => {
+    const b = [Infinity, Infinity, -Infinity, -Infinity];
+    const { shapes, labels } = sketch(s, k, [0, 0]);
+    for (const shape of shapes) {
+      const x = extent(shape);
+      grow(b, shape.wide ? [b[0], x[1], b[2], x[3]] : x);
+    }
+    for (const l of labels) if (!l.legend) grow(b, firstBox(l));
+    return b;
+  };
+  const fits = (b) => b[2] - b[0] <= w - 2 * margin && b[3] - b[1] <= h - reserve - 2 * margin;
+  let lo = 0;
+  let hi = 20 * Math.max(w, h);
+  for (let i = 0; i < 40; i++) {
+    const mid = (lo + hi) / 2;
+    if (fits(spread(mid))) lo = mid;
+    else hi = mid;
+  }
+  const b = spread(lo);
+  const { shapes, bars, bodies, labels } = sketch(s, lo, [(w - b[0] - b[2]) / 2, (h - reserve - b[1] - b[3]) / 2]);
+
+  // First among the places near the mark and a ring around it, off the robot
+  // and on the mark's side of the surface; failing that, anywhere clear.
+  const placed = [];
+  const within = (box, area) => box[0] >= area[0] && box[1] >= area[1] && box[2] <= area[2] && box[3] <= area[3];
+  const canvas = [margin / 2, margin / 2, w - margin / 2, h - margin / 2];
+  const free = (box, l, best) =>
+    within(box, canvas)
+    && !placed.some((p) => overlap(p.box, box))
+    && !bars.some((bar) => segmentHits(bar.a, bar.b, bar.pad, box))
+    && !(best && (!within(box, l.side) || bodies.some((body) => polygonHits(body, box))));
+  let clear = true;
+  for (const l of labels) {
+    const sz = size(l);
+    const near = l.near.map(([dir, gap, at]) => ({ box: beyond(at ?? l.target, dir, gap, sz), far: false }));
+    const ring = (reach) => {
+      const out = [];
+      for (let r = 8 * u; r <= reach; r += 8 * u) {
+        for (let i = 0; i < 16; i++) out.push({ box: beyond(l.target, unit((i * Math.PI) / 8), r, sz), far: !l.legend });
+      }
+      return out;
+    };
+    let spot = [...near, ...ring(60 * u)].find((c) => free(c.box, l, true))
+      ?? [...near, ...ring(Math.hypot(w, h))].find((c) => free(c.box, l, false));
+    if (!spot) {
+      clear = false;
+      spot = near[0];
+    }
+    placed.push({ ...l, ...spot });
+  }
+
+  // A leader from each label set away from its mark.
+  for (const p of placed) {
+    if (!p.far) continue;
+    const end = [clamp(p.target[0], p.box[0], p.box[2]), clamp(p.target[1], p.box[1], p.box[3])];
+    shapes.push({ points: [p.target, end], stroke: p.colour, width: s.lw });
+  }
+  return { shapes, placed, clear, k: lo };
 }
 
 /**
  * Draw the scene.
- * @param ctx      CanvasRenderingContext2D of a canvas sized in device pixels
- * @param dpr      device-pixel ratio
- * @param truth    {alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
- * @param ghost    the estimated pose with the same keys, or null
+ * @param ctx    CanvasRenderingContext2D of a canvas sized in device pixels
+ * @param look   { scale: device-pixel ratio, text: text size multiplier (1
+ *               normal), line: line width multiplier, contrast: projector
+ *               colours }, or just the device-pixel ratio
+ * @param truth  {alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
+ * @param ghost  the estimated pose with the same keys, or null
+ * @returns      { bounds: [x0, y0, x1, y1] of everything drawn, labels:
+ *               [{ text, box: [x0, y0, x1, y1] }] }, in device pixels
  */
-export function drawScene(ctx, dpr, truth, ghost) {
+export function drawScene(ctx, look, truth, ghost) {
+  const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...(typeof look === 'number' ? { scale: look } : look) };
   const w = ctx.canvas.width;
   const h = ctx.canvas.height;
-  const px = (v) => v * dpr;
+  // One unit is a CSS pixel on a canvas 300 CSS pixels across its short side.
+  const u = scale * clamp(Math.min(w, h) / scale / 300, 0.8, 8);
+  // Text is look.text times 13 CSS px, or more on a big canvas.
+  const t = scale * Math.max(text, Math.max(1, u / scale) ** 0.75);
+  const base = {
+    w, h, u,
+    lw: u * line,
+    margin: 6 * u,
+    pal: contrast ? PALETTES.contrast : PALETTES.normal,
+    g: geometry(truth),
+    e: ghost ? geometry(ghost) : null,
+    r: truth.r,
+    F: truth.F,
+  };
+  const sizes = new Map();
+  const size = ({ text, font }) => {
+    const key = `${font}|${text}`;
+    if (!sizes.has(key)) {
+      ctx.font = font;
+      const px = parseFloat(font.match(/([\d.]+)px/)[1]);
+      sizes.set(key, [ctx.measureText(text).width + 0.3 * px, 1.3 * px]);
+    }
+    return sizes.get(key);
+  };
+  // Where the legend finds no clear corner, the drawing leaves it a strip;
+  // text too large for the canvas shrinks until every label has a place and
+  // the peg is at least 0.3 of the canvas's short side.
+  const good = (p) => p.clear && p.k * 0.1 >= 0.3 * Math.min(w, h);
+  let plan;
+  for (let shrink = 1; !(plan && good(plan)) && shrink > 0.3; shrink *= 0.9) {
+    const s = { ...base, symbol: `600 ${17 * t * shrink}px system-ui, sans-serif`, small: `${contrast ? '600 ' : ''}${13 * t * shrink}px system-ui, sans-serif` };
+    plan = layout(s, size, 0);
+    if (!good(plan) && s.e) {
+      const strip = layout(s, size, size({ text: LEGEND, font: s.small })[1]);
+      if (good(strip)) plan = strip;
+    }
+  }
+
   ctx.save();
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.fillStyle = '#fff';
   ctx.fillRect(0, 0, w, h);
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
-
-  // The robot leans right for α + β in (0°, 90°): the contact sits left of centre.
-  const anchor = [w * 0.32, h * 0.76];
-  const k = Math.min((h * 0.7) / 0.16, (w * 0.64) / 0.17);
-  const g = geometry(truth);
-  const T = transform(g, anchor, k);
-  const label = `600 ${px(17)}px system-ui, sans-serif`;
-  const small = `${px(13)}px system-ui, sans-serif`;
-
-  // The surface, level, hatched below.
-  ctx.strokeStyle = INK;
-  ctx.lineWidth = px(3);
-  ctx.beginPath();
-  ctx.moveTo(px(8), anchor[1]);
-  ctx.lineTo(w - px(8), anchor[1]);
-  ctx.stroke();
-  ctx.lineWidth = px(1.2);
-  ctx.strokeStyle = MUTED;
-  for (let x = px(14); x < w - px(8); x += px(12)) {
+  const bounds = [Infinity, Infinity, -Infinity, -Infinity];
+  for (const shape of plan.shapes) {
     ctx.beginPath();
-    ctx.moveTo(x, anchor[1] + px(2));
-    ctx.lineTo(x - px(9), anchor[1] + px(12));
-    ctx.stroke();
+    ctx.moveTo(...shape.points[0]);
+    for (const p of shape.points.slice(1)) ctx.lineTo(...p);
+    if (shape.closed) ctx.closePath();
+    if (shape.fill) {
+      ctx.globalAlpha = shape.alpha ?? 1;
+      ctx.fillStyle = shape.fill;
+      ctx.fill();
+      ctx.globalAlpha = 1;
+    }
+    if (shape.stroke) {
+      ctx.setLineDash(shape.dash ?? []);
+      ctx.strokeStyle = shape.stroke;
+      ctx.lineWidth = shape.width;
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    grow(bounds, extent(shape));
   }
-
-  // The estimated pose, dashed, under the true one.
-  if (ghost) {
-    const e = geometry(ghost);
-    ctx.setLineDash([px(6), px(5)]);
-    ctx.strokeStyle = BLUE;
-    ctx.lineWidth = px(2);
-    polygon(ctx, e.peg.map(T.point));
-    ctx.stroke();
-    const c = T.point(e.p);
-    const t = T.dir(e.tangent);
-    ctx.beginPath();
-    ctx.moveTo(...add(c, mul(t, -px(120))));
-    ctx.lineTo(...add(c, mul(t, px(120))));
-    ctx.stroke();
-    ctx.setLineDash([]);
-  }
-
-  // End effector, force sensor, gripper.
-  const box = (cy, half, top, bottom) => [[cy - half, top], [cy + half, top], [cy + half, bottom], [cy - half, bottom]].map(T.point);
-  ctx.fillStyle = '#4a5560';
-  polygon(ctx, box(0, 0.03, -0.05, -0.018));
-  ctx.fill();
-  ctx.fillStyle = ORANGE;
-  polygon(ctx, box(0, 0.018, -0.018, 0.0));
-  ctx.fill();
-  ctx.fillStyle = STEEL;
-  polygon(ctx, box(0, 0.028, 0.0, 0.01));
-  ctx.fill();
-
-  // The peg.
-  ctx.fillStyle = '#d9dde2';
-  ctx.strokeStyle = INK;
-  ctx.lineWidth = px(2);
-  polygon(ctx, g.peg.map(T.point));
-  ctx.fill();
-  ctx.stroke();
-
-  // Fingers, closed on the peg where it is held.
-  const held = g.peg[3][1] - g.p[1] ? (0.03 - g.p[1]) / (g.peg[3][1] - g.p[1]) : 0;
-  const heldAt = add(mul(add(g.peg[0], g.peg[1]), 0.5), mul(sub(mul(add(g.peg[2], g.peg[3]), 0.5), mul(add(g.peg[0], g.peg[1]), 0.5)), held));
-  const grip = truth.r + 0.004;
-  ctx.fillStyle = 'rgba(90, 102, 114, 0.9)';
-  for (const side of [-1, 1]) {
-    polygon(ctx, box(heldAt[0] + side * grip, 0.004, 0.01, 0.05));
-    ctx.fill();
-  }
-
-  // Gripper axis, and β between it and the peg axis.
-  const axisTop = T.point([0, 0.004]);
-  const axisBottom = T.point([0, 0.075]);
-  ctx.setLineDash([px(8), px(4), px(2), px(4)]);
-  ctx.strokeStyle = MUTED;
-  ctx.lineWidth = px(1.5);
-  ctx.beginPath();
-  ctx.moveTo(...axisTop);
-  ctx.lineTo(...axisBottom);
-  ctx.stroke();
-  ctx.setLineDash([]);
-  const pegTopMid = mul(add(g.peg[2], g.peg[3]), 0.5);
-  const pegBottomMid = mul(add(g.peg[0], g.peg[1]), 0.5);
-  const betaCentre = T.point(pegTopMid);
-  const down = angleOf(T.dir([0, 1]));
-  const pegDown = angleOf(T.dir(sub(pegBottomMid, pegTopMid)));
-  arc(ctx, betaCentre, px(34), down, pegDown, GREEN, px(2), 'β', label);
-
-  // Contact point, normal, force, γ.
-  const up = -Math.PI / 2;
-  ctx.setLineDash([px(5), px(4)]);
-  ctx.strokeStyle = MUTED;
-  ctx.lineWidth = px(1.5);
-  ctx.beginPath();
-  ctx.moveTo(...anchor);
-  ctx.lineTo(anchor[0], anchor[1] - px(118));
-  ctx.stroke();
-  ctx.setLineDash([]);
-  ctx.fillStyle = MUTED;
-  ctx.font = small;
-  ctx.textAlign = 'right';
-  ctx.fillText('normal', anchor[0] - px(4), anchor[1] - px(116));
-
-  const f = T.dir(g.f);
-  const forceLength = px(Math.min(120, 14 * truth.F));
-  const tip = add(anchor, mul(f, forceLength));
-  arrow(ctx, anchor, tip, VERMILLION, px(3.5), px(13));
-  ctx.fillStyle = VERMILLION;
-  ctx.font = label;
+  // Text on a white halo, so that it reads where it crosses a line.
   ctx.textAlign = 'center';
   ctx.textBaseline = 'middle';
-  ctx.fillText('F', ...add(tip, mul(f, px(14))));
-  arc(ctx, anchor, px(54), up, angleOf(f), VERMILLION, px(2), 'γ', label);
-
-  // α between the surface and the peg's side.
-  const pegSide = T.dir(g.axisUp);
-  const along = pegSide[0] >= 0 ? 0 : Math.PI;
-  arc(ctx, anchor, px(30), along, angleOf(pegSide), BLUE, px(2), 'α', label);
-
-  ctx.fillStyle = INK;
-  ctx.beginPath();
-  ctx.arc(anchor[0], anchor[1], px(5), 0, 2 * Math.PI);
-  ctx.fill();
-
-  // Sliding: against the tangential part of the force.
-  if (Math.abs(f[0]) > 1e-6) {
-    const dir = f[0] > 0 ? -1 : 1;
-    const y = anchor[1] + px(30);
-    arrow(ctx, [anchor[0] - dir * px(40), y], [anchor[0] + dir * px(40), y], INK, px(3), px(11));
-    ctx.fillStyle = INK;
-    ctx.font = small;
-    ctx.textAlign = 'center';
-    ctx.textBaseline = 'top';
-    ctx.fillText('sliding', anchor[0], y + px(9));
-  }
-
-  if (ghost) {
-    ctx.font = small;
-    ctx.fillStyle = BLUE;
-    ctx.textAlign = 'right';
-    ctx.textBaseline = 'bottom';
-    ctx.fillText('dashed = estimate', w - px(6), h - px(4));
+  for (const p of plan.placed) {
+    const centre = [(p.box[0] + p.box[2]) / 2, (p.box[1] + p.box[3]) / 2];
+    ctx.font = p.font;
+    ctx.lineWidth = (p.box[3] - p.box[1]) * 0.25;
+    ctx.strokeStyle = '#fff';
+    ctx.strokeText(p.text, ...centre);
+    ctx.fillStyle = p.colour;
+    ctx.fillText(p.text, ...centre);
+    grow(bounds, p.box);
   }
   ctx.restore();
+  return { bounds, labels: plan.placed.map((p) => ({ text: p.text, box: p.box })) };
 }
 
 /// Parameters between two poses, for animating a move.

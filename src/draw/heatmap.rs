@@ -1,11 +1,12 @@
 //! The error covariance P as a 6×6 heatmap in a signed, diverging colour map
 //! (ColorBrewer RdBu: red positive, blue negative, safe for colour-blind
 //! viewers), with the values printed in each cell as the paper prints them
-//! (eqs. 15–19).
+//! (eqs. 15–19), shorter in small cells and not at all in tiny ones. The
+//! colour follows the printed value: one that reads zero is white.
 
 #![allow(non_snake_case)]
 
-use super::{minus, power_of_ten, FONT, INK, MUTED};
+use super::{minus, power_of_ten, text_width, wrap, Look, FONT};
 use crate::print::paper_rows;
 use crate::state::{Covariance, State, N, SYMBOLS};
 use plotters::coord::Shift;
@@ -43,7 +44,7 @@ impl View {
         match self {
             View::Raw => "Raw P",
             View::Correlation => "Correlation",
-            View::Relative => "Relative to prior",
+            View::Relative => "Relative",
         }
     }
 
@@ -62,27 +63,6 @@ impl View {
             View::Relative => "P relative to the prior, Pᵢⱼ/(σ₀ᵢσ₀ⱼ)",
         }
     }
-}
-
-/// RdBu, from −1 (blue) through 0 (white) to +1 (red).
-const STOPS: [(f64, (u8, u8, u8)); 7] = [
-    (-1.0, (33, 102, 172)),
-    (-0.6, (103, 169, 207)),
-    (-0.25, (209, 229, 240)),
-    (0.0, (247, 247, 247)),
-    (0.25, (253, 219, 199)),
-    (0.6, (239, 138, 98)),
-    (1.0, (178, 24, 43)),
-];
-
-/// The colour of `t` in [−1, 1].
-pub fn colour(t: f64) -> RGBColor {
-    let t = t.clamp(-1.0, 1.0);
-    let k = STOPS.iter().position(|&(s, _)| s >= t).unwrap_or(STOPS.len() - 1).max(1);
-    let ((s0, c0), (s1, c1)) = (STOPS[k - 1], STOPS[k]);
-    let w = if s1 > s0 { (t - s0) / (s1 - s0) } else { 0.0 };
-    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * w).round() as u8;
-    RGBColor(mix(c0.0, c1.0), mix(c0.1, c1.1), mix(c0.2, c1.2))
 }
 
 /// Decades of magnitude the signed-log colour scale spans.
@@ -112,87 +92,182 @@ fn values(P: &Covariance, prior_sigma: &State, view: View) -> (Covariance, Covar
     (m, t)
 }
 
+type Rows = Vec<Vec<String>>;
+
+/// The cells' texts: as the paper prints them (correlations to two
+/// decimals), and shorter for small cells (two significant digits of the
+/// largest entry, at most three decimals; correlations to one), both over
+/// the factor 10^k.
+fn texts(m: &Covariance, view: View) -> (i32, Rows, Rows) {
+    let print = |decimals: usize, f: f64| -> Rows {
+        (0..N).map(|i| (0..N).map(|j| format!("{:.decimals$}", m[(i, j)] * f)).collect()).collect()
+    };
+    if view == View::Correlation {
+        return (0, print(2, 1.0), print(1, 1.0));
+    }
+    let (k, paper) = paper_rows(m);
+    let f = 10f64.powi(-k);
+    let top = m.iter().fold(0.0f64, |a, v| a.max((v * f).abs()));
+    let decimals = if top > 0.0 { (1 - top.log10().floor() as i32).clamp(0, 3) as usize } else { 3 };
+    (k, paper, print(decimals, f))
+}
+
+/// Whether a cell's text reads as zero ("0.0000", "-0.00").
+fn reads_zero(text: &str) -> bool {
+    text.parse::<f64>() == Ok(0.0)
+}
+
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     P: &Covariance,
     prior_sigma: &State,
     view: View,
-    scale: f64,
+    look: &Look,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
+    let palette = look.palette();
+    root.fill(&palette.paper)?;
     let (w, h) = root.dim_in_pixel();
-    let px = |v: f64| (v * scale).round() as i32;
+    let (w, h) = (w as i32, h as i32);
+    let px = |v: f64| look.px(v);
     let (m, t) = values(P, prior_sigma, view);
-    let (k, rows) = match view {
-        View::Correlation => (0, (0..N).map(|i| (0..N).map(|j| format!("{:.2}", m[(i, j)])).collect()).collect()),
-        _ => paper_rows(&m),
+    let (k, paper, short) = texts(&m, view);
+
+    let title_font = look.bold(17.0, palette.ink);
+    let small = look.font(13.0, palette.muted);
+    let factor = if k != 0 { format!("  ×\u{a0}{}", power_of_ten(k)) } else { String::new() };
+    let title = wrap(root, &format!("{}{factor}", view.title()), &title_font, w - px(16.0))?;
+    let title_line = look.tx(17.0) + px(3.0);
+    for (n, line) in title.iter().enumerate() {
+        root.draw(&Text::new(line.clone(), (px(8.0), px(6.0) + n as i32 * title_line), title_font.clone()))?;
+    }
+
+    // The colour scale's labels: its ends, and its middle between them if
+    // there is room, else on lines of their own below.
+    let (low, mid, high) = match view {
+        View::Correlation => (minus("-1"), "0".to_string(), "+1".to_string()),
+        _ => (minus("-max"), format!("0   (signed log, {} decades)", DECADES as i32), "+max".to_string()),
     };
+    let text_w = |s: &str| text_width(root, s, &small);
+    let (low_w, mid_w, high_w) = (text_w(&low)?, text_w(&mid)?, text_w(&high)?);
+    let legend_line = look.tx(13.0) + px(2.0);
+    let top = px(14.0) + title.len() as i32 * title_line;
+    let left = look.tx(18.0) + px(8.0);
+    // The side of a cell, with `lines` lines of labels under the colour scale.
+    let cell_for = |lines: i32| {
+        let under = px(8.0) + look.tx(18.0) + px(11.0) + lines * legend_line + px(2.0);
+        (w - left - px(6.0)).min(h - top - under).max(60) / N as i32
+    };
+    let mid_apart = mid_w + 2 * (low_w.max(high_w) + px(6.0)) > N as i32 * cell_for(1);
+    let mid_lines = if mid_apart { wrap(root, &mid, &small, w - px(8.0))? } else { vec![mid] };
+    let cell = cell_for(mid_apart as i32 + mid_lines.len() as i32);
 
-    let title_font = (FONT, 17.0 * scale).into_font().style(FontStyle::Bold).color(&INK);
-    let head_font = (FONT, 18.0 * scale).into_font().style(FontStyle::Bold).color(&INK);
-    let small = (FONT, 13.0 * scale).into_font().color(&MUTED);
-    let factor = if k != 0 { format!("  × {}", power_of_ten(k)) } else { String::new() };
-    root.draw(&Text::new(format!("{}{factor}", view.title()), (px(8.0), px(6.0)), title_font))?;
+    // The values at a size that suits the cell. The paper's four decimals may
+    // shrink to 10 px in the normal look (a projector keeps 13 × text); then
+    // shorter values; else none.
+    let value_px = (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(17.0));
+    let floor_px = if look.contrast { value_px } else { value_px.min(10.0 * look.text * look.scale) };
+    // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
+    let size_for = |rows: &Rows, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
+        let widest = rows.iter().flatten().max_by_key(|s| s.chars().count()).map_or("", |s| s.as_str());
+        let width = text_width(root, &minus(widest), &TextStyle::from((FONT, value_px).into_font()))?.max(1);
+        let size = value_px.min(value_px * (cell - px(6.0)) as f64 / width as f64);
+        Ok((size >= floor && size as i32 <= cell - px(4.0)).then_some(size))
+    };
+    let shown = match (size_for(&paper, floor_px)?, size_for(&short, value_px)?) {
+        (Some(size), _) => Some((&paper, size)),
+        (None, Some(size)) => Some((&short, size)),
+        (None, None) => None,
+    };
+    let value_font = TextStyle::from((FONT, shown.map_or(value_px, |(_, size)| size)).into_font());
+    let shown = shown.map(|(rows, _)| rows);
 
-    let top = px(34.0);
-    let left = px(26.0);
-    let legend_h = px(30.0);
-    let size = ((w as i32 - left - px(6.0)).min(h as i32 - top - px(24.0) - legend_h)).max(60);
-    let cell = size / N as i32;
-    let value_px = (cell as f64 / 4.3).min(17.0 * scale);
+    // The state symbols, smaller over narrow columns.
+    let head_px = (cell as f64 / 1.5).clamp(look.text_px(13.0), look.text_px(18.0));
+    let head_font = TextStyle::from((FONT, head_px).into_font().style(FontStyle::Bold)).color(&palette.ink);
     let centre = Pos::new(HPos::Center, VPos::Center);
+    let grid_bottom = top + N as i32 * cell;
     for i in 0..N {
         let y = top + i as i32 * cell;
         let x = left + i as i32 * cell;
-        root.draw(&Text::new(SYMBOLS[i], (left - px(12.0), y + cell / 2), head_font.clone().pos(centre)))?;
+        root.draw(&Text::new(SYMBOLS[i], (left / 2 + px(1.0), y + cell / 2), head_font.clone().pos(centre)))?;
         root.draw(&Text::new(
             SYMBOLS[i],
-            (x + cell / 2, top + N as i32 * cell + px(12.0)),
+            (x + cell / 2, grid_bottom + px(3.0) + look.tx(9.0)),
             head_font.clone().pos(centre),
         ))?;
         for j in 0..N {
             let (x0, y0) = (left + j as i32 * cell, y);
-            let fill = colour(t[(i, j)]);
+            // The colour follows the printed value: one that reads 0 is white.
+            let text = shown.unwrap_or(&paper)[i][j].as_str();
+            let fill = palette.heat(if reads_zero(text) { 0.0 } else { t[(i, j)] });
             root.draw(&Rectangle::new([(x0, y0), (x0 + cell - 1, y0 + cell - 1)], fill.filled()))?;
-            let luminance = 0.299 * fill.0 as f64 + 0.587 * fill.1 as f64 + 0.114 * fill.2 as f64;
-            let ink = if luminance < 140.0 { WHITE } else { INK };
-            let font = (FONT, value_px).into_font().color(&ink).pos(centre);
-            root.draw(&Text::new(minus(rows[i][j].as_str()), (x0 + cell / 2, y0 + cell / 2), font))?;
+            if shown.is_some() {
+                let ink = palette.text_on(fill);
+                let font = value_font.clone().color(&ink).pos(centre);
+                root.draw(&Text::new(minus(text), (x0 + cell / 2, y0 + cell / 2), font))?;
+            }
         }
     }
 
     // The colour scale, under the grid.
     let width = N as i32 * cell;
-    let (lx, ly) = (left, top + width + px(26.0));
+    let (lx, ly) = (left, grid_bottom + px(8.0) + look.tx(18.0));
     let bar = px(9.0);
     let steps = 60;
     for s in 0..steps {
         let v = -1.0 + 2.0 * (s as f64 + 0.5) / steps as f64;
         let x0 = lx + width * s / steps;
         let x1 = lx + width * (s + 1) / steps;
-        root.draw(&Rectangle::new([(x0, ly), (x1, ly + bar)], colour(v).filled()))?;
+        root.draw(&Rectangle::new([(x0, ly), (x1, ly + bar)], palette.heat(v).filled()))?;
     }
-    let (low, mid, high) = match view {
-        View::Correlation => (minus("-1"), "0".to_string(), "+1".to_string()),
-        _ => (minus("-max"), format!("0   (signed log, {} decades)", DECADES as i32), "+max".to_string()),
-    };
     let below = ly + bar + px(2.0);
-    root.draw(&Text::new(low, (lx, below), small.clone().pos(Pos::new(HPos::Left, VPos::Top))))?;
-    root.draw(&Text::new(mid, (lx + width / 2, below), small.clone().pos(Pos::new(HPos::Center, VPos::Top))))?;
-    root.draw(&Text::new(high, (lx + width, below), small.pos(Pos::new(HPos::Right, VPos::Top))))?;
+    let at = |h: HPos| small.clone().pos(Pos::new(h, VPos::Top));
+    root.draw(&Text::new(low, (lx, below), at(HPos::Left)))?;
+    root.draw(&Text::new(high, (lx + width, below), at(HPos::Right)))?;
+    for (n, line) in mid_lines.iter().enumerate() {
+        // Centred under the scale, as far as the canvas allows.
+        let half = text_w(line)? / 2;
+        let x = (lx + width / 2).min(w - px(4.0) - half).max(px(4.0) + half);
+        root.draw(&Text::new(
+            line.clone(),
+            (x, below + (mid_apart as usize + n) as i32 * legend_line),
+            at(HPos::Center),
+        ))?;
+    }
     root.present()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw::Palette;
 
     #[test]
     fn colour_map_is_white_at_zero_and_signed() {
-        assert_eq!(colour(0.0), RGBColor(247, 247, 247));
-        assert_eq!(colour(1.0), RGBColor(178, 24, 43));
-        assert_eq!(colour(-1.0), RGBColor(33, 102, 172));
-        assert!(colour(0.5).0 > colour(0.5).2, "positive is red");
-        assert!(colour(-0.5).2 > colour(-0.5).0, "negative is blue");
+        for p in [Palette::STANDARD, Palette::PROJECTOR] {
+            let colour = |t| p.heat(t);
+            assert_eq!(colour(0.0), RGBColor(247, 247, 247));
+            assert_eq!(colour(1.0), RGBColor(178, 24, 43));
+            assert_eq!(colour(-1.0), RGBColor(33, 102, 172));
+            assert!(colour(0.5).0 > colour(0.5).2, "positive is red");
+            assert!(colour(-0.5).2 > colour(-0.5).0, "negative is blue");
+        }
+    }
+
+    #[test]
+    fn shorter_texts_keep_the_factor() {
+        let mut P = Covariance::zeros();
+        P[(1, 1)] = 0.0203;
+        P[(1, 2)] = -0.0102;
+        P[(0, 0)] = 0.00004;
+        let (k, paper, short) = texts(&P, View::Raw);
+        assert_eq!(k, 0);
+        assert_eq!((paper[1][1].as_str(), paper[1][2].as_str(), paper[0][0].as_str()), ("0.0203", "-0.0102", "0.0000"));
+        assert_eq!((short[1][1].as_str(), short[1][2].as_str()), ("0.020", "-0.010"));
+        assert!(reads_zero(&paper[0][0]) && reads_zero("-0.00") && !reads_zero("0.0001"));
+        P[(1, 1)] = 0.1389e-4;
+        P[(1, 2)] = 0.0;
+        let (k, paper, short) = texts(&P, View::Raw);
+        assert_eq!((k, paper[1][1].as_str(), short[1][1].as_str()), (-4, "0.1389", "0.14"));
     }
 }

@@ -2,7 +2,7 @@
 //! that needed k contacts to determine every state, and the share never
 //! identified within the contact limit.
 
-use super::{ESTIMATE, FONT, GRID, INK, MUTED, TRUTH};
+use super::{text_width, wrap, Look, Palette};
 use crate::montecarlo::MonteCarloResult;
 use crate::strategy::StrategyKind;
 use plotters::coord::Shift;
@@ -10,22 +10,39 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One colour per strategy (Okabe–Ito).
-pub fn colour(kind: StrategyKind) -> RGBColor {
+pub fn colour(palette: &Palette, kind: StrategyKind) -> RGBColor {
     match kind {
-        StrategyKind::Random => TRUTH,
-        StrategyKind::Greedy => ESTIMATE,
-        StrategyKind::Eigen => RGBColor(0, 158, 115),
-        StrategyKind::Scripted => RGBColor(204, 121, 167),
+        StrategyKind::Random => palette.truth,
+        StrategyKind::Greedy => palette.estimate,
+        StrategyKind::Eigen => palette.eigen,
+        StrategyKind::Scripted => palette.scripted,
     }
+}
+
+/// Every how many groups to label: the first of 1, 2, 5, 10, 20, 50, …
+/// groups that holds `needed` groups (a label's width and a gap); `groups`
+/// or more when none does.
+fn step(needed: f64, groups: usize) -> usize {
+    let mut decade = 1;
+    while decade < groups {
+        if let Some(k) = [1, 2, 5].into_iter().find(|&k| (k * decade) as f64 >= needed) {
+            return k * decade;
+        }
+        decade *= 10;
+    }
+    decade
 }
 
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     result: &MonteCarloResult,
-    scale: f64,
+    look: &Look,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let px = |v: f64| (v * scale).round() as i32;
+    let palette = look.palette();
+    root.fill(&palette.paper)?;
+    let (w, _) = root.dim_in_pixel();
+    let w = w as i32;
+    let px = |v: f64| look.px(v);
     let groups = result.max_contacts + 1; // 1..=max, then "not identified"
     let share = |s: &crate::montecarlo::StrategyStats, g: usize| {
         let count =
@@ -33,53 +50,82 @@ pub fn draw<DB: DrawingBackend>(
         100.0 * count as f64 / s.runs.max(1) as f64
     };
     let top = result.strategies.iter().flat_map(|s| (0..groups).map(move |g| share(s, g))).fold(10.0f64, f64::max);
-    let label_font = (FONT, 13.0 * scale).into_font().color(&INK);
+    let label_font = look.font(13.0, palette.ink);
+    let text_w = |s: &str| text_width(root, s, &label_font);
+
+    // The title, then the legend in rows from the right, above the chart.
+    let title_font = look.bold(15.0, palette.ink);
+    let title = wrap(root, "Contacts until every state was determined (share of runs)", &title_font, w - px(16.0))?;
+    let title_line = look.tx(15.0) + px(3.0);
+    for (n, line) in title.iter().enumerate() {
+        root.draw(&Text::new(line.clone(), (px(8.0), px(4.0) + n as i32 * title_line), title_font.clone()))?;
+    }
+    let chip = look.tx(12.0);
+    let legend_line = look.tx(13.0) + px(6.0);
+    let mut y = px(8.0) + title.len() as i32 * title_line;
+    let mut x = w - px(8.0);
+    for s in result.strategies.iter().rev() {
+        let name = s.strategy.name();
+        let entry = chip + px(4.0) + text_w(name)? + px(12.0);
+        if x - entry < px(8.0) && x < w - px(8.0) {
+            (x, y) = (w - px(8.0), y + legend_line);
+        }
+        x -= entry;
+        let middle = y + legend_line / 2;
+        let c = colour(palette, s.strategy);
+        root.draw(&Rectangle::new([(x, middle - chip / 2), (x + chip, middle + chip / 2)], c.filled()))?;
+        let style = label_font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+        root.draw(&Text::new(name, (x + chip + px(4.0), middle), style))?;
+    }
+
     let mut chart = ChartBuilder::on(root)
         .margin(px(8.0))
-        .margin_top(px(26.0))
-        .x_label_area_size(px(22.0))
-        .y_label_area_size(px(40.0))
+        .margin_top(y + legend_line + px(4.0))
+        .x_label_area_size(look.tx(13.0) + px(9.0))
+        .y_label_area_size(look.tx(40.0))
         .build_cartesian_2d(0.0..groups as f64, 0.0..top * 1.08)?;
     chart
         .configure_mesh()
         .disable_x_mesh()
         .max_light_lines(0)
-        .bold_line_style(GRID)
-        .axis_style(MUTED)
+        .bold_line_style(look.stroke(palette.grid, 1.0))
+        .axis_style(look.stroke(palette.axis, 1.0))
         .label_style(label_font.clone())
         .x_labels(0)
         .y_label_formatter(&|v| format!("{v:.0}%"))
         .draw()?;
-    // One label under each group's middle: its number of contacts, or "none".
+
+    // Under each group's middle, its number of contacts (every few groups
+    // when they are narrow, and none too close to "none"), and "none" under
+    // the last.
     let under = label_font.clone().pos(Pos::new(HPos::Center, VPos::Top));
-    for g in 0..groups {
-        let text = if g + 1 < groups { (g + 1).to_string() } else { "none".to_string() };
-        let (x, y) = chart.backend_coord(&(g as f64 + 0.5, 0.0));
-        root.draw(&Text::new(text, (x, y + px(4.0)), under.clone()))?;
+    let middle = |g: usize| chart.backend_coord(&(g as f64 + 0.5, 0.0));
+    let gap = px(6.0);
+    let group_w = chart.plotting_area().dim_in_pixel().0 as f64 / groups as f64;
+    let widest = text_w(&result.max_contacts.to_string())?;
+    let every = step((widest + gap) as f64 / group_w, groups);
+    let (none_x, none_y) = middle(groups - 1);
+    let none_w = text_w("none")?;
+    // Under its bar, or as near as the canvas allows.
+    let none_left = none_x.min(w - px(2.0) - none_w / 2) - none_w / 2;
+    let from_left = label_font.clone().pos(Pos::new(HPos::Left, VPos::Top));
+    root.draw(&Text::new("none", (none_left, none_y + px(4.0)), from_left))?;
+    for n in (every..groups).step_by(every) {
+        let (x, y) = middle(n - 1);
+        let text = n.to_string();
+        if x + text_w(&text)? / 2 + gap <= none_left {
+            root.draw(&Text::new(text, (x, y + px(4.0)), under.clone()))?;
+        }
     }
+
     let n = result.strategies.len().max(1) as f64;
     let width = 0.8 / n;
     for (k, s) in result.strategies.iter().enumerate() {
-        let c = colour(s.strategy);
+        let c = colour(palette, s.strategy);
         chart.draw_series((0..groups).map(|g| {
             let x0 = g as f64 + 0.1 + k as f64 * width;
             Rectangle::new([(x0, 0.0), (x0 + width * 0.92, share(s, g))], c.filled())
         }))?;
-    }
-    let title = (FONT, 15.0 * scale).into_font().style(FontStyle::Bold).color(&INK);
-    root.draw(&Text::new("Contacts until every state was determined (share of runs)", (px(8.0), px(4.0)), title))?;
-    let (w, _) = root.dim_in_pixel();
-    let mut x = w as i32 - px(8.0);
-    for s in result.strategies.iter().rev() {
-        let name = s.strategy.name();
-        let text_w = px(8.0 * name.len() as f64 + 20.0);
-        x -= text_w;
-        root.draw(&Rectangle::new([(x, px(30.0)), (x + px(12.0), px(42.0))], colour(s.strategy).filled()))?;
-        root.draw(&Text::new(
-            name,
-            (x + px(16.0), px(36.0)),
-            label_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
-        ))?;
     }
     root.present()
 }

@@ -1,27 +1,38 @@
 //! The estimate traces, as the paper's Figs. 5–12 plot them: one panel per
 //! state against the sample number across all contacts so far, with the
 //! estimate, its ±2σ band, the truth dashed, and a separator at each contact
-//! labelled with its move.
+//! labelled with its move. The panels stand in one, two or three columns
+//! as the canvas is shaped, and each series is thinned to the panel's pixel
+//! columns, so a long run draws as fast as a short one.
 
-use super::{minus, ESTIMATE, FONT, GRID, INK, MUTED, TRUTH};
+use super::{minus, text_width, Look};
 use crate::moves::ContactChange;
 use crate::session::{standard_deviations, Session, Trace};
 use crate::state::{State, N, SYMBOLS};
 use crate::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::collections::HashMap;
 
 /// One contact's stretch of the traces.
 struct Stretch<'a> {
     start: usize,
     /// Samples the contact will have when done.
     len: usize,
-    label: Option<String>,
+    /// The move's label, then shorter ones; none for the first contact.
+    labels: Vec<String>,
     truth: Option<State>,
     prior_x: State,
     prior_sd: State,
     trace: &'a Trace,
+}
+
+/// A contact's move labels, longest first: "Turn 180° + Reverse sliding",
+/// "Turn+Rev.", "#5".
+fn labels(number: usize, change: Option<&ContactChange>) -> Vec<String> {
+    change.map_or_else(Vec::new, |c| vec![minus(c.label()), minus(c.short()), format!("#{number}")])
 }
 
 fn stretches(session: &Session) -> Vec<Stretch<'_>> {
@@ -32,7 +43,7 @@ fn stretches(session: &Session) -> Vec<Stretch<'_>> {
         out.push(Stretch {
             start,
             len,
-            label: c.change.as_ref().map(ContactChange::words),
+            labels: labels(c.index, c.change.as_ref()),
             truth: c.truth,
             prior_x: c.prior_x,
             prior_sd: standard_deviations(&c.prior_P),
@@ -44,7 +55,7 @@ fn stretches(session: &Session) -> Vec<Stretch<'_>> {
         out.push(Stretch {
             start,
             len: a.samples.len(),
-            label: a.change.as_ref().map(ContactChange::words),
+            labels: labels(a.index, a.change.as_ref()),
             truth: a.truth,
             prior_x: a.prior.x,
             prior_sd: standard_deviations(&a.prior.P),
@@ -74,41 +85,199 @@ fn value_range(stretches: &[Stretch], i: usize, tolerance: f64) -> (f64, f64) {
     (mid - 0.65 * span, mid + 0.65 * span)
 }
 
+/// Rows and columns of the six panels: one column on a tall, narrow
+/// canvas (a phone), three on a very wide one (a 4K monitor, a projector).
+fn grid(width: u32, height: u32) -> (usize, usize) {
+    let aspect = width as f64 / height.max(1) as f64;
+    if aspect < 0.75 {
+        (6, 1)
+    } else if aspect > 2.4 {
+        (2, 3)
+    } else {
+        (3, 2)
+    }
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel's chart: samples `0..x_max` across, values `lo..hi` up, room
+/// above for a line of text (the title and the move labels).
+fn chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    look: &Look,
+    x_max: f64,
+    (lo, hi): (f64, f64),
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    ChartBuilder::on(area)
+        .margin_top(look.px(5.0) + look.tx(17.0))
+        .margin_right(look.px(10.0))
+        .margin_left(look.px(4.0))
+        .margin_bottom(look.px(2.0))
+        .x_label_area_size(look.tx(20.0))
+        .y_label_area_size(look.tx(52.0))
+        .build_cartesian_2d(0.0..x_max, lo..hi)
+}
+
+/// A move label placed over its contact's stretch.
+struct Label {
+    text: String,
+    /// Left edge, in device px.
+    x0: i32,
+    /// 0 beside the panel title, 1 on the line above.
+    row: usize,
+}
+
+/// The move labels of one top-row panel, left to right. Each is the
+/// longest of its texts that fits its stretch (else the contact number),
+/// centred over it; one that would touch its left neighbour (or the title)
+/// goes on the line above, and if it touches a label there too it is left
+/// out. `x` maps a sample to device px; row 0 starts at `start[0]` (right
+/// of the title) and row 1 at `start[1]`; no label passes `right`.
+fn place_labels<E>(
+    stretches: &[Stretch],
+    x: impl Fn(f64) -> i32,
+    start: [i32; 2],
+    right: i32,
+    gap: i32,
+    mut width: impl FnMut(&str) -> Result<i32, E>,
+) -> Result<Vec<Label>, E> {
+    let mut ends = start.map(|s| s - gap);
+    let mut out = Vec::new();
+    for s in stretches.iter().filter(|s| !s.labels.is_empty()) {
+        let (a, b) = (x(s.start as f64), x((s.start + s.len) as f64));
+        let room = b - a - gap;
+        let mut chosen = None;
+        for text in &s.labels {
+            let w = width(text)?;
+            chosen = Some((text, w));
+            if w <= room {
+                break;
+            }
+        }
+        let Some((text, w)) = chosen else { continue };
+        let x1 = ((a + b + w) / 2).min(right);
+        let x0 = x1 - w;
+        if let Some(row) = (0..2).find(|&r| x0 >= ends[r] + gap) {
+            ends[row] = x1;
+            out.push(Label { text: text.clone(), x0, row });
+        }
+    }
+    Ok(out)
+}
+
+/// One stretch's estimate, and the upper and lower edges of its band, with
+/// at most two points per pixel column: a column holding more keeps the
+/// estimate's lowest and highest points (in their order) and the band's
+/// outermost. `points` are (sample, band low, estimate, band high).
+fn thin(points: impl Iterator<Item = [f64; 4]>, column: impl Fn(f64) -> i32) -> [Vec<(f64, f64)>; 3] {
+    let mut out: [Vec<(f64, f64)>; 3] = Default::default();
+    let mut flush = |group: &mut Vec<[f64; 4]>| {
+        let [line, upper, lower] = &mut out;
+        if group.len() <= 2 {
+            for &[x, lo, mid, hi] in group.iter() {
+                line.push((x, mid));
+                upper.push((x, hi));
+                lower.push((x, lo));
+            }
+        } else {
+            let extreme = |k: usize, pick: fn(f64, f64) -> bool| {
+                (1..group.len()).fold(0, |best, j| if pick(group[j][k], group[best][k]) { j } else { best })
+            };
+            let (low, high) = (extreme(2, |a, b| a < b), extreme(2, |a, b| a > b));
+            line.push((group[low.min(high)][0], group[low.min(high)][2]));
+            if low != high {
+                line.push((group[low.max(high)][0], group[low.max(high)][2]));
+            }
+            let top = group[extreme(3, |a, b| a > b)];
+            upper.push((top[0], top[3]));
+            let bottom = group[extreme(1, |a, b| a < b)];
+            lower.push((bottom[0], bottom[1]));
+        }
+        group.clear();
+    };
+    let mut group = Vec::new();
+    let mut current = None;
+    for p in points {
+        let c = column(p[0]);
+        if current != Some(c) {
+            flush(&mut group);
+            current = Some(c);
+        }
+        group.push(p);
+    }
+    flush(&mut group);
+    out
+}
+
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     session: &Session,
-    scale: f64,
+    look: &Look,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
+    let palette = look.palette();
+    root.fill(&palette.paper)?;
     let stretches = stretches(session);
     let total: usize = stretches.iter().map(|s| s.len).sum();
     let per_contact = stretches.first().map_or(200, |s| s.len.max(1));
     let x_max = total.max(4 * per_contact) as f64;
-    let px = |v: f64| (v * scale).round() as i32;
-    let label_font = (FONT, 13.0 * scale).into_font().color(&INK);
-    let title_font = (FONT, 17.0 * scale).into_font().style(FontStyle::Bold).color(&INK);
-    let move_font = (FONT, 13.0 * scale).into_font().color(&MUTED);
+    let px = |v: f64| look.px(v);
+    let label_font = look.font(13.0, palette.ink);
+    let title_font = look.bold(17.0, palette.ink);
+    let move_font = look.font(13.0, palette.muted);
+    let (w, h) = root.dim_in_pixel();
+    let (rows, cols) = grid(w, h);
+    let titles: Vec<String> = (0..N).map(|i| format!("{} ({})", SYMBOLS[i], UNITS[i])).collect();
+    let title_x = |area: &DrawingArea<DB, Shift>| area.get_base_pixel().0 + px(12.0);
 
-    for (i, area) in root.split_evenly((3, 2)).iter().enumerate().take(N) {
+    // The move labels of the top row's panels, placed on their sample axes
+    // (a line of text above the panels, if the labels need it, moves these
+    // panels down but not across).
+    let mut widths: HashMap<String, i32> = HashMap::new();
+    let mut width = |text: &str, font: &TextStyle| -> Result<i32, DrawingAreaErrorKind<DB::ErrorType>> {
+        // A contact number is measured by its count of digits: "#17" as "#00".
+        let key = match text.strip_prefix('#') {
+            Some(digits) => format!("#{}", "0".repeat(digits.len())),
+            None => text.to_string(),
+        };
+        if let Some(&w) = widths.get(&key) {
+            return Ok(w);
+        }
+        let w = text_width(root, &key, font)?;
+        widths.insert(key, w);
+        Ok(w)
+    };
+    let mut labels = Vec::new();
+    for (i, area) in root.split_evenly((rows, cols)).iter().enumerate().take(cols) {
+        let chart = chart(area, look, x_max, (0.0, 1.0))?;
+        let title_end = title_x(area) + width(&titles[i], &title_font)?;
+        let right = area.get_base_pixel().0 + area.dim_in_pixel().0 as i32 - px(4.0);
+        let x = |v: f64| chart.backend_coord(&(v, 0.0)).0;
+        let start = [title_end + px(6.0), area.get_base_pixel().0 + px(4.0)];
+        labels.push(place_labels(&stretches, x, start, right, px(6.0), |t| width(t, &move_font))?);
+    }
+    // Label bottoms above the plot: row 0 beside the title, row 1 over it.
+    let raise = [px(3.0), px(6.0) + look.tx(17.0)];
+    let above = if labels.iter().flatten().any(|l| l.row == 1) { look.tx(13.0) + px(2.0) } else { 0 };
+
+    let panels = root.split_vertically(above).1.split_evenly((rows, cols));
+    for (i, area) in panels.iter().enumerate().take(N) {
         let f = DISPLAY[i];
         let (lo, hi) = value_range(&stretches, i, session.tolerance()[i]);
         let clamp = |v: f64| v.clamp(lo, hi);
-        let mut chart = ChartBuilder::on(area)
-            .margin_top(px(22.0))
-            .margin_right(px(10.0))
-            .margin_left(px(4.0))
-            .margin_bottom(px(2.0))
-            .x_label_area_size(px(20.0))
-            .y_label_area_size(px(52.0))
-            .build_cartesian_2d(0.0..x_max, lo..hi)?;
+        let mut chart = chart(area, look, x_max, (lo, hi))?;
+        // As many ticks as fit the panel without their labels touching.
+        let (plot_w, plot_h) =
+            (chart.plotting_area().dim_in_pixel().0 as f64, chart.plotting_area().dim_in_pixel().1 as f64);
+        let tick = look.text_px(13.0);
+        let ticks = |room: f64, each: f64| ((room / each) as usize).clamp(2, 5);
         chart
             .configure_mesh()
-            .x_labels(5)
-            .y_labels(5)
+            .x_labels(ticks(plot_w, 3.6 * tick))
+            .y_labels(ticks(plot_h, 1.9 * tick))
             .disable_x_mesh()
             .max_light_lines(0)
-            .bold_line_style(GRID)
-            .axis_style(MUTED)
+            .bold_line_style(look.stroke(palette.grid, 1.0))
+            .axis_style(look.stroke(palette.axis, 1.0))
             .label_style(label_font.clone())
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| minus(format!("{v:.prec$}", prec = decimals(hi - lo))))
@@ -116,53 +285,38 @@ pub fn draw<DB: DrawingBackend>(
 
         for s in &stretches {
             let at = |k: usize| (s.start + k) as f64;
-            let points = || {
-                std::iter::once((s.prior_x, s.prior_sd))
-                    .chain(s.trace.x.iter().copied().zip(s.trace.sd.iter().copied()))
-                    .enumerate()
-            };
-            let band: Vec<(f64, f64)> = points()
-                .map(|(k, (x, sd))| (at(k), clamp((x[i] + 2.0 * sd[i]) * f)))
-                .chain(
-                    points()
-                        .collect::<Vec<_>>()
-                        .into_iter()
-                        .rev()
-                        .map(|(k, (x, sd))| (at(k), clamp((x[i] - 2.0 * sd[i]) * f))),
-                )
-                .collect();
-            chart.draw_series(std::iter::once(Polygon::new(band, ESTIMATE.mix(0.2).filled())))?;
-            chart.draw_series(LineSeries::new(
-                points().map(|(k, (x, _))| (at(k), clamp(x[i] * f))),
-                ESTIMATE.stroke_width(px(2.0).max(1) as u32),
-            ))?;
+            let points = std::iter::once((s.prior_x, s.prior_sd))
+                .chain(s.trace.x.iter().copied().zip(s.trace.sd.iter().copied()))
+                .enumerate()
+                .map(|(k, (x, sd))| {
+                    [at(k), clamp((x[i] - 2.0 * sd[i]) * f), clamp(x[i] * f), clamp((x[i] + 2.0 * sd[i]) * f)]
+                });
+            let [line, upper, lower] = thin(points, |v| chart.backend_coord(&(v, lo)).0);
+            let band: Vec<(f64, f64)> = upper.into_iter().chain(lower.into_iter().rev()).collect();
+            chart.draw_series(std::iter::once(Polygon::new(band, palette.estimate.mix(palette.band).filled())))?;
+            chart.draw_series(LineSeries::new(line, look.stroke(palette.estimate, 2.0)))?;
             if let Some(t) = s.truth {
                 chart.draw_series(DashedLineSeries::new(
                     [(at(0), clamp(t[i] * f)), (at(s.len), clamp(t[i] * f))],
                     px(7.0),
                     px(5.0),
-                    TRUTH.stroke_width(px(2.0).max(1) as u32),
+                    look.stroke(palette.truth, 2.0),
                 ))?;
             }
             if s.start > 0 {
                 chart.draw_series(std::iter::once(PathElement::new(
                     [(at(0), lo), (at(0), hi)],
-                    MUTED.stroke_width(px(1.0).max(1) as u32),
+                    look.stroke(palette.separator, 1.0),
                 )))?;
-                if let (true, Some(label)) = (i < 2, &s.label) {
-                    let (x, y) = chart.backend_coord(&(at(0) + s.len as f64 / 2.0, hi));
-                    let style = move_font.clone().pos(Pos::new(HPos::Center, VPos::Bottom));
-                    root.draw(&Text::new(label.clone(), (x, y - px(3.0)), style))?;
-                }
             }
         }
-        let (x, y) = chart.backend_coord(&(0.0, hi));
-        let title = format!("{} ({})", SYMBOLS[i], UNITS[i]);
-        root.draw(&Text::new(
-            title,
-            (x - px(44.0), y - px(4.0)),
-            title_font.clone().pos(Pos::new(HPos::Left, VPos::Bottom)),
-        ))?;
+        let y = chart.backend_coord(&(0.0, hi)).1;
+        let bottom = Pos::new(HPos::Left, VPos::Bottom);
+        root.draw(&Text::new(titles[i].clone(), (title_x(area), y - px(4.0)), title_font.clone().pos(bottom)))?;
+        for l in labels.get(i).into_iter().flatten() {
+            let at = (l.x0, y - raise[l.row]);
+            root.draw(&Text::new(l.text.clone(), at, move_font.clone().pos(bottom)))?;
+        }
     }
     root.present()
 }
@@ -174,5 +328,30 @@ fn decimals(span: f64) -> usize {
         s if s >= 2.0 => 1,
         s if s >= 0.2 => 2,
         _ => 3,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_panel_grid_follows_the_canvas_shape() {
+        assert_eq!(grid(390, 1400), (6, 1));
+        assert_eq!(grid(900, 600), (3, 2));
+        assert_eq!(grid(3840, 1000), (2, 3));
+    }
+
+    #[test]
+    fn thinning_keeps_sparse_points_and_the_extremes_of_dense_columns() {
+        let sparse: Vec<[f64; 4]> = (0..10).map(|k| [k as f64, -1.0, k as f64, 1.0]).collect();
+        let [line, upper, lower] = thin(sparse.iter().copied(), |x| (x / 2.0) as i32);
+        assert_eq!(line.len(), 10);
+        assert_eq!((upper.len(), lower.len()), (10, 10));
+        // Four samples in one column: the estimate's low and high, the band's outer edges.
+        let dense = [[0.0, -1.0, 3.0, 1.0], [1.0, -5.0, -2.0, 2.0], [2.0, -1.0, 7.0, 9.0], [3.0, -1.0, 0.0, 1.0]];
+        let [line, upper, lower] = thin(dense.iter().copied(), |_| 0);
+        assert_eq!(line, vec![(1.0, -2.0), (2.0, 7.0)]);
+        assert_eq!((upper, lower), (vec![(2.0, 9.0)], vec![(1.0, -5.0)]));
     }
 }

@@ -2,7 +2,7 @@
 //! type-checked, values converted, errors turned into JS `Error`s; the
 //! decisions are all the controller's.
 
-use super::{canvas_arg, count_arg, js_error, read_config, read_value, scale_arg, text_arg, to_js};
+use super::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js};
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
 use crate::moves::ContactChange;
@@ -146,15 +146,16 @@ impl App {
         to_js(&self.0.log())
     }
 
-    /// Draw the estimate traces on `canvas` (its pixel size as set by the page).
-    pub fn draw_traces(&self, canvas: JsValue, scale: JsValue) -> Result<(), JsValue> {
-        let scale = scale_arg(&scale)?;
+    /// Draw the estimate traces on `canvas` (its pixel size as set by the
+    /// page); `look` is the device-pixel ratio or `{ scale, text, line, contrast }`.
+    pub fn draw_traces(&self, canvas: JsValue, look: JsValue) -> Result<(), JsValue> {
+        let look = look_arg(&look)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
-        draw::traces::draw(&area, self.0.session(), scale).map_err(|e| drawing("traces")(e.to_string()))
+        draw::traces::draw(&area, self.0.session(), &look).map_err(|e| drawing("traces")(e.to_string()))
     }
 
-    /// Draw the P heatmap: `view` is one of `catalogue().views`.
-    pub fn draw_heatmap(&self, canvas: JsValue, view: JsValue, scale: JsValue) -> Result<(), JsValue> {
+    /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.
+    pub fn draw_heatmap(&self, canvas: JsValue, view: JsValue, look: JsValue) -> Result<(), JsValue> {
         let name = text_arg(&view, "view", MAX_NAME)?;
         let view = View::parse(&name).ok_or_else(|| {
             js_error(Error::new(
@@ -163,10 +164,10 @@ impl App {
                 format!("unknown view \"{name}\", expected raw, correlation or relative"),
             ))
         })?;
-        let scale = scale_arg(&scale)?;
+        let look = look_arg(&look)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
         let session = self.0.session();
-        draw::heatmap::draw(&area, &session.filter().P, session.prior_sigma(), view, scale)
+        draw::heatmap::draw(&area, &session.filter().P, session.prior_sigma(), view, &look)
             .map_err(|e| drawing("heatmap")(e.to_string()))
     }
 }

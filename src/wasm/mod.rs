@@ -315,24 +315,21 @@ pub(crate) fn canvas_arg(value: JsValue, name: &str) -> Result<plotters_canvas::
         .ok_or_else(|| js_error(Error::new(Kind::State, name, "has no 2-D context")))
 }
 
-/// A drawing scale: the device-pixel ratio, within (0, 16].
-pub(crate) fn scale_arg(value: &JsValue) -> Result<f64, JsValue> {
-    let v = number_arg(value, "scale")?;
-    if v > 0.0 && v <= 16.0 {
-        Ok(v)
-    } else {
-        Err(js_error(Error::range(Kind::Range, "scale", "lie in (0, 16]", Num(v))))
-    }
+/// How to draw a chart: the device-pixel ratio alone, or `{ scale, text,
+/// line, contrast }` (each optional; see [`crate::draw::Look`]).
+pub(crate) fn look_arg(value: &JsValue) -> Result<crate::draw::Look, JsValue> {
+    let plain = read::plain(value, "look").map_err(js_error)?;
+    crate::draw::Look::from_plain(plain).map_err(|e| js_error(e.within("look")))
 }
 
 /// Draw a Monte Carlo result as a histogram of contacts needed, per strategy.
 #[wasm_bindgen(js_name = drawMonteCarlo)]
-pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, scale: JsValue) -> Result<(), JsValue> {
+pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, look: JsValue) -> Result<(), JsValue> {
     use plotters::prelude::IntoDrawingArea;
     let result: crate::montecarlo::MonteCarloResult = read_object(&result, "result")?;
-    let scale = scale_arg(&scale)?;
+    let look = look_arg(&look)?;
     let backend = canvas_arg(canvas, "canvas")?;
-    crate::draw::histogram::draw(&backend.into_drawing_area(), &result, scale)
+    crate::draw::histogram::draw(&backend.into_drawing_area(), &result, &look)
         .map_err(|e| js_error(Error::new(Kind::State, "", format!("drawing the histogram: {e}"))))
 }
 

@@ -74,7 +74,7 @@ test('pressing Next contact until the page says identified determines all six st
     await contactsDone(page, contacts);
   }
   assert.match(await statusMain(page), /^Identified: all six uncertainties determined after \d+ contacts$/);
-  const statuses = await page.locator('#states tbody td.status').allTextContents();
+  const statuses = await page.locator('#states .status').allTextContents();
   assert.deepEqual(statuses, Array(6).fill('determined'));
   // The page said which move it picked and why.
   const reasons = await page.locator('#log .reason').allTextContents();
@@ -232,13 +232,13 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
   await fastest(page);
   await page.keyboard.press(' ');
   await contactsDone(page, 1);
-  const colour = await page.locator('#states tr[data-status="determined"] td.status').first().evaluate((td) => getComputedStyle(td).color);
+  const colour = await page.locator('#states li[data-status="determined"] .status').first().evaluate((td) => getComputedStyle(td).color);
   assert.equal(colour, 'rgb(0, 115, 79)');
-  // From the keyboard, Space presses the button that has the focus, as everywhere.
+  // From the keyboard, Enter presses the button that has the focus; Space stays Pause / Play.
   await page.locator('#preset-seq1').focus();
   await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'preset-seq2');
-  await page.keyboard.press(' ');
+  await page.keyboard.press('Enter');
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.includes('Reverse sliding'));
   assert.equal(await page.evaluate(() => document.activeElement.id), 'preset-seq2');
   assert.deepEqual(problems, []);
@@ -322,7 +322,7 @@ test('a combined move, the greedy strategy and the consistency check', async () 
   await button(page, 'Combine').click();
   await contactsDone(page, 2);
   assert.equal(await page.locator('#log h3').nth(1).textContent(), 'Contact 2 — Turn 180° + Reverse sliding');
-  assert.equal(await page.locator('#states tbody tr').nth(1).getAttribute('data-status'), 'determined');
+  assert.equal(await page.locator('#states li').nth(1).getAttribute('data-status'), 'determined');
 
   await page.getByRole('combobox', { name: 'Strategy' }).selectOption('greedy');
   await contactsDone(page, 1);
