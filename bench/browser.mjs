@@ -14,12 +14,36 @@ for (let i = 0; i < 5; i++) {
   await page.close();
 }
 
+/** Frame times while paper sequence 1 plays at the default speed, in
+ *  normal or projector mode, with `samples` per contact. */
+async function sequenceFrames(query, samples) {
+  const { page, problems } = await openApp(browser, server.url + query);
+  if (samples !== 200) {
+    await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
+    await page.getByLabel('Samples per contact').fill(String(samples));
+    await page.getByLabel('Samples per contact').press('Tab');
+    // Fast enough to reach the later contacts, whose traces are the longest.
+    await page.locator('#speed').fill('100');
+  } else {
+    await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
+  }
+  await page.evaluate(() => {
+    window.contactEkf.frameTimes.length = 0;
+    for (const list of Object.values(window.contactEkf.partTimes)) list.length = 0;
+  });
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 120000 });
+  const { frames, parts } = await page.evaluate(() => ({ frames: window.contactEkf.frameTimes.slice(), parts: window.contactEkf.partTimes }));
+  await page.close();
+  return { frames, parts, problems };
+}
+const runs = {
+  normal: await sequenceFrames('', 200),
+  projector: await sequenceFrames('?projector', 200),
+  long: await sequenceFrames('', 2000),
+};
+const frames = runs.normal.frames;
 const { page, problems } = await openApp(browser, server.url);
-// Animate the paper's first sequence at the default speed and record frames.
-await page.evaluate(() => { window.contactEkf.frameTimes.length = 0; });
-await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
-await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 60000 });
-const frames = await page.evaluate(() => window.contactEkf.frameTimes.slice());
+problems.push(...runs.normal.problems, ...runs.projector.problems, ...runs.long.problems);
 
 // 10,000 random-strategy runs in the worker while the second sequence animates.
 await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('10000');
@@ -44,6 +68,14 @@ ready.sort((a, b) => a - b);
 console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samples/s):');
 console.log(`  frames drawn           ${frames.length}`);
 console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
+for (const [name, what] of [['projector', 'projector mode'], ['long', '2,000 samples per contact (the page\'s most), at 5,000/s']]) {
+  const f = runs[name].frames;
+  console.log(`  ${what.padEnd(22)} median ${quantile(f, 0.5).toFixed(2)} ms, 90th percentile ${quantile(f, 0.9).toFixed(2)} ms over ${f.length} frames`);
+}
+for (const [name, run] of Object.entries(runs)) {
+  const parts = Object.entries(run.parts).map(([part, t]) => `${part} ${quantile(t, 0.5).toFixed(2)}`).join(', ');
+  console.log(`  ${name.padEnd(10)} canvases   median ms: ${parts}`);
+}
 console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);
 const gzipped = gzipSync(await readFile(join(root, 'pkg', 'contact_ekf_bg.wasm')), { level: 9 }).length;
 console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB, ${wasm.toLocaleString('en')} bytes; ${(gzipped / 1024).toFixed(0)} KiB gzipped (budget 650 KB)`);

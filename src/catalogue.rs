@@ -111,6 +111,8 @@ pub struct Limits {
     pub max_file_bytes: usize,
     pub max_rows: usize,
     pub max_samples: usize,
+    /// The most samples per contact the page offers.
+    pub page_samples: usize,
     pub max_run_samples: usize,
     pub max_trace_samples: usize,
     pub max_contacts: usize,
@@ -209,6 +211,11 @@ impl StrategyKind {
     }
 }
 
+/// The most samples per contact the page offers: its ten contacts' traces
+/// then draw within a frame (`make bench`); the API takes up to
+/// [`MAX_SAMPLES`], within its budgets.
+pub const PAGE_SAMPLES: usize = 2_000;
+
 /// The settings the page offers, in its order.
 pub fn settings() -> Vec<SettingEntry> {
     let number = |name, label, unit, min, min_open, max, path, group| SettingEntry {
@@ -251,7 +258,16 @@ pub fn settings() -> Vec<SettingEntry> {
         SettingEntry {
             kind: InputKind::Whole,
             short: "Samples",
-            ..number("samples", "Samples per contact", "", 2.0, false, MAX_SAMPLES as f64, "samples_per_contact", "run")
+            ..number(
+                "samples",
+                "Samples per contact",
+                "",
+                2.0,
+                false,
+                PAGE_SAMPLES as f64,
+                "samples_per_contact",
+                "run",
+            )
         },
         choice(
             "covariance_update",
@@ -353,6 +369,7 @@ pub fn catalogue() -> Catalogue {
             max_file_bytes: MAX_BYTES,
             max_rows: MAX_ROWS,
             max_samples: MAX_SAMPLES,
+            page_samples: PAGE_SAMPLES,
             max_run_samples: MAX_RUN_SAMPLES,
             max_trace_samples: MAX_TRACE_SAMPLES,
             max_contacts: MAX_CONTACTS,

@@ -73,22 +73,19 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
         .collect();
     let traces = format!("Estimates ± σ at {at}, and what this contact did: {}.", rows.join("; "));
 
-    let mut links: Vec<(f64, usize, usize)> = (0..N)
+    // The pairs in state order, each with its correlation.
+    let links: Vec<(f64, usize, usize)> = (0..N)
         .flat_map(|i| (i + 1..N).map(move |j| (i, j)))
         .filter_map(|(i, j)| {
             let rho = ekf.P[(i, j)] / (sd[i] * sd[j]);
             (rho.is_finite() && rho.abs() >= 0.3).then_some((rho, i, j))
         })
         .collect();
-    links.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
     let linked = if links.is_empty() {
         "No two states are strongly correlated.".to_string()
     } else {
-        let named: Vec<String> = links
-            .iter()
-            .take(6)
-            .map(|(rho, i, j)| minus(format!("{}–{} {rho:+.2}", SYMBOLS[*i], SYMBOLS[*j])))
-            .collect();
+        let named: Vec<String> =
+            links.iter().map(|(rho, i, j)| minus(format!("{}–{} {rho:+.2}", SYMBOLS[*i], SYMBOLS[*j]))).collect();
         format!("Strongly correlated: {}.", named.join(", "))
     };
     let sigmas: Vec<String> = (0..N).map(|i| format!("{} {}", SYMBOLS[i], with_unit(i, sd[i]))).collect();

@@ -158,18 +158,24 @@ fn every_setting_takes_a_good_value_and_refuses_bad_ones_without_loss() {
 }
 
 #[test]
-fn settings_within_range_but_over_budget_together_are_refused_by_their_label() {
+fn the_page_offers_what_it_draws_in_a_frame_and_the_budget_covers_the_rest() {
     let mut app = App::new().unwrap();
-    let e = app.set_setting("samples", "500000").unwrap_err();
+    let e = app.set_setting("samples", "2001").unwrap_err();
+    assert_eq!((e.kind, e.path.as_str()), (Kind::Range, "samples"));
+    assert_eq!(e.to_string(), "Samples per contact must be a whole number from 2 to 2000, got \"2001\"");
+    app.set_setting("samples", "2000").unwrap();
+    assert_eq!(app.snapshot().samples, 2000);
+    // A link may ask for more; the run's budget refuses what is too much.
+    let before = app.snapshot();
+    let config = ScenarioConfig { samples_per_contact: Some(500_000), ..Default::default() };
+    let e = app.replay(config, Vec::new(), &[]).unwrap_err();
     assert_eq!(e.kind, Kind::Budget);
-    assert_eq!(e.path, "samples");
     assert_eq!(
         e.to_string(),
-        "Samples per contact must keep samples per contact × max_contacts at most 200,000 \
+        "samples_per_contact must keep samples per contact × max_contacts at most 200,000 \
          (the memory of a run that records its traces), got 500,000 × 10 = 5,000,000"
     );
-    app.set_setting("samples", "20000").unwrap();
-    assert_eq!(app.snapshot().samples, 20000);
+    assert_eq!(app.snapshot(), before);
 }
 
 #[test]

@@ -28,8 +28,18 @@ const view = { heat: 'raw', ghost: true };
 const player = { playing: true, speed: 200, carry: 0, auto: false, waitUntil: 0, anim: null, last: 0 };
 const dirty = { scene: true, traces: true, heat: true };
 const frameTimes = [];
-// Read by `make bench`: the time each drawn frame took, in milliseconds.
-window.contactEkf = { frameTimes };
+const partTimes = { scene: [], traces: [], heatmap: [] };
+// Read by `make bench`: the time each drawn frame took, and each canvas's
+// share of it, in milliseconds.
+window.contactEkf = { frameTimes, partTimes };
+/** Run `f`, noting its time under `part`. */
+function timed(part, f) {
+  const t0 = performance.now();
+  f();
+  const list = partTimes[part];
+  list.push(performance.now() - t0);
+  if (list.length > 2000) list.splice(0, 1000);
+}
 
 const canvases = { scene: $('scene'), traces: $('traces'), heatmap: $('heatmap') };
 
@@ -334,17 +344,17 @@ function draw(now) {
       if (t >= 1) player.anim = null;
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
-    drawScene(canvases.scene.getContext('2d'), look(dpr), truth, view.ghost && snap.truth ? ghost : null);
+    timed('scene', () => drawScene(canvases.scene.getContext('2d'), look(dpr), truth, view.ghost && snap.truth ? ghost : null));
     dirty.scene = Boolean(player.anim);
     drew = true;
   }
   if (dirty.traces) {
-    attempt(() => app.draw_traces(canvases.traces, look(dpr)));
+    timed('traces', () => attempt(() => app.draw_traces(canvases.traces, look(dpr))));
     dirty.traces = false;
     drew = true;
   }
   if (dirty.heat) {
-    attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, look(dpr)));
+    timed('heatmap', () => attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, look(dpr))));
     dirty.heat = false;
     drew = true;
   }

@@ -312,9 +312,10 @@ function layout(s, size, reserve) {
     return b;
   };
   const fits = (b) => b[2] - b[0] <= w - 2 * margin && b[3] - b[1] <= h - reserve - 2 * margin;
+  // Fourteen halvings find the scale to within 0.2 % of the usual one.
   let lo = 0;
   let hi = 20 * Math.max(w, h);
-  for (let i = 0; i < 40; i++) {
+  for (let i = 0; i < 14; i++) {
     const mid = (lo + hi) / 2;
     if (fits(spread(mid))) lo = mid;
     else hi = mid;

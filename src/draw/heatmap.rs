@@ -168,7 +168,7 @@ pub fn draw<DB: DrawingBackend>(
     let floor_px = if look.contrast { value_px } else { value_px.min(10.0 * look.text * look.scale) };
     // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
     let size_for = |rows: &Rows, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
-        let widest = rows.iter().flatten().max_by_key(|s| s.chars().count()).map_or("", |s| s.as_str());
+        let widest = rows.iter().flatten().max_by_key(|s| s.len()).map_or("", |s| s.as_str());
         let width = text_width(root, &minus(widest), &TextStyle::from((FONT, value_px).into_font()))?.max(1);
         let size = value_px.min(value_px * (cell - px(6.0)) as f64 / width as f64);
         Ok((size >= floor && size as i32 <= cell - px(4.0)).then_some(size))
@@ -198,7 +198,7 @@ pub fn draw<DB: DrawingBackend>(
         for j in 0..N {
             let (x0, y0) = (left + j as i32 * cell, y);
             // The colour follows the printed value: one that reads 0 is white.
-            let text = shown.unwrap_or(&paper)[i][j].as_str();
+            let text = shown.unwrap_or(&short)[i][j].as_str();
             let fill = palette.heat(if reads_zero(text) { 0.0 } else { t[(i, j)] });
             root.draw(&Rectangle::new([(x0, y0), (x0 + cell - 1, y0 + cell - 1)], fill.filled()))?;
             if shown.is_some() {

@@ -14,7 +14,6 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::collections::HashMap;
 
 /// One contact's stretch of the traces.
 struct Stretch<'a> {
@@ -232,18 +231,18 @@ pub fn draw<DB: DrawingBackend>(
     // The move labels of the top row's panels, placed on their sample axes
     // (a line of text above the panels, if the labels need it, moves these
     // panels down but not across).
-    let mut widths: HashMap<String, i32> = HashMap::new();
+    let mut widths: Vec<(String, i32)> = Vec::new();
     let mut width = |text: &str, font: &TextStyle| -> Result<i32, DrawingAreaErrorKind<DB::ErrorType>> {
         // A contact number is measured by its count of digits: "#17" as "#00".
         let key = match text.strip_prefix('#') {
             Some(digits) => format!("#{}", "0".repeat(digits.len())),
             None => text.to_string(),
         };
-        if let Some(&w) = widths.get(&key) {
-            return Ok(w);
+        if let Some((_, w)) = widths.iter().find(|(k, _)| *k == key) {
+            return Ok(*w);
         }
         let w = text_width(root, &key, font)?;
-        widths.insert(key, w);
+        widths.push((key, w));
         Ok(w)
     };
     let mut labels = Vec::new();

@@ -153,18 +153,15 @@ test('a bad value in an input shows an error beside it and the session keeps its
   const samples = page.getByLabel('Samples per contact');
   await samples.fill('1.5');
   await samples.press('Tab');
-  assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'Samples per contact must be a whole number from 2 to 1000000, got "1.5"');
-  // Each field is in range, but not the two together: the budget names the product.
+  assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'Samples per contact must be a whole number from 2 to 2000, got "1.5"');
+  // The page offers what it draws within a frame.
   await samples.fill('500000');
   await samples.press('Tab');
-  assert.equal(
-    await samples.locator('xpath=following-sibling::span[1]').textContent(),
-    'Samples per contact must keep samples per contact × max_contacts at most 200,000 (the memory of a run that records its traces), got 500,000 × 10 = 5,000,000',
-  );
+  assert.equal(await samples.locator('xpath=following-sibling::span[1]').textContent(), 'Samples per contact must be a whole number from 2 to 2000, got "500000"');
   // A count past 2³² does not wrap around to a small one.
   await samples.fill('4294967496');
   await samples.press('Tab');
-  assert.match(await samples.locator('xpath=following-sibling::span[1]').textContent(), /^Samples per contact must be a whole number from 2 to 1000000, got "4294967496"$/);
+  assert.match(await samples.locator('xpath=following-sibling::span[1]').textContent(), /^Samples per contact must be a whole number from 2 to 2000, got "4294967496"$/);
   const radius = page.getByLabel('Peg radius r (mm)');
   await radius.fill('-3');
   await radius.press('Tab');

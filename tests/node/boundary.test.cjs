@@ -98,7 +98,7 @@ test('6. counts past 32 bits neither wrap nor half-run', () => {
   assert.strictEqual(app.step(2 ** 32), 200);
   assert.match(app.state().status.main, /^Contact 1 done/);
   refuses(() => app.step(-1), /^n must be a whole number ≥ 0, got -1$/);
-  refuses(() => app.set_setting('samples', '4294967496'), /^Samples per contact must be a whole number from 2 to 1000000, got "4294967496"$/);
+  refuses(() => app.set_setting('samples', '4294967496'), /^Samples per contact must be a whole number from 2 to 2000, got "4294967496"$/);
   const batch = new m.MonteCarlo({ runs: 3 });
   assert.strictEqual(batch.step(2 ** 32), 3);
 });
@@ -171,9 +171,10 @@ test('11. CSV exports hold no NaN, links keep recorded data recorded, traces sta
   app.replay({ measurements: [rows], moves: [] }, []);
   assert.strictEqual(app.link_state().recorded, true);
   assert.strictEqual(app.state().mode, 'recorded');
-  // The largest run the page may keep traces of still exports.
+  // The largest run the page may keep traces of (from a link: its inputs
+  // offer fewer samples) still exports.
   const big = new m.App();
-  big.set_setting('samples', '20000');
+  big.replay({ samples_per_contact: 20000 }, []);
   while (big.next_contact()) big.finish_contact();
   assert.ok(big.traces_csv().length > 0);
   assert.ok(big.result().contacts.length >= 1);
