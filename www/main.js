@@ -182,7 +182,7 @@ function updateLog() {
     el('div', { class: 'table-box', tabindex: 0, role: 'region', 'aria-label': `Contact ${c.result.index}: estimates, σ and status` }, el('table', {},
       el('thead', {}, el('tr', {}, ...c.header.map((h, i) => (i === 0 ? el('td', {}) : el('th', { scope: 'col' }, h))))),
       el('tbody', {}, ...c.rows.map((r) => el('tr', {}, el('th', { scope: 'row' }, r[0]), ...r.slice(1).map((v) => el('td', {}, v))))))),
-    el('pre', { 'aria-label': `P after contact ${c.result.index}` }, c.p_text),
+    el('pre', { tabindex: 0, role: 'region', 'aria-label': `P after contact ${c.result.index}` }, c.p_text),
     el('p', {}, c.notes),
     el('p', { class: 'checks' }, c.checks))));
 }

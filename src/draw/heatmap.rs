@@ -164,7 +164,7 @@ pub fn draw<DB: DrawingBackend>(
     // The values at a size that suits the cell. The paper's four decimals may
     // shrink to 10 px in the normal look (a projector keeps 13 × text); then
     // shorter values; else none.
-    let value_px = (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(17.0));
+    let value_px = (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(24.0));
     let floor_px = if look.contrast { value_px } else { value_px.min(10.0 * look.text * look.scale) };
     // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
     let size_for = |rows: &Rows, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {

@@ -371,6 +371,10 @@ test('recorded wrench files run like simulated ones, and bad files are refused w
   await importAndRun(page, dataFile('paper-seq1.csv'), ['turn', 'tilt:26', 'reverse']);
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
   assert.equal(await page.locator('#import-error').textContent(), '');
+  // The recording fixed the moves: their buttons are off and say why.
+  assert.equal(await button(page, 'Turn 180°').isDisabled(), true);
+  assert.equal(await page.locator('#moves-note').textContent(), 'The recording fixed the moves: Next contact plays the next recorded contact.');
+  assert.match(await button(page, 'Turn 180°').getAttribute('title'), /The recording fixed the moves/);
   const rows = await page.locator('#log > li').first().locator('tr td:first-child').allTextContents();
   assert.ok(!rows.includes('truth'), `recorded data shows a truth row: ${rows}`);
   assert.match(await page.locator('#consistency').textContent(), /^NIS \d\.\d\d ✓/);

@@ -195,8 +195,9 @@ test('projector mode: no text under 18 px on the first screen, heavier and darke
 });
 
 test('axe-core finds no serious or critical violation in either mode after a preset has run, nor under forced colours', async () => {
-  for (const [query, media] of [['', {}], ['?projector', {}], ['', { forcedColors: 'active' }]]) {
-    const { page, context, problems } = await open({ width: 1280, height: 720 }, query);
+  const desk = { width: 1280, height: 720 };
+  for (const [size, query, media] of [[desk, '', {}], [desk, '?projector', {}], [desk, '', { forcedColors: 'active' }], [SIZES[0], '', {}], [SIZES[1], '?projector', {}]]) {
+    const { page, context, problems } = await open(size, query);
     await page.emulateMedia(media);
     await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
     await fastest(page);
@@ -206,7 +207,7 @@ test('axe-core finds no serious or critical violation in either mode after a pre
       (await window.axe.run(document, { resultTypes: ['violations'] })).violations
         .filter((v) => v.impact === 'serious' || v.impact === 'critical')
         .map((v) => `${v.id} (${v.impact}): ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
-    assert.deepEqual(violations, [], `${query || 'normal'} ${JSON.stringify(media)}`);
+    assert.deepEqual(violations, [], `${size.width}×${size.height} ${query || 'normal'} ${JSON.stringify(media)}`);
     assert.deepEqual(problems, []);
     await context.close();
   }
