@@ -30,7 +30,9 @@
 #![allow(non_snake_case)]
 
 use crate::error::{Error, Kind, Result};
-use crate::model::{measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Reduced, INFORMATIVE, W};
+use crate::model::{
+    measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Jacobian, Reduced, INFORMATIVE, W,
+};
 use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
@@ -95,28 +97,56 @@ pub struct Ekf {
     pub form: CovarianceUpdate,
 }
 
+/// One sample through the literal 6×6 equations (1)–(5), every quantity kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// `h(x̂⁻)`, the wrench the prior predicts.
+    pub h: Wrench,
+    pub H: Jacobian,
+    pub R: SMatrix<f64, M, M>,
+    /// `S = H P⁻ Hᵀ + R`.
+    pub S: SMatrix<f64, M, M>,
+    /// `K = P⁻ Hᵀ S⁻¹`.
+    pub K: SMatrix<f64, N, M>,
+    /// `ν = z − h(x̂⁻)`.
+    pub innovation: Wrench,
+    pub x: State,
+    pub P: Covariance,
+    /// `νᵀ S⁻¹ ν`.
+    pub nis: f64,
+}
+
 impl Ekf {
     /// The same sample through the literal 6×6 equations with a Cholesky
-    /// solve of `S`: the reference the fast form is checked against.
-    pub fn update_batch(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
+    /// solve of `S`: the reference the fast form is checked against, and
+    /// what the page shows of one sample.
+    pub fn literal_step(&self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<Step, EkfError> {
         let (h, H) = measure_with_jacobian(&self.x, s, g);
-        let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(r);
+        let R = SMatrix::<f64, M, M>::from_diagonal(r);
         let S = H * self.P * H.transpose() + R;
         let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
         // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ, P and S being symmetric.
         let K = chol.solve(&(H * self.P)).transpose();
-        let x = self.x + K * (z - h);
+        let innovation = z - h;
+        let x = self.x + K * innovation;
         let A = Covariance::identity() - K * H;
         let P = match self.form {
             CovarianceUpdate::Joseph => A * self.P * A.transpose() + K * R * K.transpose(),
             CovarianceUpdate::Standard => A * self.P,
         };
         let P = (P + P.transpose()) * 0.5;
-        if !x.iter().chain(P.iter()).all(|v| v.is_finite()) {
+        let nis = innovation.dot(&chol.solve(&innovation));
+        if !x.iter().chain(P.iter()).chain([&nis]).all(|v| v.is_finite()) {
             return Err(EkfError::NotFinite);
         }
-        self.x = x;
-        self.P = P;
+        Ok(Step { h, H, R, S, K, innovation, x, P, nis })
+    }
+
+    /// Take one sample through the literal equations.
+    pub fn update_batch(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
+        let step = self.literal_step(z, r, s, g)?;
+        self.x = step.x;
+        self.P = step.P;
         Ok(())
     }
 }

@@ -32,6 +32,7 @@ pub mod describe;
 pub mod eigen;
 pub mod ekf;
 pub mod error;
+pub mod explain;
 pub mod model;
 pub mod montecarlo;
 pub mod moves;

@@ -165,6 +165,17 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&result)
 }
 
+/// Sample `sample` of contact `contact` (both 1-based) of the run `config`
+/// describes, as the literal equations (1)–(5) take it: `{ contact, sample,
+/// turn_sign, x_prior, P_prior, z, h, H, R, S, K, innovation, x_post, P_post,
+/// nis }`, SI units, states in the order F, α, β, γ, y, z.
+#[wasm_bindgen(js_name = explainSample)]
+pub fn explain_sample_js(config: JsValue, contact: JsValue, sample: JsValue) -> Result<JsValue, JsValue> {
+    let config = read_config(&config, "config")?;
+    let (contact, sample) = (count_arg(&contact, "contact")?, count_arg(&sample, "sample")?);
+    to_js(&crate::explain::explain_sample(&config, contact, sample).map_err(js_error)?)
+}
+
 /// Numbers given as a `Float64Array` or an array, at most `max` of them.
 fn numbers_arg(value: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, JsValue> {
     // A real Float64Array (a Proxy of one is not a view) is copied in one go;

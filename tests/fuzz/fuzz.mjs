@@ -1099,6 +1099,9 @@ function validLinkish(r) {
 const APP_METHODS = {
   load_preset: { w: 4, ok: (r) => [r.pick(PRESETS)], bad: (r) => [r.chance(0.5) ? weirdString(r) : nonString(r)] },
   reset: { w: 2, ok: () => [] },
+  reset_all: { w: 1, ok: () => [] },
+  undo_contact: { w: 3, ok: () => [] },
+  step_back: { w: 3, ok: () => [] },
   randomise_truth: { w: 2, ok: () => [] },
   set_setting: {
     w: 7,
@@ -1238,6 +1241,16 @@ function genFilterContact(r, heavy) {
   return { mode: f.mode, expectValid: f.expectValid, steps: [call('filterContact', f.args, 'filter', { priorOk: f.priorOk })] };
 }
 
+function genExplainSample(r, heavy) {
+  const mode = heavy ? 'heavy' : r.weighted([[40, 'valid'], [35, 'mutated'], [10, 'hostile'], [15, 'weird']]);
+  const cfg = heavy ? heavyScenario(r)
+    : mode === 'valid' ? validScenario(r)
+      : mode === 'mutated' ? mutate(r, validScenario(r), { valid: validScenario })
+        : mode === 'hostile' ? hostile(r, validScenario(r), { allowSlow: false }) : weirdValue(r);
+  const index = () => (r.chance(0.7) ? r.int(1, 4) : r.pick([0, -1, 0.5, NaN, Infinity, 2 ** 32 + 1, 1e308, '1', null, undefined, {}]));
+  return { mode, expectValid: false, steps: [call('explainSample', [cfg, index(), r.chance(0.7) ? r.int(1, 200) : index()], 'any')] };
+}
+
 function genParseCsv(r, heavy) {
   if (heavy) {
     const text = r.weighted([
@@ -1292,6 +1305,7 @@ const TARGETS = {
   filterContact: { w: 18, gen: genFilterContact },
   parseWrenchCsv: { w: 21, gen: genParseCsv },
   App: { w: 22, gen: genApp },
+  explainSample: { w: 6, gen: genExplainSample },
 };
 const TARGET_NAMES = Object.keys(TARGETS);
 

@@ -28,3 +28,13 @@ test('the README shows the example and what it prints, as they are', () => {
   const out = execFileSync(process.execPath, [example], { encoding: 'utf8' });
   assert.ok(readme.includes('It prints:\n\n```text\n' + out + '```'), 'README.md does not show what the example prints');
 });
+
+test('the README shows the explainSample example and what it prints, as they are', () => {
+  const readme = fs.readFileSync(path.join(root, 'README.md'), 'utf8');
+  const file = path.join(root, 'examples', 'explain-sample.cjs');
+  assert.ok(readme.includes(fs.readFileSync(file, 'utf8').trim()), 'README.md does not contain examples/explain-sample.cjs verbatim');
+  const out = execFileSync(process.execPath, [file], { encoding: 'utf8' });
+  assert.match(out, /^contact 2, sample 37, turn sign -1\n/);
+  assert.match(out, /channels that inform \(non-zero rows of H\): Fy, Fz, Mx\n/);
+  assert.ok(readme.includes('It prints:\n\n```text\n' + out + '```'), 'README.md does not show what the example prints');
+});

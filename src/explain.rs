@@ -1,0 +1,107 @@
+//! One sample of a run as the paper's literal equations (1)–(5) write it:
+//! the prior x̂⁻ and P⁻, the measured wrench z and the predicted h(x̂⁻), the
+//! innovation ν, the Jacobian H, R, S = H P⁻ Hᵀ + R, the gain K = P⁻ Hᵀ S⁻¹,
+//! x̂⁺ and P⁺, and the sample's NIS, in SI units and the state order
+//! F, α, β, γ, y, z. The running filter uses a reduced form (see
+//! [`crate::ekf`]); these are the literal 6×6 quantities it equals.
+#![allow(non_snake_case)]
+
+use crate::ekf::Step;
+use crate::error::{Error, Kind, Result};
+use crate::scenario::ScenarioConfig;
+use crate::session::Session;
+use crate::state::{M, N};
+use nalgebra::{SMatrix, SVector};
+use serde::Serialize;
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SampleExplanation {
+    /// 1-based.
+    pub contact: usize,
+    /// 1-based, within the contact.
+    pub sample: usize,
+    /// −1 after an odd number of Turns (the sensor frame mirrored).
+    pub turn_sign: f64,
+    pub x_prior: [f64; N],
+    pub P_prior: [[f64; N]; N],
+    pub z: [f64; M],
+    pub h: [f64; M],
+    pub H: [[f64; N]; M],
+    pub R: [[f64; M]; M],
+    pub S: [[f64; M]; M],
+    pub K: [[f64; M]; N],
+    pub innovation: [f64; M],
+    pub x_post: [f64; N],
+    pub P_post: [[f64; N]; N],
+    pub nis: f64,
+}
+
+fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> [[f64; C]; R] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
+fn items<const R: usize>(v: &SVector<f64, R>) -> [f64; R] {
+    std::array::from_fn(|i| v[i])
+}
+
+impl Session {
+    /// The next sample of the contact being filtered, through the literal
+    /// equations; `None` when no contact is being filtered.
+    pub fn explain_next(&self) -> Option<Result<SampleExplanation>> {
+        let active = self.active()?;
+        let prior = self.filter();
+        let z = active.samples[active.next];
+        let context = |e: crate::ekf::EkfError| {
+            Error::from(e).context(&format!("contact {}, sample {}", active.index, active.next + 1))
+        };
+        Some(prior.literal_step(&z, &active.r, self.turn_sign(), self.geometry()).map_err(context).map(
+            |Step { h, H, R, S, K, innovation, x, P, nis }| SampleExplanation {
+                contact: active.index,
+                sample: active.next + 1,
+                turn_sign: self.turn_sign(),
+                x_prior: items(&prior.x),
+                P_prior: rows(&prior.P),
+                z: items(&z),
+                h: items(&h),
+                H: rows(&H),
+                R: rows(&R),
+                S: rows(&S),
+                K: rows(&K),
+                innovation: items(&innovation),
+                x_post: items(&x),
+                P_post: rows(&P),
+                nis,
+            },
+        ))
+    }
+}
+
+/// Sample `sample` of contact `contact` (both 1-based) of the run `config`
+/// describes, its moves chosen as `runScenario` would choose them.
+pub fn explain_sample(config: &ScenarioConfig, contact: usize, sample: usize) -> Result<SampleExplanation> {
+    if contact == 0 {
+        return Err(Error::range(Kind::Range, "contact", "be a whole number from 1", contact));
+    }
+    let mut session = Session::new(config.resolve()?)?;
+    loop {
+        let Some(active) = session.active() else {
+            return Err(Error::range(
+                Kind::Range,
+                "contact",
+                format!("be at most {}, the contacts this run makes", session.contacts().len()),
+                contact,
+            ));
+        };
+        if active.index == contact {
+            let samples = active.samples.len();
+            if !(1..=samples).contains(&sample) {
+                return Err(Error::range(Kind::Range, "sample", format!("lie in 1..={samples}"), sample));
+            }
+            session.step(sample - 1)?;
+            let ended = || Err(Error::new(Kind::State, "contact", format!("contact {contact} ended early")));
+            return session.explain_next().unwrap_or_else(ended);
+        }
+        session.step(usize::MAX)?;
+        session.advance()?;
+    }
+}
