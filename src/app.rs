@@ -150,6 +150,15 @@ pub struct ConsistencyLine {
     pub consistent: bool,
 }
 
+/// The information ledger: one row per contact, the move, the drop in
+/// log det P, and each state's σ before → after, marked where it came
+/// within its tolerance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Ledger {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
 /// One contact of the log.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LogEntry {
@@ -826,6 +835,43 @@ impl App {
         Ok(())
     }
 
+    /// The information ledger of the finished contacts.
+    pub fn ledger(&self) -> Ledger {
+        let header = ["contact", "move", "log det P drop (nats)"]
+            .into_iter()
+            .map(String::from)
+            .chain((0..N).map(|i| format!("σ {} ({})", SYMBOLS[i], DISPLAY_UNITS[i])))
+            .collect();
+        let tolerance = self.session.tolerance();
+        let rows = self
+            .session
+            .contacts()
+            .iter()
+            .map(|c| {
+                let info = crate::scenario::Information::of(c, tolerance);
+                let (before, after) = (standard_deviations(&c.prior_P), standard_deviations(&c.P));
+                let crossed = info.crossed_at.to_array();
+                let sigma = (0..N).map(|i| {
+                    let mark = match crossed[i] {
+                        Some(k) => format!(" ✓ at sample {k}"),
+                        None if after[i] <= tolerance[i] => " ✓".to_string(),
+                        None => String::new(),
+                    };
+                    format!("{} → {}{mark}", shown(i, before[i]), shown(i, after[i]))
+                });
+                [
+                    c.index.to_string(),
+                    c.change.as_ref().map_or("first contact".to_string(), |ch| minus(ch.label())),
+                    info.nats.map_or("—".to_string(), |n| minus(format!("{n:+.1}"))),
+                ]
+                .into_iter()
+                .chain(sigma)
+                .collect()
+            })
+            .collect();
+        Ledger { header, rows }
+    }
+
     /// Every finished contact, for the contact log.
     pub fn log(&self) -> Vec<LogEntry> {
         let contacts = self.session.contacts();
@@ -868,7 +914,7 @@ impl App {
                 } else {
                     format!("Moves that would help next: {}.", labels(&c.candidates))
                 });
-                let result = ContactResult::of(c, false);
+                let result = ContactResult::of(c, self.session.tolerance(), false);
                 let checks: Vec<String> =
                     result.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &result.nis)]).collect();
                 LogEntry {

@@ -266,8 +266,45 @@ pub struct ContactResult {
     /// NEES of the contact's final estimate against the truth.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nees: Option<Check>,
+    /// What the contact taught, for the information ledger.
+    pub information: Information,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<TraceResult>,
+}
+
+/// What one contact taught: the drop in log det P over it (in nats, as the
+/// move buttons' predicted gains count them), each state's σ carried in and
+/// left after it, and the sample at which a σ came within its tolerance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Information {
+    /// log det P carried in − log det P after; `None` when either is singular.
+    pub nats: Option<f64>,
+    pub std_before: PerState<f64>,
+    pub std_after: PerState<f64>,
+    /// The 1-based sample of this contact after which the state's σ was
+    /// first within its tolerance (`None`: not in this contact; with no
+    /// traces kept, the contact's last sample stands for when).
+    pub crossed_at: PerState<Option<usize>>,
+}
+
+impl Information {
+    pub fn of(c: &ContactReport, tolerance: &State) -> Self {
+        let all: Vec<usize> = (0..N).collect();
+        let log_det = |m: &crate::state::Covariance| crate::strategy::log_det(m, &all);
+        let (before, after) = (standard_deviations(&c.prior_P), standard_deviations(&c.P));
+        let crossed_at = std::array::from_fn(|i| {
+            if before[i] <= tolerance[i] || after[i] > tolerance[i] {
+                return None;
+            }
+            Some(c.trace.sd.iter().position(|sd| sd[i] <= tolerance[i]).map_or(c.samples(), |k| k + 1))
+        });
+        Information {
+            nats: log_det(&c.prior_P).zip(log_det(&c.P)).map(|(b, a)| b - a).filter(|v| v.is_finite()),
+            std_before: PerState::from_si(&before),
+            std_after: PerState::from_si(&after),
+            crossed_at: PerState::from_array(crossed_at),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -314,7 +351,7 @@ pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult> {
 impl ScenarioResult {
     pub fn of(session: &Session, with_trace: bool) -> Self {
         let contacts: Vec<ContactResult> =
-            session.contacts().iter().map(|c| ContactResult::of(c, with_trace)).collect();
+            session.contacts().iter().map(|c| ContactResult::of(c, session.tolerance(), with_trace)).collect();
         let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
         ScenarioResult {
             consistency: session.consistency(),
@@ -345,7 +382,7 @@ fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {
 }
 
 impl ContactResult {
-    pub fn of(c: &ContactReport, with_trace: bool) -> Self {
+    pub fn of(c: &ContactReport, tolerance: &State, with_trace: bool) -> Self {
         ContactResult {
             index: c.index,
             change: c.change.clone(),
@@ -367,6 +404,7 @@ impl ContactResult {
             samples: c.samples(),
             nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples()),
             nees: c.nees.map(|v| Check::single(v, N)),
+            information: Information::of(c, tolerance),
             trace: with_trace
                 .then(|| TraceResult { estimate: per_state_columns(&c.trace.x), std: per_state_columns(&c.trace.sd) }),
         }

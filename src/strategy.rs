@@ -107,7 +107,7 @@ pub fn candidate_changes(candidates: &[Move]) -> Vec<ContactChange> {
 
 /// `log det` of the block of `P` on `indices`, or `None` if it is not
 /// positive definite.
-fn log_det(P: &Covariance, indices: &[usize]) -> Option<f64> {
+pub fn log_det(P: &Covariance, indices: &[usize]) -> Option<f64> {
     let mut block = Covariance::identity();
     for &i in indices {
         for &j in indices {

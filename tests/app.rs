@@ -434,3 +434,38 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
     assert!(d.traces.contains("β ") && d.traces.contains("σ down from"), "{}", d.traces);
     assert!(!d.heatmap.contains("α–β"), "the Turn separates β: {}", d.heatmap);
 }
+
+#[test]
+fn the_ledger_says_what_each_contact_taught_and_when_each_state_came_within_tolerance() {
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    while {
+        app.finish_contact().unwrap();
+        app.next_contact().unwrap()
+    } {}
+    let ledger = app.ledger();
+    assert_eq!(ledger.header[..3], ["contact", "move", "log det P drop (nats)"]);
+    assert_eq!(ledger.header[4], "σ α (°)");
+    assert_eq!(ledger.rows.len(), 4);
+    let moves: Vec<&str> = ledger.rows.iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(moves, ["first contact", "Turn 180°", "Tilt +26°", "Reverse sliding"]);
+    // The first contact determines F; the Turn, β (paper sequence 1 after eq. 16).
+    assert!(
+        ledger.rows[0][3].starts_with("1.000 → 0.0") && ledger.rows[0][3].contains("✓ at sample "),
+        "{:?}",
+        ledger.rows[0]
+    );
+    assert!(ledger.rows[1][5].contains("✓ at sample "), "{:?}", ledger.rows[1]);
+    assert!(!ledger.rows[0][5].contains('✓'), "{:?}", ledger.rows[0]);
+    // Every contact gains information; the JSON export carries the same.
+    let result = app.result();
+    for (row, c) in ledger.rows.iter().zip(&result.contacts) {
+        let nats = c.information.nats.unwrap();
+        assert!(nats > 0.0, "{row:?}");
+        assert_eq!(row[2], format!("+{nats:.1}"));
+    }
+    let beta = result.contacts[1].information.crossed_at.beta_deg.unwrap();
+    assert!(ledger.rows[1][5].ends_with(&format!("✓ at sample {beta}")));
+    let sd = &result.contacts[1].trace.as_ref().unwrap().std.beta_deg;
+    assert!(sd[beta - 1] <= 0.5 && (beta == 1 || sd[beta - 2] > 0.5), "β's σ crosses 0.5° at sample {beta}");
+}

@@ -176,6 +176,10 @@ function updateStatus() {
 function updateLog() {
   const entries = app.log();
   shownContacts = entries.length;
+  const ledger = app.ledger();
+  $('ledger').tHead.replaceChildren(el('tr', {}, ...ledger.header.map((h) => el('th', { scope: 'col' }, h))));
+  $('ledger').tBodies[0].replaceChildren(...ledger.rows.map(([contact, ...cells]) =>
+    el('tr', {}, el('th', { scope: 'row' }, contact), ...cells.map((v) => el('td', {}, v)))));
   $('log').replaceChildren(...entries.map((c) => el('li', {},
     el('h3', {}, c.title),
     el('p', { class: 'reason' }, c.reason),

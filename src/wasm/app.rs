@@ -141,6 +141,11 @@ impl App {
         self.0.replay(config, moves, &by_hand).map_err(js_error)
     }
 
+    /// The information ledger: `{ header, rows }`, one row per finished contact.
+    pub fn ledger(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.0.ledger())
+    }
+
     /// Every finished contact, for the contact log.
     pub fn log(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.log())

@@ -104,6 +104,10 @@ for (const [name, moves, shot] of [
       const second = await page.locator('#log > li').nth(1).locator('tr').filter({ hasText: 'status' }).locator('td').allTextContents();
       assert.equal(second[3], 'determined');
     }
+    // The information ledger: one row per contact, the move and its gain in nats.
+    const ledger = await page.locator('#ledger tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+    assert.deepEqual(ledger.map((r) => r[1]), ['first contact', ...moves]);
+    assert.ok(ledger.every((r) => /^\+\d+\.\d$/.test(r[2])), JSON.stringify(ledger));
     await page.screenshot({ path: join(output, shot) });
     assert.deepEqual(problems, []);
     await page.close();
