@@ -16,8 +16,9 @@ for (let i = 0; i < 5; i++) {
 
 /** Frame times while paper sequence 1 plays at the default speed, in
  *  normal or projector mode, with `samples` per contact. */
-async function sequenceFrames(query, samples) {
+async function sequenceFrames(query, samples, inside = false) {
   const { page, problems } = await openApp(browser, server.url + query);
+  if (inside) await page.getByRole('button', { name: 'Inside one sample', exact: true }).click();
   if (samples !== 200) {
     await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
     await page.getByLabel('Samples per contact').fill(String(samples));
@@ -40,10 +41,11 @@ const runs = {
   normal: await sequenceFrames('', 200),
   projector: await sequenceFrames('?projector', 200),
   long: await sequenceFrames('', 2000),
+  inside: await sequenceFrames('', 200, true),
 };
 const frames = runs.normal.frames;
 const { page, problems } = await openApp(browser, server.url);
-problems.push(...runs.normal.problems, ...runs.projector.problems, ...runs.long.problems);
+problems.push(...Object.values(runs).flatMap((r) => r.problems));
 
 // 10,000 random-strategy runs in the worker while the second sequence animates.
 await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('10000');
@@ -68,7 +70,7 @@ ready.sort((a, b) => a - b);
 console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samples/s):');
 console.log(`  frames drawn           ${frames.length}`);
 console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
-for (const [name, what] of [['projector', 'projector mode'], ['long', '2,000 samples per contact (the page\'s most), at 5,000/s']]) {
+for (const [name, what] of [['projector', 'projector mode'], ['long', '2,000 samples per contact (the page\'s most), at 5,000/s'], ['inside', 'Inside one sample open']]) {
   const f = runs[name].frames;
   console.log(`  ${what.padEnd(22)} median ${quantile(f, 0.5).toFixed(2)} ms, 90th percentile ${quantile(f, 0.9).toFixed(2)} ms over ${f.length} frames`);
 }

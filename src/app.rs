@@ -150,15 +150,6 @@ pub struct ConsistencyLine {
     pub consistent: bool,
 }
 
-/// The information ledger: one row per contact, the move, the drop in
-/// log det P, and each state's σ before → after, marked where it came
-/// within its tolerance.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Ledger {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
-}
-
 /// One contact of the log.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LogEntry {
@@ -353,10 +344,51 @@ impl App {
     /// when that is its length). The same config and moves give the same
     /// session bit for bit.
     fn rebuild(&mut self, contacts: usize, samples: usize) -> Result<()> {
+        self.session = self.rebuilt(contacts, samples)?;
+        Ok(())
+    }
+
+    fn rebuilt(&self, contacts: usize, samples: usize) -> Result<Session> {
         let mut session = replayed(&self.config, self.changes().into_iter().take(contacts.saturating_sub(1)))?;
         session.step(samples)?;
-        self.session = session;
-        Ok(())
+        Ok(session)
+    }
+
+    /// The samples each contact has so far (the one being filtered: those
+    /// filtered and the next), for the *Inside one sample* slider.
+    pub fn samples_made(&self) -> Vec<usize> {
+        let finished = self.session.contacts().iter().map(|c| c.samples());
+        finished.chain(self.session.active().map(|a| (a.next + 1).min(a.samples.len()))).collect()
+    }
+
+    /// Sample `sample` of contact `contact` (1-based) through the literal
+    /// equations, for the *Inside one sample* panel; `None`: the next sample
+    /// to be filtered, or the last one of a finished run.
+    pub fn explain(&self, at: Option<(usize, usize)>) -> Result<crate::explain::SampleExplanation> {
+        let made = self.samples_made();
+        let last = (made.len(), made.last().copied().unwrap_or(0));
+        let (contact, sample) = at.unwrap_or(last);
+        if !(1..=made.len()).contains(&contact) {
+            return Err(Error::range(
+                Kind::Range,
+                "contact",
+                format!("lie in 1..={} (the contacts made)", made.len()),
+                contact,
+            ));
+        }
+        if !(1..=made[contact - 1]).contains(&sample) {
+            return Err(Error::range(Kind::Range, "sample", format!("lie in 1..={}", made[contact - 1]), sample));
+        }
+        let next = self.session.active().map(|a| (a.index, a.next + 1));
+        let rebuilt;
+        let session = if next == Some((contact, sample)) {
+            &self.session
+        } else {
+            rebuilt = self.rebuilt(contact, sample - 1)?;
+            &rebuilt
+        };
+        let ended = || Err(Error::new(Kind::State, "sample", "that sample is not being filtered"));
+        session.explain_next().unwrap_or_else(ended)
     }
 
     /// Take back the last contact: the run as it stood when the one before
@@ -833,43 +865,6 @@ impl App {
         self.config = config;
         self.mode = mode;
         Ok(())
-    }
-
-    /// The information ledger of the finished contacts.
-    pub fn ledger(&self) -> Ledger {
-        let header = ["contact", "move", "log det P drop (nats)"]
-            .into_iter()
-            .map(String::from)
-            .chain((0..N).map(|i| format!("σ {} ({})", SYMBOLS[i], DISPLAY_UNITS[i])))
-            .collect();
-        let tolerance = self.session.tolerance();
-        let rows = self
-            .session
-            .contacts()
-            .iter()
-            .map(|c| {
-                let info = crate::scenario::Information::of(c, tolerance);
-                let (before, after) = (standard_deviations(&c.prior_P), standard_deviations(&c.P));
-                let crossed = info.crossed_at.to_array();
-                let sigma = (0..N).map(|i| {
-                    let mark = match crossed[i] {
-                        Some(k) => format!(" ✓ at sample {k}"),
-                        None if after[i] <= tolerance[i] => " ✓".to_string(),
-                        None => String::new(),
-                    };
-                    format!("{} → {}{mark}", shown(i, before[i]), shown(i, after[i]))
-                });
-                [
-                    c.index.to_string(),
-                    c.change.as_ref().map_or("first contact".to_string(), |ch| minus(ch.label())),
-                    info.nats.map_or("—".to_string(), |n| minus(format!("{n:+.1}"))),
-                ]
-                .into_iter()
-                .chain(sigma)
-                .collect()
-            })
-            .collect();
-        Ledger { header, rows }
     }
 
     /// Every finished contact, for the contact log.

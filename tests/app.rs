@@ -436,36 +436,43 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
 }
 
 #[test]
-fn the_ledger_says_what_each_contact_taught_and_when_each_state_came_within_tolerance() {
+fn each_contact_says_what_it_taught_and_when_each_state_came_within_tolerance() {
     let mut app = App::new().unwrap();
     app.load_preset("paper-seq1").unwrap();
     while {
         app.finish_contact().unwrap();
         app.next_contact().unwrap()
     } {}
-    let ledger = app.ledger();
-    assert_eq!(ledger.header[..3], ["contact", "move", "log det P drop (nats)"]);
-    assert_eq!(ledger.header[4], "σ α (°)");
-    assert_eq!(ledger.rows.len(), 4);
-    let moves: Vec<&str> = ledger.rows.iter().map(|r| r[1].as_str()).collect();
-    assert_eq!(moves, ["first contact", "Turn 180°", "Tilt +26°", "Reverse sliding"]);
-    // The first contact determines F; the Turn, β (paper sequence 1 after eq. 16).
-    assert!(
-        ledger.rows[0][3].starts_with("1.000 → 0.0") && ledger.rows[0][3].contains("✓ at sample "),
-        "{:?}",
-        ledger.rows[0]
-    );
-    assert!(ledger.rows[1][5].contains("✓ at sample "), "{:?}", ledger.rows[1]);
-    assert!(!ledger.rows[0][5].contains('✓'), "{:?}", ledger.rows[0]);
-    // Every contact gains information; the JSON export carries the same.
     let result = app.result();
-    for (row, c) in ledger.rows.iter().zip(&result.contacts) {
-        let nats = c.information.nats.unwrap();
-        assert!(nats > 0.0, "{row:?}");
-        assert_eq!(row[2], format!("+{nats:.1}"));
-    }
-    let beta = result.contacts[1].information.crossed_at.beta_deg.unwrap();
-    assert!(ledger.rows[1][5].ends_with(&format!("✓ at sample {beta}")));
+    let info: Vec<_> = result.contacts.iter().map(|c| &c.information).collect();
+    assert!(info.iter().all(|i| i.nats.unwrap() > 0.0), "every contact gains information");
+    // The first contact determines F; the Turn, β (paper sequence 1 after eq. 16).
+    assert!(info[0].crossed_at.force.is_some() && info[0].crossed_at.beta_deg.is_none());
+    assert_eq!((info[0].std_before.force, info[0].std_before.alpha_deg), (1.0, 10.0));
+    let beta = info[1].crossed_at.beta_deg.unwrap();
     let sd = &result.contacts[1].trace.as_ref().unwrap().std.beta_deg;
     assert!(sd[beta - 1] <= 0.5 && (beta == 1 || sd[beta - 2] > 0.5), "β's σ crosses 0.5° at sample {beta}");
+    // A state already within its tolerance does not cross again.
+    assert!(info[2].crossed_at.force.is_none());
+}
+
+#[test]
+fn inside_one_sample_follows_the_filter_or_shows_any_sample_made_so_far() {
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    app.step(36).unwrap();
+    // Following: the sample about to be filtered; Step then does what it shows.
+    let next = app.explain(None).unwrap();
+    assert_eq!((next.contact, next.sample), (1, 37));
+    app.step(1).unwrap();
+    assert_eq!(app.explain(Some((1, 37))).unwrap(), next);
+    // Any sample of any contact so far, rebuilt from the seed and the moves.
+    app.finish_contact().unwrap();
+    app.next_contact().unwrap();
+    app.step(10).unwrap();
+    assert_eq!(app.samples_made(), vec![200, 11]);
+    let config = ScenarioConfig { preset: Some(contact_ekf::presets::Preset::PaperSeq1), ..Default::default() };
+    assert_eq!(app.explain(Some((1, 150))).unwrap(), contact_ekf::explain::explain_sample(&config, 1, 150).unwrap());
+    assert_eq!(app.explain(Some((2, 12))).unwrap_err().path, "sample");
+    assert_eq!(app.explain(Some((3, 1))).unwrap_err().path, "contact");
 }

@@ -173,13 +173,39 @@ function updateStatus() {
   if (news !== null && $('announce').textContent !== news) $('announce').textContent = news;
 }
 
+/** Four significant digits, the minus sign as people write it. */
+function num(v) {
+  const a = Math.abs(v);
+  const text = v === 0 ? '0' : a >= 1e-3 && a < 1e4 ? v.toFixed(Math.max(0, Math.min(6, 3 - Math.floor(Math.log10(a))))) : v.toExponential(2);
+  return text.replace('-', '−');
+}
+
+/** The information ledger, from each contact's `information`: the drop in
+ *  log det P, and each state's σ before → after, ✓ where it came within
+ *  its tolerance. */
+function showLedger(entries) {
+  const states = names.states;
+  $('ledger').tHead.replaceChildren(el('tr', {}, ...['contact', 'move', 'log det P drop (nats)',
+    ...states.map((k) => `σ ${k.symbol} (${k.display_unit})`)].map((h) => el('th', { scope: 'col' }, h))));
+  $('ledger').tBodies[0].replaceChildren(...entries.map((c) => {
+    const info = c.result.information;
+    // std in the API's units (degrees, metres); on screen N, °, mm.
+    const shown = (k, v) => num(v * (k.unit === 'm' ? 1000 : 1));
+    return el('tr', {}, el('th', { scope: 'row' }, String(c.result.index)),
+      el('td', {}, c.result.move === null ? 'first contact' : c.title.split(' — ')[1]),
+      el('td', {}, info.nats === null ? '—' : `+${info.nats.toFixed(1)}`.replace('+-', '−')),
+      ...states.map((k) => {
+        const at = info.crossed_at[k.key];
+        const mark = at !== null ? ` ✓ at sample ${at}` : c.result.determined[k.key] ? ' ✓' : '';
+        return el('td', {}, `${shown(k, info.std_before[k.key])} → ${shown(k, info.std_after[k.key])}${mark}`);
+      }));
+  }));
+}
+
 function updateLog() {
   const entries = app.log();
   shownContacts = entries.length;
-  const ledger = app.ledger();
-  $('ledger').tHead.replaceChildren(el('tr', {}, ...ledger.header.map((h) => el('th', { scope: 'col' }, h))));
-  $('ledger').tBodies[0].replaceChildren(...ledger.rows.map(([contact, ...cells]) =>
-    el('tr', {}, el('th', { scope: 'row' }, contact), ...cells.map((v) => el('td', {}, v)))));
+  showLedger(entries);
   $('log').replaceChildren(...entries.map((c) => el('li', {},
     el('h3', {}, c.title),
     el('p', { class: 'reason' }, c.reason),
@@ -199,8 +225,100 @@ function refresh() {
   updateStates(snap);
   updateControls(snap);
   updateDescriptions(snap);
+  updateInside();
   dirty.scene = dirty.traces = dirty.heat = true;
 }
+
+// -------------------------------------------------------- inside one sample
+// The sample's equations with their numbers, from the app; it follows the
+// sample being filtered, or shows the one the slider picks.
+
+const inside = { open: false, at: null };
+
+/** The slider's position of (contact, sample), and back, over the samples made so far. */
+function scrubRange() {
+  const made = app.samples_made();
+  return { made, total: made.reduce((a, b) => a + b, 0) };
+}
+function atPosition(made, position) {
+  let left = position;
+  for (const [i, n] of made.entries()) {
+    if (left <= n) return [i + 1, left];
+    left -= n;
+  }
+  return [made.length, made.at(-1)];
+}
+
+/** The matrices of a sample, named, in the units on screen or SI. */
+function insideMatrices(e, f, si) {
+  const states = names.states.map((k) => k.symbol);
+  const channels = ['Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz'];
+  const units = si ? 'SI' : 'N, °, mm';
+  return [
+    ['H = ∂h/∂x at x̂⁻', `N or N·m per ${units}`, channels, states, (c, i) => e.H[c][i] / f[i]],
+    ['S = H P⁻ Hᵀ + R', 'N², (N·m)²', channels, channels, (a, b) => e.S[a][b]],
+    ['K = P⁻ Hᵀ S⁻¹', `${units} per N or N·m`, states, channels, (i, c) => e.K[i][c] * f[i]],
+    ['P⁻', `products of ${units}`, states, states, (i, j) => e.P_prior[i][j] * f[i] * f[j]],
+    ['P⁺', `products of ${units}`, states, states, (i, j) => e.P_post[i][j] * f[i] * f[j]],
+  ];
+}
+
+function updateInside() {
+  if (!inside.open) return;
+  const { made, total } = scrubRange();
+  const at = inside.at ?? atPosition(made, total);
+  const shown = attempt(() => app.explain(at[0], at[1]));
+  if (!shown.ok) return;
+  const e = shown.result;
+  const si = $('inside-si').checked;
+  const f = names.states.map((k) => (si ? 1 : k.to_display));
+  const unit = names.states.map((k) => (si ? k.si_unit : k.display_unit));
+  const of = at[0] === snap.contact ? snap.samples : made[at[0] - 1];
+  const title = `Contact ${e.contact} · sample ${e.sample} of ${of}`;
+  $('scrub').max = String(Math.max(1, total));
+  $('scrub').value = String(made.slice(0, at[0] - 1).reduce((a, b) => a + b, 0) + at[1]);
+  $('scrub').setAttribute('aria-valuetext', title);
+  $('follow').setAttribute('aria-pressed', String(inside.at === null));
+  $('inside-title').textContent = `Inside one sample: ${title}${inside.at === null && snap.filtering ? ', next to filter' : ''}`;
+  $('inside-form').textContent = app.settings().covariance_update === 'standard'
+    ? 'P⁺ = (I − K H) P⁻ (the paper’s eq. 5)' : 'P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)';
+  const channelUnits = ['N', 'N', 'N', 'N·m', 'N·m', 'N·m'];
+  $('inside-channels').tBodies[0].replaceChildren(...['Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz'].map((c, i) =>
+    el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${channelUnits[i]})`),
+      el('td', {}, num(e.z[i])), el('td', {}, num(e.h[i])), el('td', {}, num(e.innovation[i])), el('td', {}, num(e.S[i][i])))));
+  $('inside-states').tBodies[0].replaceChildren(...names.states.map((k, i) => {
+    const [sd0, sd1] = [Math.sqrt(Math.max(0, e.P_prior[i][i])), Math.sqrt(Math.max(0, e.P_post[i][i]))];
+    const moved = e.x_post[i] - e.x_prior[i];
+    return el('tr', {}, el('th', { scope: 'row' }, `${k.symbol} (${unit[i]})`), el('td', {}, `${num(e.x_prior[i] * f[i])} ± ${num(sd0 * f[i])}`),
+      el('td', { class: 'moved', dataset: { big: String(sd0 > 0 && Math.abs(moved) >= 0.01 * sd0) } }, `${moved > 0 ? '+' : ''}${num(moved * f[i])}`),
+      el('td', {}, `${num(e.x_post[i] * f[i])} ± ${num(sd1 * f[i])}`));
+  }));
+  $('inside-nis').textContent = `NIS = νᵀ S⁻¹ ν = ${num(e.nis)} (its mean is 6, one per channel)`;
+  if ($('inside-matrices').parentElement.open) {
+    $('inside-matrices').replaceChildren(...insideMatrices(e, f, si).flatMap(([name, units, rows, columns, at]) => [
+      el('p', { class: 'matrix-name' }, `${name} (${units})`),
+      el('div', { class: 'table-box', tabindex: 0, role: 'region', 'aria-label': name }, el('table', {},
+        el('thead', {}, el('tr', {}, el('td', {}), ...columns.map((c) => el('th', { scope: 'col' }, c)))),
+        el('tbody', {}, ...rows.map((r, i) => el('tr', {}, el('th', { scope: 'row' }, r), ...columns.map((_, j) => el('td', {}, num(at(i, j))))))))),
+    ]));
+  }
+}
+
+function toggleInside() {
+  inside.open = !inside.open;
+  $('inside').hidden = !inside.open;
+  $('inside-open').setAttribute('aria-pressed', String(inside.open));
+  updateInside();
+  fitCanvases();
+}
+$('inside-si').addEventListener('change', updateInside);
+$('inside-matrices').parentElement.addEventListener('toggle', updateInside);
+$('scrub').addEventListener('input', () => {
+  const { made } = scrubRange();
+  inside.at = atPosition(made, Number($('scrub').value));
+  updateInside();
+});
+$('follow').addEventListener('click', () => { inside.at = null; updateInside(); });
 
 // ---------------------------------------------------------------- settings
 // Built from the catalogue: one labelled input per setting, its error beside it.
@@ -357,7 +475,7 @@ function draw(now) {
     dirty.traces = false;
     drew = true;
   }
-  if (dirty.heat) {
+  if (dirty.heat && !inside.open) {
     timed('heatmap', () => attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, look(dpr))));
     dirty.heat = false;
     drew = true;
@@ -471,6 +589,7 @@ const actions = {
   larger: () => textSize(1),
   smaller: () => textSize(-1),
   fullscreen,
+  inside: toggleInside,
 };
 
 /** Every single-key shortcut: the key handler and the help dialog read this. */
@@ -497,6 +616,7 @@ const shortcuts = [
   [[']'], '[ / ]', 'larger', 'Smaller / larger text'],
   [['['], null, 'smaller', null],
   [['f'], 'F', 'fullscreen', 'Full screen'],
+  [['i'], 'I', 'inside', 'Inside one sample: the equations with their numbers'],
   [['?'], '?', 'help', 'This help'],
 ];
 const keys = Object.fromEntries(shortcuts.flatMap(([ks, , action]) => ks.map((k) => [k, action])));
@@ -516,7 +636,7 @@ const buttons = {
   next: 'next', 'move-combined': 'combined', undo: 'undo', play: 'play', step: 'step', back: 'back',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', projector: 'projector',
-  'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen',
+  'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
 };
 /** A person's action: the last action's error goes. */
 function act(action) {

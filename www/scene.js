@@ -362,6 +362,9 @@ function layout(s, size, reserve) {
   return { shapes, placed, clear, k: lo };
 }
 
+/** The text size the last drawing settled on, and for what. */
+const settled = { key: '', shrink: 1 };
+
 /**
  * Draw the scene.
  * @param ctx    CanvasRenderingContext2D of a canvas sized in device pixels
@@ -405,8 +408,13 @@ export function drawScene(ctx, look, truth, ghost) {
   // text too large for the canvas shrinks until every label has a place and
   // the peg is at least 0.3 of the canvas's short side.
   const good = (p) => p.clear && p.k * 0.1 >= 0.3 * Math.min(w, h);
+  // While the same pose plays on the same canvas, start from the text size
+  // the last frame settled on, so a frame lays out once or twice, not a dozen times.
+  const key = [w, h, scale, text, line, contrast, truth.alpha, truth.beta, truth.gamma, Boolean(ghost)].join('|');
+  if (settled.key !== key) Object.assign(settled, { key, shrink: 1 });
   let plan;
-  for (let shrink = 1; !(plan && good(plan)) && shrink > 0.3; shrink *= 0.9) {
+  for (let shrink = settled.shrink; !(plan && good(plan)) && shrink > 0.3; shrink *= 0.9) {
+    settled.shrink = shrink;
     const s = { ...base, symbol: `600 ${17 * t * shrink}px system-ui, sans-serif`, small: `${contrast ? '600 ' : ''}${13 * t * shrink}px system-ui, sans-serif` };
     plan = layout(s, size, 0);
     if (!good(plan) && s.e) {

@@ -15,7 +15,7 @@ use crate::plain::Plain;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub const FONT: &str = "sans-serif";
+pub const FONT: plotters::style::FontFamily<'static> = plotters::style::FontFamily::SansSerif;
 
 /// The smallest text any chart draws, in CSS px at text size 1.
 pub const MIN_TEXT: f64 = 13.0;

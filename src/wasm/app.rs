@@ -141,9 +141,21 @@ impl App {
         self.0.replay(config, moves, &by_hand).map_err(js_error)
     }
 
-    /// The information ledger: `{ header, rows }`, one row per finished contact.
-    pub fn ledger(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.ledger())
+    /// The samples each contact has so far, for the *Inside one sample* slider.
+    pub fn samples_made(&self) -> Vec<f64> {
+        self.0.samples_made().into_iter().map(|n| n as f64).collect()
+    }
+
+    /// One sample through eqs. (1)–(5), as `explainSample` gives it:
+    /// contact and sample 1-based, or both `null` for the next sample to be
+    /// filtered (the last one, when the run is done).
+    pub fn explain(&self, contact: JsValue, sample: JsValue) -> Result<JsValue, JsValue> {
+        let at = if contact.is_null() && sample.is_null() {
+            None
+        } else {
+            Some((count_arg(&contact, "contact")?, count_arg(&sample, "sample")?))
+        };
+        to_js(&self.0.explain(at).map_err(js_error)?)
     }
 
     /// Every finished contact, for the contact log.
