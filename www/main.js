@@ -189,8 +189,8 @@ function showLedger(entries) {
     ...states.map((k) => `σ ${k.symbol} (${k.display_unit})`)].map((h) => el('th', { scope: 'col' }, h))));
   $('ledger').tBodies[0].replaceChildren(...entries.map((c) => {
     const info = c.result.information;
-    // std in the API's units (degrees, metres); on screen N, °, mm.
-    const shown = (k, v) => num(v * (k.unit === 'm' ? 1000 : 1));
+    // std in the API's units: the unit on screen (N, °), else SI (m), which to_display converts.
+    const shown = (k, v) => num(v * (k.unit === k.display_unit ? 1 : k.to_display));
     return el('tr', {}, el('th', { scope: 'row' }, String(c.result.index)),
       el('td', {}, c.result.move === null ? 'first contact' : c.title.split(' — ')[1]),
       el('td', {}, info.nats === null ? '—' : `+${info.nats.toFixed(1)}`.replace('+-', '−')),
@@ -252,7 +252,7 @@ function atPosition(made, position) {
 /** The matrices of a sample, named, in the units on screen or SI. */
 function insideMatrices(e, f, si) {
   const states = names.states.map((k) => k.symbol);
-  const channels = ['Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz'];
+  const { channels } = names;
   const units = si ? 'SI' : 'N, °, mm';
   return [
     ['H = ∂h/∂x at x̂⁻', `N or N·m per ${units}`, channels, states, (c, i) => e.H[c][i] / f[i]],
@@ -280,11 +280,11 @@ function updateInside() {
   $('scrub').setAttribute('aria-valuetext', title);
   $('follow').setAttribute('aria-pressed', String(inside.at === null));
   $('inside-title').textContent = `Inside one sample: ${title}${inside.at === null && snap.filtering ? ', next to filter' : ''}`;
-  $('inside-form').textContent = app.settings().covariance_update === 'standard'
+  // The settings form holds the P update in use.
+  $('inside-form').textContent = document.querySelector('[name="covariance_update"]').value === 'standard'
     ? 'P⁺ = (I − K H) P⁻ (the paper’s eq. 5)' : 'P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)';
-  const channelUnits = ['N', 'N', 'N', 'N·m', 'N·m', 'N·m'];
-  $('inside-channels').tBodies[0].replaceChildren(...['Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz'].map((c, i) =>
-    el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${channelUnits[i]})`),
+  $('inside-channels').tBodies[0].replaceChildren(...names.channels.map((c, i) =>
+    el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${c.startsWith('F') ? 'N' : 'N·m'})`),
       el('td', {}, num(e.z[i])), el('td', {}, num(e.h[i])), el('td', {}, num(e.innovation[i])), el('td', {}, num(e.S[i][i])))));
   $('inside-states').tBodies[0].replaceChildren(...names.states.map((k, i) => {
     const [sd0, sd1] = [Math.sqrt(Math.max(0, e.P_prior[i][i])), Math.sqrt(Math.max(0, e.P_post[i][i]))];

@@ -1,24 +1,11 @@
 // The app as a person uses it, in headless Chromium: buttons found by their
 // visible names, results read off the page.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir } from 'node:fs/promises';
 import { join } from 'node:path';
-import { launch, openApp, root, serve } from './harness.mjs';
+import { openApp, output, root, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-const output = join(root, 'test-output');
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-  await mkdir(output, { recursive: true });
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 const button = (page, name) => page.getByRole('button', { name, exact: true });
 const statusMain = (page) => page.locator('#status-main').textContent();
@@ -50,7 +37,7 @@ async function notBlank(page, id) {
 }
 
 test('the page loads with no console error or failed request, and draws', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await contactsDone(page, 1);
   for (const id of ['scene', 'traces', 'heatmap']) {
     assert.ok((await notBlank(page, id)) > 0.01, `${id} canvas is blank`);
@@ -64,7 +51,7 @@ test('the page loads with no console error or failed request, and draws', async 
 });
 
 test('pressing Next contact until the page says identified determines all six states', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   let contacts = 1;
@@ -88,7 +75,7 @@ for (const [name, moves, shot] of [
   ['Paper sequence 2', ['Reverse sliding', 'Turn 180°', 'Tilt +26°'], 'app-paper-sequence-2.png'],
 ]) {
   test(`${name} ends identified, with eq. (15) in the first P`, async () => {
-    const { page, problems } = await openApp(browser, server.url);
+    const { page, problems } = await openApp(env.browser, env.server.url);
     await fastest(page);
     await button(page, name).click();
     await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
@@ -115,7 +102,7 @@ for (const [name, moves, shot] of [
 }
 
 test('the traces and the heatmap change between contacts', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   const before = { traces: await pixels(page, 'traces'), heatmap: await pixels(page, 'heatmap'), scene: await pixels(page, 'scene') };
@@ -133,7 +120,7 @@ test('the traces and the heatmap change between contacts', async () => {
 });
 
 test('a bad value in an input shows an error beside it and the session keeps its state', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   await button(page, 'Reverse sliding').click();
@@ -181,7 +168,7 @@ test('a bad value in an input shows an error beside it and the session keeps its
 });
 
 test('pause, step and the keyboard', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await contactsDone(page, 1);
   await button(page, 'Pause').click();
   await button(page, 'Play').waitFor();
@@ -205,7 +192,7 @@ test('pause, step and the keyboard', async () => {
 });
 
 test('shortcuts work after a click on a button, the slider or a checkbox; a screen reader hears each contact once', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   // Count what the live region says while the first contact is filtered.
   await page.evaluate(() => {
     window.announced = [];
@@ -247,7 +234,7 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
 });
 
 test('with reduced motion asked for, a move jumps to its new pose instead of swinging over', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await page.emulateMedia({ reducedMotion: 'reduce' });
   await contactsDone(page, 1);
   await page.evaluate(() => {
@@ -264,7 +251,7 @@ test('with reduced motion asked for, a move jumps to its new pose instead of swi
 });
 
 test('axe-core finds no accessibility violation, before and after a run is identified', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
   const violations = () => page.evaluate(async () =>
     (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
@@ -279,7 +266,7 @@ test('axe-core finds no accessibility violation, before and after a run is ident
 });
 
 test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await contactsDone(page, 1);
   await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('30000');
   await button(page, 'Run Monte Carlo').click();
@@ -314,7 +301,7 @@ test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, 
 });
 
 test('a combined move, the greedy strategy and the consistency check', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   // The predicted gains show beside the moves.
@@ -358,7 +345,7 @@ async function importAndRun(page, files, moves) {
 }
 
 test('recorded wrench files run like simulated ones, and bad files are refused without loss', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   const before = { status: await statusMain(page), log: await page.locator('#log').innerHTML() };
@@ -387,7 +374,7 @@ test('recorded wrench files run like simulated ones, and bad files are refused w
 });
 
 test('simulate, export the samples, import them: the same estimates', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await button(page, 'Paper sequence 2').click();
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
@@ -424,7 +411,7 @@ test('simulate, export the samples, import them: the same estimates', async () =
 });
 
 test('a shared link replays the run step for step; a bad link opens the default and says why', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
   await contactsDone(page, 1);
   await page.getByRole('textbox', { name: 'Seed', exact: true }).fill('17');
@@ -441,7 +428,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
   assert.match(link, /#run=1&config=/);
   const log = await page.locator('#log').innerHTML();
 
-  const other = await openApp(browser, link);
+  const other = await openApp(env.browser, link);
   await contactsDone(other.page, 4);
   assert.equal(await other.page.locator('#log').innerHTML(), log);
   assert.equal(await other.page.locator('#status-error').textContent(), '');
@@ -453,7 +440,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
     ['#run=1&config=%7B%22noise%22%3A1%7D&moves=%5B%5D', 'The link was ignored (noise: unknown field `noise`'],
     ['#run=1&config=%7B%7D&moves=%5B%22spin%22%5D', 'The link was ignored (moves[0]: unknown move "spin"'],
   ]) {
-    const bad = await openApp(browser, server.url + hash);
+    const bad = await openApp(env.browser, env.server.url + hash);
     await bad.page.waitForFunction((w) => document.getElementById('status-error').textContent.startsWith(w), why);
     await contactsDone(bad.page, 1);
     await bad.page.close();
@@ -463,7 +450,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
 });
 
 test('dist/contact-ekf.html works from file:// with every network request blocked', async () => {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, offline: true });
+  const context = await env.browser.newContext({ viewport: { width: 1280, height: 720 }, offline: true });
   const page = await context.newPage();
   const blocked = [];
   await page.route('**/*', (route) => {

@@ -1,25 +1,13 @@
 // The page where it is used: a phone, a laptop, a projector window, big
 // monitors; projector mode; the keyboard alone; a screen reader; forced
 // colours. Screenshots of every size go to test-output/ for a person to look at.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, readFile } from 'node:fs/promises';
+import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
-import { launch, root, serve } from './harness.mjs';
+import { output, root, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-const output = join(root, 'test-output');
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-  await mkdir(output, { recursive: true });
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 const SIZES = [
   { name: 'phone', width: 390, height: 844, mobile: true },
@@ -31,7 +19,7 @@ const SIZES = [
 ];
 
 async function open(size, query = '', extra = {}) {
-  const context = await browser.newContext({
+  const context = await env.browser.newContext({
     viewport: { width: size.width, height: size.height },
     deviceScaleFactor: size.mobile ? 3 : 1,
     isMobile: Boolean(size.mobile),
@@ -42,7 +30,7 @@ async function open(size, query = '', extra = {}) {
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  await page.goto(server.url + query);
+  await page.goto(env.server.url + query);
   await page.waitForSelector('body[data-ready="true"]');
   return { page, context, problems };
 }

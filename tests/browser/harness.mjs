@@ -1,8 +1,15 @@
 // What the browser tests and the browser benchmark share: the static server
 // of `make run`, and Debian's Chromium driven by playwright-core.
+import { after, before } from 'node:test';
+import { mkdir } from 'node:fs/promises';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { root, serve } from '../../scripts/serve.mjs';
 
-export { root, serve } from '../../scripts/serve.mjs';
+export { root, serve };
+
+/** Where the browser tests keep their screenshots, for a person to look at. */
+export const output = join(root, 'test-output');
 
 /** Debian's Chromium, headless, with no background traffic. */
 export function launch() {
@@ -31,4 +38,20 @@ export async function openApp(browser, url, { scale = 1 } = {}) {
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]');
   return { page, problems };
+}
+
+/** The server and Chromium one test file shares, started before its tests
+ *  and closed after them: `env.server`, `env.browser`. */
+export function useBrowser() {
+  const env = {};
+  before(async () => {
+    env.server = await serve();
+    env.browser = await launch();
+    await mkdir(output, { recursive: true });
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
 }

@@ -1,25 +1,16 @@
 // Inside one sample: the equations of the sample being filtered, in step
 // with Play, Pause and Step; a slider back to any sample made so far.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, openApp, serve } from './harness.mjs';
+import { openApp, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
 
 const button = (page, name) => page.getByRole('button', { name, exact: true });
 const title = (page) => page.locator('#inside-title').textContent();
 
 test('the panel follows Step, scrubs back to an earlier contact, shows SI on request, and never breaks', async () => {
-  const { page, problems } = await openApp(browser, server.url);
+  const { page, problems } = await openApp(env.browser, env.server.url);
   await button(page, 'Pause').click();
   await button(page, 'Inside one sample').click();
   assert.equal(await button(page, 'Inside one sample').getAttribute('aria-pressed'), 'true');

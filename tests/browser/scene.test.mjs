@@ -2,28 +2,19 @@
 // app meets (a phone, a side panel, the 1920×1080 PNG export, a big panel, a
 // 4K panel) and for the paper's pose, a turned one and extreme ones, the whole
 // drawing and every label are inside the canvas and no two labels overlap.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, writeFile } from 'node:fs/promises';
+import { writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
-import { launch, root, serve } from './harness.mjs';
+import { output, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-let page;
-const output = join(root, 'test-output');
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-  await mkdir(output, { recursive: true });
-  page = await browser.newPage();
-  await page.goto(server.url);
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = useBrowser();
+/** The served page scene.js is imported into, opened on first use. */
+let opened;
+const page = () => (opened ??= env.browser.newPage().then(async (p) => {
+  await p.goto(env.server.url);
+  return p;
+}));
 
 const DEG = Math.PI / 180;
 // The paper's truth, in the keys and units of main.js's pose().
@@ -59,8 +50,8 @@ const canvases = [
  * each label's text set in 13 CSS px × look.text, the least it may have; and
  * the PNG if asked.
  */
-function draw({ w, h }, look, truth, ghost, png = false) {
-  return page.evaluate(async ({ w, h, look, truth, ghost, png }) => {
+async function draw({ w, h }, look, truth, ghost, png = false) {
+  return (await page()).evaluate(async ({ w, h, look, truth, ghost, png }) => {
     const { drawScene } = await import('/www/scene.js');
     const canvas = document.createElement('canvas');
     canvas.width = w;
