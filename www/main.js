@@ -670,6 +670,13 @@ function typing(target) {
   return target.tagName === 'INPUT' && !['checkbox', 'radio', 'range', 'button', 'file'].includes(target.type);
 }
 
+// The skip link moves the focus to the controls, already on the first
+// screen: no scroll, and no fragment for the link reader to take for a run.
+$('skip').addEventListener('click', (event) => {
+  event.preventDefault();
+  $('controls').focus();
+});
+
 /** Whether the focus came with Tab, not with a pointer. */
 let keyboardFocus = false;
 document.addEventListener('pointerdown', () => { keyboardFocus = false; }, true);

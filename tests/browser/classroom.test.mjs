@@ -293,6 +293,9 @@ test('a skip link leads to the controls, and the full-screen button fills the sc
   assert.equal(await page.evaluate(() => document.activeElement.textContent), 'Skip to the controls');
   await page.keyboard.press('Enter');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'controls');
+  // The controls are on the first screen: the page neither scrolls nor takes the jump for a link.
+  assert.deepEqual(await page.evaluate(() => [scrollY, location.hash]), [0, '']);
+  assert.equal(await page.locator('#status-error').textContent(), '');
   await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'next');
   await button(page, 'Full screen').click();
