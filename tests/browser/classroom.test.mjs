@@ -266,6 +266,7 @@ test('the keyboard: Space is Pause / Play after any control, shortcuts after the
   for (const k of ['N', 'T', 'A', 'R', 'C', 'U', 'Space', 'S', 'B', 'P', 'F', '?']) assert.ok(listed.includes(k), `the help does not list ${k}`);
   await page.getByLabel('Single-key shortcuts on').uncheck();
   await page.keyboard.press('Escape');
+  await page.locator('#help').waitFor({ state: 'hidden' });
   const status = await statusMain(page);
   const was = await playing();
   for (const key of ['n', ' ', 'v', '?', 'p']) await page.keyboard.press(key);
@@ -281,6 +282,7 @@ test('the keyboard: Space is Pause / Play after any control, shortcuts after the
   assert.equal(await page.getByLabel('Single-key shortcuts on').isChecked(), false);
   await page.getByLabel('Single-key shortcuts on').check();
   await page.keyboard.press('Escape');
+  await page.locator('#help').waitFor({ state: 'hidden' });
   await page.keyboard.press('v');
   assert.equal(await page.locator('#views button[aria-pressed="true"]').textContent(), 'Correlation');
   assert.deepEqual(problems, []);
