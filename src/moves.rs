@@ -9,6 +9,12 @@
 //!
 //! A [`ContactChange`] is one or more moves made in one change of contact;
 //! its map is the product of theirs.
+//!
+//! The paper's eq. 11 turns with `β → −β` and α kept ([`TurnMap::PaperEq11`],
+//! the default). Its printed eq. 17 fits a turn that keeps the force
+//! direction instead, `α → α + 2β, β → −β` ([`TurnMap::FixedForceDirection`]):
+//! the sum α + β + γ is then the same before and after, and the Turn teaches
+//! the filter nothing about the angles.
 #![allow(non_snake_case)]
 
 use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, Y};
@@ -70,8 +76,32 @@ impl Move {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactChange(pub Vec<Move>);
 
-/// The affine map `x' = T x + b` of a contact change; `T` is diagonal
-/// (±1 entries) and the turn sign is multiplied by `sign_factor`.
+/// How a Turn carries the contact angle α.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurnMap {
+    /// `β → −β`, α kept: the paper's eq. 11.
+    #[default]
+    #[serde(rename = "paper-eq11")]
+    PaperEq11,
+    /// `α → α + 2β, β → −β`: the force keeps its direction, the pattern of
+    /// the paper's eq. 17.
+    #[serde(rename = "fixed-force-direction")]
+    FixedForceDirection,
+}
+
+impl TurnMap {
+    pub const ALL: [TurnMap; 2] = [TurnMap::PaperEq11, TurnMap::FixedForceDirection];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnMap::PaperEq11 => "paper-eq11",
+            TurnMap::FixedForceDirection => "fixed-force-direction",
+        }
+    }
+}
+
+/// The affine map `x' = T x + b` of a contact change; the turn sign is
+/// multiplied by `sign_factor`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChangeMap {
     pub T: Covariance,
@@ -95,26 +125,29 @@ impl ContactChange {
         ContactChange(vec![m])
     }
 
-    /// The product of the moves' maps.
-    pub fn map(&self) -> ChangeMap {
+    /// The product of the moves' maps, a Turn carrying α as `turn` says.
+    pub fn map(&self, turn: TurnMap) -> ChangeMap {
         let mut T = Covariance::identity();
         let mut b = State::zeros();
         let mut sign_factor = 1.0;
         for m in &self.0 {
+            // This move's own map x → M x + c, applied after the ones before.
+            let mut M = Covariance::identity();
+            let mut c = State::zeros();
             match *m {
                 Move::Turn => {
                     sign_factor = -sign_factor;
-                    T[(BETA, BETA)] = -T[(BETA, BETA)];
-                    b[BETA] = -b[BETA];
-                    T[(Y, Y)] = -T[(Y, Y)];
-                    b[Y] = -b[Y];
+                    M[(BETA, BETA)] = -1.0;
+                    M[(Y, Y)] = -1.0;
+                    if turn == TurnMap::FixedForceDirection {
+                        M[(ALPHA, BETA)] = 2.0;
+                    }
                 }
-                Move::Tilt { delta_deg } => b[ALPHA] += delta_deg.to_radians(),
-                Move::Reverse => {
-                    T[(GAMMA, GAMMA)] = -T[(GAMMA, GAMMA)];
-                    b[GAMMA] = -b[GAMMA];
-                }
+                Move::Tilt { delta_deg } => c[ALPHA] = delta_deg.to_radians(),
+                Move::Reverse => M[(GAMMA, GAMMA)] = -1.0,
             }
+            T = M * T;
+            b = M * b + c;
         }
         ChangeMap { T, b, sign_factor }
     }
@@ -250,13 +283,13 @@ mod tests {
     #[test]
     fn maps_follow_the_table() {
         let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
-        let turn = ContactChange::single(Move::Turn).map();
+        let turn = ContactChange::single(Move::Turn).map(TurnMap::PaperEq11);
         assert_eq!(turn.state(&x), State::from([5.0, 0.6, -0.1, 0.05, -0.009, 0.007]));
         assert_eq!(turn.sign_factor, -1.0);
-        let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map();
+        let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map(TurnMap::PaperEq11);
         assert!((tilt.state(&x)[ALPHA] - (0.6 + 26f64.to_radians())).abs() < 1e-15);
         assert_eq!(tilt.sign_factor, 1.0);
-        let reverse = ContactChange::single(Move::Reverse).map();
+        let reverse = ContactChange::single(Move::Reverse).map(TurnMap::PaperEq11);
         assert_eq!(reverse.state(&x), State::from([5.0, 0.6, 0.1, -0.05, 0.009, 0.007]));
     }
 
@@ -266,7 +299,7 @@ mod tests {
         P[(F, Z)] = 0.3;
         P[(Z, F)] = 0.3;
         let change = ContactChange(vec![Move::Turn, Move::Reverse]);
-        let m = change.map();
+        let m = change.map(TurnMap::PaperEq11);
         let mapped = m.covariance(&P);
         let sign = |i: usize| {
             if i == BETA || i == Y || i == GAMMA {
@@ -281,7 +314,7 @@ mod tests {
             }
         }
         // Two turns undo each other.
-        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map();
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::PaperEq11);
         assert_eq!(twice.covariance(&P), P);
         assert_eq!(twice.sign_factor, 1.0);
     }
@@ -292,11 +325,26 @@ mod tests {
         let moves = [Move::Turn, Move::Tilt { delta_deg: -35.0 }, Move::Reverse];
         let mut stepwise = x;
         for m in moves {
-            stepwise = ContactChange::single(m).map().state(&stepwise);
+            stepwise = ContactChange::single(m).map(TurnMap::PaperEq11).state(&stepwise);
         }
-        let combined = ContactChange(moves.to_vec()).map();
+        let combined = ContactChange(moves.to_vec()).map(TurnMap::PaperEq11);
         assert!((combined.state(&x) - stepwise).norm() < 1e-15);
         assert_eq!(combined.sign_factor, -1.0);
+    }
+
+    #[test]
+    fn a_turn_that_keeps_the_force_direction_keeps_the_angle_sum() {
+        let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
+        let turn = ContactChange::single(Move::Turn).map(TurnMap::FixedForceDirection);
+        let turned = turn.state(&x);
+        assert!((turned - State::from([5.0, 0.8, -0.1, 0.05, -0.009, 0.007])).norm() < 1e-15);
+        let sum = |x: &State| x[ALPHA] + x[BETA] + x[GAMMA];
+        assert!((sum(&turned) - sum(&x)).abs() < 1e-15);
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::FixedForceDirection);
+        assert_eq!(twice.T, Covariance::identity());
+        // After a tilt, the turn's α gains twice the β the tilt left alone.
+        let after = ContactChange(vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn]).map(TurnMap::FixedForceDirection);
+        assert!((after.state(&x)[ALPHA] - (0.6 + 26f64.to_radians() + 0.2)).abs() < 1e-15);
     }
 
     #[test]

@@ -3,18 +3,31 @@
 //!
 //! State `i` is *determined* when its standard deviation is at or below its
 //! tolerance (physical units: a variance printed to four decimals in SI units
-//! cannot show millimetres). Undetermined states `i, j` form a *dependency*
-//! when `|ρ_ij| = |P_ij| / √(P_ii P_jj) ≥ 0.5`, with ρ read to three decimals
-//! as from a printed matrix: after one contact the angle block tends to
-//! σ²(I − 𝟙𝟙ᵀ/3) (eq. 15), whose ρ = −½ the finite data leave a hair short.
+//! cannot show millimetres).
+//!
+//! The *dependencies* come from the eigen-directions of the correlation
+//! matrix `C` of the undetermined states. A direction whose eigenvalue is at
+//! most [`PINNED_EIGENVALUE`] is a combination the data pinned down (its
+//! variance fell to half what the states' own variances allow, or less).
+//! States `i, j` depend on each other when they share the pinned
+//! combinations: `|Πᵢⱼ| ≥ `[`SHARED`], with `Π` the projector onto those
+//! directions. For two states this is the paper's `|ρ| ≥ ½`. After one
+//! contact the angle block is σ²(I − 𝟙𝟙ᵀ/3) (eq. 15): `C` has the eigenvalue
+//! 0 along (1, 1, 1) and `Π` has ⅓ off the diagonal, far from either bound,
+//! while each pair's ρ sits on −½ itself (−0.49994 with finite data).
 
 #![allow(non_snake_case)]
 
+use crate::eigen::symmetric_eigen;
 use crate::moves::Move;
 use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, Y, Z};
 
-/// `|ρ|` at or above which two undetermined states are called dependent.
-pub const DEPENDENCY_RHO: f64 = 0.5;
+/// Largest eigenvalue of the correlation matrix of the undetermined states
+/// whose direction counts as pinned down by the data.
+pub const PINNED_EIGENVALUE: f64 = 0.5;
+/// Smallest `|Πᵢⱼ|` of two states that share the pinned directions: ½ for a
+/// pair, ⅓ for three angles of which only the sum is known.
+pub const SHARED: f64 = 0.2;
 /// The band the random strategy keeps the estimated contact angle in when it
 /// picks the sign of a tilt, in degrees.
 pub const ALPHA_BAND_DEG: (f64, f64) = (5.0, 85.0);
@@ -50,15 +63,25 @@ impl Classification {
         let sd = State::from_fn(|i, _| P[(i, i)].max(0.0).sqrt());
         // A variance that rounding took to zero or below is no information.
         let determined: [bool; N] = std::array::from_fn(|i| P[(i, i)] > 0.0 && sd[i] <= tolerance[i]);
+        // The correlation matrix, the determined states decoupled (their
+        // eigenvalue 1 is never pinned).
+        let open = |i: usize| !determined[i];
+        let C = Covariance::from_fn(|i, j| match (i == j, open(i) && open(j)) {
+            (true, _) => 1.0,
+            (false, true) => P[(i, j)] / (sd[i] * sd[j]),
+            (false, false) => 0.0,
+        });
+        let (values, vectors) = symmetric_eigen(&C);
+        let mut projector = Covariance::zeros();
+        for k in (0..N).filter(|&k| values[k] <= PINNED_EIGENVALUE) {
+            let v = vectors.column(k);
+            projector += v * v.transpose();
+        }
         let mut dependencies = Vec::new();
-        for a in 0..N {
-            for b in a + 1..N {
-                if determined[a] || determined[b] {
-                    continue;
-                }
-                let rho = P[(a, b)] / (sd[a] * sd[b]);
-                if (rho.abs() * 1000.0).round() / 1000.0 >= DEPENDENCY_RHO {
-                    dependencies.push(Dependency { a, b, rho });
+        for a in (0..N).filter(|&a| open(a)) {
+            for b in (a + 1..N).filter(|&b| open(b)) {
+                if projector[(a, b)].abs() >= SHARED {
+                    dependencies.push(Dependency { a, b, rho: C[(a, b)] });
                 }
             }
         }
@@ -188,8 +211,44 @@ mod tests {
         assert_eq!(c.determined, [true, false, false, false, true, true]);
         assert_eq!(c.dependencies.len(), 3);
         assert!(c.dependencies.iter().all(|d| (d.rho + 0.5).abs() < 1e-12));
+        // Finite data leave ρ a hair short of −½ (the paper's first contact:
+        // −0.49994), and a prior that is not quite equal moves it further;
+        // the three angles are linked all the same.
+        for shrink in [0.99989, 0.9, 0.6] {
+            let mut Q = P;
+            for i in [ALPHA, BETA, GAMMA] {
+                for j in [ALPHA, BETA, GAMMA] {
+                    if i != j {
+                        Q[(i, j)] *= shrink;
+                    }
+                }
+            }
+            let c = Classification::of(&Q, &tol);
+            assert_eq!(c.dependencies.len(), 3, "ρ = {}", -0.5 * shrink);
+        }
         let moves = c.candidates(37.0, 26.0);
         assert_eq!(moves, vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn, Move::Reverse]);
+    }
+
+    #[test]
+    fn a_pair_depends_from_rho_one_half_and_a_pinned_state_alone_on_nothing() {
+        let tol = State::repeat(1e-6);
+        let pair = |rho: f64| {
+            let mut P = Covariance::identity();
+            P[(Y, Z)] = rho;
+            P[(Z, Y)] = rho;
+            Classification::of(&P, &tol).dependencies.len()
+        };
+        assert_eq!(pair(0.49), 0);
+        assert_eq!(pair(-0.51), 1);
+        assert_eq!(pair(0.95), 1);
+        // β pinned on its own, α + γ pinned as a sum: α and γ depend, β on nothing.
+        let sum = State::from([0.0, 1.0, 0.0, 1.0, 0.0, 0.0]) / 2f64.sqrt();
+        let mut P = Covariance::identity() - sum * sum.transpose() * 0.999;
+        P[(BETA, BETA)] = 0.01;
+        let c = Classification::of(&P, &tol);
+        assert_eq!(c.dependencies.len(), 1);
+        assert!(c.linked(ALPHA, GAMMA).is_some_and(|d| d.rho < -0.99));
     }
 
     #[test]

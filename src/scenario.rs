@@ -10,7 +10,7 @@ use crate::consistency::{Check, RunConsistency};
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Num, Result};
 use crate::model::{Geometry, INFORMATIVE};
-use crate::moves::{ContactChange, Move};
+use crate::moves::{ContactChange, Move, TurnMap};
 use crate::plain::Plain;
 use crate::presets::{Preset, PresetValues, PAPER_TILT_DEG};
 use crate::rng::Rng;
@@ -67,6 +67,10 @@ pub struct ScenarioConfig {
     pub seed: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub covariance_update: Option<CovarianceUpdate>,
+    /// How a Turn carries α: the paper's eq. 11 (default) or with the force
+    /// direction kept, as its eq. 17 reads.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turn_map: Option<TurnMap>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strategy: Option<StrategyKind>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -793,6 +797,7 @@ impl ScenarioConfig {
             tolerance,
             measurement_sigma,
             form: self.covariance_update.unwrap_or_default(),
+            turn_map: self.turn_map.unwrap_or_default(),
             strategy,
             max_contacts,
             tilt_deg,

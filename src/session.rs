@@ -12,7 +12,7 @@ use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Result};
 use crate::model::Geometry;
 use crate::model::INFORMATIVE;
-use crate::moves::{ContactChange, Move};
+use crate::moves::{ContactChange, Move, TurnMap};
 use crate::observability::Classification;
 use crate::simulate::Simulator;
 use crate::state::{Covariance, State, Wrench, ALPHA, N, SYMBOLS, TO_USER};
@@ -39,6 +39,7 @@ pub struct Setup {
     /// `R = diag(σ²)` when given; otherwise R comes from each contact's data.
     pub measurement_sigma: Option<Wrench>,
     pub form: CovarianceUpdate,
+    pub turn_map: TurnMap,
     pub strategy: Strategy,
     pub max_contacts: usize,
     /// Magnitude of the random strategy's tilt, in degrees.
@@ -173,6 +174,7 @@ pub struct Session {
     prior_sigma: State,
     record_trace: bool,
     ekf: Ekf,
+    turn_map: TurnMap,
     turn_sign: f64,
     data: Data,
     strategy: Strategy,
@@ -194,6 +196,7 @@ impl Session {
             prior_sigma: setup.prior_sigma,
             record_trace: setup.record_trace,
             ekf: Ekf { x: setup.initial, P, form: setup.form },
+            turn_map: setup.turn_map,
             turn_sign: 1.0,
             data: setup.data,
             strategy: setup.strategy,
@@ -347,6 +350,7 @@ impl Session {
             x: &last.x,
             P: &last.P,
             form: self.ekf.form,
+            turn_map: self.turn_map,
             r: &last.r,
             samples: last.samples(),
             turn_sign: last.turn_sign,
@@ -434,7 +438,7 @@ impl Session {
             Data::Recorded { .. } => None,
         };
         if let Some(change) = &change {
-            let map = change.map();
+            let map = change.map(self.turn_map);
             ekf.x = map.state(&ekf.x);
             ekf.P = map.covariance(&ekf.P);
             turn_sign *= map.sign_factor;

@@ -22,7 +22,7 @@ use crate::eigen::symmetric_eigen;
 use crate::ekf::{predicted_covariance, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Result};
 use crate::model::{measure_with_jacobian, Geometry};
-use crate::moves::{ContactChange, Move};
+use crate::moves::{ContactChange, Move, TurnMap};
 use crate::observability::Classification;
 use crate::rng::Rng;
 use crate::state::{Covariance, State, Wrench, M, N, SYMBOLS};
@@ -73,6 +73,7 @@ pub struct Context<'a> {
     pub x: &'a State,
     pub P: &'a Covariance,
     pub form: CovarianceUpdate,
+    pub turn_map: TurnMap,
     /// The last contact's measurement variances and sample count.
     pub r: &'a Wrench,
     pub samples: usize,
@@ -128,7 +129,7 @@ pub fn predicted_gains(ctx: &Context) -> Vec<(ContactChange, f64)> {
     candidate_changes(ctx.candidates)
         .into_iter()
         .filter_map(|change| {
-            let map = change.map();
+            let map = change.map(ctx.turn_map);
             let prior = Ekf { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
             let after = predicted_covariance(&prior, ctx.r, ctx.samples, ctx.turn_sign * map.sign_factor, ctx.geometry)
                 .and_then(|P| log_det(&P, &open))?;
@@ -149,7 +150,7 @@ pub fn eigen_alignment(ctx: &Context) -> (Vec<(ContactChange, f64)>, State) {
     let scores = candidate_changes(ctx.candidates)
         .into_iter()
         .map(|change| {
-            let map = change.map();
+            let map = change.map(ctx.turn_map);
             let (_, H) = measure_with_jacobian(&map.state(ctx.x), ctx.turn_sign * map.sign_factor, ctx.geometry);
             let u = H * map.T * direction;
             (change, (0..M).map(|k| u[k] * u[k] / ctx.r[k]).sum::<f64>())

@@ -3,7 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
-use contact_ekf::moves::{ContactChange, Move};
+use contact_ekf::moves::{ContactChange, Move, TurnMap};
 use contact_ekf::presets::Preset;
 use contact_ekf::print::paper_rows;
 use contact_ekf::scenario::{run_scenario, ScenarioConfig};
@@ -183,7 +183,7 @@ fn the_map_carries_estimate_and_covariance_into_the_next_contact() {
     s.apply(change.clone()).unwrap();
     s.step(usize::MAX).unwrap();
     let (c1, c2) = (&s.contacts()[0], &s.contacts()[1]);
-    let map = change.map();
+    let map = change.map(TurnMap::PaperEq11);
     assert_eq!(c2.prior_x, map.T * c1.x + map.b);
     assert_eq!(c2.prior_P, map.T * c1.P * map.T.transpose());
     assert_eq!(c2.turn_sign, -1.0);
