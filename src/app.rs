@@ -13,7 +13,7 @@ use crate::describe::{describe, Descriptions};
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Result};
 use crate::model::Geometry;
-use crate::moves::{ContactChange, Move};
+use crate::moves::{ContactChange, Move, TurnMap};
 use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
 use crate::print::{minus, paper_rows, power_of_ten, setting_value, shown};
 use crate::rng::Rng;
@@ -475,6 +475,7 @@ impl App {
                     config.strategy =
                         StrategyKind::CHOOSING.into_iter().chain([StrategyKind::Scripted]).find(|k| k.name() == text)
                 }
+                "turn_map" => config.turn_map = TurnMap::ALL.into_iter().find(|t| t.name() == text),
                 _ => {
                     config.covariance_update =
                         Some(if text == "standard" { CovarianceUpdate::Standard } else { CovarianceUpdate::Joseph })
@@ -548,6 +549,7 @@ impl App {
             ("prior_offset_mm", v(setup.prior_sigma[4] * 1000.0)),
             ("samples", samples.map(|n| n.to_string())),
             ("covariance_update", Some(setup.form.name().to_string())),
+            ("turn_map", Some(setup.turn_map.name().to_string())),
             ("strategy", Some(setup.strategy.kind().name().to_string())),
             ("r_mm", v(setup.geometry.r * 1000.0)),
             ("l_mm", v(setup.geometry.l * 1000.0)),

@@ -7,7 +7,7 @@
 use crate::csv::{MAX_BYTES, MAX_ROWS};
 use crate::ekf::CovarianceUpdate;
 use crate::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
-use crate::moves::{ContactChange, Move};
+use crate::moves::{ContactChange, Move, TurnMap};
 use crate::presets::Preset;
 use crate::scenario::{
     MAX_CONTACTS, MAX_LENGTH_M, MAX_RANDOM_TILT_DEG, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH,
@@ -279,6 +279,19 @@ pub fn settings() -> Vec<SettingEntry> {
             "covariance_update",
         ),
         choice(
+            "turn_map",
+            "Turn map",
+            vec![
+                named(TurnMap::PaperEq11.name(), "eq. (11)", "β′ = −β, α kept: the paper's eq. (11)"),
+                named(
+                    TurnMap::FixedForceDirection.name(),
+                    "force kept",
+                    "α′ = α + 2β, β′ = −β: the force keeps its direction, the pattern of the paper's eq. (17)",
+                ),
+            ],
+            "turn_map",
+        ),
+        choice(
             "strategy",
             "Strategy",
             StrategyKind::CHOOSING
@@ -397,6 +410,6 @@ mod tests {
             assert!(change.0.len() == 1 || c.combined.iter().any(|e| e.key == change.key()), "{}", change.key());
         }
         assert_eq!(c.states[4].display_unit, "mm");
-        assert_eq!(c.settings.iter().filter(|s| s.kind == InputKind::Choice).count(), 2);
+        assert_eq!(c.settings.iter().filter(|s| s.kind == InputKind::Choice).count(), 3);
     }
 }

@@ -17,6 +17,7 @@
 //! - [`session`]: a run, contact by contact and sample by sample;
 //! - [`scenario`]: the headless API, `run_scenario`;
 //! - [`app`]: the app's controller, which decides everything the page shows;
+//! - [`reproduction`]: the paper's printed numbers beside this implementation's;
 //! - [`catalogue`]: the names, units, moves, settings and limits the page lists;
 //! - [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
 //!   plotters on any backend (an HTML canvas in the app, SVG in the tests);
@@ -40,6 +41,7 @@ pub mod observability;
 pub mod plain;
 pub mod presets;
 pub mod print;
+pub mod reproduction;
 pub mod rng;
 pub mod scenario;
 pub mod session;

@@ -34,8 +34,9 @@ pub struct PresetValues {
     pub mismatch: Mismatch,
 }
 
-/// The sensor noise of the simulated presets: 0.2 N on forces, 0.01 N·m on moments.
-pub const PAPER_NOISE: [f64; 6] = [0.2, 0.2, 0.2, 0.01, 0.01, 0.01];
+/// The sensor noise of the simulated presets: 0.14 N on forces (eq. 15's F
+/// entry then prints 0.0001, as the paper's does), 0.01 N·m on moments.
+pub const PAPER_NOISE: [f64; 6] = [0.14, 0.14, 0.14, 0.01, 0.01, 0.01];
 /// The tilt the paper used, in degrees.
 pub const PAPER_TILT_DEG: f64 = 26.0;
 

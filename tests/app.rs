@@ -110,6 +110,7 @@ fn good(name: &str) -> (&'static str, &'static str) {
         "prior_offset_mm" => ("5", "5"),
         "samples" => ("150", "150"),
         "covariance_update" => ("standard", "standard"),
+        "turn_map" => ("fixed-force-direction", "fixed-force-direction"),
         "strategy" => ("greedy", "greedy"),
         "r_mm" => ("10", "10"),
         "l_mm" => ("120", "120"),
@@ -421,9 +422,9 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
         "{}",
         d.scene
     );
-    assert!(d.scene.contains("The dashed outline is the estimate: α 37.32°"), "{}", d.scene);
+    assert!(d.scene.contains("The dashed outline is the estimate: α 37.33°"), "{}", d.scene);
     assert!(d.traces.starts_with("Estimates ± σ at contact 1, sample 200 of 200"), "{}", d.traces);
-    assert!(d.traces.contains("F 4.997 ± 0.013 N, up 0.497 N, σ down from 1.000 N"), "{}", d.traces);
+    assert!(d.traces.contains("F 4.998 ± 0.009 N, up 0.498 N, σ down from 1.000 N"), "{}", d.traces);
     // One contact links the three angles: ρ = −0.50 between each pair.
     assert!(d.heatmap.contains("α–β −0.50"), "{}", d.heatmap);
     assert!(d.heatmap.contains("only the sum α + β + γ"), "{}", d.heatmap);

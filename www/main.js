@@ -574,6 +574,7 @@ const actions = {
   reset: () => attempt(() => app.reset()).ok && startScenario(),
   resetAll,
   help: () => ($('help').open ? $('help').close() : $('help').showModal()),
+  paper: () => $('paper').showModal(),
   view: () => {
     const views = names.views.map((v) => v.name);
     setView(views[(views.indexOf(view.heat) + 1) % views.length]);
@@ -635,7 +636,7 @@ function buildHelp() {
 const buttons = {
   next: 'next', 'move-combined': 'combined', undo: 'undo', play: 'play', step: 'step', back: 'back',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
-  reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', projector: 'projector',
+  reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', projector: 'projector',
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
 };
 /** A person's action: the last action's error goes. */
@@ -685,7 +686,8 @@ document.addEventListener('keydown', (event) => {
   if (event.key === 'Tab') keyboardFocus = true;
   if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return;
   if (!$('shortcuts').checked) return;
-  if ($('help').open && event.key !== '?') return;
+  // In a dialog, only ? (to close the help) is a shortcut.
+  if (document.querySelector('dialog[open]') && !($('help').open && event.key === '?')) return;
   const action = keys[event.key.toLowerCase()];
   if (!action) return;
   // Space is Pause / Play whatever has the focus (Enter presses a focused

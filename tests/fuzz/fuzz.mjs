@@ -755,6 +755,7 @@ function validScenario(r, { forMC = false } = {}) {
   if (r.chance(0.15)) { c.geometry = {}; if (r.chance(0.7)) c.geometry.r = r.range(0.005, 0.03); if (r.chance(0.7)) c.geometry.l = r.range(0.05, 0.3); }
   if (r.chance(0.6)) c.seed = r.chance(0.8) ? r.int(0, 1000) : r.int(0, 2 ** 53 - 1);
   if (r.chance(0.2)) c.covariance_update = r.pick(['joseph', 'standard']);
+  if (r.chance(0.2)) c.turn_map = r.pick(['paper-eq11', 'fixed-force-direction']);
   if (r.chance(0.5)) c.strategy = r.pick(STRATEGIES);
   // the presets' own moves tilt by +26° (paper) or -35° (experiment): keep the truth's α in band
   if (c.preset && !c.strategy && c.truth?.alpha_deg !== undefined) c.truth.alpha_deg = c.preset === 'experiment' ? r.range(45, 80) : r.range(20, 60);
@@ -1049,6 +1050,7 @@ const SETTING_VALID = {
   initial_gamma_deg: (r) => String(+r.range(-8, 8).toFixed(2)),
   strategy: (r) => r.pick(STRATEGIES),
   covariance_update: (r) => r.pick(['joseph', 'standard']),
+  turn_map: (r) => r.pick(['paper-eq11', 'fixed-force-direction']),
 };
 const SETTING_NAMES = Object.keys(SETTING_VALID);
 const MOVE_NAMES = ['turn', 'tilt', 'reverse', 'turn+reverse', 'tilt+turn', 'tilt+reverse', 'turn+tilt+reverse', ' turn ', 'turn + reverse'];

@@ -146,7 +146,7 @@ test('9. a run that cannot go on says so, and a failed step keeps nothing', () =
   app.replay({ seed: 0, mismatch: { compliance_deg_per_newton: 0, sensor_bias: [0, 1e6, 0, 0, 0, 0] } }, []);
   assert.strictEqual(app.step(3), 3);
   const before = app.state();
-  const e = refuses(() => app.step(10), /^contact 1, sample 6: the innovation variance of channel Mx is -3\.5\d*e-2, not positive/);
+  const e = refuses(() => app.step(10), /^contact 1, sample 6: the innovation variance of channel Mx is -1\.7\d*e-2, not positive/);
   assert.strictEqual(e.kind, 'numerical');
   assert.deepStrictEqual(app.state(), before, 'the failed step kept none of the samples before the failure');
   refuses(() => app.next_contact(), /^contact 1, sample 6: /);
