@@ -13,7 +13,7 @@ setup:
 	scripts/setup.sh all
 
 # wasm-pack's own wasm-opt is off (Cargo.toml); binaryen's from npm runs here.
-WASM_OPT = node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
+WASM_OPT = node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
 	--enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
 
 pkg:

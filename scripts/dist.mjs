@@ -13,11 +13,12 @@ import { fileURLToPath } from 'node:url';
 const root = fileURLToPath(new URL('..', import.meta.url));
 const read = (path) => readFile(join(root, path), 'utf8');
 
-const [html, css, main, scene, worker, pkg, classicPkg, wasm] = await Promise.all([
+const [html, css, main, scene, uncertainty, worker, pkg, classicPkg, wasm] = await Promise.all([
   read('index.html'),
   read('www/style.css'),
   read('www/main.js'),
   read('www/scene.js'),
+  read('www/uncertainty.js'),
   read('www/montecarlo.js'),
   read('pkg/contact_ekf.js'),
   read('pkg-worker/contact_ekf.js'),
@@ -38,16 +39,18 @@ const workerScript = `${classicPkg}\nconst init = wasm_bindgen;\nconst { MonteCa
   replaceOnce(worker, "import init, { MonteCarlo } from '../pkg/contact_ekf.js';", '', 'www/montecarlo.js');
 
 const bootstrap = `
-const sources = ${safe(JSON.stringify({ pkg, scene, worker: workerScript, main }))};
+const sources = ${safe(JSON.stringify({ pkg, scene, uncertainty, worker: workerScript, main }))};
 const blob = (code) => URL.createObjectURL(new Blob([code], { type: 'text/javascript' }));
 const bytes = Uint8Array.from(atob(document.getElementById('contact-ekf-wasm').textContent), (c) => c.charCodeAt(0));
 globalThis.contactEkfWasm = await WebAssembly.compile(bytes);
 const pkg = blob(sources.pkg);
 const scene = blob(sources.scene);
+const uncertainty = blob(sources.uncertainty.replace("'./scene.js'", JSON.stringify(scene)));
 const worker = blob(sources.worker);
 const main = sources.main
   .replace("'../pkg/contact_ekf.js'", JSON.stringify(pkg))
   .replace("'./scene.js'", JSON.stringify(scene))
+  .replace("'./uncertainty.js'", JSON.stringify(uncertainty))
   .replace("new URL('./montecarlo.js', import.meta.url)", JSON.stringify(worker))
   .replace("new Worker(WORKER_URL, { type: 'module' })", 'new Worker(WORKER_URL)');
 await import(blob(main));
@@ -63,6 +66,8 @@ out = replaceOnce(
 for (const [what, where, text] of [
   ["'../pkg/contact_ekf.js'", 'www/main.js', main],
   ["'./scene.js'", 'www/main.js', main],
+  ["'./uncertainty.js'", 'www/main.js', main],
+  ["'./scene.js'", 'www/uncertainty.js', uncertainty],
   ["new URL('./montecarlo.js', import.meta.url)", 'www/main.js', main],
   ["new Worker(WORKER_URL, { type: 'module' })", 'www/main.js', main],
   ["'../pkg/contact_ekf.js'", 'www/montecarlo.js', worker],

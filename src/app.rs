@@ -391,6 +391,12 @@ impl App {
         session.explain_next().unwrap_or_else(ended)
     }
 
+    /// The 2σ ellipses of the states `pair` and the α, β, γ ellipsoids, for
+    /// the prior and after every contact, in the current contact's frame.
+    pub fn uncertainty(&self, pair: [usize; 2]) -> Result<crate::uncertainty::Uncertainty> {
+        crate::uncertainty::uncertainty(&self.session, pair)
+    }
+
     /// Take back the last contact: the run as it stood when the one before
     /// it was done. The first contact cannot be taken back (Reset starts it again).
     pub fn undo_contact(&mut self) -> Result<()> {

@@ -376,6 +376,14 @@ pub fn catalogue() -> Catalogue {
         views: crate::draw::heatmap::View::ALL
             .into_iter()
             .map(|v| named(v.name(), v.label(), v.description()))
+            .chain([
+                named("ellipse", "2σ ellipse", "The 2σ ellipse of a pair of states, now and after each earlier contact"),
+                named(
+                    "ellipsoid",
+                    "α β γ 3-D",
+                    "The α, β, γ 2σ ellipsoid with the observed sum (1, 1, 1) and the plane of the remaining dependency (Figs. 3–4)",
+                ),
+            ])
             .collect(),
         settings: settings(),
         limits: Limits {

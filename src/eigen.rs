@@ -11,6 +11,7 @@ use crate::state::{Covariance, State, N};
 
 /// Eigenvalues in descending order and the matching unit eigenvectors as the
 /// columns of the second matrix.
+#[inline(never)] // one copy for its several callers: the .wasm budget
 pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
     let mut a = (A + A.transpose()) * 0.5;
     let mut v = Covariance::identity();
@@ -60,6 +61,22 @@ pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
     (values, vectors)
 }
 
+/// Eigenvalues (descending) and unit eigenvectors of the symmetric block of
+/// `A` on the states `idx`, each vector in the order of `idx`. The block is
+/// taken as positive semi-definite, as a covariance's is: the other states
+/// are set below any of its eigenvalues, out of the way.
+pub fn block_eigen(A: &Covariance, idx: &[usize]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let floor = -1.0 - A.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let block = Covariance::from_fn(|i, j| match (idx.contains(&i), idx.contains(&j)) {
+        (true, true) => A[(i, j)],
+        _ if i == j => floor,
+        _ => 0.0,
+    });
+    let (values, vectors) = symmetric_eigen(&block);
+    let k = idx.len();
+    (values.iter().take(k).copied().collect(), (0..k).map(|c| idx.iter().map(|&r| vectors[(r, c)]).collect()).collect())
+}
+
 /// Whether `P` scaled by `sigma` (`Pᵢⱼ / σᵢσⱼ`) has no eigenvalue below
 /// `−tolerance`: a Cholesky factorisation of the scaled matrix plus
 /// `tolerance · I`, which succeeds exactly then, and costs a fraction of an
@@ -102,5 +119,19 @@ mod tests {
         assert!(positive_semi_definite(&barely, &sigma, 1e-9).is_ok());
         let e = positive_semi_definite(&shifted, &sigma, 1e-9).unwrap_err();
         assert!((e + 1e-6).abs() < 1e-8, "{e}");
+    }
+
+    #[test]
+    fn decomposes_a_block() {
+        let mut A = Covariance::identity() * 9.0;
+        A[(1, 1)] = 2.0;
+        A[(3, 3)] = 2.0;
+        A[(1, 3)] = 1.0;
+        A[(3, 1)] = 1.0;
+        let (values, vectors) = block_eigen(&A, &[1, 3]);
+        assert!((values[0] - 3.0).abs() < 1e-12 && (values[1] - 1.0).abs() < 1e-12, "{values:?}");
+        let h = 0.5f64.sqrt();
+        assert!((vectors[0][0].abs() - h).abs() < 1e-12 && (vectors[0][0] - vectors[0][1]).abs() < 1e-12);
+        assert!((vectors[1][0] + vectors[1][1]).abs() < 1e-12);
     }
 }

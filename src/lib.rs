@@ -17,6 +17,7 @@
 //! - [`session`]: a run, contact by contact and sample by sample;
 //! - [`scenario`]: the headless API, `run_scenario`;
 //! - [`app`]: the app's controller, which decides everything the page shows;
+//! - [`uncertainty`]: the 2σ ellipses and the α, β, γ ellipsoid of every stage;
 //! - [`reproduction`]: the paper's printed numbers beside this implementation's;
 //! - [`catalogue`]: the names, units, moves, settings and limits the page lists;
 //! - [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
@@ -48,6 +49,7 @@ pub mod session;
 pub mod simulate;
 pub mod state;
 pub mod strategy;
+pub mod uncertainty;
 
 pub mod draw;
 #[cfg(target_arch = "wasm32")]

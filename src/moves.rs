@@ -109,12 +109,16 @@ pub struct ChangeMap {
     pub sign_factor: f64,
 }
 
+// Not inlined: the session, the strategies and the ellipse views share one
+// copy of each (the .wasm budget).
 impl ChangeMap {
+    #[inline(never)]
     pub fn state(&self, x: &State) -> State {
         self.T * x + self.b
     }
 
     /// `T P Tᵀ`.
+    #[inline(never)]
     pub fn covariance(&self, P: &Covariance) -> Covariance {
         self.T * P * self.T.transpose()
     }
@@ -126,6 +130,7 @@ impl ContactChange {
     }
 
     /// The product of the moves' maps, a Turn carrying α as `turn` says.
+    #[inline(never)]
     pub fn map(&self, turn: TurnMap) -> ChangeMap {
         let mut T = Covariance::identity();
         let mut b = State::zeros();

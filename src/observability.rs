@@ -59,6 +59,7 @@ pub struct Classification {
 
 impl Classification {
     /// Classify `P` against tolerances given as standard deviations in SI units.
+    #[inline(never)] // one copy for its several callers: the .wasm budget
     pub fn of(P: &Covariance, tolerance: &State) -> Self {
         let sd = State::from_fn(|i, _| P[(i, i)].max(0.0).sqrt());
         // A variance that rounding took to zero or below is no information.
@@ -72,15 +73,14 @@ impl Classification {
             (false, false) => 0.0,
         });
         let (values, vectors) = symmetric_eigen(&C);
-        let mut projector = Covariance::zeros();
-        for k in (0..N).filter(|&k| values[k] <= PINNED_EIGENVALUE) {
-            let v = vectors.column(k);
-            projector += v * v.transpose();
-        }
+        // Πₐᵦ = Σ over the pinned directions v of vₐ vᵦ.
+        let shared = |a: usize, b: usize| -> f64 {
+            (0..N).filter(|&k| values[k] <= PINNED_EIGENVALUE).map(|k| vectors[(a, k)] * vectors[(b, k)]).sum()
+        };
         let mut dependencies = Vec::new();
         for a in (0..N).filter(|&a| open(a)) {
             for b in (a + 1..N).filter(|&b| open(b)) {
-                if projector[(a, b)].abs() >= SHARED {
+                if shared(a, b).abs() >= SHARED {
                     dependencies.push(Dependency { a, b, rho: C[(a, b)] });
                 }
             }

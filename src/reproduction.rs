@@ -4,7 +4,7 @@
 //! to them.
 #![allow(non_snake_case)]
 
-use crate::eigen::symmetric_eigen;
+use crate::eigen::{block_eigen, symmetric_eigen};
 use crate::error::Result;
 use crate::moves::TurnMap;
 use crate::presets::{Preset, PAPER_EXPERIMENT_FINAL, PAPER_NOISE};
@@ -85,13 +85,7 @@ fn f4(v: f64) -> String {
 
 /// The angle block's eigenvalues, largest first.
 fn angle_eigenvalues(P: &Covariance) -> [f64; 3] {
-    // The other states sit below every angle eigenvalue, out of the way.
-    let block = Covariance::from_fn(|i, j| match (i, j) {
-        (ALPHA..=GAMMA, ALPHA..=GAMMA) => P[(i, j)],
-        _ if i == j => -1.0,
-        _ => 0.0,
-    });
-    let (values, _) = symmetric_eigen(&block);
+    let (values, _) = block_eigen(P, &[ALPHA, BETA, GAMMA]);
     [values[0], values[1], values[2]]
 }
 
@@ -392,7 +386,8 @@ pub fn html(rows: &[Row]) -> String {
     rows.iter()
         .map(|r| {
             format!(
-                "<tr><th scope=\"row\">{}</th><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                "<tr><th scope=\"row\">{}</th><td data-label=\"The paper\">{}</td>\
+                 <td data-label=\"This implementation\">{}</td><td data-label=\"Why\">{}</td></tr>\n",
                 escape(&r.topic),
                 escape(&r.paper),
                 escape(&r.here),

@@ -258,6 +258,11 @@ impl Session {
         self.active.as_ref().map_or(self.ekf, |a| a.filter.ekf())
     }
 
+    /// How a Turn carries α in this run.
+    pub fn turn_map(&self) -> TurnMap {
+        self.turn_map
+    }
+
     pub fn turn_sign(&self) -> f64 {
         self.turn_sign
     }

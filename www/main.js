@@ -3,6 +3,7 @@
 // charts happens in Rust; the scene is drawn by scene.js.
 import init, { App, catalogue, drawMonteCarlo, hasPanicked, panicMessage, parseWrenchCsv } from '../pkg/contact_ekf.js';
 import { blend, drawScene } from './scene.js';
+import { ORBIT_HOME, describeEllipses, describeEllipsoid, drawEllipses, drawEllipsoid, orbit } from './uncertainty.js';
 
 const $ = (id) => document.getElementById(id);
 const DEG = Math.PI / 180;
@@ -24,7 +25,9 @@ function el(tag, attributes = {}, ...children) {
 let app;
 let snap;
 let shownContacts = -1;
-const view = { heat: 'raw', ghost: true };
+const view = { heat: 'raw', ghost: true, pair: [4, 5] };
+/** The heat panel's views drawn here from App.uncertainty(), not by Rust. */
+const SHAPES = { ellipse: drawEllipses, ellipsoid: drawEllipsoid };
 const player = { playing: true, speed: 200, carry: 0, auto: false, waitUntil: 0, anim: null, last: 0 };
 const dirty = { scene: true, traces: true, heat: true };
 const frameTimes = [];
@@ -158,7 +161,9 @@ function updateControls(s) {
 
 /** Each canvas's description, kept current for screen readers. */
 function updateDescriptions(s) {
-  for (const [id, text] of [['scene', s.descriptions.scene], ['traces', s.descriptions.traces], ['heatmap', s.descriptions.heatmap]]) {
+  // The ellipse views describe themselves as they draw.
+  const heat = SHAPES[view.heat] ? [] : [['heatmap', s.descriptions.heatmap]];
+  for (const [id, text] of [['scene', s.descriptions.scene], ['traces', s.descriptions.traces], ...heat]) {
     if (canvases[id].getAttribute('aria-label') !== text) canvases[id].setAttribute('aria-label', text);
   }
 }
@@ -476,11 +481,27 @@ function draw(now) {
     drew = true;
   }
   if (dirty.heat && !inside.open) {
-    timed('heatmap', () => attempt(() => app.draw_heatmap(canvases.heatmap, view.heat, look(dpr))));
+    timed('heatmap', () => drawHeat(canvases.heatmap, look(dpr)));
     dirty.heat = false;
     drew = true;
   }
   return drew;
+}
+
+/** The heat panel's canvas in its view: P as a heatmap (drawn in Rust), or
+ * its 2σ ellipses or ellipsoid (uncertainty.js), which also say in words
+ * what they show. */
+function drawHeat(canvas, lk) {
+  const shape = SHAPES[view.heat];
+  if (!shape) return attempt(() => app.draw_heatmap(canvas, view.heat, lk));
+  const r = attempt(() => app.uncertainty(view.pair[0], view.pair[1]));
+  if (!r.ok) return r;
+  shape(canvas.getContext('2d'), lk, r.result, names.states);
+  if (canvas === canvases.heatmap) {
+    const text = view.heat === 'ellipse' ? describeEllipses(r.result, names.states) : describeEllipsoid(r.result);
+    if (canvas.getAttribute('aria-label') !== text) canvas.setAttribute('aria-label', text);
+  }
+  return r;
 }
 
 function fitCanvases() {
@@ -501,8 +522,47 @@ function fitCanvases() {
 
 function setView(name) {
   view.heat = name;
-  for (const b of $('views').children) b.setAttribute('aria-pressed', String(b.dataset.view === name));
+  for (const b of $('views').querySelectorAll('button')) b.setAttribute('aria-pressed', String(b.dataset.view === name));
+  $('pair-box').hidden = name !== 'ellipse';
+  // The 3-D view turns with the arrow keys while its canvas has the focus.
+  if (name === 'ellipsoid') canvases.heatmap.tabIndex = 0;
+  else canvases.heatmap.removeAttribute('tabindex');
+  if (snap && !SHAPES[name]) updateDescriptions(snap);
   dirty.heat = true;
+}
+
+/** Turn the 3-D view by (dyaw, dpitch) radians; the pitch stays within ±85°. */
+function turnOrbit(dyaw, dpitch) {
+  orbit.yaw += dyaw;
+  orbit.pitch = Math.max(-1.48, Math.min(1.48, orbit.pitch + dpitch));
+  dirty.heat = true;
+}
+{
+  const c = canvases.heatmap;
+  let drag = null;
+  c.addEventListener('pointerdown', (event) => {
+    if (view.heat !== 'ellipsoid') return;
+    drag = { x: event.clientX, y: event.clientY };
+    c.setPointerCapture(event.pointerId);
+  });
+  c.addEventListener('pointermove', (event) => {
+    if (!drag) return;
+    turnOrbit((event.clientX - drag.x) * 0.01, (event.clientY - drag.y) * 0.01);
+    drag = { x: event.clientX, y: event.clientY };
+  });
+  const end = () => { drag = null; };
+  c.addEventListener('pointerup', end);
+  c.addEventListener('pointercancel', end);
+  const STEP = Math.PI / 18;
+  const turns = { ArrowLeft: [-STEP, 0], ArrowRight: [STEP, 0], ArrowUp: [0, STEP], ArrowDown: [0, -STEP] };
+  c.addEventListener('keydown', (event) => {
+    if (view.heat !== 'ellipsoid') return;
+    if (event.key === 'Home') Object.assign(orbit, ORBIT_HOME);
+    else if (turns[event.key]) turnOrbit(...turns[event.key]);
+    else return;
+    event.preventDefault();
+    dirty.heat = true;
+  });
 }
 
 function togglePlay() {
@@ -636,7 +696,7 @@ function buildHelp() {
 const buttons = {
   next: 'next', 'move-combined': 'combined', undo: 'undo', play: 'play', step: 'step', back: 'back',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
-  reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', projector: 'projector',
+  reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', 'paper-notes': 'paper', projector: 'projector',
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
 };
 /** A person's action: the last action's error goes. */
@@ -654,6 +714,16 @@ function buildControls() {
     return b;
   }));
   $('combined').replaceChildren(...names.combined.map((c) => el('option', { value: c.key }, c.label)));
+  // Every pair of states, y–z and α–β first.
+  const pairs = [[4, 5], [1, 2]];
+  for (let a = 0; a < names.states.length; a++) {
+    for (let b = a + 1; b < names.states.length; b++) if (!pairs.some(([x, y]) => x === a && y === b)) pairs.push([a, b]);
+  }
+  $('pair').replaceChildren(...pairs.map(([a, b]) => el('option', { value: `${a},${b}` }, `${names.states[a].symbol} – ${names.states[b].symbol}`)));
+  $('pair').addEventListener('change', () => {
+    view.pair = $('pair').value.split(',').map(Number);
+    dirty.heat = true;
+  });
   $('views').replaceChildren(...names.views.map((v) => {
     const b = el('button', { type: 'button', dataset: { view: v.name }, 'aria-pressed': String(v.name === view.heat), title: v.description }, v.label);
     b.addEventListener('click', () => setView(v.name));
@@ -898,7 +968,7 @@ $('export-png').addEventListener('click', () => {
   for (const [name, draw] of [
     ['scene', (c, s) => drawScene(c.getContext('2d'), look(s), truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
     ['traces', (c, s) => app.draw_traces(c, look(s))],
-    ['heatmap', (c, s) => app.draw_heatmap(c, view.heat, look(s))],
+    ['heatmap', (c, s) => { if (!drawHeat(c, look(s)).ok) throw new Error('the heat panel could not be drawn'); }],
   ]) {
     const c = document.createElement('canvas');
     c.width = 1920;

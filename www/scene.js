@@ -25,7 +25,7 @@
 // leader line.
 
 // Every text colour has at least 4.5:1 contrast on white.
-const PALETTES = {
+export const PALETTES = {
   normal: {
     ink: '#1e1e1e',
     muted: '#6b6b6b',

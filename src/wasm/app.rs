@@ -146,6 +146,13 @@ impl App {
         self.0.samples_made().into_iter().map(|n| n as f64).collect()
     }
 
+    /// The 2σ ellipses of states `a` and `b` (0-based, state order) and the
+    /// α, β, γ ellipsoids, for the prior and after every contact so far.
+    pub fn uncertainty(&self, a: JsValue, b: JsValue) -> Result<JsValue, JsValue> {
+        let pair = [count_arg(&a, "a")?, count_arg(&b, "b")?];
+        to_js(&self.0.uncertainty(pair).map_err(js_error)?)
+    }
+
     /// One sample through eqs. (1)–(5), as `explainSample` gives it:
     /// contact and sample 1-based, or both `null` for the next sample to be
     /// filtered (the last one, when the run is done).

@@ -1,0 +1,182 @@
+//! Uncertainty you can see: the 2σ ellipse of any pair of states and the 2σ
+//! ellipsoid of α, β, γ (the paper's Figs. 3–4), for the prior and after
+//! every contact so far, all carried into the current contact's frame by the
+//! moves made since (`x' = T x + b`, `P' = T P Tᵀ`), so that a student sees
+//! what each contact's data did. The page draws them (www/uncertainty.js);
+//! the numbers come from here, in display units (N, degrees, mm), and it
+//! says in words what it draws.
+#![allow(non_snake_case)]
+
+use crate::eigen::block_eigen;
+use crate::error::{Error, Kind, Result};
+use crate::moves::ContactChange;
+use crate::observability::Classification;
+use crate::session::Session;
+use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_DISPLAY};
+use serde::Serialize;
+
+const ANGLES: [usize; 3] = [ALPHA, BETA, GAMMA];
+
+/// One stage of the run: the prior, after a contact, or the contact being filtered.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Stage {
+    /// 0 for the prior of contact 1; otherwise the contact.
+    pub contact: usize,
+    /// "prior", "after contact 2 (Turn)", "contact 3, sample 40 of 200".
+    pub label: String,
+    /// The contact being filtered (drawn strongly; the others faintly).
+    pub live: bool,
+    /// The pair's 2σ ellipse: centre, then the two semi-axes as vectors,
+    /// the longer first.
+    pub center: Vec<f64>,
+    pub axes: Vec<Vec<f64>>,
+    /// The angles' 2σ ellipsoid: centre (α, β, γ) and three semi-axes.
+    pub angle_center: Vec<f64>,
+    pub angle_axes: Vec<Vec<f64>>,
+    /// The plane of the angles' remaining dependency (Figs. 3–4), when
+    /// there is one.
+    pub plane: Option<Plane>,
+}
+
+/// A plane through the ellipsoid's centre, spanned by two unit vectors in
+/// (α, β, γ), with the relation the data left: "α + β + γ = C".
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Plane {
+    pub spans: [Vec<f64>; 2],
+    pub relation: String,
+}
+
+/// What the ellipse and ellipsoid views draw.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Uncertainty {
+    pub pair: [usize; 2],
+    /// The stages in order; the last is the current one.
+    pub stages: Vec<Stage>,
+    /// The truth in the current frame, when simulated.
+    pub truth: Option<Vec<f64>>,
+    pub angle_truth: Option<Vec<f64>>,
+}
+
+/// The 2σ semi-axes of the block `idx` of `P` (display units), longest
+/// first, each as a vector over `idx`.
+fn semi_axes(P: &Covariance, idx: &[usize]) -> Vec<Vec<f64>> {
+    let shown = Covariance::from_fn(|i, j| P[(i, j)] * TO_DISPLAY[i] * TO_DISPLAY[j]);
+    let (values, vectors) = block_eigen(&shown, idx);
+    values.iter().zip(vectors).map(|(v, e)| e.iter().map(|c| c * 2.0 * v.max(0.0).sqrt()).collect()).collect()
+}
+
+fn shown(x: &State, idx: &[usize]) -> Vec<f64> {
+    idx.iter().map(|&i| x[i] * TO_DISPLAY[i]).collect()
+}
+
+fn length(v: &[f64]) -> f64 {
+    v.iter().map(|c| c * c).sum::<f64>().sqrt()
+}
+
+/// The angles' remaining dependency as a plane: all three linked, the plane
+/// the observed sum leaves free (across its smallest axis); two linked, the
+/// plane of those two (the third is determined, Fig. 4).
+fn dependency_plane(c: &Classification, axes: &[Vec<f64>]) -> Option<Plane> {
+    let angles = ANGLES;
+    let open: Vec<usize> = angles.into_iter().filter(|&i| !c.determined[i]).collect();
+    let unit = |v: &[f64]| {
+        let l = length(v);
+        (l > 0.0).then(|| v.iter().map(|x| x / l).collect())
+    };
+    match *open.as_slice() {
+        [a, b, d] if c.linked(a, b).is_some() && c.linked(a, d).is_some() && c.linked(b, d).is_some() => {
+            Some(Plane { spans: [unit(&axes[0])?, unit(&axes[1])?], relation: "α + β + γ = C".to_string() })
+        }
+        [a, b] => {
+            let rho = c.linked(a, b)?.rho;
+            let e = |i: usize| angles.iter().map(|&k| if k == i { 1.0 } else { 0.0 }).collect();
+            let sign = if rho < 0.0 { '+' } else { '−' };
+            Some(Plane { spans: [e(a), e(b)], relation: format!("{} {sign} {} = C", SYMBOLS[a], SYMBOLS[b]) })
+        }
+        _ => None,
+    }
+}
+
+/// Carry `x, P` from the frame of contact `from` into that of contact `to`
+/// through the changes made in between.
+fn carried(
+    session: &Session,
+    changes: &[Option<ContactChange>],
+    from: usize,
+    to: usize,
+    x: State,
+    P: Covariance,
+) -> (State, Covariance) {
+    let turn = session.turn_map();
+    changes[from..to].iter().flatten().fold((x, P), |(x, P), change| {
+        let map = change.map(turn);
+        (map.state(&x), map.covariance(&P))
+    })
+}
+
+/// The ellipses of `pair` and the angle ellipsoids of the run so far.
+pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
+    let [a, b] = pair;
+    if a >= N || b >= N || a == b {
+        return Err(Error::range(
+            Kind::Range,
+            "pair",
+            format!("be two different states, each in 0..{N}"),
+            format!("{a}, {b}"),
+        ));
+    }
+    let contacts = session.contacts();
+    let active = session.active();
+    // changes[k]: the change that led to contact k + 1 (1-based contacts).
+    let mut changes: Vec<Option<ContactChange>> = contacts.iter().map(|c| c.change.clone()).collect();
+    changes.extend(active.map(|a| a.change.clone()));
+    let current = changes.len();
+    let first_prior = contacts.first().map(|c| (c.prior_x, c.prior_P)).or(active.map(|a| (a.prior.x, a.prior.P)));
+    let mut raw: Vec<(usize, String, bool, State, Covariance, Classification, usize)> = Vec::new();
+    let tolerance = session.tolerance();
+    if let Some((x, P)) = first_prior {
+        raw.push((0, "prior".to_string(), false, x, P, Classification::of(&P, tolerance), 1));
+    }
+    for c in contacts {
+        let moved = c.change.as_ref().map_or(String::new(), |m| format!(" ({})", m.short()));
+        raw.push((
+            c.index,
+            format!("after contact {}{moved}", c.index),
+            false,
+            c.x,
+            c.P,
+            c.classification.clone(),
+            c.index,
+        ));
+    }
+    if let Some(active) = active {
+        let ekf = session.filter();
+        let label = format!("contact {}, sample {} of {}", active.index, active.next, active.samples.len());
+        raw.push((active.index, label, true, ekf.x, ekf.P, Classification::of(&ekf.P, tolerance), active.index));
+    }
+    let stages: Vec<Stage> = raw
+        .into_iter()
+        .map(|(contact, label, live, x, P, classification, frame)| {
+            let (x, P) = carried(session, &changes, frame, current, x, P);
+            let angle_axes = semi_axes(&P, &ANGLES);
+            let plane = dependency_plane(&classification, &angle_axes);
+            Stage {
+                contact,
+                label,
+                live,
+                center: shown(&x, &pair),
+                axes: semi_axes(&P, &pair),
+                angle_center: shown(&x, &ANGLES),
+                angle_axes,
+                plane,
+            }
+        })
+        .collect();
+    let truth = session.truth();
+    Ok(Uncertainty {
+        pair,
+        stages,
+        truth: truth.map(|t| shown(t, &pair)),
+        angle_truth: truth.map(|t| shown(t, &ANGLES)),
+    })
+}

@@ -1,0 +1,356 @@
+// Uncertainty you can see, drawn on the heatmap's canvas from the numbers of
+// App.uncertainty() (src/uncertainty.rs, display units):
+// - drawEllipses: the 2σ ellipse of a pair of states, now (filled) and for
+//   the prior and after each earlier contact (faint, numbered), all carried
+//   into the current contact's frame, with the truth as a cross;
+// - drawEllipsoid: the α, β, γ 2σ ellipsoid in a rotatable 3-D view with the
+//   direction (1, 1, 1) of the observed sum marked (the paper's Fig. 3) and
+//   the plane of the remaining dependency (Fig. 4).
+import { PALETTES } from './scene.js';
+
+const TAU = 2 * Math.PI;
+
+function setup(ctx, look) {
+  const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...look };
+  const px = 13 * text * scale;
+  const pal = contrast ? PALETTES.contrast : PALETTES.normal;
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.fillStyle = '#ffffff';
+  ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
+  ctx.lineJoin = 'round';
+  return { px, lw: scale * line, pal, font: (k = 1, weight = '') => `${weight} ${px * k}px system-ui, sans-serif` };
+}
+
+/** Round tick steps: 1, 2 or 5 times a power of ten, about `count` of them over [lo, hi]. */
+function ticks(lo, hi, count) {
+  const raw = (hi - lo) / Math.max(1, count);
+  const p = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((k) => k * p).find((s) => s >= raw) || raw;
+  const out = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return { values: out, digits: Math.max(0, -Math.floor(Math.log10(step) + 1e-9)) };
+}
+
+const fmt = (v, digits) => v.toFixed(digits).replace('-', '−');
+
+/** Points of the curve c + cos t·a + sin t·b. */
+function curve(c, a, b, n = 72) {
+  return Array.from({ length: n + 1 }, (_, k) => {
+    const t = (k / n) * TAU;
+    return c.map((ci, i) => ci + Math.cos(t) * a[i] + Math.sin(t) * b[i]);
+  });
+}
+
+function path(ctx, points, map) {
+  ctx.beginPath();
+  points.forEach((p, k) => {
+    const [x, y] = map(p);
+    if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+  });
+}
+
+function cross(ctx, x, y, r) {
+  ctx.beginPath();
+  ctx.moveTo(x - r, y - r); ctx.lineTo(x + r, y + r);
+  ctx.moveTo(x - r, y + r); ctx.lineTo(x + r, y - r);
+  ctx.stroke();
+}
+
+/** Faint for the earliest stage, stronger for later ones. */
+const fade = (k, n) => 0.25 + 0.45 * (n > 1 ? k / (n - 1) : 1);
+
+/**
+ * The 2σ ellipses of the pair `u.pair`. `names` gives the states' symbols
+ * and display units (catalogue().states).
+ */
+export function drawEllipses(ctx, look, u, names) {
+  const s = setup(ctx, look);
+  const { px, lw, pal } = s;
+  const w = ctx.canvas.width;
+  const h = ctx.canvas.height;
+  const [a, b] = u.pair.map((i) => names[i]);
+  const now = u.stages[u.stages.length - 1];
+  ctx.font = s.font();
+  const left = ctx.measureText('−000.0').width + px * 1.8;
+  const box = { x0: left, x1: w - px, y0: px * 3.4, y1: h - px * 3 };
+  // Bounds over every ellipse and the truth.
+  let [xmin, xmax, ymin, ymax] = [Infinity, -Infinity, Infinity, -Infinity];
+  const grow = ([x, y]) => { xmin = Math.min(xmin, x); xmax = Math.max(xmax, x); ymin = Math.min(ymin, y); ymax = Math.max(ymax, y); };
+  for (const st of u.stages) curve(st.center, st.axes[0], st.axes[1], 24).forEach(grow);
+  if (u.truth) grow(u.truth);
+  const padX = Math.max((xmax - xmin) * 0.08, 1e-6);
+  const padY = Math.max((ymax - ymin) * 0.08, 1e-6);
+  xmin -= padX; xmax += padX; ymin -= padY; ymax += padY;
+  let kx = (box.x1 - box.x0) / (xmax - xmin);
+  let ky = (box.y1 - box.y0) / (ymax - ymin);
+  // The same unit on both axes: one scale, so that the ellipse's shape is true.
+  if (a.display_unit === b.display_unit) {
+    const k = Math.min(kx, ky);
+    const cx = (xmin + xmax) / 2;
+    const cy = (ymin + ymax) / 2;
+    kx = ky = k;
+    xmin = cx - (box.x1 - box.x0) / k / 2; xmax = cx + (box.x1 - box.x0) / k / 2;
+    ymin = cy - (box.y1 - box.y0) / k / 2; ymax = cy + (box.y1 - box.y0) / k / 2;
+  }
+  const map = ([x, y]) => [box.x0 + (x - xmin) * kx, box.y1 - (y - ymin) * ky];
+
+  // Grid and ticks.
+  ctx.lineWidth = lw;
+  ctx.font = s.font(0.92);
+  ctx.fillStyle = pal.muted;
+  const tx = ticks(xmin, xmax, Math.max(2, Math.floor((box.x1 - box.x0) / (px * 6))));
+  const ty = ticks(ymin, ymax, Math.max(2, Math.floor((box.y1 - box.y0) / (px * 3))));
+  ctx.strokeStyle = '#e6e6e6';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'top';
+  for (const v of tx.values) {
+    const [x] = map([v, ymin]);
+    ctx.beginPath(); ctx.moveTo(x, box.y0); ctx.lineTo(x, box.y1); ctx.stroke();
+    ctx.fillText(fmt(v, tx.digits), x, box.y1 + px * 0.3);
+  }
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  for (const v of ty.values) {
+    const [, y] = map([xmin, v]);
+    ctx.beginPath(); ctx.moveTo(box.x0, y); ctx.lineTo(box.x1, y); ctx.stroke();
+    ctx.fillText(fmt(v, ty.digits), box.x0 - px * 0.4, y);
+  }
+  ctx.strokeStyle = pal.muted;
+  ctx.strokeRect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
+  ctx.fillStyle = pal.ink;
+  ctx.font = s.font();
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText(`${a.symbol} (${a.display_unit})`, (box.x0 + box.x1) / 2, h - px * 0.2);
+  ctx.save();
+  ctx.translate(px * 0.9, (box.y0 + box.y1) / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = 'middle';
+  ctx.fillText(`${b.symbol} (${b.display_unit})`, 0, 0);
+  ctx.restore();
+
+  // Earlier stages, faint and numbered; then the current one, filled.
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
+  ctx.clip();
+  const earlier = u.stages.slice(0, -1);
+  earlier.forEach((st, k) => {
+    ctx.globalAlpha = fade(k, earlier.length);
+    ctx.strokeStyle = pal.steel;
+    ctx.lineWidth = 1.4 * lw;
+    ctx.setLineDash([4 * lw, 3 * lw]);
+    path(ctx, curve(st.center, st.axes[0], st.axes[1]), map);
+    ctx.stroke();
+  });
+  ctx.setLineDash([]);
+  ctx.globalAlpha = 1;
+  ctx.fillStyle = 'rgba(0, 114, 178, 0.18)';
+  ctx.strokeStyle = pal.blue;
+  ctx.lineWidth = 2.2 * lw;
+  path(ctx, curve(now.center, now.axes[0], now.axes[1]), map);
+  ctx.fill();
+  ctx.stroke();
+  const [cx, cy] = map(now.center);
+  ctx.fillStyle = pal.blue;
+  ctx.beginPath(); ctx.arc(cx, cy, 3 * lw, 0, TAU); ctx.fill();
+  if (u.truth) {
+    const [x, y] = map(u.truth);
+    ctx.strokeStyle = pal.vermillion;
+    ctx.lineWidth = 2 * lw;
+    cross(ctx, x, y, 5 * lw);
+  }
+  // Each earlier ellipse's number at its top, where it is clear of the others.
+  ctx.font = s.font(0.92, '600');
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  const placed = [];
+  earlier.forEach((st, k) => {
+    const top = curve(st.center, st.axes[0], st.axes[1], 36).map(map).reduce((m, p) => (p[1] < m[1] ? p : m));
+    const tag = st.contact === 0 ? 'prior' : String(st.contact);
+    const tw = ctx.measureText(tag).width;
+    const clash = placed.some(([x, y]) => Math.abs(x - top[0]) < tw + px * 0.4 && Math.abs(y - top[1]) < px * 1.1);
+    if (clash) return;
+    placed.push(top);
+    ctx.globalAlpha = Math.min(1, fade(k, earlier.length) + 0.3);
+    ctx.fillStyle = pal.muted;
+    ctx.fillText(tag, top[0], top[1] - px * 0.15);
+  });
+  ctx.globalAlpha = 1;
+  ctx.restore();
+
+  // Title and key.
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'top';
+  ctx.fillStyle = pal.ink;
+  ctx.font = s.font(1, '600');
+  ctx.fillText(`2σ ellipse of ${a.symbol} and ${b.symbol} · ${now.label}`, px * 0.5, px * 0.3, w - px);
+  ctx.font = s.font(0.92);
+  ctx.fillStyle = pal.muted;
+  ctx.fillText('dashed: the prior and after each earlier contact, carried into this one', px * 0.5, px * 1.75, w - px);
+}
+
+const size = (v) => Math.hypot(...v);
+
+/** The ellipse view in words, for its canvas's label. */
+export function describeEllipses(u, names) {
+  const [a, b] = u.pair.map((i) => names[i]);
+  const unit = a.display_unit === b.display_unit ? ` ${a.display_unit}` : '';
+  const one = (st) => `${st.label}: ${size(st.axes[0]).toFixed(3)} by ${size(st.axes[1]).toFixed(3)}${unit}`;
+  const earlier = u.stages.slice(0, -1).map(one);
+  return `2σ ellipse of ${a.symbol} and ${b.symbol}, the semi-axes ${one(u.stages[u.stages.length - 1])}. ` +
+    `Earlier, carried into this contact: ${earlier.length ? earlier.join('; ') : 'none'}.`;
+}
+
+/** The ellipsoid view in words. */
+export function describeEllipsoid(u) {
+  const now = u.stages[u.stages.length - 1];
+  const axes = now.angle_axes.map((v) => `${size(v).toFixed(2)}°`).join(', ');
+  const plane = now.plane ? `the remaining dependency is the plane ${now.plane.relation}` : 'no dependency left among the angles';
+  return `2σ ellipsoid of α, β, γ, ${now.label}: semi-axes ${axes}; ${plane}.`;
+}
+
+// ----------------------------------------------------------------- 3-D view
+
+/** The ellipsoid view's orientation, in radians; turned by drag and arrow keys. */
+export const orbit = { yaw: -0.6, pitch: 0.35 };
+export const ORBIT_HOME = { yaw: -0.6, pitch: 0.35 };
+
+/** World (α, β, γ) to view: turn by yaw about γ, then tilt by pitch. */
+function project(v) {
+  const cy = Math.cos(orbit.yaw), sy = Math.sin(orbit.yaw);
+  const cp = Math.cos(orbit.pitch), sp = Math.sin(orbit.pitch);
+  const x = cy * v[0] - sy * v[1];
+  const d = sy * v[0] + cy * v[1];
+  // Screen x right, screen y up, depth away from the viewer.
+  return [x, cp * v[2] - sp * d, sp * v[2] + cp * d];
+}
+
+/** The outline of the ellipsoid with semi-axes `axes` seen along the view's depth. */
+function silhouette(axes) {
+  const q = axes.map(project);
+  // The 2×2 shape matrix Σ qᵢ qᵢᵀ of the screen coordinates.
+  let m00 = 0, m01 = 0, m11 = 0;
+  for (const [x, y] of q) { m00 += x * x; m01 += x * y; m11 += y * y; }
+  const mean = (m00 + m11) / 2;
+  const r = Math.hypot((m00 - m11) / 2, m01);
+  const l1 = Math.max(0, mean + r), l2 = Math.max(0, mean - r);
+  const angle = 0.5 * Math.atan2(2 * m01, m00 - m11);
+  const e1 = [Math.cos(angle), Math.sin(angle)];
+  return [[e1[0] * Math.sqrt(l1), e1[1] * Math.sqrt(l1)], [-e1[1] * Math.sqrt(l2), e1[0] * Math.sqrt(l2)]];
+}
+
+export function drawEllipsoid(ctx, look, u) {
+  const s = setup(ctx, look);
+  const { px, lw, pal } = s;
+  const w = ctx.canvas.width;
+  const h = ctx.canvas.height;
+  const now = u.stages[u.stages.length - 1];
+  const c0 = now.angle_center;
+  const rel = (p) => p.map((v, i) => v - c0[i]);
+  // The scale: the largest semi-axis of any stage (the prior's 2σ sphere) fills 40% of the short side.
+  const reach = Math.max(1e-6, ...u.stages.flatMap((st) => st.angle_axes.map((a) => Math.hypot(...a))));
+  const top = px * 3.4;
+  const k = 0.4 * Math.min(w, h - top - px) / (reach * 1.25);
+  const ox = w / 2;
+  const oy = top + (h - top) / 2;
+  const screen = (p) => { const [x, y] = project(rel(p)); return [ox + x * k, oy - y * k]; };
+  const flat = ([x, y]) => [ox + x * k, oy - y * k];
+  const L = reach * 1.25;
+
+  // The plane of the remaining dependency (Fig. 4), under everything.
+  if (now.plane) {
+    const [p, q] = now.plane.spans;
+    const corner = (a, b) => c0.map((c, i) => c + L * (a * p[i] + b * q[i]));
+    const corners = [corner(1, 1), corner(-1, 1), corner(-1, -1), corner(1, -1)];
+    path(ctx, [...corners, corners[0]], screen);
+    ctx.fillStyle = 'rgba(0, 115, 79, 0.10)';
+    ctx.fill();
+    ctx.strokeStyle = pal.green;
+    ctx.lineWidth = lw;
+    ctx.stroke();
+    const [lx, ly] = screen(corners.reduce((m, c) => (screen(c)[1] > screen(m)[1] ? c : m)));
+    ctx.fillStyle = pal.green;
+    ctx.font = s.font(1, '600');
+    ctx.textAlign = lx < ox ? 'left' : 'right';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(`plane ${now.plane.relation}`, Math.min(w - px * 0.5, Math.max(px * 0.5, lx)), Math.min(h - px * 0.2, ly));
+  }
+
+  // The axes α, β, γ from the centre.
+  ctx.font = s.font(1.1, '600');
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  ['α', 'β', 'γ'].forEach((name, i) => {
+    const tip = c0.map((c, j) => c + (j === i ? L : 0));
+    const [x0, y0] = screen(c0);
+    const [x1, y1] = screen(tip);
+    ctx.strokeStyle = pal.body;
+    ctx.lineWidth = 1.2 * lw;
+    ctx.beginPath(); ctx.moveTo(x0, y0); ctx.lineTo(x1, y1); ctx.stroke();
+    const [dx, dy] = [x1 - x0, y1 - y0];
+    const n = Math.hypot(dx, dy) || 1;
+    ctx.fillStyle = pal.ink;
+    ctx.fillText(name, x1 + (dx / n) * px * 0.8, y1 + (dy / n) * px * 0.8);
+  });
+
+  // Earlier stages: their outlines, faint.
+  const earlier = u.stages.slice(0, -1);
+  earlier.forEach((st, j) => {
+    const [a, b] = silhouette(st.angle_axes);
+    ctx.globalAlpha = fade(j, earlier.length) * 0.8;
+    ctx.strokeStyle = pal.steel;
+    ctx.lineWidth = 1.3 * lw;
+    ctx.setLineDash([4 * lw, 3 * lw]);
+    path(ctx, curve(project(rel(st.angle_center)).slice(0, 2), a, b), flat);
+    ctx.stroke();
+  });
+  ctx.setLineDash([]);
+  ctx.globalAlpha = 1;
+
+  // The current ellipsoid: its outline filled, and its three principal ellipses.
+  const [a, b] = silhouette(now.angle_axes);
+  path(ctx, curve([0, 0], a, b), flat);
+  ctx.fillStyle = 'rgba(0, 114, 178, 0.16)';
+  ctx.fill();
+  ctx.strokeStyle = pal.blue;
+  ctx.lineWidth = 2 * lw;
+  ctx.stroke();
+  ctx.lineWidth = 1.1 * lw;
+  for (const [i, j] of [[0, 1], [1, 2], [0, 2]]) {
+    path(ctx, curve([0, 0, 0], now.angle_axes[i], now.angle_axes[j]).map(project), flat);
+    ctx.stroke();
+  }
+
+  // The observed direction (1, 1, 1), as in Fig. 3.
+  const d = 1 / Math.sqrt(3);
+  const end = (t) => c0.map((c) => c + t * L * d);
+  const [sx0, sy0] = screen(end(-1));
+  const [sx1, sy1] = screen(end(1));
+  ctx.strokeStyle = pal.vermillion;
+  ctx.lineWidth = 1.6 * lw;
+  ctx.setLineDash([6 * lw, 4 * lw]);
+  ctx.beginPath(); ctx.moveTo(sx0, sy0); ctx.lineTo(sx1, sy1); ctx.stroke();
+  ctx.setLineDash([]);
+  ctx.fillStyle = pal.vermillion;
+  ctx.font = s.font(1, '600');
+  ctx.textAlign = sx1 > ox ? 'right' : 'left';
+  ctx.textBaseline = sy1 < oy ? 'bottom' : 'top';
+  ctx.fillText('(1, 1, 1): α + β + γ', sx1, sy1);
+
+  if (u.angle_truth) {
+    const [x, y] = screen(u.angle_truth);
+    ctx.strokeStyle = pal.vermillion;
+    ctx.lineWidth = 2 * lw;
+    cross(ctx, x, y, 5 * lw);
+  }
+
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'top';
+  ctx.fillStyle = pal.ink;
+  ctx.font = s.font(1, '600');
+  ctx.fillText(`α, β, γ 2σ ellipsoid (Figs. 3–4) · ${now.label}`, px * 0.5, px * 0.3, w - px);
+  ctx.font = s.font(0.92);
+  ctx.fillStyle = pal.muted;
+  ctx.fillText('drag or arrow keys to turn · Home: back · dashed: earlier stages · × truth', px * 0.5, px * 1.75, w - px);
+}
