@@ -12,8 +12,9 @@ run: pkg
 setup:
 	scripts/setup.sh all
 
-# wasm-pack's own wasm-opt is off (Cargo.toml); binaryen's from npm runs here.
-WASM_OPT = node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
+# wasm-pack's own wasm-opt is off (Cargo.toml); binaryen's from npm runs here,
+# for size (-Oz --gufa --converge: 22 KB less than -O3 and the filter as fast).
+WASM_OPT = node_modules/.bin/wasm-opt -Oz --gufa --converge --enable-bulk-memory --enable-nontrapping-float-to-int \
 	--enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
 
 pkg:

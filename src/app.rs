@@ -10,6 +10,7 @@ use crate::catalogue::{self, InputKind, SettingEntry};
 use crate::consistency::{Check, RunConsistency};
 use crate::csv;
 use crate::describe::{describe, Descriptions};
+use crate::draw::traces::Figures;
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Result};
 use crate::model::Geometry;
@@ -99,6 +100,11 @@ pub struct Snapshot {
     pub moves_note: Option<&'static str>,
     /// The canvases in words, for screen readers.
     pub descriptions: Descriptions,
+    /// While a preset plays the paper's sequence, contacts
+    /// `1..=figures_numbered` are the paper's Figs. `first_figure`, … (the
+    /// per-contact view's captions).
+    pub first_figure: usize,
+    pub figures_numbered: usize,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -391,6 +397,26 @@ impl App {
         session.explain_next().unwrap_or_else(ended)
     }
 
+    /// The traces to draw: the whole run (`None`) or contact `contact`
+    /// alone, with the paper's figure numbers while a preset plays the
+    /// paper's sequence (a contact made by another move has none).
+    pub fn figures(&self, contact: Option<usize>) -> Result<Figures> {
+        let made = self.samples_made().len();
+        if let Some(k) = contact.filter(|k| !(1..=made).contains(k)) {
+            return Err(Error::range(Kind::Range, "contact", format!("lie in 1..={made} (the contacts made)"), k));
+        }
+        // A contact made by hand leaves the paper's script, and so do the ones after it.
+        let (first, numbered) = match self.mode {
+            Mode::Preset(p) => (p.first_figure(), self.session.contacts().iter().take_while(|c| !c.by_hand).count()),
+            _ => (0, 0),
+        };
+        let numbered = numbered
+            + usize::from(
+                numbered == self.session.contacts().len() && self.session.active().is_some_and(|a| !a.by_hand),
+            );
+        Ok(Figures { contact, first, numbered })
+    }
+
     /// The 2σ ellipses of the states `pair` and the α, β, γ ellipsoids, for
     /// the prior and after every contact, in the current contact's frame.
     pub fn uncertainty(&self, pair: [usize; 2]) -> Result<crate::uncertainty::Uncertainty> {
@@ -613,6 +639,7 @@ impl App {
     /// What the page shows now.
     pub fn snapshot(&self) -> Snapshot {
         let s = &self.session;
+        let figures = self.figures(None).unwrap_or_default();
         let ekf = s.filter();
         let (c, candidates) = s.classification();
         let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
@@ -729,6 +756,8 @@ impl App {
             moves_note: (self.mode == Mode::Recorded)
                 .then_some("The recording fixed the moves: Next contact plays the next recorded contact."),
             descriptions: describe(s, &c),
+            first_figure: figures.first,
+            figures_numbered: figures.numbered,
         }
     }
 

@@ -85,6 +85,16 @@ impl Preset {
         }
     }
 
+    /// The paper's figure of the preset's first contact: its later
+    /// contacts are the figures after it (Figs. 5–8, 9–12, 15–18).
+    pub fn first_figure(self) -> usize {
+        match self {
+            Preset::PaperSeq1 => 5,
+            Preset::PaperSeq2 => 9,
+            Preset::Experiment => 15,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Preset::PaperSeq1 => "paper-seq1",

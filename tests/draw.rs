@@ -3,6 +3,7 @@
 //! Monte Carlo histogram carry their labels.
 #![cfg(not(target_arch = "wasm32"))]
 
+use contact_ekf::draw::traces::Figures;
 use contact_ekf::draw::{heatmap, histogram, traces, Look, Palette};
 use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
 use contact_ekf::moves::{ContactChange, Move};
@@ -63,7 +64,7 @@ fn the_traces_label_each_panel_and_each_move() {
     let mut session = first_contact();
     session.apply(ContactChange::single(Move::Turn)).unwrap();
     session.step(usize::MAX).unwrap();
-    let out = svg(900, 600, |root| traces::draw(root, &session, &Look::at(1.0)).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, &session, &Look::at(1.0), &Figures::default()).unwrap());
     let t = texts(&out);
     for title in ["F (N)", "α (°)", "β (°)", "γ (°)", "y (mm)", "z (mm)"] {
         assert!(t.iter().any(|s| s == title), "no panel titled {title}: {t:?}");
@@ -191,8 +192,13 @@ fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
     let (p, sigma) = (session.filter().P, *session.prior_sigma());
     let mc = monte_carlo(10);
     let charts: Vec<(&str, u32, u32, String)> = vec![
-        ("traces", 900, 600, svg(900, 600, |root| traces::draw(root, &session, &look).unwrap())),
-        ("traces on a phone", 390, 1000, svg(390, 1000, |root| traces::draw(root, &session, &look).unwrap())),
+        ("traces", 900, 600, svg(900, 600, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap())),
+        (
+            "traces on a phone",
+            390,
+            1000,
+            svg(390, 1000, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap()),
+        ),
         (
             "raw heatmap",
             600,
@@ -247,7 +253,7 @@ fn move_labels_never_overlap_each_other_or_the_titles() {
             (390, 1000, Look { text: 1.4, ..Look::default() }),
             (3000, 900, Look { text: 1.4, line: 2.0, contrast: true, ..Look::default() }),
         ] {
-            let out = svg(width, height, |root| traces::draw(root, &session, &look).unwrap());
+            let out = svg(width, height, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap());
             let texts = drawn(&out);
             let placed: Vec<&Drawn> =
                 texts.iter().filter(|t| titles.contains(&t.text.as_str()) || labels.contains(&t.text)).collect();
@@ -333,12 +339,12 @@ fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
 fn long_traces_draw_a_bounded_number_of_points() {
     let long = session_with(10, 20_000);
     assert_eq!(long.contacts().iter().map(|c| c.trace.x.len()).sum::<usize>(), 200_000);
-    let out = svg(900, 600, |root| traces::draw(root, &long, &Look::at(1.0)).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, &long, &Look::at(1.0), &Figures::default()).unwrap());
     let n = points(&out);
     assert!(n <= 6 * 3_000, "{n} points for 6 panels");
     // A first contact of 200 samples on a wide canvas: every sample drawn.
     let short = first_contact();
-    let out = svg(1800, 1000, |root| traces::draw(root, &short, &Look::at(1.0)).unwrap());
+    let out = svg(1800, 1000, |root| traces::draw(root, &short, &Look::at(1.0), &Figures::default()).unwrap());
     let estimate = format!("stroke=\"#{:02X}{:02X}{:02X}\"", 0, 114, 178);
     let lines: Vec<usize> = out
         .split("<polyline")
@@ -372,4 +378,45 @@ fn histogram_labels_fit_however_many_groups() {
             }
         }
     }
+}
+
+#[test]
+fn a_figure_shows_one_contact_on_its_own_axes_under_the_papers_number() {
+    let mut app = contact_ekf::app::App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    for _ in 0..2 {
+        app.finish_contact().unwrap();
+        app.next_contact().unwrap();
+    }
+    app.finish_contact().unwrap();
+    assert_eq!((app.snapshot().first_figure, app.snapshot().figures_numbered), (5, 3));
+    let figure = app.figures(Some(3)).unwrap();
+    let changes: Vec<_> = app.session().contacts().iter().map(|c| c.change.clone()).collect();
+    let captions: Vec<String> = changes.iter().enumerate().map(|(k, c)| figure.caption(k + 1, c.as_ref())).collect();
+    assert_eq!(
+        captions,
+        [
+            "Fig. 5: first contact",
+            "Fig. 6: second contact, after the Turn 180°",
+            "Fig. 7: third contact, after the Tilt +26°"
+        ]
+    );
+    let out = svg(900, 600, |root| traces::draw(root, app.session(), &Look::at(1.0), &figure).unwrap());
+    let t = texts(&out);
+    assert!(t.iter().any(|s| s == "Fig. 7: third contact, after the Tilt +26°"), "{t:?}");
+    // Its samples from 0 to 200 across, not the run's 600.
+    assert!(t.iter().any(|s| s == "200") && !t.iter().any(|s| s == "400"), "{t:?}");
+    // The whole run labels each contact with its figure.
+    let whole =
+        svg(1800, 600, |root| traces::draw(root, app.session(), &Look::at(1.0), &app.figures(None).unwrap()).unwrap());
+    let t = texts(&whole);
+    assert!(t.iter().any(|s| s == "Fig. 6: Turn 180°"), "{t:?}");
+    assert!(t.iter().any(|s| s == "Fig. 5"), "{t:?}");
+    // A move off the paper's script has no figure; a contact not made is refused.
+    app.apply_move(ContactChange::single(Move::Turn)).unwrap();
+    assert_eq!(app.snapshot().figures_numbered, 3);
+    let change = ContactChange::single(Move::Turn);
+    assert_eq!(app.figures(None).unwrap().caption(4, Some(&change)), "Contact 4, after the Turn 180°");
+    assert_eq!(app.figures(Some(5)).unwrap_err().path, "contact");
+    assert_eq!(app.figures(Some(0)).unwrap_err().path, "contact");
 }

@@ -26,6 +26,8 @@ let app;
 let snap;
 let shownContacts = -1;
 const view = { heat: 'raw', ghost: true, pair: [4, 5] };
+/** The traces: the whole run, or one contact alone (`contact`; null follows the current one). */
+const figure = { per: false, contact: null };
 /** The heat panel's views drawn here from App.uncertainty(), not by Rust. */
 const SHAPES = { ellipse: drawEllipses, ellipsoid: drawEllipsoid };
 const player = { playing: true, speed: 200, carry: 0, auto: false, waitUntil: 0, anim: null, last: 0 };
@@ -163,7 +165,8 @@ function updateControls(s) {
 function updateDescriptions(s) {
   // The ellipse views describe themselves as they draw.
   const heat = SHAPES[view.heat] ? [] : [['heatmap', s.descriptions.heatmap]];
-  for (const [id, text] of [['scene', s.descriptions.scene], ['traces', s.descriptions.traces], ...heat]) {
+  const traces = figure.per ? `${figureName(shownFigure())}, on its own axes. ${s.descriptions.traces}` : s.descriptions.traces;
+  for (const [id, text] of [['scene', s.descriptions.scene], ['traces', traces], ...heat]) {
     if (canvases[id].getAttribute('aria-label') !== text) canvases[id].setAttribute('aria-label', text);
   }
 }
@@ -229,6 +232,7 @@ function refresh() {
   updateStatus();
   updateStates(snap);
   updateControls(snap);
+  updateFigures();
   updateDescriptions(snap);
   updateInside();
   dirty.scene = dirty.traces = dirty.heat = true;
@@ -476,7 +480,7 @@ function draw(now) {
     drew = true;
   }
   if (dirty.traces) {
-    timed('traces', () => attempt(() => app.draw_traces(canvases.traces, look(dpr))));
+    timed('traces', () => attempt(() => app.draw_traces(canvases.traces, look(dpr), figure.per ? shownFigure() : null)));
     dirty.traces = false;
     drew = true;
   }
@@ -502,6 +506,49 @@ function drawHeat(canvas, lk) {
     if (canvas.getAttribute('aria-label') !== text) canvas.setAttribute('aria-label', text);
   }
   return r;
+}
+
+/** The contact the per-contact view shows: the chosen one, else the current. */
+function shownFigure() {
+  const n = snap ? Math.max(1, snap.contact) : 1;
+  return Math.min(figure.contact ?? n, n);
+}
+
+/** "Fig. 7" while a preset plays the paper's sequence, else "Contact 3". */
+function figureName(k) {
+  return k <= snap.figures_numbered ? `Fig. ${snap.first_figure + k - 1}` : `Contact ${k}`;
+}
+
+/** Whole run or per contact; the figure's place among the contacts. */
+function updateFigures() {
+  $('per-contact').setAttribute('aria-pressed', String(figure.per));
+  $('figure-nav').hidden = !figure.per;
+  if (!figure.per || !snap) return;
+  const k = shownFigure();
+  const n = snap.contact;
+  const text = `${figureName(k)} · ${k} of ${n}`;
+  if ($('figure-which').textContent !== text) $('figure-which').textContent = text;
+  $('figure-prev').disabled = k <= 1;
+  $('figure-next').disabled = k >= n;
+}
+
+/** Show the contact `delta` before or after the one shown; the last follows the run. */
+function moveFigure(delta) {
+  if (!figure.per) return;
+  const n = snap.contact;
+  const k = Math.max(1, Math.min(n, shownFigure() + delta));
+  figure.contact = k === n ? null : k;
+  updateFigures();
+  updateDescriptions(snap);
+  dirty.traces = true;
+}
+
+function togglePerContact() {
+  figure.per = !figure.per;
+  figure.contact = null;
+  updateFigures();
+  updateDescriptions(snap);
+  dirty.traces = true;
 }
 
 function fitCanvases() {
@@ -651,6 +698,19 @@ const actions = {
   smaller: () => textSize(-1),
   fullscreen,
   inside: toggleInside,
+  perContact: togglePerContact,
+  figurePrev: () => moveFigure(-1),
+  figureNext: () => moveFigure(1),
+  figurePng: () => {
+    const k = shownFigure();
+    const c = document.createElement('canvas');
+    c.width = 1920;
+    c.height = 1080;
+    if (attempt(() => app.draw_traces(c, look(2.2), k)).ok) {
+      const name = figureName(k).toLowerCase().replace(/[ .]+/g, '-');
+      c.toBlob((blob) => blob && download(`contact-ekf-${name}.png`, blob));
+    }
+  },
 };
 
 /** Every single-key shortcut: the key handler and the help dialog read this. */
@@ -678,6 +738,9 @@ const shortcuts = [
   [['['], null, 'smaller', null],
   [['f'], 'F', 'fullscreen', 'Full screen'],
   [['i'], 'I', 'inside', 'Inside one sample: the equations with their numbers'],
+  [['w'], 'W', 'perContact', 'Traces: the whole run, or each contact on its own axes (the paper\'s figures)'],
+  [[','], ', / .', 'figurePrev', 'Per contact: the contact before / after'],
+  [['.'], null, 'figureNext', null],
   [['?'], '?', 'help', 'This help'],
 ];
 const keys = Object.fromEntries(shortcuts.flatMap(([ks, , action]) => ks.map((k) => [k, action])));
@@ -698,6 +761,7 @@ const buttons = {
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', 'paper-notes': 'paper', projector: 'projector',
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
+  'per-contact': 'perContact', 'figure-prev': 'figurePrev', 'figure-next': 'figureNext', 'figure-png': 'figurePng',
 };
 /** A person's action: the last action's error goes. */
 function act(action) {
@@ -967,7 +1031,7 @@ $('export-png').addEventListener('click', () => {
   // Each canvas redrawn at 1920×1080 with text to match.
   for (const [name, draw] of [
     ['scene', (c, s) => drawScene(c.getContext('2d'), look(s), truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
-    ['traces', (c, s) => app.draw_traces(c, look(s))],
+    ['traces', (c, s) => app.draw_traces(c, look(s), figure.per ? shownFigure() : null)],
     ['heatmap', (c, s) => { if (!drawHeat(c, look(s)).ok) throw new Error('the heat panel could not be drawn'); }],
   ]) {
     const c = document.createElement('canvas');

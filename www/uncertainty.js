@@ -195,7 +195,7 @@ const size = (v) => Math.hypot(...v);
 /** The ellipse view in words, for its canvas's label. */
 export function describeEllipses(u, names) {
   const [a, b] = u.pair.map((i) => names[i]);
-  const unit = a.display_unit === b.display_unit ? ` ${a.display_unit}` : '';
+  const unit = a.display_unit !== b.display_unit ? '' : a.display_unit === '°' ? '°' : ` ${a.display_unit}`;
   const one = (st) => `${st.label}: ${size(st.axes[0]).toFixed(3)} by ${size(st.axes[1]).toFixed(3)}${unit}`;
   const earlier = u.stages.slice(0, -1).map(one);
   return `2σ ellipse of ${a.symbol} and ${b.symbol}, the semi-axes ${one(u.stages[u.stages.length - 1])}. ` +

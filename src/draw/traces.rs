@@ -1,7 +1,10 @@
 //! The estimate traces, as the paper's Figs. 5–12 plot them: one panel per
 //! state against the sample number across all contacts so far, with the
 //! estimate, its ±2σ band, the truth dashed, and a separator at each contact
-//! labelled with its move. The panels stand in one, two or three columns
+//! labelled with its move (and its figure number in the paper, when a
+//! preset plays the paper's sequence). Or one contact alone, its samples
+//! from 1 on their own axes under its caption, as each of the paper's
+//! figures shows one contact. The panels stand in one, two or three columns
 //! as the canvas is shaped, and each series is thinned to the panel's pixel
 //! columns, so a long run draws as fast as a short one.
 
@@ -14,6 +17,36 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// What the traces show: the whole run, or one contact on its own axes;
+/// and the paper's figure numbers, where a preset plays the paper's
+/// sequence: contacts `1..=numbered` are Figs. `first`, `first + 1`, ….
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Figures {
+    pub contact: Option<usize>,
+    pub first: usize,
+    pub numbered: usize,
+}
+
+const ORDINALS: [&str; 10] =
+    ["first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth"];
+
+impl Figures {
+    /// The paper's figure of contact `index` (1-based), if it has one.
+    pub fn number(&self, index: usize) -> Option<usize> {
+        (1..=self.numbered).contains(&index).then(|| self.first + index - 1)
+    }
+
+    /// A contact's caption: "Fig. 7: third contact, after the Tilt +26°",
+    /// or "Contact 12, after the Turn 180°" where the paper has no figure.
+    pub fn caption(&self, index: usize, change: Option<&ContactChange>) -> String {
+        let after = change.map_or(String::new(), |c| format!(", after the {}", minus(c.label())));
+        match (self.number(index), ORDINALS.get(index - 1)) {
+            (Some(n), Some(nth)) => format!("Fig. {n}: {nth} contact{after}"),
+            _ => format!("Contact {index}{after}"),
+        }
+    }
+}
 
 /// One contact's stretch of the traces.
 struct Stretch<'a> {
@@ -29,12 +62,19 @@ struct Stretch<'a> {
 }
 
 /// A contact's move labels, longest first: "Turn 180° + Reverse sliding",
-/// "Turn+Rev.", "#5".
-fn labels(number: usize, change: Option<&ContactChange>) -> Vec<String> {
-    change.map_or_else(Vec::new, |c| vec![minus(c.label()), minus(c.short()), format!("#{number}")])
+/// "Turn+Rev.", "#5"; with its figure number first, "Fig. 6: Turn 180°",
+/// "Fig. 6", when it has one.
+fn labels(number: usize, change: Option<&ContactChange>, figure: Option<usize>) -> Vec<String> {
+    let moved = change.map_or_else(Vec::new, |c| vec![minus(c.label()), minus(c.short())]);
+    match figure {
+        Some(n) => moved.first().map(|m| format!("Fig. {n}: {m}")).into_iter().chain([format!("Fig. {n}")]).collect(),
+        None if moved.is_empty() => moved,
+        None => moved.into_iter().chain([format!("#{number}")]).collect(),
+    }
 }
 
-fn stretches(session: &Session) -> Vec<Stretch<'_>> {
+fn stretches<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
+    let figure = |index: usize| figures.number(index);
     let mut out = Vec::new();
     let mut start = 0;
     for c in session.contacts() {
@@ -42,7 +82,7 @@ fn stretches(session: &Session) -> Vec<Stretch<'_>> {
         out.push(Stretch {
             start,
             len,
-            labels: labels(c.index, c.change.as_ref()),
+            labels: labels(c.index, c.change.as_ref(), figure(c.index)),
             truth: c.truth,
             prior_x: c.prior_x,
             prior_sd: standard_deviations(&c.prior_P),
@@ -54,7 +94,7 @@ fn stretches(session: &Session) -> Vec<Stretch<'_>> {
         out.push(Stretch {
             start,
             len: a.samples.len(),
-            labels: labels(a.index, a.change.as_ref()),
+            labels: labels(a.index, a.change.as_ref(), figure(a.index)),
             truth: a.truth,
             prior_x: a.prior.x,
             prior_sd: standard_deviations(&a.prior.P),
@@ -212,13 +252,27 @@ pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     session: &Session,
     look: &Look,
+    figures: &Figures,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let palette = look.palette();
     root.fill(&palette.paper)?;
-    let stretches = stretches(session);
+    let mut stretches = stretches(session, figures);
+    // One contact alone: its samples from 0 (the prior) on, under its caption.
+    let caption = figures.contact.filter(|&k| (1..=stretches.len()).contains(&k)).map(|k| {
+        let mut alone = stretches.swap_remove(k - 1);
+        alone.start = 0;
+        alone.labels.clear();
+        stretches = vec![alone];
+        let change = session
+            .contacts()
+            .get(k - 1)
+            .map(|c| c.change.as_ref())
+            .unwrap_or_else(|| session.active().and_then(|a| a.change.as_ref()));
+        figures.caption(k, change)
+    });
     let total: usize = stretches.iter().map(|s| s.len).sum();
     let per_contact = stretches.first().map_or(200, |s| s.len.max(1));
-    let x_max = total.max(4 * per_contact) as f64;
+    let x_max = if caption.is_some() { total.max(1) } else { total.max(4 * per_contact) } as f64;
     let px = |v: f64| look.px(v);
     let label_font = look.font(13.0, palette.ink);
     let title_font = look.bold(17.0, palette.ink);
@@ -257,6 +311,10 @@ pub fn draw<DB: DrawingBackend>(
     // Label bottoms above the plot: row 0 beside the title, row 1 over it.
     let raise = [px(3.0), px(6.0) + look.tx(17.0)];
     let above = if labels.iter().flatten().any(|l| l.row == 1) { look.tx(13.0) + px(2.0) } else { 0 };
+    let above = if caption.is_some() { look.tx(19.0) + px(4.0) } else { above };
+    if let Some(text) = &caption {
+        root.draw(&Text::new(text.clone(), (px(12.0), px(3.0)), look.bold(17.0, palette.ink)))?;
+    }
 
     let panels = root.split_vertically(above).1.split_evenly((rows, cols));
     for (i, area) in panels.iter().enumerate().take(N) {

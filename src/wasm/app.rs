@@ -171,11 +171,16 @@ impl App {
     }
 
     /// Draw the estimate traces on `canvas` (its pixel size as set by the
-    /// page); `look` is the device-pixel ratio or `{ scale, text, line, contrast }`.
-    pub fn draw_traces(&self, canvas: JsValue, look: JsValue) -> Result<(), JsValue> {
+    /// page); `look` is the device-pixel ratio or `{ scale, text, line, contrast }`;
+    /// `contact` (1-based) draws that contact alone, as a figure of the
+    /// paper, and `null` or nothing the whole run.
+    pub fn draw_traces(&self, canvas: JsValue, look: JsValue, contact: JsValue) -> Result<(), JsValue> {
         let look = look_arg(&look)?;
+        let contact =
+            if contact.is_null() || contact.is_undefined() { None } else { Some(count_arg(&contact, "contact")?) };
+        let figures = self.0.figures(contact).map_err(js_error)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
-        draw::traces::draw(&area, self.0.session(), &look).map_err(|e| drawing("traces")(e.to_string()))
+        draw::traces::draw(&area, self.0.session(), &look, &figures).map_err(|e| drawing("traces")(e.to_string()))
     }
 
     /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.
