@@ -15,10 +15,11 @@ for (let i = 0; i < 5; i++) {
 }
 
 /** Frame times while paper sequence 1 plays at the default speed, in
- *  normal or projector mode, with `samples` per contact. */
-async function sequenceFrames(query, samples, inside = false) {
+ *  normal or projector mode, with `samples` per contact, after pressing
+ *  the buttons named in `press` (a panel or a view). */
+async function sequenceFrames(query, samples, press = []) {
   const { page, problems } = await openApp(browser, server.url + query);
-  if (inside) await page.getByRole('button', { name: 'Inside one sample', exact: true }).click();
+  for (const name of press) await page.getByRole('button', { name, exact: true }).click();
   if (samples !== 200) {
     await page.getByRole('button', { name: 'Paper sequence 1', exact: true }).click();
     await page.getByLabel('Samples per contact').fill(String(samples));
@@ -41,7 +42,10 @@ const runs = {
   normal: await sequenceFrames('', 200),
   projector: await sequenceFrames('?projector', 200),
   long: await sequenceFrames('', 2000),
-  inside: await sequenceFrames('', 200, true),
+  inside: await sequenceFrames('', 200, ['Inside one sample']),
+  ellipse: await sequenceFrames('', 200, ['2σ ellipse']),
+  ellipsoid: await sequenceFrames('', 200, ['α β γ 3-D']),
+  figure: await sequenceFrames('', 200, ['Per contact']),
 };
 const frames = runs.normal.frames;
 const { page, problems } = await openApp(browser, server.url);
@@ -70,12 +74,21 @@ ready.sort((a, b) => a - b);
 console.log('browser (headless Chromium, 1280×720, paper sequence 1 at 200 samples/s):');
 console.log(`  frames drawn           ${frames.length}`);
 console.log(`  frame time             median ${at(0.5).toFixed(2)} ms, 90th percentile ${at(0.9).toFixed(2)} ms (budget: median 8 ms)`);
-for (const [name, what] of [['projector', 'projector mode'], ['long', '2,000 samples per contact (the page\'s most), at 5,000/s'], ['inside', 'Inside one sample open']]) {
+const cases = [
+  ['projector', 'projector mode'],
+  ['long', '2,000 samples per contact (the page\'s most), at 5,000/s'],
+  ['inside', 'Inside one sample open'],
+  ['ellipse', '2σ ellipse view'],
+  ['ellipsoid', 'α β γ 3-D view'],
+  ['figure', 'per contact'],
+];
+for (const [name, what] of cases) {
   const f = runs[name].frames;
   console.log(`  ${what.padEnd(22)} median ${quantile(f, 0.5).toFixed(2)} ms, 90th percentile ${quantile(f, 0.9).toFixed(2)} ms over ${f.length} frames`);
 }
 for (const [name, run] of Object.entries(runs)) {
-  const parts = Object.entries(run.parts).map(([part, t]) => `${part} ${quantile(t, 0.5).toFixed(2)}`).join(', ');
+  // A canvas that panel hides draws nothing.
+  const parts = Object.entries(run.parts).filter(([, t]) => t.length).map(([part, t]) => `${part} ${quantile(t, 0.5).toFixed(2)}`).join(', ');
   console.log(`  ${name.padEnd(10)} canvases   median ms: ${parts}`);
 }
 console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);

@@ -6,6 +6,7 @@
 
 use crate::eigen::{block_eigen, symmetric_eigen};
 use crate::error::Result;
+use crate::model::Geometry;
 use crate::moves::TurnMap;
 use crate::presets::{Preset, PAPER_EXPERIMENT_FINAL, PAPER_NOISE};
 use crate::print::{minus, paper_rows, power_of_ten, shown};
@@ -61,15 +62,22 @@ pub const PAPER_EXPERIMENT_LAST_TRUTH: PerState<f64> =
     PerState { force: 5.0, alpha_deg: 43.0, beta_deg: 5.0, gamma_deg: 12.0, y: -0.0075, z: 0.0055 };
 
 /// A preset played to its end with seed 0, its Turn as `turn` says, its
-/// force noise `force_noise` N when given.
-pub fn played(preset: Preset, turn: TurnMap, force_noise: Option<f64>) -> Result<Session> {
+/// force noise `force_noise` N and its peg radius `r` m when given.
+pub fn played(preset: Preset, turn: TurnMap, force_noise: Option<f64>, r: Option<f64>) -> Result<Session> {
     let noise_sigma = force_noise.map(|f| {
         let mut n = PAPER_NOISE;
         n[..3].fill(f);
         n
     });
-    let config =
-        ScenarioConfig { preset: Some(preset), seed: Some(0), turn_map: Some(turn), noise_sigma, ..Default::default() };
+    let geometry = r.map(|r| Geometry { r, ..Geometry::default() });
+    let config = ScenarioConfig {
+        preset: Some(preset),
+        seed: Some(0),
+        turn_map: Some(turn),
+        noise_sigma,
+        geometry,
+        ..Default::default()
+    };
     let mut session = Session::new(config.resolve()?)?;
     session.run()?;
     Ok(session)
@@ -146,11 +154,11 @@ fn all_states(x: &State) -> String {
 pub fn report() -> Result<Vec<Row>> {
     let row =
         |topic: &str, paper: String, here: String, why: String| Row { topic: topic.to_string(), paper, here, why };
-    let seq1 = played(Preset::PaperSeq1, TurnMap::PaperEq11, None)?;
-    let seq1_fixed = played(Preset::PaperSeq1, TurnMap::FixedForceDirection, None)?;
-    let seq2 = played(Preset::PaperSeq2, TurnMap::PaperEq11, None)?;
-    let experiment = played(Preset::Experiment, TurnMap::PaperEq11, None)?;
-    let loud = played(Preset::PaperSeq1, TurnMap::PaperEq11, Some(0.2))?;
+    let seq1 = played(Preset::PaperSeq1, TurnMap::PaperEq11, None, None)?;
+    let seq1_fixed = played(Preset::PaperSeq1, TurnMap::FixedForceDirection, None, None)?;
+    let seq2 = played(Preset::PaperSeq2, TurnMap::PaperEq11, None, None)?;
+    let experiment = played(Preset::Experiment, TurnMap::PaperEq11, None, None)?;
+    let loud = played(Preset::PaperSeq1, TurnMap::PaperEq11, Some(0.2), None)?;
     let c = seq1.contacts();
     let first = &c[0];
     let mut rows = Vec::new();
@@ -192,6 +200,35 @@ pub fn report() -> Result<Vec<Row>> {
         "A variance in m² printed to four decimals cannot show millimetres. One contact fixes only the moment arm, \
          one combination of y and z; tolerances in physical units show it."
             .to_string(),
+    ));
+
+    // The peg radius, which the paper does not print either.
+    let printed = |r: f64| -> Result<Vec<Vec<String>>> {
+        let s = played(Preset::PaperSeq1, TurnMap::PaperEq11, None, Some(r))?;
+        // Eqs. 15, 17 and 18: the first three contacts.
+        // A zero's sign is noise: "−0.0000" reads as 0.0000.
+        let rows = s.contacts().iter().take(3).flat_map(|c| paper_rows(&c.P).1);
+        Ok(rows
+            .map(|row| row.into_iter().map(|v| if v == "-0.0000" { "0.0000".to_string() } else { v }).collect())
+            .collect())
+    };
+    let radii = [0.005, 0.0125, 0.025];
+    let prints: Vec<Vec<Vec<String>>> = radii.iter().map(|&r| printed(r)).collect::<Result<_>>()?;
+    let same = prints.iter().all(|p| *p == prints[1]);
+    rows.push(row(
+        "Peg radius r (not printed)",
+        "not printed".to_string(),
+        format!(
+            "12.5 mm; r = 5, 12.5 and 25 mm print {} eqs. 15, 17 and 18 in sequence 1",
+            if same { "the same" } else { "different" }
+        ),
+        if same {
+            "r enters only the moment Mx, with the offsets: it moves no number of eqs. 15–18 as printed, so no \
+             printed number decides it."
+        } else {
+            "r enters only the moment Mx, with the offsets, and changes the printed matrices."
+        }
+        .to_string(),
     ));
 
     // Eq. 17.

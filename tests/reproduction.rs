@@ -66,4 +66,5 @@ fn the_report_says_what_the_issue_found() {
     assert!(find(&rows, "Experiment: truth").here.contains("z 9.48 mm"));
     assert!(find(&rows, "Dependency test").here.starts_with("ρ_αβ = −0.4999"));
     assert!(find(&rows, "Dependency test").here.contains("only the sum α + β + γ"));
+    assert!(find(&rows, "Peg radius").here.contains("print the same eqs. 15, 17 and 18"));
 }

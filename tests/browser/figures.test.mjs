@@ -132,7 +132,7 @@ test('Paper vs this implementation opens from the header and the notes, lists ev
   const dialog = page.locator('#paper');
   assert.equal(await dialog.isVisible(), true);
   const topics = await dialog.locator('tbody th').allTextContents();
-  assert.equal(topics.length, 15);
+  assert.equal(topics.length, 16);
   assert.ok(topics.includes('Eq. 15: F entry') && topics.includes('Sequence 2: contacts needed'), topics.join(' | '));
   const seq2 = await dialog.locator('tr', { has: page.locator('th', { hasText: 'Sequence 2: contacts needed' }) }).locator('td').allTextContents();
   assert.deepEqual(seq2.slice(0, 2), ['4', 'identified after contact 3']);

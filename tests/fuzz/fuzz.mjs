@@ -1148,7 +1148,12 @@ const APP_METHODS = {
   },
   replay_own_link: { w: 2, special: true },
   log: { w: 2, ok: () => [] },
-  draw_traces: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick([1, 2, 0, -1, NaN, 1e308])] },
+  draw_traces: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick([1, 2, 0, -1, NaN, 1e308]), r.pick([undefined, null, 1, 2, 0, -1, 1e9, NaN, '1', {}])] },
+  uncertainty: {
+    w: 2,
+    ok: (r) => { const a = r.int(0, 5); return [a, (a + r.int(1, 5)) % 6]; },
+    bad: (r) => [r.pick([0, 3, 6, -1, NaN, 1.5, 2 ** 53, Infinity, '1', null, undefined, {}, 5n]), r.pick([0, 5, 6, -0, NaN, 'z', null])],
+  },
   draw_heatmap: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick(['raw', 'correlation', 'relative', 'bogus', 5]), r.pick([1, 2, 0, NaN])] },
   free: { w: 0.15, ok: () => [] },
 };
