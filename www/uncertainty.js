@@ -12,13 +12,33 @@ const TAU = 2 * Math.PI;
 
 function setup(ctx, look) {
   const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...look };
-  const px = 13 * text * scale;
+  // 13 CSS px × look.text, more on a big canvas (a 4K monitor), as the scene's.
+  const big = Math.min(2, Math.max(1, Math.min(ctx.canvas.width, ctx.canvas.height) / scale / 300) ** 0.75);
+  const px = 13 * text * scale * big;
   const pal = contrast ? PALETTES.contrast : PALETTES.normal;
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.fillStyle = '#ffffff';
   ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
   ctx.lineJoin = 'round';
-  return { px, lw: scale * line, pal, font: (k = 1, weight = '') => `${weight} ${px * k}px system-ui, sans-serif` };
+  // Projector mode keeps every text at its full size (18 px and more).
+  const small = contrast ? 1 : 0.92;
+  return { px, lw: scale * line, pal, small, font: (k = 1, weight = '') => `${weight} ${px * k}px system-ui, sans-serif` };
+}
+
+/** The title line and the hint line: of each, the first text that fits the
+ *  width; a hint that does not fit at all is left out. */
+function heading(ctx, s, titles, hints) {
+  const room = ctx.canvas.width - s.px;
+  const fit = (texts) => texts.find((t) => ctx.measureText(t).width <= room);
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'top';
+  ctx.fillStyle = s.pal.ink;
+  ctx.font = s.font(1, '600');
+  ctx.fillText(fit(titles) ?? titles[titles.length - 1], s.px * 0.5, s.px * 0.3, room);
+  ctx.font = s.font(s.small);
+  ctx.fillStyle = s.pal.muted;
+  const hint = fit(hints);
+  if (hint) ctx.fillText(hint, s.px * 0.5, s.px * 1.75);
 }
 
 /** Round tick steps: 1, 2 or 5 times a power of ten, about `count` of them over [lo, hi]. */
@@ -96,9 +116,9 @@ export function drawEllipses(ctx, look, u, names) {
 
   // Grid and ticks.
   ctx.lineWidth = lw;
-  ctx.font = s.font(0.92);
+  ctx.font = s.font(s.small);
   ctx.fillStyle = pal.muted;
-  const tx = ticks(xmin, xmax, Math.max(2, Math.floor((box.x1 - box.x0) / (px * 6))));
+  const tx = ticks(xmin, xmax, Math.max(2, Math.floor((box.x1 - box.x0) / (px * 4.5))));
   const ty = ticks(ymin, ymax, Math.max(2, Math.floor((box.y1 - box.y0) / (px * 3))));
   ctx.strokeStyle = '#e6e6e6';
   ctx.textAlign = 'center';
@@ -161,7 +181,7 @@ export function drawEllipses(ctx, look, u, names) {
     cross(ctx, x, y, 5 * lw);
   }
   // Each earlier ellipse's number at its top, where it is clear of the others.
-  ctx.font = s.font(0.92, '600');
+  ctx.font = s.font(s.small, '600');
   ctx.textAlign = 'center';
   ctx.textBaseline = 'bottom';
   const placed = [];
@@ -179,15 +199,9 @@ export function drawEllipses(ctx, look, u, names) {
   ctx.globalAlpha = 1;
   ctx.restore();
 
-  // Title and key.
-  ctx.textAlign = 'left';
-  ctx.textBaseline = 'top';
-  ctx.fillStyle = pal.ink;
-  ctx.font = s.font(1, '600');
-  ctx.fillText(`2σ ellipse of ${a.symbol} and ${b.symbol} · ${now.label}`, px * 0.5, px * 0.3, w - px);
-  ctx.font = s.font(0.92);
-  ctx.fillStyle = pal.muted;
-  ctx.fillText('dashed: the prior and after each earlier contact, carried into this one', px * 0.5, px * 1.75, w - px);
+  const title = `2σ ellipse of ${a.symbol} and ${b.symbol}`;
+  heading(ctx, s, [`${title} · ${now.label}`, title, `${a.symbol}–${b.symbol}`],
+    ['dashed: the prior and after each earlier contact, carried into this one', 'dashed: earlier contacts', 'dashed: earlier']);
 }
 
 const size = (v) => Math.hypot(...v);
@@ -345,12 +359,6 @@ export function drawEllipsoid(ctx, look, u) {
     cross(ctx, x, y, 5 * lw);
   }
 
-  ctx.textAlign = 'left';
-  ctx.textBaseline = 'top';
-  ctx.fillStyle = pal.ink;
-  ctx.font = s.font(1, '600');
-  ctx.fillText(`α, β, γ 2σ ellipsoid (Figs. 3–4) · ${now.label}`, px * 0.5, px * 0.3, w - px);
-  ctx.font = s.font(0.92);
-  ctx.fillStyle = pal.muted;
-  ctx.fillText('drag or arrow keys to turn · Home: back · dashed: earlier stages · × truth', px * 0.5, px * 1.75, w - px);
+  heading(ctx, s, [`α, β, γ 2σ ellipsoid (Figs. 3–4) · ${now.label}`, 'α, β, γ 2σ ellipsoid (Figs. 3–4)', 'α β γ 2σ'],
+    ['drag or arrow keys to turn · Home: back · dashed: earlier stages · × truth', 'drag or arrow keys to turn', 'drag to turn']);
 }

@@ -80,10 +80,24 @@ test('the α β γ ellipsoid turns by drag and arrow keys, shows the plane of th
   await drawn(page);
   assert.notEqual(await pixels(page, 'heatmap'), before, 'a drag turns the view');
   await page.screenshot({ path: join(output, 'ellipsoid-first-contact.png') });
+  // In projector mode no text on either view is under 18 CSS px.
+  await page.evaluate(() => {
+    const sizes = (window.heatText = []);
+    const fill = CanvasRenderingContext2D.prototype.fillText;
+    CanvasRenderingContext2D.prototype.fillText = function (...args) {
+      if (this.canvas.id === 'heatmap') sizes.push(parseFloat(this.font.match(/([\d.]+)px/)[1]) / devicePixelRatio);
+      return fill.apply(this, args);
+    };
+  });
   await button(page, 'Projector').click();
   await drawn(page);
   await page.screenshot({ path: join(output, 'ellipsoid-projector.png') });
   assert.match(await label(page), /plane α \+ β \+ γ = C/);
+  await button(page, '2σ ellipse').click();
+  await drawn(page);
+  await page.screenshot({ path: join(output, 'ellipse-projector.png') });
+  const sizes = await page.evaluate(() => window.heatText);
+  assert.ok(sizes.length > 10 && Math.min(...sizes) >= 18, `projector text: ${Math.min(...sizes)} px`);
   await button(page, 'Projector').click();
   assert.deepEqual(problems, []);
   await page.close();
