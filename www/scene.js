@@ -213,7 +213,14 @@ function sketch(s, k, anchor) {
     stroke(e.peg.map(T.point), pal.blue, 2 * lw, { closed: true, dash });
     const c = T.point(e.p);
     const t = T.dir(e.tangent);
-    stroke([add(c, mul(t, -120 * u)), add(c, mul(t, 120 * u))], pal.blue, 2 * lw, { dash });
+    // The estimated surface, as wide as the true one at most: on a narrow
+    // canvas it must not squeeze the robot.
+    let [from, to] = [-120 * u, 120 * u];
+    if (Math.abs(t[0]) > 1e-9) {
+      const [a, b] = [(6 * u - c[0]) / t[0], (s.w - 6 * u - c[0]) / t[0]];
+      [from, to] = [Math.max(from, Math.min(a, b)), Math.min(to, Math.max(a, b))];
+    }
+    stroke([add(c, mul(t, from)), add(c, mul(t, to))], pal.blue, 2 * lw, { dash, wide: true });
   }
 
   // End effector, force sensor, gripper.
@@ -265,7 +272,7 @@ function sketch(s, k, anchor) {
   label('F', s.symbol, pal.vermillion, tip, [[away, clearance], [f, clearance], [[away[0] >= 0 ? -1 : 1, 0], clearance, [ax, tip[1]]]]);
   label('γ', s.symbol, pal.vermillion, gamma.at, [[gamma.out, 5 * u], [mul(away, -1), 5 * u], [away, 5 * u]]);
   const lineSide = [ax, ay - 138 * u];
-  label('normal', s.small, pal.muted, normalTop, [[[-1, 0], 5 * u, lineSide], [[1, 0], 5 * u, lineSide], [[0, -1], 4 * u]]);
+  if (!s.bare) label('normal', s.small, pal.muted, normalTop, [[[-1, 0], 5 * u, lineSide], [[1, 0], 5 * u, lineSide], [[0, -1], 4 * u]]);
 
   // α between the surface and the peg's side.
   const side = T.dir(g.axisUp);
@@ -280,10 +287,10 @@ function sketch(s, k, anchor) {
     const y = ay + 30 * u;
     const [from, to] = [[ax - dir * 40 * u, y], [ax + dir * 40 * u, y]];
     arrow(from, to, pal.ink, 3 * lw);
-    label('sliding', s.small, pal.ink, [ax, y], [[[0, 1], 9 * u], [[dir, 0], 4 * u, to], [[-dir, 0], 4 * u, from]], [0, bottom, s.w, s.h]);
+    if (!s.bare) label('sliding', s.small, pal.ink, [ax, y], [[[0, 1], 9 * u], [[dir, 0], 4 * u, to], [[-dir, 0], 4 * u, from]], [0, bottom, s.w, s.h]);
   }
 
-  if (e) {
+  if (e && !s.noLegend) {
     const m = s.margin;
     const corners = [[[s.w - m, s.h - m], [-1, -1]], [[m, s.h - m], [1, -1]], [[s.w - m, m], [-1, 1]], [[m, m], [1, 1]]];
     labels.push({ text: LEGEND, font: s.small, colour: pal.blue, target: corners[0][0], near: corners.map(([at, d]) => [d, 0, at]), side: [0, 0, s.w, s.h], legend: true });
@@ -374,7 +381,8 @@ const settled = { key: '', shrink: 1 };
  * @param truth  {alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
  * @param ghost  the estimated pose with the same keys, or null
  * @returns      { bounds: [x0, y0, x1, y1] of everything drawn, labels:
- *               [{ text, box: [x0, y0, x1, y1] }] }, in device pixels
+ *               [{ text, box: [x0, y0, x1, y1] }], tenCm: how long 10 cm of
+ *               the robot is drawn }, in device pixels
  */
 export function drawScene(ctx, look, truth, ghost) {
   const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...(typeof look === 'number' ? { scale: look } : look) };
@@ -412,15 +420,28 @@ export function drawScene(ctx, look, truth, ghost) {
   // the last frame settled on, so a frame lays out once or twice, not a dozen times.
   const key = [w, h, scale, text, line, contrast, truth.alpha, truth.beta, truth.gamma, Boolean(ghost)].join('|');
   if (settled.key !== key) Object.assign(settled, { key, shrink: 1 });
+  // On a canvas with room for ten lines of text, text never shrinks below
+  // 13 CSS px × look.text (18 px in projector mode): where the labels do not
+  // fit at that size, the legend goes (the page's estimate box says what
+  // the dashed outline is), and then the words "normal" and "sliding" (the
+  // normal and the sliding arrow stay). With larger text it may shrink to fit.
+  const roomy = 130 * text <= Math.min(w, h) / scale;
+  const least = roomy ? (text * scale) / t : 0.3;
+  const fonts = (shrink) => ({ symbol: `600 ${17 * t * shrink}px system-ui, sans-serif`, small: `${contrast ? '600 ' : ''}${13 * t * shrink}px system-ui, sans-serif` });
   let plan;
-  for (let shrink = settled.shrink; !(plan && good(plan)) && shrink > 0.3; shrink *= 0.9) {
+  for (let shrink = settled.shrink; !(plan && good(plan)) && shrink >= least * 0.999; shrink = Math.max(least, shrink * 0.9)) {
     settled.shrink = shrink;
-    const s = { ...base, symbol: `600 ${17 * t * shrink}px system-ui, sans-serif`, small: `${contrast ? '600 ' : ''}${13 * t * shrink}px system-ui, sans-serif` };
+    const s = { ...base, ...fonts(shrink) };
     plan = layout(s, size, 0);
     if (!good(plan) && s.e) {
       const strip = layout(s, size, size({ text: LEGEND, font: s.small })[1]);
       if (good(strip)) plan = strip;
     }
+    if (shrink === least) break;
+  }
+  for (const fewer of [{ noLegend: true }, { noLegend: true, bare: true }]) {
+    if (!roomy || good(plan)) break;
+    plan = layout({ ...base, ...fonts(settled.shrink), ...fewer }, size, 0);
   }
 
   ctx.save();
@@ -464,7 +485,7 @@ export function drawScene(ctx, look, truth, ghost) {
     grow(bounds, p.box);
   }
   ctx.restore();
-  return { bounds, labels: plan.placed.map((p) => ({ text: p.text, box: p.box })) };
+  return { bounds, labels: plan.placed.map((p) => ({ text: p.text, box: p.box })), tenCm: plan.k * 0.1 };
 }
 
 /// Parameters between two poses, for animating a move.

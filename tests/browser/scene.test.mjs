@@ -97,6 +97,27 @@ for (const c of canvases) {
   });
 }
 
+test('a narrow scene (a 1024 px laptop, a projector window) keeps its text size and its robot, and gives up the legend and then the words normal and sliding instead', async () => {
+  for (const c of [{ w: 196, h: 377, scale: 1 }, { w: 204, h: 390, scale: 1 }, { w: 238, h: 192, scale: 1 }]) {
+    for (const [lookName, look] of [['normal', looks.normal], ['projector', looks.projector]]) {
+      for (const [poseName, truth] of Object.entries(poses)) {
+        const at = `${c.w}×${c.h}, ${lookName} look, ${poseName} pose, with estimate`;
+        const { bounds, labels, least, tenCm } = await draw(c, { scale: c.scale, ...look }, truth, estimate(truth));
+        assert.ok(inside(bounds, c.w, c.h), `${at}: bounds ${show(bounds)} leave the canvas`);
+        const texts = labels.map((l) => l.text);
+        const must = lookName === 'normal' ? ['α', 'β', 'γ', 'F', 'normal', 'sliding'] : ['α', 'β', 'γ', 'F'];
+        for (const t of must) assert.ok(texts.includes(t), `${at}: no ${t}`);
+        // The robot is drawn, not squeezed away by its labels.
+        assert.ok(tenCm >= 0.2 * Math.min(c.w, c.h), `${at}: 10 cm of the robot is ${tenCm.toFixed(1)} px`);
+        for (const [i, a] of labels.entries()) {
+          assert.ok(a.box[2] - a.box[0] >= least[a.text], `${at}: ${a.text} is set smaller than 13 CSS px × ${look.text}`);
+          for (const b of labels.slice(i + 1)) assert.ok(!overlap(a.box, b.box), `${at}: ${a.text} overlaps ${b.text}`);
+        }
+      }
+    }
+  }
+});
+
 test('a plain number as the look is the device-pixel ratio of the normal look', async () => {
   const c = { w: 360, h: 300 };
   const number = await draw(c, 2, paper, null);
