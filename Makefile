@@ -2,7 +2,7 @@
 # test. Both install what is missing first (scripts/setup.sh).
 
 PORT ?= 8080
-CARGO_TEST = cargo test --release
+CARGO_TEST = cargo test --release --features cli
 
 .PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz fuzz bench setup pkg pkg-node dist clean
 
@@ -33,7 +33,7 @@ test: setup
 # rustfmt, clippy natively and for the browser, and the API docs, warnings as errors.
 lint:
 	cargo fmt --check
-	cargo clippy --release --all-targets -- -D warnings
+	cargo clippy --release --all-targets --features cli -- -D warnings
 	cargo clippy --release --all-targets --target wasm32-unknown-unknown -- -D warnings
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 

@@ -112,6 +112,16 @@ struct Tally {
     first_error: Option<String>,
 }
 
+/// What one run of a batch came to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// It stopped on an error, said with the run's number.
+    Failed(String),
+    /// The contact at which every state was determined, if one was; the
+    /// final squared errors in units of the final σ and the final NEES.
+    Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)> },
+}
+
 /// A batch in progress, advanced a few runs at a time (so a worker can
 /// report progress and be cancelled between steps).
 #[derive(Clone, Debug)]
@@ -236,14 +246,18 @@ impl MonteCarlo {
     pub fn step(&mut self, n: usize) -> usize {
         let end = self.total().min(self.next.saturating_add(n));
         while self.next < end {
-            let (k, which) = (self.next / self.kinds.len(), self.next % self.kinds.len());
-            self.run(k, which);
-            self.next += 1;
+            let outcome = self.outcome(self.next);
+            self.record(outcome);
         }
         self.next
     }
 
-    fn run(&mut self, k: usize, which: usize) {
+    /// Run `index` of the batch (run `index / strategies` of strategy
+    /// `index % strategies`), on its own: its seeds come from its index, so
+    /// runs can be made in any order or at once on several threads, and
+    /// [`MonteCarlo::record`]ed in index order give the same bits.
+    pub fn outcome(&self, index: usize) -> Outcome {
+        let (k, which) = (index / self.kinds.len(), index % self.kinds.len());
         let seed = run_seed(self.seed, k);
         let truth = self.ranges.draw(&mut Rng::new(seed, TRUTH_STREAM)).to_si();
         let mut setup = self.setups[which].clone();
@@ -255,25 +269,41 @@ impl MonteCarlo {
             Strategy::Scripted { moves, .. } => Strategy::Scripted { moves: moves.clone(), next: 0 },
             other => Strategy::new(other.kind(), seed, Vec::new()),
         };
-        let tally = &mut self.tallies[which];
-        let outcome = Session::new(setup).and_then(|mut s| s.run().map(|_| s));
-        match outcome {
-            Err(e) => {
-                tally.errors += 1;
-                tally.first_error.get_or_insert_with(|| format!("run {}: {e}", k + 1));
-            }
+        match Session::new(setup).and_then(|mut s| s.run().map(|_| s)) {
+            Err(e) => Outcome::Failed(format!("run {}: {e}", k + 1)),
             Ok(session) => {
-                if let Some(at) = session.contacts().iter().find(|c| c.classification.identified()) {
-                    tally.identified += 1;
-                    tally.histogram[at.index] += 1;
-                }
-                if let (Some(last), Some(t)) = (session.contacts().last(), session.truth()) {
+                let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
+                let last = session.contacts().last().zip(session.truth()).map(|(last, t)| {
                     let sd = standard_deviations(&last.P);
-                    for i in 0..N {
+                    let squared = std::array::from_fn(|i| {
                         let e = (last.x[i] - t[i]) / sd[i];
-                        tally.squared_error[i] += e * e;
+                        e * e
+                    });
+                    (squared, last.nees)
+                });
+                Outcome::Done { identified_at, last }
+            }
+        }
+    }
+
+    /// Add the outcome of the next run to the tallies.
+    pub fn record(&mut self, outcome: Outcome) {
+        let tally = &mut self.tallies[self.next % self.kinds.len()];
+        match outcome {
+            Outcome::Failed(why) => {
+                tally.errors += 1;
+                tally.first_error.get_or_insert(why);
+            }
+            Outcome::Done { identified_at, last } => {
+                if let Some(at) = identified_at {
+                    tally.identified += 1;
+                    tally.histogram[at] += 1;
+                }
+                if let Some((squared, nees)) = last {
+                    for (sum, e) in tally.squared_error.iter_mut().zip(squared) {
+                        *sum += e;
                     }
-                    if let Some(v) = last.nees {
+                    if let Some(v) = nees {
                         tally.nees_sum += v;
                         tally.nees_count += 1;
                     }
@@ -281,6 +311,7 @@ impl MonteCarlo {
             }
         }
         tally.done += 1;
+        self.next += 1;
     }
 
     /// The statistics of the runs done so far; an error when runs were done

@@ -1,0 +1,145 @@
+//! `contact-ekf`: the headless API on the command line, with Monte Carlo
+//! batches spread over every core. Its results are the bits
+//! `runScenario` and `runMonteCarlo` give in WebAssembly for the same
+//! config, whatever the thread count (each run's seeds come from its index,
+//! and the runs are tallied in index order).
+//!
+//!     cargo run --release --features cli --bin contact-ekf -- --help
+
+use clap::{Parser, Subcommand};
+use contact_ekf::csv::parse_wrench_csv;
+use contact_ekf::error::Error;
+use contact_ekf::montecarlo::{MonteCarlo, MonteCarloConfig};
+use contact_ekf::plain::Plain;
+use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use rayon::prelude::*;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "contact-ekf",
+    version,
+    about = "Identify how a grasped peg sits and touches, from wrist force readings (Chua et al., Robotica 2001)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scenario and print its result as runScenario gives it (JSON).
+    Scenario {
+        /// The config, as runScenario takes it (JSON); `-` reads standard input.
+        config: PathBuf,
+        /// Recorded wrench CSV files, one contact each or with a `contact`
+        /// column, as parseWrenchCsv reads them; they replace the config's
+        /// simulated data.
+        #[arg(long, num_args = 1..)]
+        csv: Vec<PathBuf>,
+        /// Write the result here instead of to standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run a Monte Carlo batch and print its result as runMonteCarlo gives
+    /// it (JSON), with progress on standard error.
+    Montecarlo {
+        /// The batch's config, as runMonteCarlo takes it (JSON); `-` reads standard input.
+        config: PathBuf,
+        /// Threads to run on (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write the result here instead of to standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// What went wrong, said as the page and the API say it.
+struct Failure(String);
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure(e.to_string())
+    }
+}
+
+fn read(path: &PathBuf) -> Result<String, Failure> {
+    let text = if path.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).map(|_| text)
+    } else {
+        std::fs::read_to_string(path)
+    };
+    text.map_err(|e| Failure(format!("{}: {e}", path.display())))
+}
+
+fn plain(path: &PathBuf) -> Result<Plain, Failure> {
+    serde_json::from_str(&read(path)?).map_err(|e| Failure(format!("{}: not JSON: {e}", path.display())))
+}
+
+fn write(out: Option<&PathBuf>, value: &impl serde::Serialize) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Failure(format!("could not write the result: {e}")))?;
+    match out {
+        Some(path) => std::fs::write(path, text + "\n").map_err(|e| Failure(format!("{}: {e}", path.display()))),
+        None => writeln!(std::io::stdout(), "{text}").map_err(|e| Failure(format!("standard output: {e}"))),
+    }
+}
+
+fn scenario(config: &PathBuf, csv: &[PathBuf], out: Option<&PathBuf>) -> Result<(), Failure> {
+    let mut config = ScenarioConfig::from_plain(plain(config)?)?;
+    if !csv.is_empty() {
+        let mut contacts = Vec::new();
+        for file in csv {
+            let parsed = parse_wrench_csv(&read(file)?).map_err(|e| Failure(format!("{}: {e}", file.display())))?;
+            contacts.extend(parsed.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())));
+        }
+        config.measurements = Some(contacts);
+    }
+    write(out, &run_scenario(&config)?)
+}
+
+fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -> Result<(), Failure> {
+    let config = MonteCarloConfig::from_plain(plain(config)?)?;
+    let mut batch = MonteCarlo::new(&config)?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(Failure("--threads must be at least 1, got 0".to_string()));
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().map_err(|e| Failure(format!("could not start the threads: {e}")))?;
+    let total = batch.total();
+    // Runs in chunks made at once, tallied in index order.
+    const CHUNK: usize = 2048;
+    let mut err = std::io::stderr();
+    while batch.done() < total {
+        let start = batch.done();
+        let end = total.min(start + CHUNK);
+        let outcomes: Vec<_> = pool.install(|| (start..end).into_par_iter().map(|i| batch.outcome(i)).collect());
+        for outcome in outcomes {
+            batch.record(outcome);
+        }
+        let _ = write!(err, "\rcontact-ekf montecarlo: {end} of {total} runs ({}%)", end * 100 / total);
+    }
+    let _ = writeln!(err);
+    write(out, &batch.result()?)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let done = match &cli.command {
+        Command::Scenario { config, csv, out } => scenario(config, csv, out.as_ref()),
+        Command::Montecarlo { config, threads, out } => montecarlo(config, *threads, out.as_ref()),
+    };
+    match done {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(message)) => {
+            eprintln!("contact-ekf: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
