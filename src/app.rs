@@ -330,9 +330,7 @@ impl App {
     /// The changes of contact made so far, the one being filtered included,
     /// each with whether it was made by hand.
     fn changes(&self) -> Vec<(ContactChange, bool)> {
-        let finished = self.session.contacts().iter().map(|c| (c.change.clone(), c.by_hand));
-        let active = self.session.active().map(|a| (a.change.clone(), a.by_hand));
-        finished.chain(active).filter_map(|(change, by_hand)| Some((change?, by_hand))).collect()
+        self.session.changes().filter_map(|(change, by_hand)| Some((change?.clone(), by_hand))).collect()
     }
 
     /// Where the run is: contacts made (the one being filtered included) and
@@ -401,19 +399,15 @@ impl App {
     /// alone, with the paper's figure numbers while a preset plays the
     /// paper's sequence (a contact made by another move has none).
     pub fn figures(&self, contact: Option<usize>) -> Result<Figures> {
-        let made = self.samples_made().len();
+        let made = self.position().0;
         if let Some(k) = contact.filter(|k| !(1..=made).contains(k)) {
             return Err(Error::range(Kind::Range, "contact", format!("lie in 1..={made} (the contacts made)"), k));
         }
         // A contact made by hand leaves the paper's script, and so do the ones after it.
         let (first, numbered) = match self.mode {
-            Mode::Preset(p) => (p.first_figure(), self.session.contacts().iter().take_while(|c| !c.by_hand).count()),
+            Mode::Preset(p) => (p.first_figure(), self.session.changes().take_while(|&(_, by_hand)| !by_hand).count()),
             _ => (0, 0),
         };
-        let numbered = numbered
-            + usize::from(
-                numbered == self.session.contacts().len() && self.session.active().is_some_and(|a| !a.by_hand),
-            );
         Ok(Figures { contact, first, numbered })
     }
 

@@ -275,6 +275,13 @@ impl Session {
         }
     }
 
+    /// Each contact made so far, the one being filtered last: the change
+    /// that led to it (none for the first) and whether it was chosen by hand.
+    pub fn changes(&self) -> impl Iterator<Item = (Option<&ContactChange>, bool)> {
+        let finished = self.contacts.iter().map(|c| (c.change.as_ref(), c.by_hand));
+        finished.chain(self.active.as_ref().map(|a| (a.change.as_ref(), a.by_hand)))
+    }
+
     /// The contact being filtered, if one is.
     pub fn active(&self) -> Option<&Active> {
         self.active.as_ref()

@@ -101,7 +101,7 @@ fn dependency_plane(c: &Classification, axes: &[Vec<f64>]) -> Option<Plane> {
 /// through the changes made in between.
 fn carried(
     session: &Session,
-    changes: &[Option<ContactChange>],
+    changes: &[Option<&ContactChange>],
     from: usize,
     to: usize,
     x: State,
@@ -125,53 +125,39 @@ pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
             format!("{a}, {b}"),
         ));
     }
-    let contacts = session.contacts();
-    let active = session.active();
     // changes[k]: the change that led to contact k + 1 (1-based contacts).
-    let mut changes: Vec<Option<ContactChange>> = contacts.iter().map(|c| c.change.clone()).collect();
-    changes.extend(active.map(|a| a.change.clone()));
+    let changes: Vec<Option<&ContactChange>> = session.changes().map(|(change, _)| change).collect();
     let current = changes.len();
-    let first_prior = contacts.first().map(|c| (c.prior_x, c.prior_P)).or(active.map(|a| (a.prior.x, a.prior.P)));
-    let mut raw: Vec<(usize, String, bool, State, Covariance, Classification, usize)> = Vec::new();
     let tolerance = session.tolerance();
-    if let Some((x, P)) = first_prior {
-        raw.push((0, "prior".to_string(), false, x, P, Classification::of(&P, tolerance), 1));
+    // A stage in the frame of its contact (the prior: of contact 1), carried into the current one.
+    let stage = |contact: usize, label: String, live: bool, x: State, P: Covariance, c: &Classification| {
+        let (x, P) = carried(session, &changes, contact.max(1), current, x, P);
+        let angle_axes = semi_axes(&P, &ANGLES);
+        Stage {
+            contact,
+            label,
+            live,
+            center: shown(&x, &pair),
+            axes: semi_axes(&P, &pair),
+            angle_center: shown(&x, &ANGLES),
+            plane: dependency_plane(c, &angle_axes),
+            angle_axes,
+        }
+    };
+    let mut stages = Vec::new();
+    let first_prior = session.contacts().first().map(|c| (c.prior_x, c.prior_P));
+    if let Some((x, P)) = first_prior.or(session.active().map(|a| (a.prior.x, a.prior.P))) {
+        stages.push(stage(0, "prior".to_string(), false, x, P, &Classification::of(&P, tolerance)));
     }
-    for c in contacts {
+    for c in session.contacts() {
         let moved = c.change.as_ref().map_or(String::new(), |m| format!(" ({})", m.short()));
-        raw.push((
-            c.index,
-            format!("after contact {}{moved}", c.index),
-            false,
-            c.x,
-            c.P,
-            c.classification.clone(),
-            c.index,
-        ));
+        stages.push(stage(c.index, format!("after contact {}{moved}", c.index), false, c.x, c.P, &c.classification));
     }
-    if let Some(active) = active {
+    if let Some(active) = session.active() {
         let ekf = session.filter();
         let label = format!("contact {}, sample {} of {}", active.index, active.next, active.samples.len());
-        raw.push((active.index, label, true, ekf.x, ekf.P, Classification::of(&ekf.P, tolerance), active.index));
+        stages.push(stage(active.index, label, true, ekf.x, ekf.P, &Classification::of(&ekf.P, tolerance)));
     }
-    let stages: Vec<Stage> = raw
-        .into_iter()
-        .map(|(contact, label, live, x, P, classification, frame)| {
-            let (x, P) = carried(session, &changes, frame, current, x, P);
-            let angle_axes = semi_axes(&P, &ANGLES);
-            let plane = dependency_plane(&classification, &angle_axes);
-            Stage {
-                contact,
-                label,
-                live,
-                center: shown(&x, &pair),
-                axes: semi_axes(&P, &pair),
-                angle_center: shown(&x, &ANGLES),
-                angle_axes,
-                plane,
-            }
-        })
-        .collect();
     let truth = session.truth();
     Ok(Uncertainty {
         pair,

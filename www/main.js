@@ -703,13 +703,8 @@ const actions = {
   figureNext: () => moveFigure(1),
   figurePng: () => {
     const k = shownFigure();
-    const c = document.createElement('canvas');
-    c.width = 1920;
-    c.height = 1080;
-    if (attempt(() => app.draw_traces(c, look(2.2), k)).ok) {
-      const name = figureName(k).toLowerCase().replace(/[ .]+/g, '-');
-      c.toBlob((blob) => blob && download(`contact-ekf-${name}.png`, blob));
-    }
+    const name = figureName(k).toLowerCase().replace(/[ .]+/g, '-');
+    savePng(`contact-ekf-${name}.png`, 2.2, (c, lk) => attempt(() => app.draw_traces(c, lk, k)).ok);
   },
 };
 
@@ -1026,19 +1021,20 @@ exporter('export-json', 'contact-ekf-result.json', 'application/json', () => JSO
 exporter('export-samples', 'contact-ekf-samples.csv', 'text/csv', () => app.readings_csv());
 exporter('export-traces', 'contact-ekf-traces.csv', 'text/csv', () => app.traces_csv());
 exporter('export-p', 'contact-ekf-covariance.csv', 'text/csv', () => app.covariance_csv());
+/** `file`: a canvas redrawn at 1920×1080 by `draw(canvas, look)` with its
+ *  text scaled by `scale`; `draw` says whether it drew. */
+function savePng(file, scale, draw) {
+  const c = document.createElement('canvas');
+  c.width = 1920;
+  c.height = 1080;
+  if (draw(c, look(scale))) c.toBlob((blob) => blob && download(file, blob));
+}
 $('export-png').addEventListener('click', () => {
   showError('');
-  // Each canvas redrawn at 1920×1080 with text to match.
-  for (const [name, draw] of [
-    ['scene', (c, s) => drawScene(c.getContext('2d'), look(s), truthPose(), view.ghost && snap.truth ? ghostPose() : null)],
-    ['traces', (c, s) => app.draw_traces(c, look(s), figure.per ? shownFigure() : null)],
-    ['heatmap', (c, s) => { if (!drawHeat(c, look(s)).ok) throw new Error('the heat panel could not be drawn'); }],
-  ]) {
-    const c = document.createElement('canvas');
-    c.width = 1920;
-    c.height = 1080;
-    if (attempt(() => draw(c, name === 'heatmap' ? 2.6 : 2.2)).ok) c.toBlob((blob) => blob && download(`contact-ekf-${name}.png`, blob));
-  }
+  const ghost = view.ghost && snap.truth ? ghostPose() : null;
+  savePng('contact-ekf-scene.png', 2.2, (c, lk) => attempt(() => drawScene(c.getContext('2d'), lk, truthPose(), ghost)).ok);
+  savePng('contact-ekf-traces.png', 2.2, (c, lk) => attempt(() => app.draw_traces(c, lk, figure.per ? shownFigure() : null)).ok);
+  savePng('contact-ekf-heatmap.png', 2.6, (c, lk) => drawHeat(c, lk).ok);
 });
 
 // A link: #run=1&config=<JSON>&moves=<JSON>.

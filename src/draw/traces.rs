@@ -74,7 +74,6 @@ fn labels(number: usize, change: Option<&ContactChange>, figure: Option<usize>) 
 }
 
 fn stretches<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
-    let figure = |index: usize| figures.number(index);
     let mut out = Vec::new();
     let mut start = 0;
     for c in session.contacts() {
@@ -82,7 +81,7 @@ fn stretches<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
         out.push(Stretch {
             start,
             len,
-            labels: labels(c.index, c.change.as_ref(), figure(c.index)),
+            labels: labels(c.index, c.change.as_ref(), figures.number(c.index)),
             truth: c.truth,
             prior_x: c.prior_x,
             prior_sd: standard_deviations(&c.prior_P),
@@ -94,7 +93,7 @@ fn stretches<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
         out.push(Stretch {
             start,
             len: a.samples.len(),
-            labels: labels(a.index, a.change.as_ref(), figure(a.index)),
+            labels: labels(a.index, a.change.as_ref(), figures.number(a.index)),
             truth: a.truth,
             prior_x: a.prior.x,
             prior_sd: standard_deviations(&a.prior.P),
@@ -263,12 +262,7 @@ pub fn draw<DB: DrawingBackend>(
         alone.start = 0;
         alone.labels.clear();
         stretches = vec![alone];
-        let change = session
-            .contacts()
-            .get(k - 1)
-            .map(|c| c.change.as_ref())
-            .unwrap_or_else(|| session.active().and_then(|a| a.change.as_ref()));
-        figures.caption(k, change)
+        figures.caption(k, session.changes().nth(k - 1).and_then(|(change, _)| change))
     });
     let total: usize = stretches.iter().map(|s| s.len).sum();
     let per_contact = stretches.first().map_or(200, |s| s.len.max(1));
