@@ -16,6 +16,7 @@ const samples = Float64Array.from(data.samples);
 const variances = Float64Array.from(data.variances);
 const [r, l] = data.geometry;
 const run = () => filterContact(prior, samples, variances, data.turn_sign, r, l, true);
+const through = (filter) => () => filterContact(prior, samples, variances, data.turn_sign, r, l, true, filter);
 
 const out = run();
 const rel = (a, b) => {
@@ -61,6 +62,23 @@ console.log(`  runScenario, arrays   ${nestedUs.toFixed(2).padStart(8)} µs  end
 console.log(`  runScenario, typed    ${typedUs.toFixed(2).padStart(8)} µs  end to end, ${(typedUs / us).toFixed(2)}× the filter (budget ≤ 3×)`);
 console.log(`  relative difference   x ${dx.toExponential(1)}, P ${dP.toExponential(1)} against the literal equations`);
 console.log(`  same bits as native   ${sameBits}; runScenario's estimate the same: ${sameEstimate}`);
+// The other filters on the same contact, and the batch estimate over the
+// four recorded contacts of the paper's sequence 1 (a solve after every sample).
+const csv = fs.readFileSync(path.join(__dirname, '..', 'tests', 'data', 'paper-seq1.csv'), 'utf8');
+const { parseWrenchCsv } = require(process.env.CONTACT_EKF_PKG ?? '../pkg-node/contact_ekf.js');
+const four = { measurements: parseWrenchCsv(csv), moves: ['turn', { tilt_deg: 26 }, 'reverse'], filter: 'batch' };
+const [ekfUs, iekfUs, ukfUs, batchUs, fourUs] = medians(
+  [run, through('iekf'), through('ukf'), through('batch'), () => runScenario(four)], 50);
+console.log(`  iterated EKF           ${iekfUs.toFixed(2).padStart(8)} µs  ${(iekfUs / ekfUs).toFixed(2)}× the EKF (budget ≤ 3×)`);
+console.log(`  UKF                    ${ukfUs.toFixed(2).padStart(8)} µs  ${(ukfUs / ekfUs).toFixed(2)}× the EKF`);
+console.log(`  batch MAP, one contact ${batchUs.toFixed(2).padStart(8)} µs  (one solve)`);
+console.log(`  batch MAP, 4 contacts  ${(fourUs / 1000).toFixed(3).padStart(8)} ms  runScenario on paper-seq1.csv, a solve after each of its 800 samples (budget ≤ 5 ms)`);
+// filterpy's UKF runs the same contact (bench/filterpy_ukf.py reads this).
+const P = Array.from(prior.subarray(6));
+fs.writeFileSync(path.join(path.dirname(file), 'ukf.json'), JSON.stringify({
+  geometry: data.geometry, ukf: [1, 2, 0], wasm_us: ukfUs, wasm: Array.from(through('ukf')()),
+  contacts: [{ prior_x: Array.from(prior.subarray(0, 6)), prior_P: P, s: data.turn_sign, r: Array.from(variances), samples: Array.from(samples) }],
+}));
 data.wasm_us = us;
 data.scenario_us = typedUs;
 data.scenario_nested_us = nestedUs;

@@ -33,7 +33,8 @@ fn main() {
     let g = setup.geometry;
     let prior = Session::new(setup).expect("session").filter();
 
-    let fast = filter_contact(&prior, &samples, Some(r), 1.0, &g).expect("filter");
+    let fast =
+        filter_contact(&prior, &samples, Some(r), 1.0, &g, Default::default(), Default::default()).expect("filter");
     let mut literal = prior;
     for z in &samples {
         literal.update_batch(z, &r, 1.0, &g).expect("literal filter");
@@ -42,7 +43,18 @@ fn main() {
     let dP = (fast.P - literal.P).norm() / literal.P.norm();
 
     let running = time_us(31, 2000, || {
-        black_box(filter_contact(black_box(&prior), black_box(&samples), Some(r), 1.0, &g).unwrap());
+        black_box(
+            filter_contact(
+                black_box(&prior),
+                black_box(&samples),
+                Some(r),
+                1.0,
+                &g,
+                Default::default(),
+                Default::default(),
+            )
+            .unwrap(),
+        );
     });
     let equations = time_us(15, 200, || {
         let mut e: Ekf = black_box(prior);

@@ -13,6 +13,7 @@ use crate::describe::{describe, Descriptions};
 use crate::draw::traces::Figures;
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Result};
+use crate::filters::FilterKind;
 use crate::model::Geometry;
 use crate::moves::{ContactChange, Move, TurnMap};
 use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
@@ -23,6 +24,7 @@ use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
 use crate::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS, TO_USER};
 use crate::strategy::StrategyKind;
 use serde::Serialize;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// What the page is running.
@@ -53,6 +55,44 @@ pub struct App {
     mode: Mode,
     session: Session,
     truth_draws: u64,
+    /// The filters raced against the run's own on its contacts and samples,
+    /// each brought level with the run when it is read.
+    race: RefCell<Vec<Racer>>,
+}
+
+/// One filter of the race: its run, level with the app's, or why it stopped.
+#[derive(Clone, Debug)]
+pub struct Racer {
+    pub filter: FilterKind,
+    /// The config its run comes from: the app's, with this filter.
+    config: ScenarioConfig,
+    session: Option<Session>,
+    /// Why it stopped, and where the app's run stood then.
+    stopped: Option<(String, (usize, usize))>,
+}
+
+impl Racer {
+    pub fn session(&self) -> Option<&Session> {
+        self.session.as_ref()
+    }
+}
+
+/// A line of the race's legend: the filter, its dash, its NIS (and NEES,
+/// with a truth) against their 95% bands, or why it stopped.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RaceRow {
+    pub filter: &'static str,
+    pub label: &'static str,
+    /// The dash and gap in CSS px; none: solid (the run's own filter, drawn
+    /// with its band).
+    pub dash: Option<(f64, f64)>,
+    /// Its colour in the standard and the projector look, as `#rrggbb`.
+    pub colour: [String; 2],
+    pub nis: Option<Check>,
+    pub nees: Option<Check>,
+    /// The estimate of α now, as the states panel prints it.
+    pub alpha: String,
+    pub stopped: Option<String>,
 }
 
 /// A snapshot of what the page shows, every text ready to print.
@@ -105,6 +145,8 @@ pub struct Snapshot {
     /// per-contact view's captions).
     pub first_figure: usize,
     pub figures_numbered: usize,
+    /// The race's legend, empty when no filter is raced.
+    pub race: Vec<RaceRow>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -198,6 +240,16 @@ fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactCha
     Ok(session)
 }
 
+/// Where a run is: contacts made (the one being filtered included) and
+/// samples filtered in the last of them.
+fn position(session: &Session) -> (usize, usize) {
+    match (session.active(), session.contacts().last()) {
+        (Some(a), _) => (a.index, a.next),
+        (None, Some(c)) => (c.index, c.samples()),
+        (None, None) => (0, 0),
+    }
+}
+
 /// The page always keeps the per-sample traces: it draws them.
 fn session_for(config: &ScenarioConfig) -> Result<Session> {
     let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
@@ -282,7 +334,7 @@ impl App {
     pub fn new() -> Result<App> {
         let config = ScenarioConfig { strategy: Some(StrategyKind::Random), ..Default::default() };
         let session = session_for(&config)?;
-        Ok(App { config, mode: Mode::Default, session, truth_draws: 0 })
+        Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: RefCell::new(Vec::new()) })
     }
 
     pub fn session(&self) -> &Session {
@@ -336,11 +388,108 @@ impl App {
     /// Where the run is: contacts made (the one being filtered included) and
     /// samples filtered in the last of them.
     fn position(&self) -> (usize, usize) {
-        match (self.session.active(), self.session.contacts().last()) {
-            (Some(a), _) => (a.index, a.next),
-            (None, Some(c)) => (c.index, c.samples()),
-            (None, None) => (0, 0),
+        position(&self.session)
+    }
+
+    /// Race `filters` against the run's own filter (which is left out of
+    /// them) on the same contacts and samples; none ends the race.
+    pub fn set_race(&mut self, filters: &[FilterKind]) {
+        let racers = FilterKind::ALL
+            .into_iter()
+            .filter(|f| filters.contains(f))
+            .map(|filter| Racer { filter, config: ScenarioConfig::default(), session: None, stopped: None })
+            .collect();
+        self.race = RefCell::new(racers);
+    }
+
+    /// `f` of the runs of the filters raced (the run's own left out), each
+    /// brought level with the run; `None` for one that stopped.
+    pub fn with_race<T>(&self, f: impl FnOnce(&[Option<&Session>]) -> T) -> T {
+        let race = self.race();
+        let own = self.session.filter_kind();
+        let runs: Vec<Option<&Session>> = race.iter().filter(|r| r.filter != own).map(Racer::session).collect();
+        f(&runs)
+    }
+
+    /// The filters raced, each brought level with the run (the run's own
+    /// filter is skipped while it is one of them).
+    fn race(&self) -> std::cell::Ref<'_, Vec<Racer>> {
+        let target = self.position();
+        let own = self.session.filter_kind();
+        for racer in self.race.borrow_mut().iter_mut().filter(|r| r.filter != own) {
+            let config = ScenarioConfig { filter: Some(racer.filter), ..self.config.clone() };
+            if racer.config != config {
+                (racer.config, racer.session, racer.stopped) = (config, None, None);
+            }
+            if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
+                continue;
+            }
+            match self.level(racer.session.take(), &racer.config) {
+                Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
+                Err(e) => racer.stopped = Some((e.to_string(), target)),
+            }
         }
+        self.race.borrow()
+    }
+
+    /// `session` of `filter` (or a new one) brought to where the run is:
+    /// the samples it lacks filtered and the same changes made, or replayed
+    /// from the start when it went another way or is ahead.
+    fn level(&self, session: Option<Session>, config: &ScenarioConfig) -> Result<Session> {
+        let target = self.position();
+        let changes = self.changes();
+        let same_way = |s: &Session| {
+            let made: Vec<Option<&ContactChange>> = s.changes().skip(1).map(|(c, _)| c).collect();
+            position(s) <= target && made.iter().zip(&changes).all(|(a, (b, _))| *a == Some(b))
+        };
+        let mut s = match session {
+            Some(s) if same_way(&s) => s,
+            _ => session_for(config)?,
+        };
+        while position(&s).0 < target.0 {
+            s.step(usize::MAX)?;
+            let (change, by_hand) = changes[position(&s).0 - 1].clone();
+            if by_hand { s.apply(change) } else { s.redo(change) }?;
+        }
+        s.step(target.1 - position(&s).1)?;
+        Ok(s)
+    }
+
+    /// The race's legend: the run's own filter first, then the others.
+    pub fn race_rows(&self) -> Vec<RaceRow> {
+        let race = self.race();
+        if race.is_empty() {
+            return Vec::new();
+        }
+        let own = self.session.filter_kind();
+        let row = |filter: FilterKind, k: Option<usize>, session: Option<&Session>, stopped: Option<String>| {
+            let consistency = session.and_then(Session::consistency);
+            let style = |p: &crate::draw::Palette| match k {
+                Some(k) => crate::draw::traces::race_style(k, p),
+                None => ((0.0, 0.0), p.estimate),
+            };
+            let hex = |p| {
+                let c = style(p).1;
+                format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+            };
+            RaceRow {
+                filter: filter.name(),
+                label: filter.label(),
+                dash: k.map(|_| style(&crate::draw::Palette::STANDARD).0),
+                colour: [hex(&crate::draw::Palette::STANDARD), hex(&crate::draw::Palette::PROJECTOR)],
+                nis: consistency.map(|c| c.nis),
+                nees: consistency.and_then(|c| c.nees),
+                alpha: session.map_or(String::new(), |s| {
+                    let e = s.filter();
+                    format!("{} ± {} °", shown(1, e.x[1]), shown(1, standard_deviations(&e.P)[1]))
+                }),
+                stopped,
+            }
+        };
+        let others = race.iter().filter(|r| r.filter != own);
+        std::iter::once(row(own, None, Some(&self.session), None))
+            .chain(others.enumerate().map(|(k, r)| row(r.filter, Some(k), r.session(), r.stopped.clone().map(|s| s.0))))
+            .collect()
     }
 
     /// Rebuild the run from its scenario and seed up to an earlier point:
@@ -502,6 +651,7 @@ impl App {
                         StrategyKind::CHOOSING.into_iter().chain([StrategyKind::Scripted]).find(|k| k.name() == text)
                 }
                 "turn_map" => config.turn_map = TurnMap::ALL.into_iter().find(|t| t.name() == text),
+                "filter" => config.filter = FilterKind::ALL.into_iter().find(|f| f.name() == text),
                 _ => {
                     config.covariance_update =
                         Some(if text == "standard" { CovarianceUpdate::Standard } else { CovarianceUpdate::Joseph })
@@ -566,7 +716,8 @@ impl App {
         };
         let v = |x: f64| Some(setting_value(x));
         let deg = TO_USER[1];
-        Ok(BTreeMap::from([
+        // Inserted one by one: `BTreeMap::from` would sort, and bring a sort into the .wasm.
+        let values = [
             ("seed", Some(self.config.seed.unwrap_or(0).to_string())),
             ("tilt_deg", v(setup.tilt_deg)),
             ("noise_force", noise.map(|n| setting_value(n[0]))),
@@ -576,6 +727,7 @@ impl App {
             ("samples", samples.map(|n| n.to_string())),
             ("covariance_update", Some(setup.form.name().to_string())),
             ("turn_map", Some(setup.turn_map.name().to_string())),
+            ("filter", Some(setup.filter.name().to_string())),
             ("strategy", Some(setup.strategy.kind().name().to_string())),
             ("r_mm", v(setup.geometry.r * 1000.0)),
             ("l_mm", v(setup.geometry.l * 1000.0)),
@@ -583,7 +735,12 @@ impl App {
             ("initial_alpha_deg", v(setup.initial[1] * deg)),
             ("initial_beta_deg", v(setup.initial[2] * deg)),
             ("initial_gamma_deg", v(setup.initial[3] * deg)),
-        ]))
+        ];
+        let mut map = BTreeMap::new();
+        for (name, value) in values {
+            map.insert(name, value);
+        }
+        Ok(map)
     }
 
     /// Filter up to `n` samples of the current contact; returns how many.
@@ -655,9 +812,10 @@ impl App {
             })
             .collect();
         let room = s.contacts().len() + usize::from(filtering) < s.max_contacts() && self.mode != Mode::Recorded;
-        let gains: BTreeMap<String, f64> =
+        let gains: Vec<(String, f64)> =
             s.predicted_gains().into_iter().map(|(change, nats)| (change.key(), nats)).collect();
-        let gain_text = |key: &str| gains.get(key).map_or(String::new(), |g| format!("+{g:.1}"));
+        let gain = |key: &str| gains.iter().find(|(k, _)| k == key).map(|(_, g)| *g);
+        let gain_text = |key: &str| gain(key).map_or(String::new(), |g| format!("+{g:.1}"));
         let tilt = s.tilt_now().map(|delta_deg| Move::Tilt { delta_deg });
         let single = |key: &str| match key {
             "turn" => Some(Move::Turn),
@@ -676,7 +834,7 @@ impl App {
                     made.map_or(m.label.to_string(), |mv| minus(mv.label())),
                     if excites { "excites an undetermined state" } else { "excites nothing undetermined" }
                 );
-                if let Some(g) = gains.get(m.key) {
+                if let Some(g) = gain(m.key) {
                     description.push_str(&format!("; predicted information gain {g:.1} nats"));
                 }
                 if m.key == "tilt" && tilt.is_none() {
@@ -750,6 +908,7 @@ impl App {
             moves_note: (self.mode == Mode::Recorded)
                 .then_some("The recording fixed the moves: Next contact plays the next recorded contact."),
             descriptions: describe(s, &c),
+            race: self.race_rows(),
             first_figure: figures.first,
             figures_numbered: figures.numbered,
         }

@@ -6,6 +6,7 @@
 
 use crate::csv::{MAX_BYTES, MAX_ROWS};
 use crate::ekf::CovarianceUpdate;
+use crate::filters::FilterKind;
 use crate::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
 use crate::moves::{ContactChange, Move, TurnMap};
 use crate::presets::Preset;
@@ -292,6 +293,12 @@ pub fn settings() -> Vec<SettingEntry> {
             "turn_map",
         ),
         choice(
+            "filter",
+            "Filter",
+            FilterKind::ALL.into_iter().map(|f| named(f.name(), f.label(), f.description())).collect(),
+            "filter",
+        ),
+        choice(
             "strategy",
             "Strategy",
             StrategyKind::CHOOSING
@@ -418,6 +425,6 @@ mod tests {
             assert!(change.0.len() == 1 || c.combined.iter().any(|e| e.key == change.key()), "{}", change.key());
         }
         assert_eq!(c.states[4].display_unit, "mm");
-        assert_eq!(c.settings.iter().filter(|s| s.kind == InputKind::Choice).count(), 3);
+        assert_eq!(c.settings.iter().filter(|s| s.kind == InputKind::Choice).count(), 4);
     }
 }

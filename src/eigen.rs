@@ -54,8 +54,16 @@ pub fn symmetric_eigen(A: &Covariance) -> (State, Covariance) {
             }
         }
     }
-    let mut order: Vec<usize> = (0..N).collect();
-    order.sort_by(|&i, &j| a[(j, j)].total_cmp(&a[(i, i)]));
+    // Descending, ties in index order: an insertion sort of six indices
+    // (the slice sort would bring 9 KB of code into the .wasm for them).
+    let mut order: [usize; N] = std::array::from_fn(|i| i);
+    for k in 1..N {
+        let mut j = k;
+        while j > 0 && a[(order[j], order[j])].total_cmp(&a[(order[j - 1], order[j - 1])]).is_gt() {
+            order.swap(j, j - 1);
+            j -= 1;
+        }
+    }
     let values = State::from_fn(|i, _| a[(order[i], order[i])]);
     let vectors = Covariance::from_fn(|r, c| v[(r, order[c])]);
     (values, vectors)

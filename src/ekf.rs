@@ -30,10 +30,11 @@
 #![allow(non_snake_case)]
 
 use crate::error::{Error, Kind, Result};
+use crate::filters::{Batch, Estimator, FilterKind, Seen, Ukf, UkfParams};
 use crate::model::{
     measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Jacobian, Reduced, INFORMATIVE, W,
 };
-use crate::state::{Covariance, State, Wrench, CHANNELS, M, N};
+use crate::state::{congruence, mul, Covariance, State, Wrench, CHANNELS, M, N};
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -60,6 +61,10 @@ pub enum EkfError {
     /// The covariance of the reduced state `(F, θ, y, z)` is singular, so the
     /// fast form cannot start (the literal form may still run).
     ReducedSingular,
+    /// A matrix one of the other filters factorises is not positive definite.
+    NotFactorisable(&'static str),
+    /// The batch estimate did not settle within this many steps.
+    NotConverged(usize),
 }
 
 impl fmt::Display for EkfError {
@@ -74,6 +79,13 @@ impl fmt::Display for EkfError {
                 write!(f, "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed")
             }
             EkfError::NotFinite => write!(f, "the update produced a NaN or an infinite value"),
+            EkfError::NotConverged(n) => write!(
+                f,
+                "the batch estimate did not converge in {n} Gauss–Newton steps: the readings are too far from the model"
+            ),
+            EkfError::NotFactorisable(what) => {
+                write!(f, "{what} is not positive definite: its Cholesky factorisation failed")
+            }
             EkfError::ReducedSingular => {
                 write!(f, "the covariance of (F, θ = α + β + γ, y, z) is singular: its Cholesky factorisation failed")
             }
@@ -123,16 +135,16 @@ impl Ekf {
     pub fn literal_step(&self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<Step, EkfError> {
         let (h, H) = measure_with_jacobian(&self.x, s, g);
         let R = SMatrix::<f64, M, M>::from_diagonal(r);
-        let S = H * self.P * H.transpose() + R;
+        let S = congruence(&H, &self.P) + R;
         let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
         // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ, P and S being symmetric.
-        let K = chol.solve(&(H * self.P)).transpose();
+        let K = chol.solve(&mul(&H, &self.P)).transpose();
         let innovation = z - h;
         let x = self.x + K * innovation;
-        let A = Covariance::identity() - K * H;
+        let A = Covariance::identity() - mul(&K, &H);
         let P = match self.form {
-            CovarianceUpdate::Joseph => A * self.P * A.transpose() + K * R * K.transpose(),
-            CovarianceUpdate::Standard => A * self.P,
+            CovarianceUpdate::Joseph => congruence(&A, &self.P) + congruence(&K, &R),
+            CovarianceUpdate::Standard => mul(&A, &self.P),
         };
         let P = (P + P.transpose()) * 0.5;
         let nis = innovation.dot(&chol.solve(&innovation));
@@ -149,6 +161,48 @@ impl Ekf {
         self.P = step.P;
         Ok(())
     }
+}
+
+/// The iterated EKF stops when its step is below this share of every σ…
+pub const IEKF_TOLERANCE: f64 = 1e-10;
+/// …or after this many linearisations.
+pub const IEKF_ITERATIONS: usize = 20;
+
+/// The lower Cholesky factor of a 3×3 `S` (its lower triangle read).
+pub(crate) fn cholesky3(S: &[[f64; 3]; 3]) -> Result<[[f64; 3]; 3], EkfError> {
+    let mut L = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..=i {
+            let v = S[i][j] - (0..j).map(|k| L[i][k] * L[j][k]).sum::<f64>();
+            if i == j {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(EkfError::NotPositiveDefinite { channel: Some(INFORMATIVE[i]), value: v });
+                }
+                L[i][i] = v.sqrt();
+            } else {
+                L[i][j] = v / L[j][j];
+            }
+        }
+    }
+    Ok(L)
+}
+
+/// `L⁻¹ b`.
+pub(crate) fn forward3(L: &[[f64; 3]; 3], b: &[f64; 3]) -> [f64; 3] {
+    let mut y = [0.0; 3];
+    for i in 0..3 {
+        y[i] = (b[i] - (0..i).map(|k| L[i][k] * y[k]).sum::<f64>()) / L[i][i];
+    }
+    y
+}
+
+/// `L⁻ᵀ y`.
+pub(crate) fn back3(L: &[[f64; 3]; 3], y: &[f64; 3]) -> [f64; 3] {
+    let mut x = [0.0; 3];
+    for i in (0..3).rev() {
+        x[i] = (y[i] - (i + 1..3).map(|k| L[k][i] * x[k]).sum::<f64>()) / L[i][i];
+    }
+    x
 }
 
 /// `P_w`, the covariance of the reduced state.
@@ -170,8 +224,8 @@ impl ContactFilter {
     /// Start a contact from the estimate and covariance carried into it.
     pub fn new(prior: &Ekf) -> Result<Self, EkfError> {
         let A = reduction();
-        let G0 = prior.P * A.transpose();
-        let pw0 = A * G0;
+        let G0 = mul(&prior.P, &A.transpose());
+        let pw0 = mul(&A, &G0);
         let pw0 = (pw0 + pw0.transpose()) * 0.5;
         let chol = pw0.cholesky().ok_or(EkfError::ReducedSingular)?;
         let B = chol.solve(&G0.transpose()).transpose();
@@ -254,6 +308,94 @@ impl ContactFilter {
         Ok(nis)
     }
 
+    /// One sample through the iterated EKF: Gauss–Newton re-linearisation
+    /// about the updated estimate,
+    ///
+    /// ```text
+    /// wᵢ₊₁ = ŵ + Kᵢ (z − h(wᵢ) − Hᵢ (ŵ − wᵢ)),   Kᵢ = P Hᵢᵀ (Hᵢ P Hᵢᵀ + R)⁻¹
+    /// ```
+    ///
+    /// from `w₀ = ŵ` until the step is below [`IEKF_TOLERANCE`] of every σ
+    /// or after [`IEKF_ITERATIONS`]; `P` from the last linearisation, in the
+    /// chosen form. Returns the NIS of the prior's innovation (the first
+    /// iteration's, as the EKF's) and the iterations made. On error the
+    /// filter is left as it was.
+    pub fn update_iterated(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(f64, usize), EkfError> {
+        const C: usize = INFORMATIVE.len();
+        let (prior, P) = (self.w, self.pw);
+        let sd: [f64; W] = std::array::from_fn(|i| P[(i, i)].max(f64::MIN_POSITIVE).sqrt());
+        let (mut w, mut nis, mut iterations) = (prior, 0.0, 0);
+        // The last linearisation: H, U = P Hᵀ and the Cholesky factor of S = H U + R.
+        let mut last = ([[0.0; W]; C], [[0.0; W]; C], [[0.0; C]; C]);
+        while iterations < IEKF_ITERATIONS {
+            let (h, H) = measure_reduced(&w, s, g);
+            // Only Mx depends on y and z: the force rows have two nonzeros.
+            let width = |m: usize| if m < 2 { 2 } else { W };
+            let U: [[f64; W]; C] =
+                std::array::from_fn(|m| std::array::from_fn(|i| (0..width(m)).map(|j| P[(i, j)] * H[m][j]).sum()));
+            let mut S = [[0.0; C]; C];
+            for m in 0..C {
+                for n in 0..=m {
+                    S[m][n] = (0..width(n)).map(|j| H[n][j] * U[m][j]).sum::<f64>();
+                }
+                S[m][m] += r[INFORMATIVE[m]];
+            }
+            let L = cholesky3(&S)?;
+            let nu: [f64; C] = std::array::from_fn(|m| z[INFORMATIVE[m]] - h[m]);
+            if iterations == 0 {
+                let y = forward3(&L, &nu);
+                nis = y.iter().map(|v| v * v).sum();
+            }
+            // wᵢ₊₁ = ŵ + U S⁻¹ (ν − H (ŵ − wᵢ))
+            let rhs: [f64; C] =
+                std::array::from_fn(|m| nu[m] - (0..width(m)).map(|j| H[m][j] * (prior[j] - w[j])).sum::<f64>());
+            let y = back3(&L, &forward3(&L, &rhs));
+            let next = Reduced::from_fn(|i, _| prior[i] + (0..C).map(|m| U[m][i] * y[m]).sum::<f64>());
+            let step = (0..W).map(|i| (next[i] - w[i]).abs() / sd[i]).fold(0.0, f64::max);
+            w = next;
+            iterations += 1;
+            last = (H, U, L);
+            if step < IEKF_TOLERANCE || step.is_nan() {
+                break;
+            }
+        }
+        // P from the last linearisation, K = U S⁻¹: Joseph
+        // (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Uᵀ − U Kᵀ + K S Kᵀ, or P − K Uᵀ.
+        let (H, U, L) = last;
+        let K: [[f64; C]; W] = std::array::from_fn(|i| back3(&L, &forward3(&L, &std::array::from_fn(|m| U[m][i]))));
+        let S: [[f64; C]; C] =
+            std::array::from_fn(|m| std::array::from_fn(|n| (0..W).map(|j| H[m][j] * U[n][j]).sum::<f64>()));
+        let joseph = self.prior.form == CovarianceUpdate::Joseph;
+        let mut Pn = P;
+        for i in 0..W {
+            for j in i..W {
+                let ku: f64 = (0..C).map(|m| K[i][m] * U[m][j]).sum();
+                let d = if joseph {
+                    let uk: f64 = (0..C).map(|m| U[m][i] * K[j][m]).sum();
+                    let ksk: f64 = (0..C)
+                        .map(|m| {
+                            K[i][m]
+                                * (0..C)
+                                    .map(|n| (S[m][n] + if m == n { r[INFORMATIVE[m]] } else { 0.0 }) * K[j][n])
+                                    .sum::<f64>()
+                        })
+                        .sum();
+                    ku + uk - ksk
+                } else {
+                    ku
+                };
+                Pn[(i, j)] = P[(i, j)] - d;
+                Pn[(j, i)] = Pn[(i, j)];
+            }
+        }
+        if !w.iter().chain(Pn.iter()).chain([&nis]).all(|v| v.is_finite()) {
+            return Err(EkfError::NotFinite);
+        }
+        self.w = w;
+        self.pw = Pn;
+        Ok((nis, iterations))
+    }
+
     /// The current estimate `x₀ + B (w − w₀)`.
     pub fn x(&self) -> State {
         self.prior.x + self.B * (self.w - self.w0)
@@ -271,7 +413,7 @@ impl ContactFilter {
 
     /// `P₀ − B (P_w₀ − P_w) Bᵀ` as computed, before it is symmetrised.
     pub fn raw_covariance(&self) -> Covariance {
-        self.prior.P - self.B * (self.pw0 - self.pw) * self.B.transpose()
+        self.prior.P - congruence(&self.B, &(self.pw0 - self.pw))
     }
 
     /// The current estimate and covariance, P symmetrised.
@@ -281,31 +423,58 @@ impl ContactFilter {
     }
 }
 
-/// Filter all of one contact's samples from `prior`, with `R = diag(r)` or,
-/// when `r` is `None`, R from the samples themselves. A prior that is
-/// positive semi-definite but singular in the reduced state (θ known
-/// exactly, say) runs through the literal equations instead.
-pub fn filter_contact(prior: &Ekf, samples: &[Wrench], r: Option<Wrench>, s: f64, g: &Geometry) -> Result<Ekf> {
+/// Filter all of one contact's samples from `prior` with the estimator
+/// `kind`, with `R = diag(r)` or, when `r` is `None`, R from the samples
+/// themselves. A prior that is positive semi-definite but singular in the
+/// reduced state (θ known exactly, say) runs the EKF through the literal
+/// equations instead.
+pub fn filter_contact(
+    prior: &Ekf,
+    samples: &[Wrench],
+    r: Option<Wrench>,
+    s: f64,
+    g: &Geometry,
+    kind: FilterKind,
+    ukf: UkfParams,
+) -> Result<Ekf> {
     let r = match r {
         Some(r) => r,
         None => variance_from_samples(samples)?,
     };
     let at = |k: usize| move |e: EkfError| Error::from(e).context(&format!("sample {}", k + 1));
-    let out = match ContactFilter::new(prior) {
-        Ok(mut filter) => {
+    let start = |e: EkfError| Error::from(e).context("prior");
+    let out = match (kind, ContactFilter::new(prior)) {
+        (FilterKind::Ekf | FilterKind::Iekf, Ok(mut filter)) => {
             for (k, z) in samples.iter().enumerate() {
-                filter.update(z, &r, s, g).map_err(at(k))?;
+                match kind {
+                    FilterKind::Iekf => filter.update_iterated(z, &r, s, g).map(|_| ()),
+                    _ => filter.update(z, &r, s, g).map(|_| ()),
+                }
+                .map_err(at(k))?;
             }
             filter.ekf()
         }
-        Err(EkfError::ReducedSingular) => {
+        (FilterKind::Ekf, Err(EkfError::ReducedSingular)) => {
             let mut ekf = *prior;
             for (k, z) in samples.iter().enumerate() {
                 ekf.update_batch(z, &r, s, g).map_err(at(k))?;
             }
             ekf
         }
-        Err(e) => return Err(Error::from(e).context("prior")),
+        (FilterKind::Ekf | FilterKind::Iekf, Err(e)) => return Err(start(e)),
+        (FilterKind::Ukf, _) => {
+            let mut filter = Ukf { x: prior.x, P: prior.P, params: ukf, form: prior.form };
+            for (k, z) in samples.iter().enumerate() {
+                filter.update(z, &r, s, g).map_err(at(k))?;
+            }
+            Estimator::Ukf(filter).ekf()
+        }
+        (FilterKind::Batch, _) => {
+            // One contact's MAP: every sample in, one solve.
+            let mut seen = Seen::first(s, &r);
+            samples.iter().for_each(|z| seen.add(z));
+            Batch::new(prior, vec![seen], g).map_err(start)?.ekf()
+        }
     };
     // Rounding can leave a P that is no longer a covariance: refuse it rather than hand it back.
     check_prior(&out.P).map_err(|e| {
@@ -353,9 +522,10 @@ pub fn check_prior(P: &Covariance) -> Result<()> {
 pub fn predicted_covariance(prior: &Ekf, r: &Wrench, n: usize, s: f64, g: &Geometry) -> Option<Covariance> {
     let (_, H) = measure_with_jacobian(&prior.x, s, g);
     let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(&(r / n.max(1) as f64));
-    let S = H * prior.P * H.transpose() + R;
+    let S = congruence(&H, &prior.P) + R;
     let chol = S.cholesky()?;
-    let P = prior.P - (H * prior.P).transpose() * chol.solve(&(H * prior.P));
+    let HP = mul(&H, &prior.P);
+    let P = prior.P - mul(&HP.transpose(), &chol.solve(&HP));
     Some((P + P.transpose()) * 0.5)
 }
 

@@ -10,6 +10,7 @@
 //! - [`state`]: the six uncertainties `F, α, β, γ, y, z` and their units;
 //! - [`model`]: the measurement model of eqs. (14)/(16) and its Jacobian;
 //! - [`ekf`]: the filter of eqs. (1)–(5);
+//! - [`filters`]: the iterated EKF, the UKF and the batch MAP estimate beside it;
 //! - [`moves`]: Turn, Tilt, Reverse and the map between contacts (eq. 9);
 //! - [`observability`]: determined states and dependencies from P (eqs. 6–8);
 //! - [`strategy`]: the random strategy and scripted sequences;
@@ -35,6 +36,7 @@ pub mod eigen;
 pub mod ekf;
 pub mod error;
 pub mod explain;
+pub mod filters;
 pub mod model;
 pub mod montecarlo;
 pub mod moves;

@@ -74,6 +74,7 @@ pub fn reduce(x: &State) -> Reduced {
 
 /// `h` and `∂h/∂w` on the [`INFORMATIVE`] channels, sharing one sine and
 /// cosine: the whole of eqs. (14)/(16).
+#[inline(always)]
 pub fn measure_reduced(w: &Reduced, s: f64, g: &Geometry) -> ([f64; 3], [[f64; W]; 3]) {
     let (force, theta) = (w[0], w[1]);
     let (sin, cos) = libm::sincos(theta);

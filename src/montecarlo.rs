@@ -1,13 +1,16 @@
-//! Many runs, each with its own random truth and noise, for each strategy:
-//! how many contacts each choice of moves costs, how often it fails within
-//! the contact limit, and whether the filter's σ are honest over the batch.
+//! Many runs, each with its own random truth and noise, for each strategy
+//! and each filter: how many contacts each choice of moves costs, how often
+//! it fails within the contact limit, and whether the filter's σ are honest
+//! over the batch (ANEES against the truth, pooled NIS against the data).
 //!
 //! Run `k` draws its truth from `truth_ranges` and its noise from a seed
-//! derived from the config's seed and `k`; every strategy sees the same
-//! truths and the same noise streams, so the comparison is paired.
+//! derived from the config's seed and `k`; every strategy and filter sees
+//! the same truths and the same noise streams, so the comparison is paired.
 
 use crate::consistency::Check;
 use crate::error::{Error, Kind, Result};
+use crate::filters::FilterKind;
+use crate::model::INFORMATIVE;
 use crate::plain::Plain;
 use crate::presets::{TruthRanges, TRUTH_STREAM};
 use crate::rng::Rng;
@@ -37,10 +40,12 @@ pub struct MonteCarloConfig {
     pub runs: Option<usize>,
     /// Strategies to compare (default `["random"]`).
     pub strategies: Option<Vec<StrategyKind>>,
+    /// Filters to compare (default: the config's `filter`, or `["ekf"]`).
+    pub filters: Option<Vec<FilterKind>>,
     pub truth_ranges: Option<TruthRanges>,
 }
 
-const OWN_KEYS: [&str; 3] = ["runs", "strategies", "truth_ranges"];
+const OWN_KEYS: [&str; 4] = ["runs", "strategies", "filters", "truth_ranges"];
 
 /// The Monte Carlo keys of a config.
 #[derive(Deserialize)]
@@ -48,6 +53,7 @@ const OWN_KEYS: [&str; 3] = ["runs", "strategies", "truth_ranges"];
 struct Own {
     runs: Option<usize>,
     strategies: Option<Vec<StrategyKind>>,
+    filters: Option<Vec<FilterKind>>,
     truth_ranges: Option<TruthRanges>,
 }
 
@@ -61,14 +67,21 @@ impl MonteCarloConfig {
         let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
         let scenario = ScenarioConfig::from_plain(Plain::Object(rest))?;
         let own: Own = Plain::Object(own).read()?;
-        Ok(MonteCarloConfig { scenario, runs: own.runs, strategies: own.strategies, truth_ranges: own.truth_ranges })
+        Ok(MonteCarloConfig {
+            scenario,
+            runs: own.runs,
+            strategies: own.strategies,
+            filters: own.filters,
+            truth_ranges: own.truth_ranges,
+        })
     }
 }
 
-/// What a batch found for one strategy.
+/// What a batch found for one strategy with one filter.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StrategyStats {
     pub strategy: StrategyKind,
+    pub filter: FilterKind,
     pub runs: usize,
     pub identified: usize,
     /// Share of runs not identified within `max_contacts`.
@@ -81,8 +94,12 @@ pub struct StrategyStats {
     pub histogram: Vec<usize>,
     /// RMS over runs of the final error in units of the final σ, per state.
     pub error_sigma: PerState<f64>,
-    /// Mean NEES of the final estimates, against χ²(6·runs)/runs.
+    /// Mean NEES of the final estimates (ANEES), against χ²(6·runs)/runs.
     pub nees: Check,
+    /// NIS pooled over every sample of every run, against χ²(3·samples)/samples.
+    pub nis: Check,
+    /// Mean time of one run, in seconds (not part of the fingerprint).
+    pub seconds_per_run: f64,
     /// Runs that stopped on an error (a tilt that leaves (0°, 90°), say).
     pub errors: usize,
     pub first_error: Option<String>,
@@ -108,6 +125,9 @@ struct Tally {
     squared_error: [f64; N],
     nees_sum: f64,
     nees_count: usize,
+    nis_sum: f64,
+    nis_count: usize,
+    seconds: f64,
     errors: usize,
     first_error: Option<String>,
 }
@@ -118,8 +138,9 @@ pub enum Outcome {
     /// It stopped on an error, said with the run's number.
     Failed(String),
     /// The contact at which every state was determined, if one was; the
-    /// final squared errors in units of the final σ and the final NEES.
-    Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)> },
+    /// final squared errors in units of the final σ and the final NEES; the
+    /// NIS summed over every sample, and the samples.
+    Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)>, nis: (f64, usize) },
 }
 
 /// A batch in progress, advanced a few runs at a time (so a worker can
@@ -127,7 +148,8 @@ pub enum Outcome {
 #[derive(Clone, Debug)]
 pub struct MonteCarlo {
     setups: Vec<Setup>,
-    kinds: Vec<StrategyKind>,
+    /// Strategy and filter of each row, strategies outermost.
+    rows: Vec<(StrategyKind, FilterKind)>,
     ranges: TruthRanges,
     seed: u64,
     runs: usize,
@@ -145,7 +167,15 @@ fn run_seed(seed: u64, k: usize) -> u64 {
 }
 
 impl MonteCarlo {
+    /// A batch within the work budget of [`MAX_BATCH_SAMPLES`].
     pub fn new(config: &MonteCarloConfig) -> Result<Self> {
+        MonteCarlo::with_budget(config, MAX_BATCH_SAMPLES)
+    }
+
+    /// A batch of at most `budget` filtered samples' work (the native
+    /// command-line tool, which has every core and can be stopped, allows
+    /// more than the page).
+    pub fn with_budget(config: &MonteCarloConfig, budget: usize) -> Result<Self> {
         let s = &config.scenario;
         if s.truth.is_some() {
             return Err(Error::new(
@@ -173,6 +203,15 @@ impl MonteCarlo {
         if let Some(k) = kinds.iter().enumerate().find_map(|(i, k)| kinds[..i].contains(k).then_some(k)) {
             return Err(Error::new(Kind::Type, "strategies", format!("\"{}\" appears twice", k.name())));
         }
+        let filters = config.filters.clone().unwrap_or(vec![s.filter.unwrap_or_default()]);
+        if filters.is_empty() {
+            return Err(Error::range(Kind::Range, "filters", "name from 1 to 4 filters", 0));
+        }
+        if let Some(f) = filters.iter().enumerate().find_map(|(i, f)| filters[..i].contains(f).then_some(f)) {
+            return Err(Error::new(Kind::Type, "filters", format!("\"{}\" appears twice", f.name())));
+        }
+        let rows: Vec<(StrategyKind, FilterKind)> =
+            kinds.iter().flat_map(|&k| filters.iter().map(move |&f| (k, f))).collect();
         let ranges = config.truth_ranges.unwrap_or_default();
         let (low, high) = (ranges.0.to_array().map(|r| r[0]), ranges.0.to_array().map(|r| r[1]));
         for (i, [a, b]) in ranges.0.to_array().into_iter().enumerate() {
@@ -187,12 +226,16 @@ impl MonteCarlo {
         }
         check_contact_state("truth_ranges (low ends)", &PerState::from_array(low))?;
         check_contact_state("truth_ranges (high ends)", &PerState::from_array(high))?;
-        let setups = kinds
+        let setups = rows
             .iter()
-            .map(|&kind| {
-                let mut setup = ScenarioConfig { strategy: Some(kind), truth: Some(Default::default()), ..s.clone() }
-                    .resolve()
-                    .map_err(|e| e.context(&format!("strategies: {}", kind.name())))?;
+            .map(|&(kind, filter)| {
+                let config = ScenarioConfig {
+                    strategy: Some(kind),
+                    filter: Some(filter),
+                    truth: Some(Default::default()),
+                    ..s.clone()
+                };
+                let mut setup = config.resolve().map_err(|e| e.context(&format!("strategies: {}", kind.name())))?;
                 setup.record_trace = false;
                 Ok(setup)
             })
@@ -202,19 +245,22 @@ impl MonteCarlo {
             Data::Simulated { sim, .. } => sim.samples_per_contact,
             Data::Recorded { .. } => 0,
         };
-        let work = runs.saturating_mul(kinds.len()).saturating_mul(samples).saturating_mul(max_contacts);
-        if work > MAX_BATCH_SAMPLES {
+        let cost: usize = rows.iter().map(|&(_, f)| cost_per_sample(f)).sum();
+        let work = runs.saturating_mul(cost).saturating_mul(samples).saturating_mul(max_contacts);
+        if work > budget {
             return Err(Error::range(
                 Kind::Budget,
                 "runs",
                 format!(
-                    "keep runs × strategies × samples per contact × max_contacts at most {} (the work of one batch)",
-                    thousands(MAX_BATCH_SAMPLES)
+                    "keep runs × rows × samples per contact × max_contacts at most {} (the work of one batch; \
+                     a row is a strategy with a filter, and {})",
+                    thousands(budget),
+                    COST_NOTE
                 ),
                 format!(
                     "{} × {} × {} × {} = {}",
                     thousands(runs),
-                    kinds.len(),
+                    cost,
                     thousands(samples),
                     max_contacts,
                     thousands(work)
@@ -222,9 +268,9 @@ impl MonteCarlo {
             ));
         }
         Ok(MonteCarlo {
-            tallies: vec![Tally { histogram: vec![0; max_contacts + 1], ..Default::default() }; kinds.len()],
+            tallies: vec![Tally { histogram: vec![0; max_contacts + 1], ..Default::default() }; rows.len()],
             setups,
-            kinds,
+            rows,
             ranges,
             seed: s.seed.unwrap_or(0),
             runs,
@@ -233,9 +279,9 @@ impl MonteCarlo {
         })
     }
 
-    /// Runs to do in all (runs × strategies).
+    /// Runs to do in all (runs × rows).
     pub fn total(&self) -> usize {
-        self.runs * self.kinds.len()
+        self.runs * self.rows.len()
     }
 
     pub fn done(&self) -> usize {
@@ -246,18 +292,20 @@ impl MonteCarlo {
     pub fn step(&mut self, n: usize) -> usize {
         let end = self.total().min(self.next.saturating_add(n));
         while self.next < end {
-            let outcome = self.outcome(self.next);
-            self.record(outcome);
+            let (outcome, seconds) = self.outcome(self.next);
+            self.record(outcome, seconds);
         }
         self.next
     }
 
-    /// Run `index` of the batch (run `index / strategies` of strategy
-    /// `index % strategies`), on its own: its seeds come from its index, so
+    /// Run `index` of the batch (run `index / rows` of row `index % rows`),
+    /// on its own: its seeds come from its index, so
     /// runs can be made in any order or at once on several threads, and
     /// [`MonteCarlo::record`]ed in index order give the same bits.
-    pub fn outcome(&self, index: usize) -> Outcome {
-        let (k, which) = (index / self.kinds.len(), index % self.kinds.len());
+    /// Also returns the seconds it took.
+    pub fn outcome(&self, index: usize) -> (Outcome, f64) {
+        let start = now_seconds();
+        let (k, which) = (index / self.rows.len(), index % self.rows.len());
         let seed = run_seed(self.seed, k);
         let truth = self.ranges.draw(&mut Rng::new(seed, TRUTH_STREAM)).to_si();
         let mut setup = self.setups[which].clone();
@@ -269,7 +317,7 @@ impl MonteCarlo {
             Strategy::Scripted { moves, .. } => Strategy::Scripted { moves: moves.clone(), next: 0 },
             other => Strategy::new(other.kind(), seed, Vec::new()),
         };
-        match Session::new(setup).and_then(|mut s| s.run().map(|_| s)) {
+        let outcome = match Session::new(setup).and_then(|mut s| s.run().map(|_| s)) {
             Err(e) => Outcome::Failed(format!("run {}: {e}", k + 1)),
             Ok(session) => {
                 let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
@@ -281,20 +329,26 @@ impl MonteCarlo {
                     });
                     (squared, last.nees)
                 });
-                Outcome::Done { identified_at, last }
+                let samples = session.contacts().iter().map(|c| c.samples()).sum();
+                let nis = session.contacts().iter().map(|c| c.nis * c.samples() as f64).sum();
+                Outcome::Done { identified_at, last, nis: (nis, samples) }
             }
-        }
+        };
+        (outcome, now_seconds() - start)
     }
 
-    /// Add the outcome of the next run to the tallies.
-    pub fn record(&mut self, outcome: Outcome) {
-        let tally = &mut self.tallies[self.next % self.kinds.len()];
+    /// Add the outcome of the next run, which took `seconds`, to the tallies.
+    pub fn record(&mut self, outcome: Outcome, seconds: f64) {
+        let tally = &mut self.tallies[self.next % self.rows.len()];
+        tally.seconds += seconds;
         match outcome {
             Outcome::Failed(why) => {
                 tally.errors += 1;
                 tally.first_error.get_or_insert(why);
             }
-            Outcome::Done { identified_at, last } => {
+            Outcome::Done { identified_at, last, nis } => {
+                tally.nis_sum += nis.0;
+                tally.nis_count += nis.1;
                 if let Some(at) = identified_at {
                     tally.identified += 1;
                     tally.histogram[at] += 1;
@@ -322,10 +376,10 @@ impl MonteCarlo {
             return Err(Error::new(Kind::Numerical, "", format!("every run of the batch failed; the first: {first}")));
         }
         let strategies: Vec<StrategyStats> = self
-            .kinds
+            .rows
             .iter()
             .zip(&self.tallies)
-            .map(|(&strategy, t)| {
+            .map(|(&(strategy, filter), t)| {
                 let mut cumulative = 0;
                 let median_contacts = t
                     .histogram
@@ -339,6 +393,7 @@ impl MonteCarlo {
                 let evaluated = (t.done - t.errors).max(1) as f64;
                 StrategyStats {
                     strategy,
+                    filter,
                     runs: t.done,
                     identified: t.identified,
                     not_identified: if t.done == 0 { 0.0 } else { (t.done - t.identified) as f64 / t.done as f64 },
@@ -348,6 +403,8 @@ impl MonteCarlo {
                     histogram: t.histogram.clone(),
                     error_sigma: PerState::from_array(t.squared_error.map(|s| (s / evaluated).sqrt())),
                     nees: Check::mean_of(t.nees_sum / t.nees_count.max(1) as f64, N, t.nees_count),
+                    nis: Check::mean_of(t.nis_sum / t.nis_count.max(1) as f64, INFORMATIVE.len(), t.nis_count),
+                    seconds_per_run: t.seconds / t.done.max(1) as f64,
                     errors: t.errors,
                     first_error: t.first_error.clone(),
                 }
@@ -356,6 +413,8 @@ impl MonteCarlo {
         let numbers = strategies.iter().flat_map(|s: &StrategyStats| {
             let counts = s.histogram.iter().chain([&s.identified, &s.errors]).map(|&c| c as f64);
             let values = s.error_sigma.to_array().into_iter().chain([s.nees.value, s.mean_contacts.unwrap_or(0.0)]);
+            // The NIS of filters other than the paper's is new: the EKF's rows keep their old fingerprints.
+            let values = values.chain((s.filter != FilterKind::Ekf).then_some(s.nis.value));
             counts.chain(values).collect::<Vec<f64>>()
         });
         let fingerprint = crate::scenario::fingerprint(numbers);
@@ -368,6 +427,28 @@ impl MonteCarlo {
         })
     }
 }
+
+/// The work of one sample for each filter, in EKF samples: the time of a
+/// run with it over the time with the EKF (the README's Monte Carlo table).
+fn cost_per_sample(filter: FilterKind) -> usize {
+    match filter {
+        FilterKind::Ekf => 1,
+        FilterKind::Iekf | FilterKind::Ukf => 5,
+        FilterKind::Batch => 25,
+    }
+}
+
+const COST_NOTE: &str =
+    "a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF and 25 with the batch estimate";
+
+/// A clock, in seconds, for the time per run.
+#[cfg(not(target_arch = "wasm32"))]
+fn now_seconds() -> f64 {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64()
+}
+#[cfg(target_arch = "wasm32")]
+use crate::wasm::now_seconds;
 
 /// Run a whole batch.
 pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {

@@ -190,8 +190,10 @@ impl<'de> Deserializer<'de> for Plain {
         _fields: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, Error> {
+        // Straight to `visit_map`: the struct visitors' `visit_seq` is then
+        // never called, and leaves the .wasm.
         match self {
-            Plain::Object(_) => self.deserialize_any(visitor),
+            Plain::Object(entries) => visitor.visit_map(Entries { entries: entries.into_iter(), value: None }),
             other => Err(de::Error::invalid_type(other.unexpected(), &"an object")),
         }
     }

@@ -9,6 +9,7 @@
 use crate::consistency::{Check, RunConsistency};
 use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Num, Result};
+use crate::filters::{FilterKind, UkfParams};
 use crate::model::{Geometry, INFORMATIVE};
 use crate::moves::{ContactChange, Move, TurnMap};
 use crate::plain::Plain;
@@ -67,6 +68,12 @@ pub struct ScenarioConfig {
     pub seed: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub covariance_update: Option<CovarianceUpdate>,
+    /// The estimator: "ekf" (default), "iekf", "ukf" or "batch".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub filter: Option<FilterKind>,
+    /// The UKF's sigma-point scaling (default α 1, β 2, κ 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ukf: Option<UkfParams>,
     /// How a Turn carries α: the paper's eq. 11 (default) or with the force
     /// direction kept, as its eq. 17 reads.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -238,6 +245,8 @@ pub struct ScenarioResult {
     /// The first contact after which every state was determined.
     pub identified_at: Option<usize>,
     pub contacts_used: usize,
+    /// The estimator the samples went through.
+    pub filter: FilterKind,
     /// NEES of the final estimate and NIS of all samples, with their 95%
     /// bounds; `consistent` is false when either falls outside.
     pub consistency: Option<RunConsistency>,
@@ -362,6 +371,7 @@ impl ScenarioResult {
             identified: session.identified(),
             identified_at,
             contacts_used: contacts.len(),
+            filter: session.filter_kind(),
             contacts,
             fingerprint: fingerprint(session.contacts().iter().flat_map(|c| c.x.iter().chain(c.P.iter()).copied())),
         }
@@ -537,6 +547,22 @@ fn within_budget(path: &str, what: &str, a: usize, b: usize, limit: usize, why: 
         format!("keep {what} at most {} ({why})", thousands(limit)),
         format!("{} × {} = {}", thousands(a), thousands(b), thousands(product)),
     ))
+}
+
+/// The UKF's scaling, checked: `0 < α ≤ 10`, `κ > −6` (so that
+/// `n + λ = α² (n + κ) > 0`), every value finite and within ±1000.
+pub fn check_ukf(p: UkfParams) -> Result<UkfParams> {
+    let checks = [
+        ("ukf.alpha", p.alpha, p.alpha > 0.0 && p.alpha <= 10.0, "lie in (0, 10]"),
+        ("ukf.beta", p.beta, p.beta.abs() <= 1000.0, "lie in [−1000, 1000]"),
+        ("ukf.kappa", p.kappa, p.kappa > -(N as f64) && p.kappa <= 1000.0, "lie in (−6, 1000] (n + κ > 0, n = 6)"),
+    ];
+    for (field, v, ok, rule) in checks {
+        if !ok {
+            return Err(Error::range(Kind::Range, field, rule, Num(v)));
+        }
+    }
+    Ok(p)
 }
 
 /// 1234567 as "1,234,567".
@@ -797,6 +823,8 @@ impl ScenarioConfig {
             tolerance,
             measurement_sigma,
             form: self.covariance_update.unwrap_or_default(),
+            filter: self.filter.unwrap_or_default(),
+            ukf: check_ukf(self.ukf.unwrap_or_default())?,
             turn_map: self.turn_map.unwrap_or_default(),
             strategy,
             max_contacts,

@@ -10,6 +10,7 @@ use crate::consistency::{nees, Check, RunConsistency};
 use crate::eigen::positive_semi_definite;
 use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Result};
+use crate::filters::{Batch, Estimator, FilterKind, Seen, Ukf, UkfParams};
 use crate::model::Geometry;
 use crate::model::INFORMATIVE;
 use crate::moves::{ContactChange, Move, TurnMap};
@@ -39,6 +40,9 @@ pub struct Setup {
     /// `R = diag(σ²)` when given; otherwise R comes from each contact's data.
     pub measurement_sigma: Option<Wrench>,
     pub form: CovarianceUpdate,
+    /// The estimator the samples go through.
+    pub filter: FilterKind,
+    pub ukf: UkfParams,
     pub turn_map: TurnMap,
     pub strategy: Strategy,
     pub max_contacts: usize,
@@ -62,7 +66,7 @@ impl Trace {
         Trace { x: Vec::with_capacity(n), sd: Vec::with_capacity(n) }
     }
 
-    fn push(&mut self, filter: &ContactFilter) {
+    fn push(&mut self, filter: &Estimator) {
         self.x.push(filter.x());
         self.sd.push(filter.sd());
     }
@@ -154,7 +158,7 @@ pub struct Active {
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact.
     pub prior: Ekf,
-    filter: ContactFilter,
+    filter: Estimator,
     pub samples: Vec<Wrench>,
     pub r: Wrench,
     /// Samples filtered so far.
@@ -174,6 +178,8 @@ pub struct Session {
     prior_sigma: State,
     record_trace: bool,
     ekf: Ekf,
+    filter: FilterKind,
+    ukf: UkfParams,
     turn_map: TurnMap,
     turn_sign: f64,
     data: Data,
@@ -196,6 +202,8 @@ impl Session {
             prior_sigma: setup.prior_sigma,
             record_trace: setup.record_trace,
             ekf: Ekf { x: setup.initial, P, form: setup.form },
+            filter: setup.filter,
+            ukf: setup.ukf,
             turn_map: setup.turn_map,
             turn_sign: 1.0,
             data: setup.data,
@@ -299,7 +307,8 @@ impl Session {
         let Some(active) = self.active.as_mut() else {
             return Ok(0);
         };
-        let (filter, next, nis_sum, traced) = (active.filter, active.next, active.nis_sum, active.trace.x.len());
+        let (filter, next, nis_sum, traced) =
+            (active.filter.clone(), active.next, active.nis_sum, active.trace.x.len());
         let undo = |active: &mut Active| {
             active.filter = filter;
             active.next = next;
@@ -490,7 +499,7 @@ impl Session {
             Some(sigma) => sigma.component_mul(&sigma),
             None => variance_from_samples(&samples).map_err(|e| e.context(&format!("contact {index}")))?,
         };
-        let filter = ContactFilter::new(&ekf).map_err(|e| {
+        let filter = self.estimator(&ekf, change.as_ref(), turn_sign, &r).map_err(|e| {
             Error::new(
                 Kind::Numerical,
                 format!("contact {index}"),
@@ -519,6 +528,46 @@ impl Session {
             *truth = new_truth;
         }
         Ok(())
+    }
+
+    /// The estimator of the next contact, which starts from `prior` (in its
+    /// frame, reached by `change`) with turn sign `s` and variances `r`.
+    fn estimator(
+        &self,
+        prior: &Ekf,
+        change: Option<&ContactChange>,
+        s: f64,
+        r: &Wrench,
+    ) -> std::result::Result<Estimator, crate::ekf::EkfError> {
+        Ok(match self.filter {
+            FilterKind::Ekf => Estimator::Ekf(ContactFilter::new(prior)?),
+            FilterKind::Iekf => Estimator::Iekf(ContactFilter::new(prior)?),
+            FilterKind::Ukf => Estimator::Ukf(Ukf { x: prior.x, P: prior.P, params: self.ukf, form: prior.form }),
+            FilterKind::Batch => {
+                // Every finished contact, in its frame from the first, then this one.
+                let first =
+                    self.contacts.first().map_or(*prior, |c| Ekf { x: c.prior_x, P: c.prior_P, form: prior.form });
+                let mut seen: Vec<Seen> = Vec::with_capacity(self.contacts.len() + 1);
+                for c in &self.contacts {
+                    let mut next = match (seen.last(), &c.change) {
+                        (Some(last), Some(change)) => last.then(&change.map(self.turn_map), &c.r),
+                        _ => Seen::first(c.turn_sign, &c.r),
+                    };
+                    c.readings.iter().for_each(|z| next.add(z));
+                    seen.push(next);
+                }
+                seen.push(match (seen.last(), change) {
+                    (Some(last), Some(change)) => last.then(&change.map(self.turn_map), r),
+                    _ => Seen::first(s, r),
+                });
+                Estimator::Batch(Batch::new(&first, seen, &self.geometry)?)
+            }
+        })
+    }
+
+    /// The estimator the run uses.
+    pub fn filter_kind(&self) -> FilterKind {
+        self.filter
     }
 
     fn finish_contact(&mut self) {

@@ -125,3 +125,23 @@ impl PartialState {
         }
     }
 }
+
+/// `a b`, never inlined: each shape's product is one function in the
+/// .wasm however many places use it (an unrolled 6×6 product is about
+/// 2 KB a copy). The same association as `a * b`, so the same bits.
+#[inline(never)]
+pub fn mul<const R: usize, const K: usize, const C: usize>(
+    a: &nalgebra::SMatrix<f64, R, K>,
+    b: &nalgebra::SMatrix<f64, K, C>,
+) -> nalgebra::SMatrix<f64, R, C> {
+    a * b
+}
+
+/// `a p aᵀ`, never inlined, as `a * p * a.transpose()` computes it.
+#[inline(never)]
+pub fn congruence<const R: usize, const C: usize>(
+    a: &nalgebra::SMatrix<f64, R, C>,
+    p: &nalgebra::SMatrix<f64, C, C>,
+) -> nalgebra::SMatrix<f64, R, R> {
+    a * p * a.transpose()
+}

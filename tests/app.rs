@@ -111,6 +111,7 @@ fn good(name: &str) -> (&'static str, &'static str) {
         "samples" => ("150", "150"),
         "covariance_update" => ("standard", "standard"),
         "turn_map" => ("fixed-force-direction", "fixed-force-direction"),
+        "filter" => ("ukf", "ukf"),
         "strategy" => ("greedy", "greedy"),
         "r_mm" => ("10", "10"),
         "l_mm" => ("120", "120"),

@@ -64,7 +64,7 @@ fn the_traces_label_each_panel_and_each_move() {
     let mut session = first_contact();
     session.apply(ContactChange::single(Move::Turn)).unwrap();
     session.step(usize::MAX).unwrap();
-    let out = svg(900, 600, |root| traces::draw(root, &session, &Look::at(1.0), &Figures::default()).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, &session, &[], &Look::at(1.0), &Figures::default()).unwrap());
     let t = texts(&out);
     for title in ["F (N)", "α (°)", "β (°)", "γ (°)", "y (mm)", "z (mm)"] {
         assert!(t.iter().any(|s| s == title), "no panel titled {title}: {t:?}");
@@ -81,7 +81,7 @@ fn the_histogram_has_a_labelled_x_axis() {
         ..Default::default()
     };
     let result = run_monte_carlo(&config).unwrap();
-    let out = svg(800, 300, |root| histogram::draw(root, &result, &Look::at(1.0)).unwrap());
+    let out = svg(800, 300, |root| histogram::draw(root, &(&result).into(), &Look::at(1.0)).unwrap());
     let t = texts(&out);
     assert!(t.iter().any(|s| s.starts_with("Contacts until every state was determined")), "{t:?}");
     for label in ["1", "2", "3", "10", "none"] {
@@ -192,12 +192,17 @@ fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
     let (p, sigma) = (session.filter().P, *session.prior_sigma());
     let mc = monte_carlo(10);
     let charts: Vec<(&str, u32, u32, String)> = vec![
-        ("traces", 900, 600, svg(900, 600, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap())),
+        (
+            "traces",
+            900,
+            600,
+            svg(900, 600, |root| traces::draw(root, &session, &[], &look, &Figures::default()).unwrap()),
+        ),
         (
             "traces on a phone",
             390,
             1000,
-            svg(390, 1000, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap()),
+            svg(390, 1000, |root| traces::draw(root, &session, &[], &look, &Figures::default()).unwrap()),
         ),
         (
             "raw heatmap",
@@ -211,8 +216,8 @@ fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
             340,
             svg(300, 340, |root| heatmap::draw(root, &p, &sigma, heatmap::View::Relative, &look).unwrap()),
         ),
-        ("histogram", 800, 300, svg(800, 300, |root| histogram::draw(root, &mc, &look).unwrap())),
-        ("narrow histogram", 360, 300, svg(360, 300, |root| histogram::draw(root, &mc, &look).unwrap())),
+        ("histogram", 800, 300, svg(800, 300, |root| histogram::draw(root, &(&mc).into(), &look).unwrap())),
+        ("narrow histogram", 360, 300, svg(360, 300, |root| histogram::draw(root, &(&mc).into(), &look).unwrap())),
     ];
     for (name, width, height, out) in &charts {
         let (width, height) = (*width as f64, *height as f64);
@@ -253,7 +258,7 @@ fn move_labels_never_overlap_each_other_or_the_titles() {
             (390, 1000, Look { text: 1.4, ..Look::default() }),
             (3000, 900, Look { text: 1.4, line: 2.0, contrast: true, ..Look::default() }),
         ] {
-            let out = svg(width, height, |root| traces::draw(root, &session, &look, &Figures::default()).unwrap());
+            let out = svg(width, height, |root| traces::draw(root, &session, &[], &look, &Figures::default()).unwrap());
             let texts = drawn(&out);
             let placed: Vec<&Drawn> =
                 texts.iter().filter(|t| titles.contains(&t.text.as_str()) || labels.contains(&t.text)).collect();
@@ -339,12 +344,12 @@ fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
 fn long_traces_draw_a_bounded_number_of_points() {
     let long = session_with(10, 20_000);
     assert_eq!(long.contacts().iter().map(|c| c.trace.x.len()).sum::<usize>(), 200_000);
-    let out = svg(900, 600, |root| traces::draw(root, &long, &Look::at(1.0), &Figures::default()).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, &long, &[], &Look::at(1.0), &Figures::default()).unwrap());
     let n = points(&out);
     assert!(n <= 6 * 3_000, "{n} points for 6 panels");
     // A first contact of 200 samples on a wide canvas: every sample drawn.
     let short = first_contact();
-    let out = svg(1800, 1000, |root| traces::draw(root, &short, &Look::at(1.0), &Figures::default()).unwrap());
+    let out = svg(1800, 1000, |root| traces::draw(root, &short, &[], &Look::at(1.0), &Figures::default()).unwrap());
     let estimate = format!("stroke=\"#{:02X}{:02X}{:02X}\"", 0, 114, 178);
     let lines: Vec<usize> = out
         .split("<polyline")
@@ -360,7 +365,7 @@ fn histogram_labels_fit_however_many_groups() {
     for max_contacts in [10, 200, 1000] {
         let result = monte_carlo(max_contacts);
         for (width, look) in [(800, Look::at(1.0)), (360, Look { text: 1.4, ..Look::default() })] {
-            let out = svg(width, 300, |root| histogram::draw(root, &result, &look).unwrap());
+            let out = svg(width, 300, |root| histogram::draw(root, &(&result).into(), &look).unwrap());
             let texts = drawn(&out);
             let case = format!("{max_contacts} contacts on {width} px");
             let labels: Vec<&Drawn> =
@@ -401,14 +406,15 @@ fn a_figure_shows_one_contact_on_its_own_axes_under_the_papers_number() {
             "Fig. 7: third contact, after the Tilt +26°"
         ]
     );
-    let out = svg(900, 600, |root| traces::draw(root, app.session(), &Look::at(1.0), &figure).unwrap());
+    let out = svg(900, 600, |root| traces::draw(root, app.session(), &[], &Look::at(1.0), &figure).unwrap());
     let t = texts(&out);
     assert!(t.iter().any(|s| s == "Fig. 7: third contact, after the Tilt +26°"), "{t:?}");
     // Its samples from 0 to 200 across, not the run's 600.
     assert!(t.iter().any(|s| s == "200") && !t.iter().any(|s| s == "400"), "{t:?}");
     // The whole run labels each contact with its figure.
-    let whole =
-        svg(1800, 600, |root| traces::draw(root, app.session(), &Look::at(1.0), &app.figures(None).unwrap()).unwrap());
+    let whole = svg(1800, 600, |root| {
+        traces::draw(root, app.session(), &[], &Look::at(1.0), &app.figures(None).unwrap()).unwrap()
+    });
     let t = texts(&whole);
     assert!(t.iter().any(|s| s == "Fig. 6: Turn 180°"), "{t:?}");
     assert!(t.iter().any(|s| s == "Fig. 5"), "{t:?}");

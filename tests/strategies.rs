@@ -2,7 +2,7 @@
 //! strategies compared over many runs, and consistency checks.
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
+use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
 use contact_ekf::moves::{ContactChange, Move};
 use contact_ekf::presets::Preset;
 use contact_ekf::scenario::{run_scenario, ScenarioConfig};
@@ -171,8 +171,13 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
         strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen]),
         ..Default::default()
     };
+    // The same config gives the same batch (all but the time it took).
+    let untimed = |mut r: MonteCarloResult| {
+        r.strategies.iter_mut().for_each(|s| s.seconds_per_run = 0.0);
+        r
+    };
     let r = run_monte_carlo(&config).unwrap();
-    assert_eq!(r, run_monte_carlo(&config).unwrap(), "the same config gives the same batch");
+    assert_eq!(untimed(r.clone()), untimed(run_monte_carlo(&config).unwrap()), "the same config gives the same batch");
     let [random, greedy, eigen] = [&r.strategies[0], &r.strategies[1], &r.strategies[2]];
     for s in [random, greedy, eigen] {
         assert_eq!(s.runs, 400);
@@ -210,8 +215,14 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         (serde_json::json!({ "strategies": ["random", "greedy", "random"] }), "strategies: \"random\" appears twice"),
         (
             serde_json::json!({ "runs": 100000, "strategies": ["random", "greedy"], "samples_per_contact": 20000, "max_contacts": 100 }),
-            "runs must keep runs × strategies × samples per contact × max_contacts at most 200,000,000 (the work of one batch), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
+            "runs must keep runs × rows × samples per contact × max_contacts at most 200,000,000 (the work of one batch; a row is a strategy with a filter, and a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF and 25 with the batch estimate), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
         ),
+        (
+            serde_json::json!({ "runs": 10000, "filters": ["ekf", "batch"] }),
+            "got 10,000 × 26 × 200 × 10 = 520,000,000",
+        ),
+        (serde_json::json!({ "filters": [] }), "filters must name from 1 to 4 filters, got 0"),
+        (serde_json::json!({ "filters": ["ukf", "ukf"] }), "filters: \"ukf\" appears twice"),
         (
             serde_json::json!({ "truth": { "force": 5 } }),
             "truth: a Monte Carlo batch draws each run's truth from truth_ranges",
@@ -233,6 +244,7 @@ fn monte_carlo_refuses_what_it_cannot_do() {
     }
     for (json, want) in [
         (serde_json::json!({ "strategies": ["random", "annealing"] }), "strategies[1]: unknown variant `annealing`"),
+        (serde_json::json!({ "filters": ["ekf", "kalman"] }), "filters[1]: unknown variant `kalman`"),
         (serde_json::json!({ "runz": 10 }), "unknown field `runz`"),
         (serde_json::json!({ "truth_ranges": { "force": [3] } }), "truth_ranges.force: invalid length 1"),
         (serde_json::json!({ "noise_sigma": [0.2] }), "noise_sigma: invalid length 1"),

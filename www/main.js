@@ -73,6 +73,7 @@ function applyDisplay() {
   store('text', String(display.text));
   fitCanvases();
   drawHistogram();
+  if (snap) updateRace(snap);
 }
 
 function textSize(by) {
@@ -135,6 +136,50 @@ function updateStates(s) {
   $('consistency').textContent = c ? c.text : '';
   $('consistency').title = c ? c.detail : '';
   $('consistency').dataset.consistent = String(c ? c.consistent : true);
+}
+
+/** Race the filters, or stop; the app keeps the race across resets and settings. */
+const race = { on: false };
+function toggleRace() {
+  race.on = !race.on;
+  app.set_race(race.on ? names.settings.find((x) => x.name === 'filter').choices.map((c) => c.name) : []);
+  refresh();
+}
+
+/** A χ² check as the legend prints it: "3.01 ✓". */
+const check = (c) => `${c.value.toFixed(2)} ${c.within ? '✓' : '✗'}`;
+
+/** The race's legend: each filter's line and its NIS (and NEES, with a
+ *  truth); the 95% bands, the same for all of them, once at the end. */
+function updateRace(s) {
+  $('race').setAttribute('aria-pressed', String(race.on));
+  $('race-legend').hidden = !race.on;
+  // The run's own NIS and NEES are the legend's first line while it races.
+  $('consistency').hidden = race.on;
+  if (!race.on) return;
+  if (s.race.length === 0) { app.set_race(names.settings.find((x) => x.name === 'filter').choices.map((c) => c.name)); return; }
+  const colour = (r) => r.colour[display.projector ? 1 : 0];
+  const rows = s.race.map((r) => {
+    const line = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+    line.setAttribute('viewBox', '0 0 40 8');
+    line.setAttribute('aria-hidden', 'true');
+    const path = document.createElementNS('http://www.w3.org/2000/svg', 'line');
+    for (const [k, v] of Object.entries({ x1: 0, y1: 4, x2: 40, y2: 4, stroke: colour(r), 'stroke-width': r.dash ? 2.5 : 3 })) path.setAttribute(k, v);
+    if (r.dash) path.setAttribute('stroke-dasharray', r.dash.join(' '));
+    line.append(path);
+    const facts = r.stopped ? ['stopped'] : [r.nis ? check(r.nis) : '–', r.nees ? check(r.nees) : null];
+    return el('li', { title: r.stopped ?? `α ${r.alpha}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },
+      line, el('strong', {}, r.label), ' ', facts.filter(Boolean).join(' · '));
+  });
+  // What the numbers are, and their 95% bands (the same samples, so the same for all).
+  const own = s.race[0];
+  const bands = own.nis ? ` (${own.nis.low.toFixed(2)}–${own.nis.high.toFixed(2)}${own.nees ? ` · ≤ ${own.nees.high.toFixed(2)}` : ''})` : ' after contact 1';
+  rows.unshift(el('li', { class: 'bands' }, `${own.nees || !own.nis ? 'NIS · NEES' : 'NIS'}${bands}:`));
+  const text = `${display.projector}|${rows.map((li) => li.textContent + li.title).join('|')}`;
+  if ($('race-legend').dataset.text !== text) {
+    $('race-legend').dataset.text = text;
+    $('race-legend').replaceChildren(...rows);
+  }
 }
 
 function updateControls(s) {
@@ -231,6 +276,7 @@ function refresh() {
   if (snap.contacts_done !== shownContacts) updateLog();
   updateStatus();
   updateStates(snap);
+  updateRace(snap);
   updateControls(snap);
   updateFigures();
   updateDescriptions(snap);
@@ -699,6 +745,7 @@ const actions = {
   fullscreen,
   inside: toggleInside,
   perContact: togglePerContact,
+  race: toggleRace,
   figurePrev: () => moveFigure(-1),
   figureNext: () => moveFigure(1),
   figurePng: () => {
@@ -733,6 +780,7 @@ const shortcuts = [
   [['['], null, 'smaller', null],
   [['f'], 'F', 'fullscreen', 'Full screen'],
   [['i'], 'I', 'inside', 'Inside one sample: the equations with their numbers'],
+  [['k'], 'K', 'race', 'Race the four filters on the same contacts and samples'],
   [['w'], 'W', 'perContact', 'Traces: the whole run, or each contact on its own axes (the paper\'s figures)'],
   [[','], ', / .', 'figurePrev', 'Per contact: the contact before / after'],
   [['.'], null, 'figureNext', null],
@@ -756,7 +804,7 @@ const buttons = {
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', 'paper-notes': 'paper', projector: 'projector',
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
-  'per-contact': 'perContact', 'figure-prev': 'figurePrev', 'figure-next': 'figureNext', 'figure-png': 'figurePng',
+  race: 'race', 'per-contact': 'perContact', 'figure-prev': 'figurePrev', 'figure-next': 'figureNext', 'figure-png': 'figurePng',
 };
 /** A person's action: the last action's error goes. */
 function act(action) {

@@ -17,6 +17,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// The work one batch may take here: 100 times the page's budget, since
+/// this has every core and a progress line, and Ctrl-C stops it.
+const CLI_BUDGET: usize = 100 * contact_ekf::montecarlo::MAX_BATCH_SAMPLES;
+
 #[derive(Parser)]
 #[command(
     name = "contact-ekf",
@@ -103,7 +107,7 @@ fn scenario(config: &PathBuf, csv: &[PathBuf], out: Option<&PathBuf>) -> Result<
 
 fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -> Result<(), Failure> {
     let config = MonteCarloConfig::from_plain(plain(config)?)?;
-    let mut batch = MonteCarlo::new(&config)?;
+    let mut batch = MonteCarlo::with_budget(&config, CLI_BUDGET)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         if n == 0 {
@@ -120,8 +124,8 @@ fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -
         let start = batch.done();
         let end = total.min(start + CHUNK);
         let outcomes: Vec<_> = pool.install(|| (start..end).into_par_iter().map(|i| batch.outcome(i)).collect());
-        for outcome in outcomes {
-            batch.record(outcome);
+        for (outcome, seconds) in outcomes {
+            batch.record(outcome, seconds);
         }
         let _ = write!(err, "\rcontact-ekf montecarlo: {end} of {total} runs ({}%)", end * 100 / total);
     }

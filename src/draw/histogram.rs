@@ -3,11 +3,13 @@
 //! identified within the contact limit.
 
 use super::{text_width, wrap, Look, Palette};
+use crate::filters::FilterKind;
 use crate::montecarlo::MonteCarloResult;
 use crate::strategy::StrategyKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use serde::Deserialize;
 
 /// One colour per strategy (Okabe–Ito).
 pub fn colour(palette: &Palette, kind: StrategyKind) -> RGBColor {
@@ -33,9 +35,54 @@ fn step(needed: f64, groups: usize) -> usize {
     decade
 }
 
+/// What the histogram reads of a [`MonteCarloResult`], and all that the
+/// page hands back for it (the rest of the result is not read).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct Bars {
+    pub max_contacts: usize,
+    pub strategies: Vec<BarRow>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct BarRow {
+    pub strategy: StrategyKind,
+    #[serde(default)]
+    pub filter: FilterKind,
+    pub runs: usize,
+    pub identified: usize,
+    pub histogram: Vec<usize>,
+}
+
+impl From<&MonteCarloResult> for Bars {
+    fn from(r: &MonteCarloResult) -> Bars {
+        let strategies = r
+            .strategies
+            .iter()
+            .map(|s| BarRow {
+                strategy: s.strategy,
+                filter: s.filter,
+                runs: s.runs,
+                identified: s.identified,
+                histogram: s.histogram.clone(),
+            })
+            .collect();
+        Bars { max_contacts: r.max_contacts, strategies }
+    }
+}
+
+impl BarRow {
+    /// "random", or "random · UKF" when the batch compares filters.
+    fn name(&self, filters: bool) -> String {
+        match filters {
+            true => format!("{} · {}", self.strategy.name(), self.filter.label()),
+            false => self.strategy.name().to_string(),
+        }
+    }
+}
+
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    result: &MonteCarloResult,
+    result: &Bars,
     look: &Look,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let palette = look.palette();
@@ -44,7 +91,16 @@ pub fn draw<DB: DrawingBackend>(
     let w = w as i32;
     let px = |v: f64| look.px(v);
     let groups = result.max_contacts + 1; // 1..=max, then "not identified"
-    let share = |s: &crate::montecarlo::StrategyStats, g: usize| {
+    let filters = result.strategies.iter().any(|s| s.filter != result.strategies[0].filter);
+    // A strategy's colour; its rows with later filters lighter.
+    let colour_of = |k: usize| {
+        let s = &result.strategies[k];
+        let later = result.strategies[..k].iter().filter(|r| r.strategy == s.strategy).count();
+        let c = colour(palette, s.strategy);
+        let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * (0.3 * later as f64).min(0.7)) as u8;
+        RGBColor(mix(c.0, palette.paper.0), mix(c.1, palette.paper.1), mix(c.2, palette.paper.2))
+    };
+    let share = |s: &BarRow, g: usize| {
         let count =
             if g < result.max_contacts { s.histogram.get(g + 1).copied().unwrap_or(0) } else { s.runs - s.identified };
         100.0 * count as f64 / s.runs.max(1) as f64
@@ -64,15 +120,15 @@ pub fn draw<DB: DrawingBackend>(
     let legend_line = look.tx(13.0) + px(6.0);
     let mut y = px(8.0) + title.len() as i32 * title_line;
     let mut x = w - px(8.0);
-    for s in result.strategies.iter().rev() {
-        let name = s.strategy.name();
-        let entry = chip + px(4.0) + text_w(name)? + px(12.0);
+    for (k, s) in result.strategies.iter().enumerate().rev() {
+        let name = s.name(filters);
+        let entry = chip + px(4.0) + text_w(&name)? + px(12.0);
         if x - entry < px(8.0) && x < w - px(8.0) {
             (x, y) = (w - px(8.0), y + legend_line);
         }
         x -= entry;
         let middle = y + legend_line / 2;
-        let c = colour(palette, s.strategy);
+        let c = colour_of(k);
         root.draw(&Rectangle::new([(x, middle - chip / 2), (x + chip, middle + chip / 2)], c.filled()))?;
         let style = label_font.clone().pos(Pos::new(HPos::Left, VPos::Center));
         root.draw(&Text::new(name, (x + chip + px(4.0), middle), style))?;
@@ -121,7 +177,7 @@ pub fn draw<DB: DrawingBackend>(
     let n = result.strategies.len().max(1) as f64;
     let width = 0.8 / n;
     for (k, s) in result.strategies.iter().enumerate() {
-        let c = colour(palette, s.strategy);
+        let c = colour_of(k);
         chart.draw_series((0..groups).map(|g| {
             let x0 = g as f64 + 0.1 + k as f64 * width;
             Rectangle::new([(x0, 0.0), (x0 + width * 0.92, share(s, g))], c.filled())

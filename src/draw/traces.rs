@@ -105,10 +105,10 @@ fn stretches<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
 
 /// The value range of panel `i`: estimates and truths, padded, never
 /// narrower than eight tolerances.
-fn value_range(stretches: &[Stretch], i: usize, tolerance: f64) -> (f64, f64) {
+fn value_range(runs: &[&[Stretch]], i: usize, tolerance: f64) -> (f64, f64) {
     let f = DISPLAY[i];
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in stretches {
+    for s in runs.iter().copied().flatten() {
         let values = s.truth.iter().chain(std::iter::once(&s.prior_x)).chain(&s.trace.x);
         for x in values {
             lo = lo.min(x[i] * f);
@@ -247,23 +247,52 @@ fn thin(points: impl Iterator<Item = [f64; 4]>, column: impl Fn(f64) -> i32) -> 
     out
 }
 
+/// The dashes of the filters raced against the run's own (whose line is
+/// solid, with its band): (dash, gap) in CSS px, each apart from the others
+/// and from the truth's (7, 5) at any scale, and each with its own colour.
+pub const DASHES: [(f64, f64); 3] = [(16.0, 6.0), (3.0, 3.0), (9.0, 3.0)];
+
+/// The dash and colour of the `k`-th filter raced (from 0).
+pub fn race_style(k: usize, palette: &super::Palette) -> ((f64, f64), RGBColor) {
+    let colours = [palette.eigen, palette.scripted, palette.ink];
+    (DASHES[k % DASHES.len()], colours[k % colours.len()])
+}
+
+/// The stretches drawn: all of them, or contact `figures.contact` alone
+/// from sample 0 (the prior) on.
+fn shown<'a>(session: &'a Session, figures: &Figures) -> Vec<Stretch<'a>> {
+    let mut all = stretches(session, figures);
+    match figures.contact.filter(|&k| (1..=all.len()).contains(&k)) {
+        Some(k) => {
+            let mut alone = all.swap_remove(k - 1);
+            alone.start = 0;
+            alone.labels.clear();
+            vec![alone]
+        }
+        None => all,
+    }
+}
+
+/// The traces of `session`, with the estimates of the filters of `race`
+/// (the same contacts and samples; `None`, one that stopped) overlaid in
+/// the styles of [`race_style`].
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     session: &Session,
+    race: &[Option<&Session>],
     look: &Look,
     figures: &Figures,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let palette = look.palette();
     root.fill(&palette.paper)?;
-    let mut stretches = stretches(session, figures);
-    // One contact alone: its samples from 0 (the prior) on, under its caption.
-    let caption = figures.contact.filter(|&k| (1..=stretches.len()).contains(&k)).map(|k| {
-        let mut alone = stretches.swap_remove(k - 1);
-        alone.start = 0;
-        alone.labels.clear();
-        stretches = vec![alone];
-        figures.caption(k, session.changes().nth(k - 1).and_then(|(change, _)| change))
-    });
+    let stretches = shown(session, figures);
+    // A filter that stopped keeps its place (and so the others their styles).
+    let racers: Vec<Vec<Stretch>> = race.iter().map(|s| s.map_or_else(Vec::new, |s| shown(s, figures))).collect();
+    // One contact alone: under its caption.
+    let caption = figures
+        .contact
+        .filter(|&k| (1..=session.changes().count()).contains(&k))
+        .map(|k| figures.caption(k, session.changes().nth(k - 1).and_then(|(change, _)| change)));
     let total: usize = stretches.iter().map(|s| s.len).sum();
     let per_contact = stretches.first().map_or(200, |s| s.len.max(1));
     let x_max = if caption.is_some() { total.max(1) } else { total.max(4 * per_contact) } as f64;
@@ -313,7 +342,8 @@ pub fn draw<DB: DrawingBackend>(
     let panels = root.split_vertically(above).1.split_evenly((rows, cols));
     for (i, area) in panels.iter().enumerate().take(N) {
         let f = DISPLAY[i];
-        let (lo, hi) = value_range(&stretches, i, session.tolerance()[i]);
+        let every: Vec<&[Stretch]> = std::iter::once(&stretches).chain(&racers).map(Vec::as_slice).collect();
+        let (lo, hi) = value_range(&every, i, session.tolerance()[i]);
         let clamp = |v: f64| v.clamp(lo, hi);
         let mut chart = chart(area, look, x_max, (lo, hi))?;
         // As many ticks as fit the panel without their labels touching.
@@ -359,6 +389,18 @@ pub fn draw<DB: DrawingBackend>(
                     [(at(0), lo), (at(0), hi)],
                     look.stroke(palette.separator, 1.0),
                 )))?;
+            }
+        }
+        for (k, run) in racers.iter().enumerate() {
+            let ((dash, gap), colour) = race_style(k, palette);
+            for s in run {
+                let points = std::iter::once(s.prior_x).chain(s.trace.x.iter().copied()).enumerate().map(|(j, x)| {
+                    let v = clamp(x[i] * f);
+                    [(s.start + j) as f64, v, v, v]
+                });
+                let [line, _, _] = thin(points, |v| chart.backend_coord(&(v, lo)).0);
+                let style = look.stroke(colour, 2.5);
+                chart.draw_series(DashedLineSeries::new(line, px(dash), px(gap), style))?;
             }
         }
         let y = chart.backend_coord(&(0.0, hi)).1;

@@ -61,6 +61,15 @@ impl App {
         self.0.set_setting(&name, &text).map_err(js_error)
     }
 
+    /// Race these filters (an array of `"ekf"`, `"iekf"`, `"ukf"`,
+    /// `"batch"`) against the run's own on its contacts and samples; an
+    /// empty array ends the race.
+    pub fn set_race(&mut self, filters: JsValue) -> Result<(), JsValue> {
+        let filters: Vec<crate::filters::FilterKind> = read_value(&filters, "filters")?;
+        self.0.set_race(&filters);
+        Ok(())
+    }
+
     /// The text each settings input shows, by setting name (`null`: does not apply).
     pub fn settings(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.settings().map_err(js_error)?)
@@ -180,7 +189,9 @@ impl App {
             if contact.is_null() || contact.is_undefined() { None } else { Some(count_arg(&contact, "contact")?) };
         let figures = self.0.figures(contact).map_err(js_error)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
-        draw::traces::draw(&area, self.0.session(), &look, &figures).map_err(|e| drawing("traces")(e.to_string()))
+        self.0
+            .with_race(|race| draw::traces::draw(&area, self.0.session(), race, &look, &figures))
+            .map_err(|e| drawing("traces")(e.to_string()))
     }
 
     /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.

@@ -14,6 +14,7 @@ pub use app::App;
 
 use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Num};
+use crate::filters::FilterKind;
 use crate::model::Geometry;
 use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
 use crate::plain::Plain;
@@ -143,6 +144,17 @@ pub(crate) fn count_arg(value: &JsValue, name: &str) -> Result<usize, JsValue> {
     Ok(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
 }
 
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = performance, js_name = now)]
+    fn performance_now() -> f64;
+}
+
+/// The page's (or the worker's) clock, in seconds.
+pub(crate) fn now_seconds() -> f64 {
+    performance_now() / 1000.0
+}
+
 /// A plain object built from `value` in one `JSON.parse`.
 pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
     let text = serde_json::to_string(value)
@@ -206,11 +218,13 @@ fn numbers_arg(value: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, JsVa
 /// - `samples`: 6 numbers per sample, `Fx, Fy, Fz, Mx, My, Mz`;
 /// - `variances`: the diagonal of R (6 numbers), or empty for R from the data;
 /// - `turn_sign`: +1 or −1; `r`, `l`: geometry in metres;
-/// - `joseph`: the Joseph form (else the paper's eq. 5).
+/// - `joseph`: the Joseph form (else the paper's eq. 5);
+/// - `filter`: "ekf" (when absent), "iekf", "ukf" (α 1, β 2, κ 0) or
+///   "batch" (the MAP estimate of the contact).
 ///
 /// Returns 42 numbers: x then P.
 #[wasm_bindgen(js_name = filterContact)]
-#[allow(non_snake_case)]
+#[allow(non_snake_case, clippy::too_many_arguments)] // the positional API of filterContact
 pub fn filter_contact_js(
     prior: JsValue,
     samples: JsValue,
@@ -219,6 +233,7 @@ pub fn filter_contact_js(
     r: JsValue,
     l: JsValue,
     joseph: JsValue,
+    filter: JsValue,
 ) -> Result<Vec<f64>, JsValue> {
     let fail = |path: &str, expected: &str, actual: String| js_error(Error::range(Kind::Range, path, expected, actual));
     let prior = numbers_arg(&prior, "prior", N + N * N)?;
@@ -227,6 +242,10 @@ pub fn filter_contact_js(
     let turn_sign = number_arg(&turn_sign, "turn_sign")?;
     let (r, l) = (number_arg(&r, "r")?, number_arg(&l, "l")?);
     let joseph = joseph.as_bool().ok_or_else(|| type_error("joseph", "a boolean", &joseph))?;
+    let filter = match filter.is_undefined() {
+        true => FilterKind::Ekf,
+        false => read_value::<FilterKind>(&filter, "filter")?,
+    };
     if prior.len() != N + N * N {
         return Err(fail("prior", "hold 42 numbers (x then P)", prior.len().to_string()));
     }
@@ -261,7 +280,8 @@ pub fn filter_contact_js(
         form: if joseph { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard },
     };
     let samples: Vec<Wrench> = samples.chunks_exact(M).map(Wrench::from_row_slice).collect();
-    let out = filter_contact(&prior, &samples, variances, turn_sign, &Geometry { r, l }).map_err(js_error)?;
+    let (g, ukf) = (Geometry { r, l }, Default::default());
+    let out = filter_contact(&prior, &samples, variances, turn_sign, &g, filter, ukf).map_err(js_error)?;
     let mut flat = out.x.as_slice().to_vec();
     flat.extend(out.P.transpose().iter());
     if flat.iter().any(|v| !v.is_finite()) {
@@ -337,7 +357,7 @@ pub(crate) fn look_arg(value: &JsValue) -> Result<crate::draw::Look, JsValue> {
 #[wasm_bindgen(js_name = drawMonteCarlo)]
 pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, look: JsValue) -> Result<(), JsValue> {
     use plotters::prelude::IntoDrawingArea;
-    let result: crate::montecarlo::MonteCarloResult = read_object(&result, "result")?;
+    let result: crate::draw::histogram::Bars = read_object(&result, "result")?;
     let look = look_arg(&look)?;
     let backend = canvas_arg(canvas, "canvas")?;
     crate::draw::histogram::draw(&backend.into_drawing_area(), &result, &look)

@@ -452,6 +452,7 @@ const EXTREMES = [0, -0, 1e-308, 5e-324, 1e308, -1e308, NaN, Infinity, -Infinity
 const KEYS6 = ['force', 'alpha_deg', 'beta_deg', 'gamma_deg', 'y', 'z'];
 const PRESETS = ['paper-seq1', 'paper-seq2', 'experiment'];
 const STRATEGIES = ['random', 'greedy', 'eigen', 'scripted'];
+const FILTERS = ['ekf', 'iekf', 'ukf', 'batch'];
 const CHANNELS = ['Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz'];
 
 function extreme(r) { return r.pick(EXTREMES); }
@@ -756,6 +757,8 @@ function validScenario(r, { forMC = false } = {}) {
   if (r.chance(0.6)) c.seed = r.chance(0.8) ? r.int(0, 1000) : r.int(0, 2 ** 53 - 1);
   if (r.chance(0.2)) c.covariance_update = r.pick(['joseph', 'standard']);
   if (r.chance(0.2)) c.turn_map = r.pick(['paper-eq11', 'fixed-force-direction']);
+  if (r.chance(0.25)) c.filter = r.pick(FILTERS);
+  if (r.chance(0.05)) c.ukf = { alpha: r.range(0.05, 2), beta: r.range(0, 3), kappa: r.range(-5, 5) };
   if (r.chance(0.5)) c.strategy = r.pick(STRATEGIES);
   // the presets' own moves tilt by +26° (paper) or -35° (experiment): keep the truth's α in band
   if (c.preset && !c.strategy && c.truth?.alpha_deg !== undefined) c.truth.alpha_deg = c.preset === 'experiment' ? r.range(45, 80) : r.range(20, 60);
@@ -1029,7 +1032,10 @@ function genFilter(r, heavy) {
   if ((isF64(p0) || (Array.isArray(p0) && !utilTypes.isProxy(p0) && !TAG.has(p0))) && p0.length === 42) {
     priorOk = Array.from(p0).every((v) => typeof v === 'number' && Number.isFinite(v)) && covarianceProblem(rowsOf(p0, 6, 6)) === null;
   }
-  return { mode: heavy ? 'heavy' : mode, args, priorOk, expectValid: mode === 'valid' && !heavy };
+  // The other filters: any name (or junk) when the case is not held to succeed.
+  const expectValid = mode === 'valid' && !heavy;
+  if (r.chance(0.3)) args.push(expectValid ? 'ekf' : r.pick([...FILTERS, 'kalman', 5, null, {}]));
+  return { mode: heavy ? 'heavy' : mode, args, priorOk, expectValid };
 }
 
 // ---------------------------------------------------------------- App sequences
@@ -1051,6 +1057,7 @@ const SETTING_VALID = {
   strategy: (r) => r.pick(STRATEGIES),
   covariance_update: (r) => r.pick(['joseph', 'standard']),
   turn_map: (r) => r.pick(['paper-eq11', 'fixed-force-direction']),
+  filter: (r) => r.pick(FILTERS),
 };
 const SETTING_NAMES = Object.keys(SETTING_VALID);
 const MOVE_NAMES = ['turn', 'tilt', 'reverse', 'turn+reverse', 'tilt+turn', 'tilt+reverse', 'turn+tilt+reverse', ' turn ', 'turn + reverse'];
@@ -1148,6 +1155,11 @@ const APP_METHODS = {
   },
   replay_own_link: { w: 2, special: true },
   log: { w: 2, ok: () => [] },
+  set_race: {
+    w: 2,
+    ok: (r) => [r.sample(FILTERS, r.int(0, 4))],
+    bad: (r) => [r.pick([['ekf', 'kalman'], 'ekf', [1], null, undefined, {}, [['ekf']], 5n])],
+  },
   draw_traces: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick([1, 2, 0, -1, NaN, 1e308]), r.pick([undefined, null, 1, 2, 0, -1, 1e9, NaN, '1', {}])] },
   uncertainty: {
     w: 2,
@@ -1198,13 +1210,15 @@ function validMonteCarlo(r) {
   if (c.strategy === 'scripted' || c.moves) { delete c.strategy; delete c.moves; }
   c.runs = r.int(1, 25);
   if (r.chance(0.6)) c.strategies = r.sample(['random', 'greedy', 'eigen'], r.int(1, 3));
+  if (r.chance(0.3)) c.filters = r.sample(FILTERS, r.int(1, 4));
   if (r.chance(0.3)) {
     c.truth_ranges = {};
     const base = { force: [3, 8], alpha_deg: [25, 55], beta_deg: [-10, 10], gamma_deg: [-12, 12], y: [-0.01, 0.01], z: [-0.01, 0.01] };
     for (const k of KEYS6) if (r.chance(0.4)) { const [lo, hi] = base[k]; const a = r.range(lo, hi), b = r.range(lo, hi); c.truth_ranges[k] = [Math.min(a, b), Math.max(a, b)]; }
   }
-  // keep the batch cheap: runs × strategies × samples
-  if ((c.samples_per_contact ?? 200) * c.runs * (c.strategies?.length ?? 1) > 20000) c.samples_per_contact = r.int(2, 40);
+  // keep the batch cheap: runs × strategies × filters (at their costs) × samples
+  const cost = (c.filters ?? ['ekf']).reduce((a, f) => a + { ekf: 1, iekf: 5, ukf: 5, batch: 25 }[f], 0);
+  if ((c.samples_per_contact ?? 200) * c.runs * (c.strategies?.length ?? 1) * cost > 20000) c.samples_per_contact = r.int(2, 40);
   return c;
 }
 

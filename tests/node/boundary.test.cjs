@@ -85,7 +85,7 @@ test('5. work and memory budgets refuse, with the product and the limit, what wo
   assert.strictEqual(e.path, 'samples_per_contact');
   refuses(() => m.runScenario({ samples_per_contact: 1e6, max_contacts: 1000 }), /at most 2,000,000 \(the work of one run\)/);
   refuses(() => new m.MonteCarlo({ runs: 100000, strategies: ['random', 'greedy', 'eigen'], samples_per_contact: 100000 }),
-    /runs must keep runs × strategies × samples per contact × max_contacts at most 200,000,000/);
+    /runs must keep runs × rows × samples per contact × max_contacts at most 200,000,000/);
   // After all that, a 100,000-row file still reads.
   const rows = Array.from({ length: 100000 }, (_, k) => `0,${-3.3 + (k % 7) * 1e-3},-3.7,0.34,0,0`).join('\n');
   assert.strictEqual(m.parseWrenchCsv(`Fx,Fy,Fz,Mx,My,Mz\n${rows}\n`)[0].length, 100000);
