@@ -70,6 +70,7 @@ bench: setup pkg pkg-node
 	node bench/montecarlo.cjs
 	python3 -c "import filterpy" 2>/dev/null || pip install --quiet filterpy
 	python3 bench/filterpy_reference.py
+	python3 bench/filterpy_ukf.py target/bench/ukf.json | head -n 2
 	node bench/browser.mjs
 
 clean:

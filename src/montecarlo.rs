@@ -458,25 +458,45 @@ pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {
 }
 
 impl MonteCarloResult {
-    /// The table the app shows, one row per strategy, every cell as printed:
-    /// strategy, mean contacts, median, most, share not identified, mean
-    /// NEES with its band and verdict, and the worst final error in σ. The
-    /// last item of each row is "bad" when the NEES lies outside its band.
+    /// The table the app shows, one row per strategy and filter, every cell
+    /// as printed: strategy (with the filter when the batch compares
+    /// filters), mean contacts, median, most, share not identified, ANEES
+    /// and pooled NIS with their bands and verdicts, the worst final error
+    /// in σ and the time a run took. The last item of each row is "bad"
+    /// when the ANEES lies outside its band.
+    /// A row's name: its strategy, with its filter when the batch compares filters.
+    fn name(&self, s: &StrategyStats) -> String {
+        match self.strategies.iter().any(|t| t.filter != s.filter) {
+            true => format!("{} · {}", s.strategy.name(), s.filter.label()),
+            false => s.strategy.name().to_string(),
+        }
+    }
+
     pub fn table(&self) -> Vec<Vec<String>> {
+        let band = |c: &Check, digits: usize| {
+            format!(
+                "{:.digits$} ({:.digits$}–{:.digits$}) {}",
+                c.value,
+                c.low,
+                c.high,
+                if c.within { '✓' } else { '✗' }
+            )
+        };
         self.strategies
             .iter()
             .map(|s| {
                 let worst = s.error_sigma.to_array().into_iter().fold(0.0f64, f64::max);
-                let n = &s.nees;
                 vec![
-                    s.strategy.name().to_string(),
+                    self.name(s),
                     s.mean_contacts.map_or("—".to_string(), |m| format!("{m:.2}")),
                     s.median_contacts.to_string(),
                     s.max_contacts_needed.to_string(),
                     format!("{:.2}%", 100.0 * s.not_identified),
-                    format!("{:.2} ({:.2}–{:.2}) {}", n.value, n.low, n.high, if n.within { '✓' } else { '✗' }),
+                    band(&s.nees, 2),
+                    band(&s.nis, 3),
                     format!("≤ {worst:.2}"),
-                    if n.within { String::new() } else { "bad".to_string() },
+                    format!("{:.2} ms", 1000.0 * s.seconds_per_run),
+                    if s.nees.within { String::new() } else { "bad".to_string() },
                 ]
             })
             .collect()
@@ -488,11 +508,11 @@ impl MonteCarloResult {
         let mut out = String::from("strategy,contacts,runs,share\n");
         for s in &self.strategies {
             for (k, &c) in s.histogram.iter().enumerate().skip(1) {
-                out.push_str(&format!("{},{k},{c},{:.6}\n", s.strategy.name(), c as f64 / s.runs.max(1) as f64));
+                out.push_str(&format!("{},{k},{c},{:.6}\n", self.name(s), c as f64 / s.runs.max(1) as f64));
             }
             out.push_str(&format!(
                 "{},not identified,{},{:.6}\n",
-                s.strategy.name(),
+                self.name(s),
                 s.runs - s.identified,
                 s.not_identified
             ));
@@ -503,7 +523,7 @@ impl MonteCarloResult {
             let e = s.error_sigma.to_array();
             out.push_str(&format!(
                 "{},{},{},{:.6},{},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
-                s.strategy.name(),
+                self.name(s),
                 s.runs,
                 s.identified,
                 s.not_identified,

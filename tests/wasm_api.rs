@@ -157,7 +157,9 @@ fn monte_carlo_as_plain_objects() {
     assert_eq!(batch.total(), 100.0);
     while batch.step(JsValue::from(7)).unwrap() < 100.0 {}
     let stepped = batch.result().unwrap();
-    assert_eq!(String::from(JSON::stringify(&stepped).unwrap()), String::from(JSON::stringify(&r).unwrap()));
+    // Every statistic is in the fingerprint; only the time per run differs.
+    assert_eq!(get(&stepped, "fingerprint").as_string(), get(&r, "fingerprint").as_string());
+    assert!(num(&stepped, "strategies.0.seconds_per_run") > 0.0);
     assert!(batch.csv().unwrap().starts_with("strategy,contacts,runs,share\n"));
     let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }"))
         .map_err(|e| String::from(e.unchecked_into::<js_sys::Error>().message()));

@@ -838,6 +838,8 @@ function buildControls() {
   }));
   $('mc-strategies').append(...names.strategies.map((k) =>
     el('label', {}, el('input', { type: 'checkbox', value: k.name, checked: true }), ` ${k.name}`)));
+  $('mc-filters').append(...names.settings.find((x) => x.name === 'filter').choices.map((f) =>
+    el('label', { title: f.description }, el('input', { type: 'checkbox', value: f.name, checked: f.name === 'ekf' }), ` ${f.label}`)));
 }
 $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; dirty.scene = true; });
 $('speed').addEventListener('input', () => setSpeed(Number($('speed').value)));
@@ -910,10 +912,11 @@ function drawHistogram() {
 }
 
 function runMonteCarlo() {
-  const strategies = [...document.querySelectorAll('.mc-strategies input:checked')].map((i) => i.value);
+  const strategies = [...document.querySelectorAll('#mc-strategies input:checked')].map((i) => i.value);
+  const filters = [...document.querySelectorAll('#mc-filters input:checked')].map((i) => i.value);
   const text = $('mc-runs').value.trim();
   const runs = /^\d+$/.test(text) ? Number(text) : text;
-  const config = { ...app.scenario_config(), runs, strategies };
+  const config = { ...app.scenario_config(), runs, strategies, filters };
   mc.worker?.terminate();
   mc.worker = new Worker(WORKER_URL, { type: 'module' });
   mc.csv = '';

@@ -150,10 +150,11 @@ test('Paper vs this implementation opens from the header and the notes, lists ev
   assert.ok(topics.includes('Eq. 15: F entry') && topics.includes('Sequence 2: contacts needed'), topics.join(' | '));
   const seq2 = await dialog.locator('tr', { has: page.locator('th', { hasText: 'Sequence 2: contacts needed' }) }).locator('td').allTextContents();
   assert.deepEqual(seq2.slice(0, 2), ['4', 'identified after contact 3']);
-  // Keys stay with the dialog: N makes no contact while it is open.
-  const log = await page.locator('#log > li').count();
+  // Keys stay with the dialog: N makes no contact while it is open (the
+  // first one may finish meanwhile, as it plays on).
   await page.keyboard.press('n');
-  assert.equal(await page.locator('#log > li').count(), log);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  assert.match(await page.locator('#status-main').textContent(), /^Contact 1\b/);
   const violations = await page.evaluate(async () =>
     (await window.axe.run(document.getElementById('paper'), { resultTypes: ['violations'] })).violations
       .filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => v.id));

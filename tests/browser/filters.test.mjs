@@ -115,3 +115,24 @@ test('racing recorded data shows NIS and no NEES, since there is no truth', asyn
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the Monte Carlo panel compares the filters chosen on the same runs, with ANEES, NIS and time a run', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  for (const name of ['greedy', 'eigen']) await page.locator(`#mc-strategies input[value="${name}"]`).uncheck();
+  await page.locator('#mc-filters input[value="iekf"]').check();
+  await page.locator('#mc-filters input[value="batch"]').check();
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('40');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+  const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+  assert.deepEqual(rows.map((r) => r[0]), ['random · EKF', 'random · Iterated EKF', 'random · Batch MAP']);
+  for (const r of rows) {
+    assert.match(r[5], /^\d+\.\d\d \(\d+\.\d\d–\d+\.\d\d\) [✓✗]$/, 'ANEES');
+    assert.match(r[6], /^\d\.\d{3} \(\d\.\d{3}–\d\.\d{3}\) [✓✗]$/, 'pooled NIS');
+    assert.match(r[8], /^\d+\.\d\d ms$/, 'time a run');
+  }
+  // The same runs: the same contacts needed, whichever filter.
+  assert.equal(new Set(rows.map((r) => r[1])).size <= 2, true, JSON.stringify(rows));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
