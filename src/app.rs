@@ -83,6 +83,7 @@ impl Racer {
 pub struct RaceRow {
     pub filter: &'static str,
     pub label: &'static str,
+    pub short: &'static str,
     /// The dash and gap in CSS px; none: solid (the run's own filter, drawn
     /// with its band).
     pub dash: Option<(f64, f64)>,
@@ -475,6 +476,7 @@ impl App {
             RaceRow {
                 filter: filter.name(),
                 label: filter.label(),
+                short: filter.short(),
                 dash: k.map(|_| style(&crate::draw::Palette::STANDARD).0),
                 colour: [hex(&crate::draw::Palette::STANDARD), hex(&crate::draw::Palette::PROJECTOR)],
                 nis: consistency.map(|c| c.nis),

@@ -55,6 +55,16 @@ impl FilterKind {
         }
     }
 
+    /// For tight spaces (the race's legend).
+    pub fn short(self) -> &'static str {
+        match self {
+            FilterKind::Ekf => "EKF",
+            FilterKind::Iekf => "IEKF",
+            FilterKind::Ukf => "UKF",
+            FilterKind::Batch => "Batch",
+        }
+    }
+
     pub fn description(self) -> &'static str {
         match self {
             FilterKind::Ekf => "The paper's EKF: one linearisation per sample",

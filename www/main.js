@@ -168,8 +168,8 @@ function updateRace(s) {
     if (r.dash) path.setAttribute('stroke-dasharray', r.dash.join(' '));
     line.append(path);
     const facts = r.stopped ? ['stopped'] : [r.nis ? check(r.nis) : '–', r.nees ? check(r.nees) : null];
-    return el('li', { title: r.stopped ?? `α ${r.alpha}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },
-      line, el('strong', {}, r.label), ' ', facts.filter(Boolean).join(' · '));
+    return el('li', { title: `${r.label}: ${r.stopped ?? `α ${r.alpha}`}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },
+      line, el('strong', {}, r.short), ' ', facts.filter(Boolean).join(' · '));
   });
   // What the numbers are, and their 95% bands (the same samples, so the same for all).
   const own = s.race[0];

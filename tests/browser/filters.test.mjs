@@ -57,9 +57,9 @@ test('the race runs the four filters on the same contacts, each line in its own 
   const rows = page.locator('#race-legend li[data-filter]');
   assert.equal(await rows.count(), 4);
   const texts = await rows.allTextContents();
-  for (const [k, name] of ['EKF', 'Iterated EKF', 'UKF', 'Batch MAP'].entries()) {
+  for (const [k, name] of ['EKF', 'IEKF', 'UKF', 'Batch'].entries()) {
     assert.match(texts[k], new RegExp(`^${name} \\d\\.\\d\\d [✓✗] · \\d+\\.\\d\\d [✓✗]$`));
-    assert.match(await rows.nth(k).getAttribute('title'), /^α \d+\.\d+ ± \d\.\d+ °$/);
+    assert.match(await rows.nth(k).getAttribute('title'), /^[A-Za-z ]+: α \d+\.\d+ ± \d\.\d+ °$/);
   }
   assert.match(await page.locator('#race-legend .bands').textContent(), /^NIS · NEES \(\d\.\d\d–\d\.\d\d · ≤ 14\.45\):$/);
   // The traces keep most of their panel.
