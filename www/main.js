@@ -178,6 +178,7 @@ function updateRace(s) {
   const text = `${display.projector}|${rows.map((li) => li.textContent + li.title).join('|')}`;
   if ($('race-legend').dataset.text !== text) {
     $('race-legend').dataset.text = text;
+    $('race-legend').title = rows[0].textContent;
     $('race-legend').replaceChildren(...rows);
   }
 }
