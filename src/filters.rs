@@ -131,7 +131,7 @@ pub struct Ukf {
 impl Ukf {
     /// The sigma points of `(x, P)`; an error when `(n + λ) P` has no
     /// Cholesky factor.
-    pub fn sigma_points(&self) -> Result<Sigmas, EkfError> {
+    fn sigma_points(&self) -> Result<Sigmas, EkfError> {
         let L = (self.P * self.params.scale())
             .cholesky()
             .ok_or(EkfError::NotFactorisable("(n + λ) P, whose Cholesky factor gives the UKF's sigma points,"))?
@@ -242,11 +242,16 @@ impl Seen {
         Seen::new(frame, self.s * map.sign_factor, r)
     }
 
+    /// `h` and `∂h/∂x₁` of this contact at the first contact's state `x₁`.
+    fn measure(&self, x1: &State, g: &Geometry) -> (Vector3<f64>, SMatrix<f64, 3, N>) {
+        let (h, Hr) = measure_reduced(&(self.AT * x1 + self.Ab), self.s, g);
+        (Vector3::from(h), mul(&SMatrix::<f64, 3, W>::from_fn(|m, j| Hr[m][j]), &self.AT))
+    }
+
     /// Residual `z̄ − h`, Jacobian `∂h/∂x₁` and weights `n / r` at `x₁`.
     fn linearise(&self, x1: &State, g: &Geometry) -> (Vector3<f64>, SMatrix<f64, 3, N>, Vector3<f64>) {
-        let (h, Hr) = measure_reduced(&(self.AT * x1 + self.Ab), self.s, g);
-        let J = mul(&SMatrix::<f64, 3, W>::from_fn(|m, j| Hr[m][j]), &self.AT);
-        (self.sum / self.n - Vector3::from(h), J, self.inv_r * self.n)
+        let (h, J) = self.measure(x1, g);
+        (self.sum / self.n - h, J, self.inv_r * self.n)
     }
 }
 
@@ -270,8 +275,6 @@ pub struct Batch {
     x1: State,
     P1: Covariance,
     form: CovarianceUpdate,
-    /// Gauss–Newton steps of the last solve.
-    pub iterations: usize,
 }
 
 impl Batch {
@@ -285,17 +288,11 @@ impl Batch {
                 "the first contact's prior P, which the batch estimate weighs by its inverse,",
             ))?
             .inverse();
-        let mut batch =
-            Batch { prior_x: first.x, prior_info, seen, x1: first.x, P1: first.P, form: first.form, iterations: 0 };
+        let mut batch = Batch { prior_x: first.x, prior_info, seen, x1: first.x, P1: first.P, form: first.form };
         if batch.seen.iter().any(|c| c.n > 0.0) {
             batch.solve(g)?;
         }
         Ok(batch)
-    }
-
-    /// The contacts so far.
-    pub fn seen(&self) -> &[Seen] {
-        &self.seen
     }
 
     /// The cost at `x₁`, constants left out.
@@ -320,7 +317,7 @@ impl Batch {
         let mut x = self.x1;
         let mut cost = None;
         let mut damping = 0.0;
-        for iterations in 1..=BATCH_ITERATIONS {
+        for _ in 0..BATCH_ITERATIONS {
             let mut hessian = self.prior_info;
             let mut gradient = mul(&self.prior_info, &(self.prior_x - x));
             for c in self.seen.iter().filter(|c| c.n > 0.0) {
@@ -344,7 +341,7 @@ impl Batch {
                 };
                 let size = (0..N).map(|i| step[i].abs() / sd[i]).fold(0.0, f64::max);
                 if size < BATCH_TOLERANCE {
-                    return self.keep(x + step, chol.inverse(), iterations);
+                    return self.keep(x + step, chol.inverse());
                 }
                 let next = x + step;
                 if size <= 1.0 {
@@ -363,20 +360,19 @@ impl Batch {
                 damping = if damping == 0.0 { 1e-6 } else { damping * 10.0 };
                 if damping > 1e12 {
                     // No step lowers the cost: this is the optimum to rounding.
-                    return self.keep(x, chol.inverse(), iterations);
+                    return self.keep(x, chol.inverse());
                 }
             }
         }
         Err(EkfError::NotConverged(BATCH_ITERATIONS))
     }
 
-    fn keep(&mut self, x: State, P1: Covariance, iterations: usize) -> Result<(), EkfError> {
+    fn keep(&mut self, x: State, P1: Covariance) -> Result<(), EkfError> {
         if !x.iter().chain(P1.iter()).all(|v| v.is_finite()) {
             return Err(EkfError::NotFinite);
         }
         self.x1 = x;
         self.P1 = (P1 + P1.transpose()) * 0.5;
-        self.iterations = iterations;
         Ok(())
     }
 
@@ -388,17 +384,18 @@ impl Batch {
     /// sample's NIS against the estimate before it. On error the estimator
     /// is left as it was.
     pub fn update(&mut self, z: &Wrench, r: &Wrench, g: &Geometry) -> Result<f64, EkfError> {
-        let before = self.clone();
-        let c = self.current();
-        let (h, Hr) = measure_reduced(&(c.AT * self.x1 + c.Ab), c.s, g);
-        let J = mul(&SMatrix::<f64, 3, W>::from_fn(|m, j| Hr[m][j]), &c.AT);
+        let (h, J) = self.current().measure(&self.x1, g);
         let S = congruence(&J, &self.P1) + M3::from_fn(|i, j| if i == j { r[INFORMATIVE[i]] } else { 0.0 });
-        let nu = informative(z) - Vector3::from(h);
+        let nu = informative(z) - h;
         let nis =
             S.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?.solve(&nu).dot(&nu);
-        self.seen.last_mut().expect("a batch always holds its current contact").add(z);
+        // A failed solve leaves x₁ and P₁ as they were; the sample is taken back.
+        let current = self.seen.last_mut().expect("a batch always holds its current contact");
+        let before = (current.sum, current.n);
+        current.add(z);
         if let Err(e) = self.solve(g) {
-            *self = before;
+            let current = self.seen.last_mut().expect("a batch always holds its current contact");
+            (current.sum, current.n) = before;
             return Err(e);
         }
         Ok(nis)

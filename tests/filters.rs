@@ -292,7 +292,7 @@ fn the_ukf_matches_filterpy() {
 }
 
 /// Every contact of `run` as the filterpy script reads it.
-pub fn ukf_reference_data(run: &Session) -> serde_json::Value {
+fn ukf_reference_data(run: &Session) -> serde_json::Value {
     let g = run.geometry();
     let contacts: Vec<serde_json::Value> = run
         .contacts()

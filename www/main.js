@@ -140,9 +140,11 @@ function updateStates(s) {
 
 /** Race the filters, or stop; the app keeps the race across resets and settings. */
 const race = { on: false };
+/** The filters, as the catalogue's Filter setting lists them. */
+const filterChoices = () => names.settings.find((x) => x.name === 'filter').choices;
 function toggleRace() {
   race.on = !race.on;
-  app.set_race(race.on ? names.settings.find((x) => x.name === 'filter').choices.map((c) => c.name) : []);
+  app.set_race(race.on ? filterChoices().map((c) => c.name) : []);
   refresh();
 }
 
@@ -157,7 +159,7 @@ function updateRace(s) {
   // The run's own NIS and NEES are the legend's first line while it races.
   $('consistency').hidden = race.on;
   if (!race.on) return;
-  if (s.race.length === 0) { app.set_race(names.settings.find((x) => x.name === 'filter').choices.map((c) => c.name)); return; }
+  if (s.race.length === 0) { app.set_race(filterChoices().map((c) => c.name)); return; }
   const colour = (r) => r.colour[display.projector ? 1 : 0];
   const rows = s.race.map((r) => {
     const line = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
@@ -839,7 +841,7 @@ function buildControls() {
   }));
   $('mc-strategies').append(...names.strategies.map((k) =>
     el('label', {}, el('input', { type: 'checkbox', value: k.name, checked: true }), ` ${k.name}`)));
-  $('mc-filters').append(...names.settings.find((x) => x.name === 'filter').choices.map((f) =>
+  $('mc-filters').append(...filterChoices().map((f) =>
     el('label', { title: f.description }, el('input', { type: 'checkbox', value: f.name, checked: f.name === 'ekf' }), ` ${f.label}`)));
 }
 $('ghost').addEventListener('change', () => { view.ghost = $('ghost').checked; dirty.scene = true; });
