@@ -61,6 +61,24 @@ await page.getByRole('button', { name: 'Run Monte Carlo', exact: true }).click()
 await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
 const mcSeconds = (Date.now() - started) / 1000;
 const during = await page.evaluate(() => window.contactEkf.frameTimes.slice());
+
+// 20,000 random-strategy runs on one worker and on more: the same bits, in less time.
+const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('20000');
+const shared = [];
+for (const workers of [...new Set([1, 2, Math.max(1, cores - 1), cores])]) {
+  await page.getByRole('textbox', { name: 'Workers', exact: true }).fill(String(workers));
+  const seconds = [];
+  let fingerprint;
+  for (let i = 0; i < 3; i++) {
+    await page.getByRole('button', { name: 'Run Monte Carlo', exact: true }).click();
+    await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 120000 });
+    const run = await page.evaluate(() => window.contactEkf.monteCarlo);
+    seconds.push(run.seconds);
+    fingerprint = run.fingerprint;
+  }
+  shared.push({ workers, seconds: seconds.sort((a, b) => a - b)[1], fingerprint });
+}
 await browser.close();
 await server.close();
 
@@ -96,4 +114,9 @@ const gzipped = gzipSync(await readFile(join(root, 'pkg', 'contact_ekf_bg.wasm')
 console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB, ${wasm.toLocaleString('en')} bytes; ${(gzipped / 1024).toFixed(0)} KiB gzipped (budget 650 KB)`);
 console.log(`  Monte Carlo worker     10,000 random-strategy runs in ${mcSeconds.toFixed(2)} s (budget 2 s), click to table`);
 console.log(`  meanwhile              ${during.length} frames drawn, median ${quantile(during, 0.5).toFixed(2)} ms`);
+console.log(`  Monte Carlo, 20,000 runs shared over workers (${cores} logical cores; the page's default is ${Math.max(1, cores - 1)}), median of 3:`);
+for (const { workers, seconds, fingerprint } of shared) {
+  const same = fingerprint === shared[0].fingerprint ? 'the same bits' : `DIFFERENT BITS (${fingerprint})`;
+  console.log(`    ${String(workers).padStart(2)} worker${workers === 1 ? ' ' : 's'}  ${seconds.toFixed(2)} s, ${(shared[0].seconds / seconds).toFixed(2)}× one worker, ${same}`);
+}
 if (problems.length) console.log(`  problems: ${problems.join('; ')}`);

@@ -143,6 +143,23 @@ pub enum Outcome {
     Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)>, nis: (f64, usize) },
 }
 
+/// Numbers a run in [`Outcomes`].
+pub const OUTCOME_NUMBERS: usize = 12;
+
+/// The outcomes of consecutive runs, as a Web Worker hands them to the
+/// page: for each run from `start`, [`OUTCOME_NUMBERS`] numbers (its
+/// seconds; its status: 0 failed, 1 done, 2 done with a final error against
+/// the truth, 3 with a NEES too; the contact at which it was identified, or
+/// −1; the six squared errors in σ; the NEES; the summed NIS and its
+/// samples), and the messages of the failed runs in order.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outcomes {
+    pub start: usize,
+    pub numbers: Vec<f64>,
+    pub errors: Vec<String>,
+}
+
 /// A batch in progress, advanced a few runs at a time (so a worker can
 /// report progress and be cancelled between steps).
 #[derive(Clone, Debug)]
@@ -366,6 +383,100 @@ impl MonteCarlo {
         }
         tally.done += 1;
         self.next += 1;
+    }
+
+    /// The outcomes of up to `count` runs from `start`, as numbers (what a
+    /// Web Worker sends back; see [`Outcomes`]).
+    pub fn outcomes(&self, start: usize, count: usize) -> Outcomes {
+        let end = self.total().min(start.saturating_add(count));
+        let mut chunk = Outcomes { start, ..Default::default() };
+        for index in start.min(end)..end {
+            let (outcome, seconds) = self.outcome(index);
+            let mut row = [0.0; OUTCOME_NUMBERS];
+            row[0] = seconds;
+            row[2] = -1.0;
+            match outcome {
+                Outcome::Failed(why) => chunk.errors.push(why),
+                Outcome::Done { identified_at, last, nis } => {
+                    row[1] = 1.0;
+                    if let Some(at) = identified_at {
+                        row[2] = at as f64;
+                    }
+                    if let Some((squared, nees)) = last {
+                        row[1] = if nees.is_some() { 3.0 } else { 2.0 };
+                        row[3..3 + N].copy_from_slice(&squared);
+                        row[9] = nees.unwrap_or(0.0);
+                    }
+                    (row[10], row[11]) = (nis.0, nis.1 as f64);
+                }
+            }
+            chunk.numbers.extend_from_slice(&row);
+        }
+        chunk
+    }
+
+    /// Record a chunk made by [`MonteCarlo::outcomes`], perhaps by another
+    /// batch of the same config on another thread, when its runs are the
+    /// next ones: the same bits as [`MonteCarlo::step`]. The chunk is checked
+    /// whole first: one out of turn or malformed is an error naming what is
+    /// wrong, and the batch stays as it was. Returns how many runs are done.
+    pub fn record_outcomes(&mut self, chunk: Outcomes) -> Result<usize> {
+        if chunk.start != self.next {
+            return Err(Error::range(
+                Kind::State,
+                "start",
+                format!("be {}, the next run to record", self.next),
+                chunk.start,
+            ));
+        }
+        let count = chunk.numbers.len() / OUTCOME_NUMBERS;
+        if !chunk.numbers.len().is_multiple_of(OUTCOME_NUMBERS) || count > self.total() - self.next {
+            return Err(Error::range(
+                Kind::Range,
+                "numbers",
+                format!("hold {OUTCOME_NUMBERS} numbers a run for at most the {} runs left", self.total() - self.next),
+                format!("{} numbers", chunk.numbers.len()),
+            ));
+        }
+        let whole = |v: f64, low: f64, high: f64| v >= low && v <= high && v.fract() == 0.0;
+        let mut errors = chunk.errors.into_iter();
+        let mut outcomes = Vec::with_capacity(count);
+        for (i, row) in chunk.numbers.chunks_exact(OUTCOME_NUMBERS).enumerate() {
+            let bad = |k: usize, expected: &str| {
+                Error::range(Kind::Range, format!("numbers[{}]", i * OUTCOME_NUMBERS + k), expected, row[k])
+            };
+            if !(row[0] >= 0.0 && row[0].is_finite()) {
+                return Err(bad(0, "be the run's seconds, finite and ≥ 0"));
+            }
+            let outcome = match row[1] {
+                0.0 => match errors.next() {
+                    Some(why) => Outcome::Failed(why),
+                    None => return Err(Error::new(Kind::Range, "errors", "holds fewer messages than failed runs")),
+                },
+                status if whole(status, 1.0, 3.0) => {
+                    let identified_at = match row[2] {
+                        -1.0 => None,
+                        at if whole(at, 1.0, self.max_contacts as f64) => Some(at as usize),
+                        _ => return Err(bad(2, &format!("be −1 or a contact in 1..={}", self.max_contacts))),
+                    };
+                    if !whole(row[11], 0.0, usize::MAX as f64) {
+                        return Err(bad(11, "be a count of samples"));
+                    }
+                    let squared = std::array::from_fn(|j| row[3 + j]);
+                    let last = (status >= 2.0).then_some((squared, (status == 3.0).then_some(row[9])));
+                    Outcome::Done { identified_at, last, nis: (row[10], row[11] as usize) }
+                }
+                _ => return Err(bad(1, "be 0 (failed), 1, 2 or 3 (done)")),
+            };
+            outcomes.push((outcome, row[0]));
+        }
+        if errors.next().is_some() {
+            return Err(Error::new(Kind::Range, "errors", "holds more messages than failed runs"));
+        }
+        for (outcome, seconds) in outcomes {
+            self.record(outcome, seconds);
+        }
+        Ok(self.next)
     }
 
     /// The statistics of the runs done so far; an error when runs were done

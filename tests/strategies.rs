@@ -255,3 +255,82 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         assert!(err.contains(want), "{json}: {err}");
     }
 }
+
+#[test]
+fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
+    use contact_ekf::montecarlo::{MonteCarlo, Outcomes, OUTCOME_NUMBERS};
+    use contact_ekf::presets::TruthRanges;
+    // Wide angles: some runs tilt past 90° and fail, so messages travel too.
+    let mut ranges = TruthRanges::default();
+    ranges.0.alpha_deg = [6.0, 84.0];
+    let config = MonteCarloConfig {
+        runs: Some(150),
+        strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy]),
+        truth_ranges: Some(ranges),
+        ..Default::default()
+    };
+    let mut whole = MonteCarlo::new(&config).unwrap();
+    whole.step(usize::MAX);
+    let want = whole.result().unwrap();
+    assert!(want.strategies.iter().any(|s| s.errors > 0), "no run failed: the messages go untested");
+
+    // Two "workers" make chunks in an order of their own; the page records them in order.
+    let (a, b) = (MonteCarlo::new(&config).unwrap(), MonteCarlo::new(&config).unwrap());
+    let mut chunks: Vec<Outcomes> =
+        (0..300).step_by(37).map(|start| if start % 2 == 0 { &a } else { &b }.outcomes(start, 37)).collect();
+    assert_eq!(chunks.last().unwrap().numbers.len(), (300 % 37) * OUTCOME_NUMBERS);
+    chunks.reverse();
+    let mut merged = MonteCarlo::new(&config).unwrap();
+    let before = merged.result().unwrap();
+    let (first, rest) = chunks.split_last().unwrap();
+
+    // Out of turn, malformed or inconsistent: an error naming it, and nothing recorded.
+    let bad = |f: &dyn Fn(&mut Outcomes)| {
+        let mut c = first.clone();
+        f(&mut c);
+        c
+    };
+    let mut cases: Vec<(Outcomes, &str)> = vec![
+        (rest[0].clone(), "start must be 0, the next run to record, got"),
+        (
+            bad(&|c| {
+                c.numbers.pop();
+            }),
+            "numbers must hold 12 numbers a run for at most the 300 runs left, got 443 numbers",
+        ),
+        (bad(&|c| c.numbers[1] = 4.0), "numbers[1] must be 0 (failed), 1, 2 or 3 (done), got 4"),
+        (bad(&|c| c.numbers[OUTCOME_NUMBERS + 2] = 11.0), "numbers[14] must be −1 or a contact in 1..=10, got 11"),
+        (bad(&|c| c.numbers[0] = f64::NAN), "numbers[0] must be the run's seconds, finite and ≥ 0, got NaN"),
+        (bad(&|c| c.numbers[11] = 0.5), "numbers[11] must be a count of samples, got 0.5"),
+        (bad(&|c| c.errors.push("run 0: made up".into())), "errors: holds more messages than failed runs"),
+    ];
+    // A chunk from the start through the first failed run, without its message.
+    let all = a.outcomes(0, 300);
+    let failed = all.numbers.chunks(OUTCOME_NUMBERS).position(|r| r[1] == 0.0).unwrap();
+    let mut missing = a.outcomes(0, failed + 1);
+    assert_eq!(missing.errors.len(), 1);
+    assert!(missing.errors[0].starts_with(&format!("run {}: ", failed / 2 + 1)), "{:?}", missing.errors);
+    missing.errors.clear();
+    cases.push((missing, "errors: holds fewer messages than failed runs"));
+    for (chunk, want) in cases {
+        let err = merged.record_outcomes(chunk).unwrap_err().to_string();
+        assert!(err.starts_with(want), "{err}");
+        assert_eq!(merged.done(), 0);
+    }
+    assert_eq!(merged.result().unwrap(), before, "a refused chunk changed the batch");
+
+    merged.record_outcomes(first.clone()).unwrap();
+    for chunk in rest.iter().rev() {
+        merged.record_outcomes(chunk.clone()).unwrap();
+    }
+    assert_eq!(merged.done(), 300);
+    let got = merged.result().unwrap();
+    assert_eq!(got.fingerprint, want.fingerprint);
+    let untimed = |mut r: MonteCarloResult| {
+        r.strategies.iter_mut().for_each(|s| s.seconds_per_run = 0.0);
+        r
+    };
+    assert_eq!(untimed(got), untimed(want));
+    let past = merged.outcomes(300, 10);
+    assert!(past.numbers.is_empty() && past.errors.is_empty());
+}

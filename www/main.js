@@ -1,7 +1,7 @@
 // The page: drives the frame loop, turns clicks and keys into calls on the
 // WebAssembly App, and shows what it says. All estimation and drawing of the
 // charts happens in Rust; the scene is drawn by scene.js.
-import init, { App, catalogue, drawMonteCarlo, hasPanicked, panicMessage, parseWrenchCsv } from '../pkg/contact_ekf.js';
+import init, { App, catalogue, drawMonteCarlo, hasPanicked, MonteCarlo, panicMessage, parseWrenchCsv } from '../pkg/contact_ekf.js';
 import { blend, drawScene } from './scene.js';
 import { ORBIT_HOME, describeEllipses, describeEllipsoid, drawEllipses, drawEllipsoid, orbit } from './uncertainty.js';
 
@@ -886,8 +886,12 @@ document.addEventListener('change', (event) => {
 
 // ------------------------------------------------------------- Monte Carlo
 
-const mc = { worker: null, csv: '', result: null, done: 0, total: 0 };
+const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null };
 const WORKER_URL = new URL('./montecarlo.js', import.meta.url);
+/** One worker a core, the page's thread left to the page. */
+const DEFAULT_WORKERS = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+const MAX_WORKERS = 64;
+$('mc-workers').value = String(DEFAULT_WORKERS);
 
 function mcButtons(running) {
   $('mc-run').disabled = running;
@@ -914,55 +918,121 @@ function drawHistogram() {
   attempt(() => drawMonteCarlo(c, mc.result, look(dpr)));
 }
 
+/** Stop every worker and forget the batch; `message` goes in the status line. */
+function stopMonteCarlo(message) {
+  for (const w of mc.workers) w.terminate();
+  mc.workers = [];
+  mc.pending.clear();
+  mc.batch?.free();
+  mc.batch = null;
+  $('mc-status').textContent = message;
+  mcButtons(false);
+}
+
+const runsText = (n) => n.toLocaleString('en');
+
+function mcProgress(done, total) {
+  $('mc-progress').max = total;
+  $('mc-progress').value = done;
+  const on = mc.workers.length === 1 ? 'one worker' : `${mc.workers.length} workers`;
+  $('mc-status').textContent = `${runsText(done)} of ${runsText(total)} runs on ${on}`;
+}
+
+/** Hand the next chunk of runs to a worker. */
+function hand(worker) {
+  const total = mc.batch.total();
+  if (mc.handed >= total) return;
+  worker.postMessage({ start: mc.handed, count: mc.chunk });
+  mc.handed += mc.chunk;
+}
+
+/** Record the chunks that come next in run order; at the last, show the result. */
+function recordChunks() {
+  const batch = mc.batch;
+  let done = batch.done();
+  while (mc.pending.has(done)) {
+    const chunk = mc.pending.get(done);
+    mc.pending.delete(done);
+    done = batch.record(chunk);
+  }
+  const total = batch.total();
+  mcProgress(done, total);
+  if (done < total) return;
+  mc.result = batch.result();
+  mc.csv = batch.csv();
+  const table = batch.table();
+  const seconds = (performance.now() - mc.started) / 1000;
+  const workers = mc.workers.length;
+  const count = (key, one, many) => {
+    const n = new Set(mc.result.strategies.map((s) => s[key])).size;
+    return `${n} ${n === 1 ? one : many}`;
+  };
+  stopMonteCarlo(`Done: ${runsText(mc.result.runs)} runs × ${count('strategy', 'strategy', 'strategies')} × ${count('filter', 'filter', 'filters')} ` +
+    `in ${seconds.toFixed(1)} s on ${workers === 1 ? 'one worker' : `${workers} workers`}.`);
+  window.contactEkf.monteCarlo = { seconds, workers, fingerprint: mc.result.fingerprint, config: mc.config };
+  mcTable(table);
+  drawHistogram();
+}
+
+function onWorker(worker, data) {
+  if (!mc.workers.includes(worker)) return; // a message from a stopped batch
+  if (data.type === 'error') {
+    stopMonteCarlo(data.message);
+    return;
+  }
+  if (data.type === 'outcomes') mc.pending.set(data.outcomes.start, data.outcomes);
+  // Two chunks in flight, so a worker never waits for the page between them.
+  hand(worker);
+  if (data.type === 'ready') hand(worker);
+  try {
+    recordChunks();
+  } catch (err) {
+    stopMonteCarlo(checkBroken(err) ? '' : err.message);
+  }
+}
+
 function runMonteCarlo() {
   const strategies = [...document.querySelectorAll('#mc-strategies input:checked')].map((i) => i.value);
   const filters = [...document.querySelectorAll('#mc-filters input:checked')].map((i) => i.value);
   const text = $('mc-runs').value.trim();
   const runs = /^\d+$/.test(text) ? Number(text) : text;
+  const workersText = $('mc-workers').value.trim();
+  const workers = Number(workersText);
+  if (!/^\d+$/.test(workersText) || workers < 1 || workers > MAX_WORKERS) {
+    stopMonteCarlo(`Workers must be a whole number from 1 to ${MAX_WORKERS}, got "${workersText}".`);
+    return;
+  }
+  stopMonteCarlo('Starting…');
   const config = { ...app.scenario_config(), runs, strategies, filters };
-  mc.worker?.terminate();
-  mc.worker = new Worker(WORKER_URL, { type: 'module' });
+  // The page's own batch checks the config and records what the workers make.
+  try {
+    mc.batch = new MonteCarlo(config);
+  } catch (err) {
+    stopMonteCarlo(checkBroken(err) ? '' : err.message);
+    return;
+  }
+  const total = mc.batch.total();
+  mc.chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
+  mc.handed = 0;
   mc.csv = '';
+  mc.started = performance.now();
+  mc.config = config;
   mcButtons(true);
-  $('mc-progress').value = 0;
-  $('mc-status').textContent = 'Starting…';
-  mc.worker.onmessage = ({ data }) => {
-    if (data.type === 'progress') {
-      mc.done = data.done;
-      mc.total = data.total;
-      $('mc-progress').max = data.total;
-      $('mc-progress').value = data.done;
-      $('mc-status').textContent = `${data.done.toLocaleString('en')} of ${data.total.toLocaleString('en')} runs`;
-    } else if (data.type === 'done') {
-      mc.result = data.result;
-      mc.csv = data.csv;
-      mc.worker.terminate();
-      mc.worker = null;
-      const n = data.result.strategies.length;
-      $('mc-status').textContent = `Done: ${data.result.runs.toLocaleString('en')} runs × ${n} strateg${n === 1 ? 'y' : 'ies'}.`;
-      mcTable(data.table);
-      drawHistogram();
-      mcButtons(false);
-    } else {
-      mc.worker.terminate();
-      mc.worker = null;
-      $('mc-status').textContent = data.message;
-      mcButtons(false);
-    }
-  };
-  mc.worker.onerror = (event) => {
-    $('mc-status').textContent = `The Monte Carlo worker failed: ${event.message}`;
-    mc.worker = null;
-    mcButtons(false);
-  };
-  mc.worker.postMessage({ config, wasm: wasmModule() });
+  for (let i = 0; i < Math.min(workers, Math.ceil(total / mc.chunk)); i++) {
+    const worker = new Worker(WORKER_URL, { type: 'module' });
+    worker.onmessage = ({ data }) => onWorker(worker, data);
+    worker.onerror = (event) => {
+      if (mc.workers.includes(worker)) stopMonteCarlo(`A Monte Carlo worker failed: ${event.message}`);
+    };
+    worker.postMessage({ config, wasm: wasmModule() });
+    mc.workers.push(worker);
+  }
+  mcProgress(0, total);
 }
 
 function cancelMonteCarlo() {
-  mc.worker?.terminate();
-  mc.worker = null;
-  $('mc-status').textContent = `Cancelled after ${mc.done.toLocaleString('en')} of ${mc.total.toLocaleString('en')} runs.`;
-  mcButtons(false);
+  const [done, total] = [mc.batch?.done() ?? 0, mc.batch?.total() ?? 0];
+  stopMonteCarlo(`Cancelled after ${runsText(done)} of ${runsText(total)} runs.`);
 }
 
 function exportCsv() {

@@ -1,32 +1,22 @@
-// The Monte Carlo batch runs here, off the page's thread, so the page keeps
-// animating. It reports progress after every step; the page stops it with
-// Worker.terminate().
+// One of the page's Monte Carlo workers, off the page's thread, so the page
+// keeps animating. It builds the batch from the config, then makes the runs
+// it is handed, a chunk at a time, and sends their outcomes back. The page
+// records every worker's chunks in run order, so any number of workers
+// gives the bits of one. The page stops it with Worker.terminate().
 import init, { MonteCarlo } from '../pkg/contact_ekf.js';
 
-self.onmessage = async (event) => {
-  // The single-file page hands over its compiled module; otherwise fetch it.
-  await init(event.data.wasm ? { module_or_path: event.data.wasm } : undefined);
-  let batch;
+let batch = null;
+self.onmessage = async ({ data }) => {
   try {
-    batch = new MonteCarlo(event.data.config);
-  } catch (err) {
-    self.postMessage({ type: 'error', message: err.message });
-    return;
-  }
-  const total = batch.total();
-  const chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
-  let done = 0;
-  while (done < total) {
-    try {
-      done = batch.step(chunk);
-    } catch (err) {
-      self.postMessage({ type: 'error', message: err.message });
-      return;
+    if (data.config !== undefined) {
+      // The single-file page hands over its compiled module; otherwise fetch it.
+      await init(data.wasm ? { module_or_path: data.wasm } : undefined);
+      batch = new MonteCarlo(data.config);
+      self.postMessage({ type: 'ready' });
+    } else {
+      const outcomes = batch.outcomes(data.start, data.count);
+      self.postMessage({ type: 'outcomes', outcomes }, [outcomes.numbers.buffer]);
     }
-    self.postMessage({ type: 'progress', done, total });
-  }
-  try {
-    self.postMessage({ type: 'done', result: batch.result(), csv: batch.csv(), table: batch.table() });
   } catch (err) {
     self.postMessage({ type: 'error', message: err.message });
   }

@@ -322,6 +322,35 @@ impl MonteCarloBatch {
         Ok(self.0.step(count_arg(&n, "n")?) as f64)
     }
 
+    /// Runs recorded so far.
+    pub fn done(&self) -> f64 {
+        self.0.done() as f64
+    }
+
+    /// Make up to `count` runs from `start` without recording them:
+    /// `{ start, numbers: Float64Array, errors }`, for another batch of the
+    /// same config to `record` (a worker makes them, the page records them).
+    pub fn outcomes(&self, start: JsValue, count: JsValue) -> Result<JsValue, JsValue> {
+        let chunk = self.0.outcomes(count_arg(&start, "start")?, count_arg(&count, "count")?);
+        let object = js_sys::Object::new();
+        let errors: js_sys::Array = chunk.errors.iter().map(|e| JsValue::from_str(e)).collect();
+        for (key, value) in [
+            ("start", JsValue::from(chunk.start as f64)),
+            ("numbers", js_sys::Float64Array::from(&chunk.numbers[..]).into()),
+            ("errors", errors.into()),
+        ] {
+            Reflect::set(&object, &key.into(), &value)?;
+        }
+        Ok(object.into())
+    }
+
+    /// Record the next runs, made by `outcomes`; returns how many are done.
+    /// A chunk out of turn or malformed is an error, and nothing of it is recorded.
+    pub fn record(&mut self, outcomes: JsValue) -> Result<f64, JsValue> {
+        let chunk = read_object(&outcomes, "outcomes")?;
+        Ok(self.0.record_outcomes(chunk).map_err(|e| js_error(e.within("outcomes")))? as f64)
+    }
+
     /// The statistics of the runs done so far.
     pub fn result(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.result().map_err(js_error)?)

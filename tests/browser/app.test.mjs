@@ -265,22 +265,66 @@ test('axe-core finds no accessibility violation, before and after a run is ident
   await page.close();
 });
 
+test('a Monte Carlo batch shared over any number of workers is the one-worker batch, bit for bit', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  const workers = page.getByRole('textbox', { name: 'Workers', exact: true });
+  // One worker a core, the page's thread left free.
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+  assert.equal(await workers.inputValue(), String(Math.max(1, cores - 1)));
+  await page.locator('#mc-filters input[value="ukf"]').check();
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('500');
+  const batches = [];
+  for (const n of [1, 3, 2]) {
+    await workers.fill(String(n));
+    await button(page, 'Run Monte Carlo').click();
+    await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+    assert.match(await page.locator('#mc-status').textContent(),
+      new RegExp(`^Done: 500 runs × 3 strategies × 2 filters in \\d+\\.\\d s on ${n === 1 ? 'one worker' : `${n} workers`}\\.$`));
+    const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+    assert.equal(rows.length, 6);
+    const { fingerprint, config } = await page.evaluate(() => window.contactEkf.monteCarlo);
+    batches.push({ fingerprint, config, rows: rows.map((r) => r.slice(0, 8)) });
+  }
+  assert.deepEqual(batches[1], batches[0], 'three workers');
+  assert.deepEqual(batches[2], batches[0], 'two workers');
+  // The batch the page's workers made is the batch runMonteCarlo makes in one call.
+  const direct = await page.evaluate(async (config) => (await import('/pkg/contact_ekf.js')).runMonteCarlo(config).fingerprint, batches[0].config);
+  assert.equal(direct, batches[0].fingerprint);
+
+  // A count of workers that is not one keeps the last result and says what is wrong.
+  await workers.fill('0');
+  await button(page, 'Run Monte Carlo').click();
+  assert.equal(await page.locator('#mc-status').textContent(), 'Workers must be a whole number from 1 to 64, got "0".');
+  assert.equal(await page.locator('#mc-table tbody tr').count(), 6);
+  assert.equal(await button(page, 'Export CSV').isEnabled(), true);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await contactsDone(page, 1);
   await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('30000');
+  await page.getByRole('textbox', { name: 'Workers', exact: true }).fill('2');
   await button(page, 'Run Monte Carlo').click();
   await page.waitForFunction(() => {
     const p = document.getElementById('mc-progress');
     return p.value > 0 && p.value < p.max;
   }, null, { timeout: 20000 });
+  assert.equal(page.workers().length, 2);
+  assert.match(await page.locator('#mc-status').textContent(), /^[\d,]+ of 90,000 runs on 2 workers$/);
   // The page keeps animating meanwhile.
   const frames = await page.evaluate(() => window.contactEkf.frameTimes.length);
   await button(page, 'Paper sequence 1').click();
   await page.waitForFunction((n) => window.contactEkf.frameTimes.length > n + 20, frames);
+  // Cancel stops every worker, and the count stays where it stopped.
+  const closed = Promise.all(page.workers().map((w) => new Promise((resolve) => w.once('close', resolve))));
   await button(page, 'Cancel').click();
   const cancelled = await page.locator('#mc-status').textContent();
   assert.match(cancelled, /^Cancelled after [\d,]+ of 90,000 runs\.$/);
+  await closed;
+  assert.equal(page.workers().length, 0);
+  assert.equal(await page.locator('#mc-status').textContent(), cancelled);
   assert.equal(await button(page, 'Run Monte Carlo').isEnabled(), true);
   assert.equal(await button(page, 'Cancel').isEnabled(), false);
 

@@ -1243,14 +1243,40 @@ function genRunMonteCarlo(r, heavy) {
   return { mode, expectValid: mode === 'valid', steps: [call('runMonteCarlo', [mcConfig(r, mode)], 'any')] };
 }
 
+const OUTCOME_TAMPERING = ['same', 'same', 'start', 'short', 'status', 'contact', 'nan', 'errors', 'extra key', 'plain array', 'proxy', 'getter'];
+
+/** The last `outcomes()` of a case, tampered with as `how` says. */
+function tamperedOutcomes(chunk, how) {
+  if (!chunk || typeof chunk !== 'object') return chunk;
+  const numbers = Float64Array.from(chunk.numbers);
+  const copy = { start: chunk.start, numbers, errors: [...chunk.errors] };
+  switch (how) {
+    case 'start': copy.start += 1; break;
+    case 'short': copy.numbers = numbers.subarray(0, Math.max(0, numbers.length - 1)); break;
+    case 'status': if (numbers.length) numbers[1] = 7; break;
+    case 'contact': if (numbers.length) numbers[2] = 1e9; break;
+    case 'nan': numbers.fill(NaN); break;
+    case 'errors': copy.errors.push('run 1: invented'); break;
+    case 'extra key': copy.more = 1; break;
+    case 'plain array': copy.numbers = [...numbers]; break;
+    case 'proxy': return new Proxy(copy, { get(t, k) { if (k === 'numbers') throw new Error('trap'); return t[k]; } });
+    case 'getter': Object.defineProperty(copy, 'errors', { enumerable: true, get() { throw new Error('getter'); } }); break;
+    default: break;
+  }
+  return copy;
+}
+
 function genMonteCarloClass(r, heavy) {
   const mode = heavy ? 'heavy' : r.weighted([[40, 'valid'], [35, 'mutated'], [10, 'hostile'], [5, 'weird'], [10, 'ranges']]);
   const cfg = heavy ? { runs: 100000, strategies: ['random', 'greedy', 'eigen'] } : mcConfig(r, mode);
   const steps = [{ label: 'new MonteCarlo', kind: 'new', name: 'MonteCarlo', args: [cfg], check: 'any' }];
   const n = heavy ? 2 : r.int(1, 8);
   for (let i = 0; i < n; i++) {
-    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [1, 'table'], [0.3, 'free'], [0.3, 'draw']]);
+    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [1, 'table'], [0.3, 'free'], [0.3, 'draw'], [2, 'outcomes'], [2, 'record']]);
     if (m === 'step') steps.push({ label: 'step', kind: 'method', name: 'step', args: [heavy ? 2 ** 32 - 1 : r.pick([0, 1, 2, 5, 10, 100, -1, NaN, 2 ** 32 + 3, 1e308, '3', undefined, -0, 0.5])], check: 'any' });
+    else if (m === 'outcomes') steps.push({ label: 'outcomes', kind: 'method', name: 'outcomes', args: [r.pick([0, 0, 1, 5, -1, NaN, '2', 1e308, undefined]), r.pick([0, 1, 3, 10, -1, NaN, 2 ** 32, undefined])], check: 'any' });
+    // A chunk as a worker sends it, tampered with or not, or anything at all.
+    else if (m === 'record') steps.push({ label: 'record', kind: 'method', name: 'record', args: [r.chance(0.8) ? `<outcomes:${r.pick(OUTCOME_TAMPERING)}>` : weirdValue(r)], check: 'any' });
     else if (m === 'draw') steps.push({ label: 'drawMonteCarlo', kind: 'special', name: 'drawMonteCarlo', args: [fakeCanvas(r), r.chance(0.5) ? '<this.result()>' : weirdValue(r), r.pick([1, 2, 0, NaN])], check: 'any' });
     else steps.push({ label: m, kind: 'method', name: m, args: [], check: 'any' });
   }
@@ -1424,6 +1450,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
     let objName = null;
     let freed = false;
     let lastResult;
+    let lastOutcomes;
     let stop = false;
     let restart = false;
     for (let i = 0; i < c.steps.length && !stop; i++) {
@@ -1469,6 +1496,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
       } else if (s.kind === 'method') {
         if (!obj) { rec.cls = 'skipped'; calls.push(rec); continue; }
         if (typeof obj[s.name] !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
+        args = args.map((a) => (typeof a === 'string' && a.startsWith('<outcomes:') ? tamperedOutcomes(lastOutcomes, a.slice(10, -1)) : a));
         fn = () => obj[s.name](...args);
       } else if (s.name === 'replay_own_link') {
         if (!obj || typeof obj.replay !== 'function' || typeof obj.link_state !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
@@ -1486,6 +1514,7 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
         if (s.kind === 'new') { obj = value; objName = s.name; }
         else if (s.name === 'free' && s.kind === 'method') freed = true;
         else if (s.name === 'result') lastResult = value;
+        else if (s.name === 'outcomes') lastOutcomes = value;
         const why = s.kind === 'new' ? null : CHECKS[s.check ?? 'any'](value, s);
         if (why) out = { cls: 'bad', message: why };
       } catch (e) {

@@ -6,7 +6,7 @@ const test = require('node:test');
 const assert = require('node:assert');
 const fs = require('node:fs');
 const path = require('node:path');
-const { runScenario, runMonteCarlo, parseWrenchCsv } = require('../../pkg-node/contact_ekf.js');
+const { MonteCarlo, runScenario, runMonteCarlo, parseWrenchCsv } = require('../../pkg-node/contact_ekf.js');
 
 const data = path.join(__dirname, '..', 'data');
 const pinned = JSON.parse(fs.readFileSync(path.join(data, 'fingerprints.json'), 'utf8'));
@@ -15,6 +15,17 @@ for (const [i, entry] of pinned.entries()) {
   test(`pinned run ${i + 1}: ${JSON.stringify(entry.monte_carlo ?? entry.config)}${entry.csv ? ` on ${entry.csv}` : ''}`, () => {
     if (entry.monte_carlo) {
       assert.strictEqual(runMonteCarlo(entry.monte_carlo).fingerprint, entry.fingerprint);
+      // Made in chunks by three batches, as the page's workers make them, in
+      // an order of their own, and recorded in run order by a fourth.
+      const makers = [0, 1, 2].map(() => new MonteCarlo(entry.monte_carlo));
+      const page = new MonteCarlo(entry.monte_carlo);
+      const chunks = [];
+      for (let start = 0, k = 0; start < page.total(); start += 23, k++) chunks.push(makers[k % 3].outcomes(start, 23));
+      const waiting = new Map(chunks.reverse().map((c) => [c.start, c]));
+      while (waiting.has(page.done())) page.record(waiting.get(page.done()));
+      assert.strictEqual(page.done(), page.total());
+      assert.strictEqual(page.result().fingerprint, entry.fingerprint);
+      for (const m of [...makers, page]) m.free();
       return;
     }
     if (!entry.csv) {
