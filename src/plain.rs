@@ -98,16 +98,26 @@ impl Seq {
     }
 }
 
-impl<'de> SeqAccess<'de> for Seq {
-    type Error = Error;
-    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
+// The readers below are generic over what they read, once per type read;
+// what does not depend on it is kept in functions of its own, compiled once.
+
+impl Seq {
+    /// The next item with its index.
+    #[inline(never)]
+    fn next_item(&mut self) -> Option<(usize, Plain)> {
         let item = match &mut self.items {
             Items::Values(v) => v.next(),
             Items::Numbers(n) => n.next().map(Plain::Number),
-        };
-        let Some(item) = item else { return Ok(None) };
-        let index = self.next;
+        }?;
         self.next += 1;
+        Some((self.next - 1, item))
+    }
+}
+
+impl<'de> SeqAccess<'de> for Seq {
+    type Error = Error;
+    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, Error> {
+        let Some((index, item)) = self.next_item() else { return Ok(None) };
         seed.deserialize(item).map(Some).map_err(|e| e.at_index(index))
     }
     fn size_hint(&self) -> Option<usize> {
@@ -121,16 +131,35 @@ struct Entries {
     value: Option<(String, Plain)>,
 }
 
+impl Entries {
+    /// The next key; its entry waits for its value.
+    #[inline(never)]
+    fn next_key(&mut self) -> Option<String> {
+        let (key, value) = self.entries.next()?;
+        self.value = Some((key.clone(), value));
+        Some(key)
+    }
+
+    /// An error in the waiting entry's key, marked with it.
+    #[inline(never)]
+    fn in_key(&self, e: Error) -> Error {
+        e.within(self.value.as_ref().map_or("", |(key, _)| key))
+    }
+
+    #[inline(never)]
+    fn take_value(&mut self) -> Result<(String, Plain), Error> {
+        self.value.take().ok_or_else(|| <Error as de::Error>::custom("a value without its key"))
+    }
+}
+
 impl<'de> MapAccess<'de> for Entries {
     type Error = Error;
     fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
-        let Some((key, value)) = self.entries.next() else { return Ok(None) };
-        let read = seed.deserialize(StringDeserializer::<Error>::new(key.clone())).map_err(|e| e.within(&key))?;
-        self.value = Some((key, value));
-        Ok(Some(read))
+        let Some(key) = self.next_key() else { return Ok(None) };
+        seed.deserialize(StringDeserializer::<Error>::new(key)).map(Some).map_err(|e| self.in_key(e))
     }
     fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, Error> {
-        let (key, value) = self.value.take().ok_or_else(|| <Error as de::Error>::custom("a value without its key"))?;
+        let (key, value) = self.take_value()?;
         seed.deserialize(value).map_err(|e| e.within(&key))
     }
 }
