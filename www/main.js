@@ -285,6 +285,8 @@ function refresh() {
   updateDescriptions(snap);
   updateInside();
   dirty.scene = dirty.traces = dirty.heat = true;
+  // A resized canvas is blank: draw it before this frame is painted, not in the next.
+  if (snap) draw(performance.now());
 }
 
 // -------------------------------------------------------- inside one sample

@@ -85,6 +85,18 @@ test('the race runs the four filters on the same contacts, each line in its own 
   assert.ok(inProjector.height >= 200, `traces ${inProjector.height} px high in projector mode`);
   const seen = await countColours(page, projector.slice(1, 3).map((p) => hex(p[0])));
   assert.ok(seen.every((n) => n > 50), `racer pixels in projector mode: ${seen}`);
+  // A projector window and a laptop's: the header on one row, the status on
+  // one line, two filters or more to a legend line, and the charts keep their room.
+  for (const [width, height, least, lines] of [[1280, 590, 190, 3], [1024, 768, 300, 2]]) {
+    await page.setViewportSize({ width, height });
+    await drawn(page);
+    const traces = await page.locator('#traces').boundingBox();
+    await page.screenshot({ path: join(output, `race-projector-${width}x${height}.png`) });
+    assert.ok(traces.height >= least, `traces ${Math.round(traces.height)} px high at ${width}×${height} in projector mode`);
+    const tops = await rows.evaluateAll((lis) => lis.map((li) => Math.round(li.getBoundingClientRect().top)));
+    assert.ok(new Set(tops).size <= lines, `the four filters on ${new Set(tops).size} lines at ${width}×${height}`);
+  }
+  await page.setViewportSize({ width: 1280, height: 720 });
   await page.keyboard.press('p');
   await button(page, 'Race filters').click();
   await drawn(page);
