@@ -285,8 +285,6 @@ function refresh() {
   updateDescriptions(snap);
   updateInside();
   dirty.scene = dirty.traces = dirty.heat = true;
-  // A resized canvas is blank: draw it before this frame is painted, not in the next.
-  if (snap) draw(performance.now());
 }
 
 // -------------------------------------------------------- inside one sample
@@ -614,6 +612,8 @@ function fitCanvases() {
     }
   }
   dirty.scene = dirty.traces = dirty.heat = true;
+  // A resized canvas is blank: draw it before this frame is painted, not in the next.
+  if (snap) draw(performance.now());
 }
 
 // ---------------------------------------------------------------- controls
@@ -1241,7 +1241,6 @@ async function start() {
   const resized = new ResizeObserver(fitCanvases);
   for (const c of Object.values(canvases)) resized.observe(c.parentElement);
   fitCanvases();
-  draw(performance.now());
   performance.mark('contact-ekf-ready');
   document.body.dataset.ready = 'true';
   requestAnimationFrame(frame);
