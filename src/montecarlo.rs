@@ -569,12 +569,6 @@ pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {
 }
 
 impl MonteCarloResult {
-    /// The table the app shows, one row per strategy and filter, every cell
-    /// as printed: strategy (with the filter when the batch compares
-    /// filters), mean contacts, median, most, share not identified, ANEES
-    /// and pooled NIS with their bands and verdicts, the worst final error
-    /// in σ and the time a run took. The last item of each row is "bad"
-    /// when the ANEES lies outside its band.
     /// A row's name: its strategy, with its filter when the batch compares filters.
     fn name(&self, s: &StrategyStats) -> String {
         match self.strategies.iter().any(|t| t.filter != s.filter) {
@@ -583,6 +577,12 @@ impl MonteCarloResult {
         }
     }
 
+    /// The table the app shows, one row per strategy and filter, every cell
+    /// as printed: strategy (with the filter when the batch compares
+    /// filters), mean contacts, median, most, share not identified, ANEES
+    /// and pooled NIS with their bands and verdicts, the worst final error
+    /// in σ and the time a run took. The last item of each row is "bad"
+    /// when the ANEES lies outside its band.
     pub fn table(&self) -> Vec<Vec<String>> {
         let band = |c: &Check, digits: usize| {
             format!(
@@ -613,45 +613,44 @@ impl MonteCarloResult {
             .collect()
     }
 
-    /// One row per strategy and number of contacts, then a summary row per
-    /// strategy: what the app's "Export CSV" writes.
+    /// Two tables, a blank line between: one row per strategy, filter and
+    /// number of contacts, then a summary row per strategy and filter, every
+    /// statistic of the table with its band. What the app's "Export CSV" writes.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("strategy,contacts,runs,share\n");
+        let mut out = String::from("strategy,filter,contacts,runs,share\n");
         for s in &self.strategies {
+            let (strategy, filter) = (s.strategy.name(), s.filter.name());
             for (k, &c) in s.histogram.iter().enumerate().skip(1) {
-                out.push_str(&format!("{},{k},{c},{:.6}\n", self.name(s), c as f64 / s.runs.max(1) as f64));
+                out.push_str(&format!("{strategy},{filter},{k},{c},{:.6}\n", c as f64 / s.runs.max(1) as f64));
             }
             out.push_str(&format!(
-                "{},not identified,{},{:.6}\n",
-                self.name(s),
+                "{strategy},{filter},not identified,{},{:.6}\n",
                 s.runs - s.identified,
                 s.not_identified
             ));
         }
-        out.push_str("\nstrategy,runs,identified,not_identified_share,mean_contacts,median_contacts,max_contacts_needed,mean_nees,nees_low,nees_high,nees_within,");
-        out.push_str("error_sigma_force,error_sigma_alpha,error_sigma_beta,error_sigma_gamma,error_sigma_y,error_sigma_z,errors\n");
+        out.push_str(
+            "\nstrategy,filter,runs,identified,not_identified_share,mean_contacts,median_contacts,max_contacts_needed,",
+        );
+        out.push_str("mean_nees,nees_low,nees_high,nees_within,pooled_nis,nis_low,nis_high,nis_within,");
+        out.push_str("error_sigma_force,error_sigma_alpha,error_sigma_beta,error_sigma_gamma,error_sigma_y,error_sigma_z,errors,seconds_per_run\n");
         for s in &self.strategies {
-            let e = s.error_sigma.to_array();
+            let check = |c: &Check| format!("{:.4},{:.4},{:.4},{}", c.value, c.low, c.high, c.within);
+            let e = s.error_sigma.to_array().map(|v| format!("{v:.4}")).join(",");
             out.push_str(&format!(
-                "{},{},{},{:.6},{},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{}\n",
-                self.name(s),
+                "{},{},{},{},{:.6},{},{},{},{},{},{e},{},{:.6}\n",
+                s.strategy.name(),
+                s.filter.name(),
                 s.runs,
                 s.identified,
                 s.not_identified,
                 s.mean_contacts.map_or(String::new(), |m| format!("{m:.4}")),
                 s.median_contacts,
                 s.max_contacts_needed,
-                s.nees.value,
-                s.nees.low,
-                s.nees.high,
-                s.nees.within,
-                e[0],
-                e[1],
-                e[2],
-                e[3],
-                e[4],
-                e[5],
-                s.errors
+                check(&s.nees),
+                check(&s.nis),
+                s.errors,
+                s.seconds_per_run
             ));
         }
         out

@@ -426,3 +426,33 @@ fn a_figure_shows_one_contact_on_its_own_axes_under_the_papers_number() {
     assert_eq!(app.figures(Some(5)).unwrap_err().path, "contact");
     assert_eq!(app.figures(Some(0)).unwrap_err().path, "contact");
 }
+
+#[test]
+fn short_traces_keep_every_label_apart_and_label_the_sample_axis_once() {
+    // A 1280×590 projector window's traces (573 × 199 CSS px, text at 18 px), a
+    // laptop's, and a wide monitor's, after four contacts.
+    let session = session_with(4, 200);
+    let projector = Look { text: 1.385, line: 1.8, contrast: true, ..Look::default() };
+    for (width, height, look) in
+        [(573, 199, &projector), (573, 150, &projector), (489, 316, &projector), (900, 600, &Look::at(1.0))]
+    {
+        let out = svg(width, height, |root| traces::draw(root, &session, &[], look, &Figures::default()).unwrap());
+        let texts = drawn(&out);
+        let case = format!("{width}×{height}");
+        for (k, a) in texts.iter().enumerate() {
+            for b in &texts[k + 1..] {
+                assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
+            }
+        }
+        // The sample axis under the bottom row only; a value on every panel.
+        let axis: Vec<&Drawn> = texts.iter().filter(|t| t.text.parse::<u32>().is_ok_and(|v| v >= 100)).collect();
+        assert!(!axis.is_empty(), "{case}: no sample axis");
+        assert!(
+            axis.iter().all(|t| (t.y0 - axis[0].y0).abs() < 1.0),
+            "{case}: sample axes at several heights: {axis:?}"
+        );
+        assert!(axis[0].y1 > height as f64 - 30.0, "{case}: the sample axis is not at the bottom: {axis:?}");
+        let values = texts.iter().filter(|t| t.text.contains('.') || t.text == "0").count();
+        assert!(values >= 6, "{case}: {values} values on the y axes");
+    }
+}

@@ -200,8 +200,20 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
         .iter()
         .all(|row| row.len() == 10 && row[6].starts_with("3.") && row[7].starts_with("≤ ") && row[8].ends_with(" ms")));
     let csv = r.to_csv();
-    assert!(csv.starts_with("strategy,contacts,runs,share\nrandom,1,0,0.000000\n"), "{csv}");
-    assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,")).count(), 10 + 1 + 1);
+    assert!(csv.starts_with("strategy,filter,contacts,runs,share\nrandom,ekf,1,0,0.000000\n"), "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,ekf,")).count(), 10 + 1 + 1);
+    // The summary: every statistic of the table, the bands as numbers.
+    let summary: Vec<&str> = csv.split("\n\n").nth(1).unwrap().lines().collect();
+    let header: Vec<&str> = summary[0].split(',').collect();
+    assert_eq!(header.len(), 24);
+    assert_eq!(&header[..2], ["strategy", "filter"]);
+    for row in &summary[1..] {
+        assert_eq!(row.split(',').count(), header.len(), "{row}");
+    }
+    let random: Vec<&str> = summary[1].split(',').collect();
+    let at = |name: &str| random[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(at("pooled_nis").parse::<f64>().unwrap(), (r.strategies[0].nis.value * 1e4).round() / 1e4);
+    assert_eq!(at("nis_within"), r.strategies[0].nis.within.to_string());
 }
 
 #[test]

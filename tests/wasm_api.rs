@@ -160,7 +160,7 @@ fn monte_carlo_as_plain_objects() {
     // Every statistic is in the fingerprint; only the time per run differs.
     assert_eq!(get(&stepped, "fingerprint").as_string(), get(&r, "fingerprint").as_string());
     assert!(num(&stepped, "strategies.0.seconds_per_run") > 0.0);
-    assert!(batch.csv().unwrap().starts_with("strategy,contacts,runs,share\n"));
+    assert!(batch.csv().unwrap().starts_with("strategy,filter,contacts,runs,share\n"));
     let err = contact_ekf::wasm::run_monte_carlo_js(js("{ runs: -3 }"))
         .map_err(|e| String::from(e.unchecked_into::<js_sys::Error>().message()));
     assert!(err.unwrap_err().contains("runs"));

@@ -888,7 +888,7 @@ document.addEventListener('change', (event) => {
 
 // ------------------------------------------------------------- Monte Carlo
 
-const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null };
+const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, runs: 0, started: 0, config: null, csv: '', result: null };
 const WORKER_URL = new URL('./montecarlo.js', import.meta.url);
 /** One worker a core, the page's thread left to the page. */
 const DEFAULT_WORKERS = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
@@ -901,12 +901,13 @@ function mcButtons(running) {
   $('mc-export').disabled = running || !mc.csv;
 }
 
-/** The table as the batch prints it; the last cell of a row marks a NEES out of its band. */
+/** The table as the batch prints it (its last cell, a flag, is left out);
+ *  an ANEES or a pooled NIS out of its band is marked. */
 function mcTable(rows) {
   $('mc-table').tBodies[0].replaceChildren(...rows.map(([strategy, ...cells]) => {
-    const bad = cells.pop();
+    cells.pop();
     return el('tr', {}, el('th', { scope: 'row' }, strategy),
-      ...cells.map((c, i) => el('td', { class: i === 4 && bad ? 'bad' : null }, c)));
+      ...cells.map((c) => el('td', { class: c.endsWith('✗') ? 'bad' : null }, c)));
   }));
 }
 
@@ -920,24 +921,31 @@ function drawHistogram() {
   attempt(() => drawMonteCarlo(c, mc.result, look(dpr)));
 }
 
-/** Stop every worker and forget the batch; `message` goes in the status line. */
-function stopMonteCarlo(message) {
+/** Stop every worker and forget the batch; `message` goes in the status
+ *  line, an error when `field` (the input at fault, or the button) is given.
+ *  The results shown stay, as the last batch done. */
+function stopMonteCarlo(message, field = null) {
   for (const w of mc.workers) w.terminate();
   mc.workers = [];
   mc.pending.clear();
   mc.batch?.free();
   mc.batch = null;
   $('mc-status').textContent = message;
+  $('mc-status').dataset.error = String(field !== null);
+  for (const id of ['mc-runs', 'mc-workers']) $(id).toggleAttribute('aria-invalid', field?.id === id);
+  $('mc-results').dataset.stale = 'false';
   mcButtons(false);
 }
 
-const runsText = (n) => n.toLocaleString('en');
+const count = (n, one, many = `${one}s`) => `${n.toLocaleString('en')} ${n === 1 ? one : many}`;
+const onWorkers = (n) => (n === 1 ? 'one worker' : `${n} workers`);
 
+/** Progress in runs (each made for every strategy and filter). */
 function mcProgress(done, total) {
   $('mc-progress').max = total;
   $('mc-progress').value = done;
-  const on = mc.workers.length === 1 ? 'one worker' : `${mc.workers.length} workers`;
-  $('mc-status').textContent = `${runsText(done)} of ${runsText(total)} runs on ${on}`;
+  const rows = total / mc.runs;
+  $('mc-status').textContent = `${Math.floor(done / rows).toLocaleString('en')} of ${count(mc.runs, 'run')} on ${onWorkers(mc.workers.length)}`;
 }
 
 /** Hand the next chunk of runs to a worker. */
@@ -965,13 +973,12 @@ function recordChunks() {
   const table = batch.table();
   const seconds = (performance.now() - mc.started) / 1000;
   const workers = mc.workers.length;
-  const count = (key, one, many) => {
-    const n = new Set(mc.result.strategies.map((s) => s[key])).size;
-    return `${n} ${n === 1 ? one : many}`;
-  };
-  stopMonteCarlo(`Done: ${runsText(mc.result.runs)} runs × ${count('strategy', 'strategy', 'strategies')} × ${count('filter', 'filter', 'filters')} ` +
-    `in ${seconds.toFixed(1)} s on ${workers === 1 ? 'one worker' : `${workers} workers`}.`);
+  const distinct = (key) => new Set(mc.result.strategies.map((s) => s[key])).size;
+  const what = `${count(mc.result.runs, 'run')} × ${count(distinct('strategy'), 'strategy', 'strategies')} × ${count(distinct('filter'), 'filter')}`;
+  stopMonteCarlo(`Done: ${what} in ${seconds < 0.1 ? 'under 0.1' : seconds.toFixed(1)} s on ${onWorkers(workers)}.`);
+  $('mc-shown').textContent = `The last batch done: ${what}.`;
   window.contactEkf.monteCarlo = { seconds, workers, fingerprint: mc.result.fingerprint, config: mc.config };
+  $('mc-results').hidden = false;
   mcTable(table);
   drawHistogram();
 }
@@ -979,7 +986,7 @@ function recordChunks() {
 function onWorker(worker, data) {
   if (!mc.workers.includes(worker)) return; // a message from a stopped batch
   if (data.type === 'error') {
-    stopMonteCarlo(data.message);
+    stopMonteCarlo(data.message, $('mc-run'));
     return;
   }
   if (data.type === 'outcomes') mc.pending.set(data.outcomes.start, data.outcomes);
@@ -989,36 +996,41 @@ function onWorker(worker, data) {
   try {
     recordChunks();
   } catch (err) {
-    stopMonteCarlo(checkBroken(err) ? '' : err.message);
+    stopMonteCarlo(checkBroken(err) ? '' : err.message, $('mc-run'));
   }
+}
+
+/** A whole number from 1 to `most` typed in `input`, or an error naming it. */
+function wholeIn(input, label, most) {
+  const text = input.value.trim();
+  const n = Number(text);
+  if (/^\d+$/.test(text) && n >= 1 && n <= most) return n;
+  stopMonteCarlo(`${label} must be a whole number from 1 to ${most.toLocaleString('en')}, got "${text}".`, input);
+  return null;
 }
 
 function runMonteCarlo() {
   const strategies = [...document.querySelectorAll('#mc-strategies input:checked')].map((i) => i.value);
   const filters = [...document.querySelectorAll('#mc-filters input:checked')].map((i) => i.value);
-  const text = $('mc-runs').value.trim();
-  const runs = /^\d+$/.test(text) ? Number(text) : text;
-  const workersText = $('mc-workers').value.trim();
-  const workers = Number(workersText);
-  if (!/^\d+$/.test(workersText) || workers < 1 || workers > MAX_WORKERS) {
-    stopMonteCarlo(`Workers must be a whole number from 1 to ${MAX_WORKERS}, got "${workersText}".`);
-    return;
-  }
+  const runs = wholeIn($('mc-runs'), 'Runs', names.limits.max_runs);
+  const workers = runs === null ? null : wholeIn($('mc-workers'), 'Workers', MAX_WORKERS);
+  if (workers === null) return;
   stopMonteCarlo('Starting…');
   const config = { ...app.scenario_config(), runs, strategies, filters };
   // The page's own batch checks the config and records what the workers make.
   try {
     mc.batch = new MonteCarlo(config);
   } catch (err) {
-    stopMonteCarlo(checkBroken(err) ? '' : err.message);
+    stopMonteCarlo(checkBroken(err) ? '' : err.message, $('mc-run'));
     return;
   }
   const total = mc.batch.total();
   mc.chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
   mc.handed = 0;
-  mc.csv = '';
+  mc.runs = runs;
   mc.started = performance.now();
   mc.config = config;
+  $('mc-results').dataset.stale = 'true';
   mcButtons(true);
   for (let i = 0; i < Math.min(workers, Math.ceil(total / mc.chunk)); i++) {
     const worker = new Worker(WORKER_URL, { type: 'module' });
@@ -1033,8 +1045,8 @@ function runMonteCarlo() {
 }
 
 function cancelMonteCarlo() {
-  const [done, total] = [mc.batch?.done() ?? 0, mc.batch?.total() ?? 0];
-  stopMonteCarlo(`Cancelled after ${runsText(done)} of ${runsText(total)} runs.`);
+  const done = mc.batch ? Math.floor(mc.batch.done() / (mc.batch.total() / mc.runs)) : 0;
+  stopMonteCarlo(`Cancelled after ${done.toLocaleString('en')} of ${count(mc.runs, 'run')}.`);
 }
 
 function exportCsv() {
@@ -1047,6 +1059,9 @@ function exportCsv() {
 }
 
 $('mc-run').addEventListener('click', runMonteCarlo);
+for (const id of ['mc-runs', 'mc-workers']) {
+  $(id).addEventListener('keydown', (event) => { if (event.key === 'Enter' && !$('mc-run').disabled) runMonteCarlo(); });
+}
 $('mc-cancel').addEventListener('click', cancelMonteCarlo);
 $('mc-export').addEventListener('click', exportCsv);
 new ResizeObserver(drawHistogram).observe($('mc-histogram').parentElement);

@@ -139,21 +139,42 @@ fn grid(width: u32, height: u32) -> (usize, usize) {
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A panel's chart: samples `0..x_max` across, values `lo..hi` up, room
-/// above for a line of text (the title and the move labels).
+/// above for a line of text (the title and the move labels), and below for
+/// the sample axis when `axis` (the bottom row's panels: all share it).
 fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     look: &Look,
     x_max: f64,
     (lo, hi): (f64, f64),
+    axis: bool,
 ) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     ChartBuilder::on(area)
         .margin_top(look.px(5.0) + look.tx(17.0))
         .margin_right(look.px(10.0))
         .margin_left(look.px(4.0))
-        .margin_bottom(look.px(2.0))
-        .x_label_area_size(look.tx(20.0))
+        .margin_bottom(look.px(if axis { 2.0 } else { 4.0 }))
+        .x_label_area_size(if axis { axis_height(look) } else { 0 })
         .y_label_area_size(look.tx(52.0))
         .build_cartesian_2d(0.0..x_max, lo..hi)
+}
+
+/// The height of the sample axis under the bottom row.
+fn axis_height(look: &Look) -> i32 {
+    look.tx(20.0)
+}
+
+/// The panels, `rows` × `cols` in reading order, the bottom row taller by
+/// the sample axis so that every plot has the same height.
+fn panels<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (rows, cols): (usize, usize),
+    look: &Look,
+) -> Vec<DrawingArea<DB, Shift>> {
+    let (w, h) = area.dim_in_pixel();
+    let row = (h as f64 - axis_height(look) as f64).max(0.0) / rows as f64;
+    let xs: Vec<i32> = (1..cols).map(|c| (w as usize * c / cols) as i32).collect();
+    let ys: Vec<i32> = (1..rows).map(|r| (row * r as f64).round() as i32).collect();
+    area.split_by_breakpoints(xs, ys)
 }
 
 /// A move label placed over its contact's stretch.
@@ -323,8 +344,8 @@ pub fn draw<DB: DrawingBackend>(
         Ok(w)
     };
     let mut labels = Vec::new();
-    for (i, area) in root.split_evenly((rows, cols)).iter().enumerate().take(cols) {
-        let chart = chart(area, look, x_max, (0.0, 1.0))?;
+    for (i, area) in panels(root, (rows, cols), look).iter().enumerate().take(cols) {
+        let chart = chart(area, look, x_max, (0.0, 1.0), rows == 1)?;
         let title_end = title_x(area) + width(&titles[i], &title_font)?;
         let right = area.get_base_pixel().0 + area.dim_in_pixel().0 as i32 - px(4.0);
         let x = |v: f64| chart.backend_coord(&(v, 0.0)).0;
@@ -339,22 +360,23 @@ pub fn draw<DB: DrawingBackend>(
         root.draw(&Text::new(text.clone(), (px(12.0), px(3.0)), look.bold(17.0, palette.ink)))?;
     }
 
-    let panels = root.split_vertically(above).1.split_evenly((rows, cols));
+    let panels = panels(&root.split_vertically(above).1, (rows, cols), look);
     for (i, area) in panels.iter().enumerate().take(N) {
         let f = DISPLAY[i];
         let every: Vec<&[Stretch]> = std::iter::once(&stretches).chain(&racers).map(Vec::as_slice).collect();
         let (lo, hi) = value_range(&every, i, session.tolerance()[i]);
         let clamp = |v: f64| v.clamp(lo, hi);
-        let mut chart = chart(area, look, x_max, (lo, hi))?;
-        // As many ticks as fit the panel without their labels touching.
+        let mut chart = chart(area, look, x_max, (lo, hi), i / cols == rows - 1)?;
+        // As many ticks as fit the panel without their labels touching (a
+        // short panel, a projector window's, has room for one value only).
         let (plot_w, plot_h) =
             (chart.plotting_area().dim_in_pixel().0 as f64, chart.plotting_area().dim_in_pixel().1 as f64);
         let tick = look.text_px(13.0);
-        let ticks = |room: f64, each: f64| ((room / each) as usize).clamp(2, 5);
+        let ticks = |room: f64, each: f64, least: usize| ((room / each) as usize).clamp(least, 5);
         chart
             .configure_mesh()
-            .x_labels(ticks(plot_w, 3.6 * tick))
-            .y_labels(ticks(plot_h, 1.9 * tick))
+            .x_labels(ticks(plot_w, 3.6 * tick, 2))
+            .y_labels(ticks(plot_h, 1.9 * tick, 1))
             .disable_x_mesh()
             .max_light_lines(0)
             .bold_line_style(look.stroke(palette.grid, 1.0))

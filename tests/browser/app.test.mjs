@@ -291,12 +291,32 @@ test('a Monte Carlo batch shared over any number of workers is the one-worker ba
   const direct = await page.evaluate(async (config) => (await import('/pkg/contact_ekf.js')).runMonteCarlo(config).fingerprint, batches[0].config);
   assert.equal(direct, batches[0].fingerprint);
 
-  // A count of workers that is not one keeps the last result and says what is wrong.
-  await workers.fill('0');
-  await button(page, 'Run Monte Carlo').click();
-  assert.equal(await page.locator('#mc-status').textContent(), 'Workers must be a whole number from 1 to 64, got "0".');
-  assert.equal(await page.locator('#mc-table tbody tr').count(), 6);
-  assert.equal(await button(page, 'Export CSV').isEnabled(), true);
+  assert.equal(await page.locator('#mc-shown').textContent(), 'The last batch done: 500 runs × 3 strategies × 2 filters.');
+
+  // A count that is not one keeps the last result and says what is wrong, at the field.
+  const runsBox = page.getByRole('textbox', { name: 'Runs', exact: true });
+  for (const [box, text, message] of [
+    [workers, '0', 'Workers must be a whole number from 1 to 64, got "0".'],
+    [runsBox, '1e3', 'Runs must be a whole number from 1 to 100,000, got "1e3".'],
+  ]) {
+    await box.fill(text);
+    await button(page, 'Run Monte Carlo').click();
+    assert.equal(await page.locator('#mc-status').textContent(), message);
+    assert.equal(await page.locator('#mc-status').getAttribute('data-error'), 'true');
+    assert.equal(await box.getAttribute('aria-invalid'), '');
+    assert.equal(await page.locator('#mc-table tbody tr').count(), 6);
+    assert.equal(await button(page, 'Export CSV').isEnabled(), true);
+    await box.fill(box === workers ? '2' : '500');
+  }
+  // Enter in a field runs the batch; meanwhile the last results are greyed.
+  await runsBox.press('Enter');
+  assert.equal(await page.locator('#mc-results').getAttribute('data-stale'), 'true');
+  assert.equal(await runsBox.getAttribute('aria-invalid'), null);
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+  assert.equal(await page.locator('#mc-results').getAttribute('data-stale'), 'false');
+  // A pooled NIS out of its band is marked as an ANEES is.
+  const marked = await page.locator('#mc-table td.bad').allTextContents();
+  assert.ok(marked.every((t) => t.endsWith('✗')), JSON.stringify(marked));
   assert.deepEqual(problems, []);
   await page.close();
 });
@@ -312,7 +332,7 @@ test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, 
     return p.value > 0 && p.value < p.max;
   }, null, { timeout: 20000 });
   assert.equal(page.workers().length, 2);
-  assert.match(await page.locator('#mc-status').textContent(), /^[\d,]+ of 90,000 runs on 2 workers$/);
+  assert.match(await page.locator('#mc-status').textContent(), /^[\d,]+ of 30,000 runs on 2 workers$/);
   // The page keeps animating meanwhile.
   const frames = await page.evaluate(() => window.contactEkf.frameTimes.length);
   await button(page, 'Paper sequence 1').click();
@@ -321,7 +341,7 @@ test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, 
   const closed = Promise.all(page.workers().map((w) => new Promise((resolve) => w.once('close', resolve))));
   await button(page, 'Cancel').click();
   const cancelled = await page.locator('#mc-status').textContent();
-  assert.match(cancelled, /^Cancelled after [\d,]+ of 90,000 runs\.$/);
+  assert.match(cancelled, /^Cancelled after [\d,]+ of 30,000 runs\.$/);
   await closed;
   assert.equal(page.workers().length, 0);
   assert.equal(await page.locator('#mc-status').textContent(), cancelled);
@@ -339,7 +359,7 @@ test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, 
   const [download] = await Promise.all([page.waitForEvent('download'), button(page, 'Export CSV').click()]);
   assert.equal(download.suggestedFilename(), 'contact-ekf-monte-carlo.csv');
   const csv = await (await import('node:fs/promises')).readFile(await download.path(), 'utf8');
-  assert.ok(csv.startsWith('strategy,contacts,runs,share\nrandom,1,0,0.000000\n'), csv.slice(0, 80));
+  assert.ok(csv.startsWith('strategy,filter,contacts,runs,share\nrandom,ekf,1,0,0.000000\n'), csv.slice(0, 80));
   assert.deepEqual(problems, []);
   await page.close();
 });
