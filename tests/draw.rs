@@ -456,3 +456,34 @@ fn short_traces_keep_every_label_apart_and_label_the_sample_axis_once() {
         assert!(values >= 6, "{case}: {values} values on the y axes");
     }
 }
+
+#[test]
+fn a_histogram_of_strategies_by_filters_names_each_once_and_keeps_its_labels_apart() {
+    use contact_ekf::draw::histogram::{BarRow, Bars};
+    use contact_ekf::filters::FilterKind;
+    let mut strategies = Vec::new();
+    for (s, strategy) in [StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen].into_iter().enumerate() {
+        for filter in FilterKind::ALL {
+            let mut histogram = vec![0; 11];
+            histogram[3 + s] = 150;
+            histogram[4 + s] = 40;
+            strategies.push(BarRow { strategy, filter, runs: 200, identified: 190, histogram });
+        }
+    }
+    let bars = Bars { max_contacts: 10, strategies };
+    let projector = Look { text: 1.385, line: 1.8, contrast: true, ..Look::default() };
+    for (width, height, look) in [(800, 300, &Look::at(1.0)), (560, 300, &projector), (360, 300, &projector)] {
+        let out = svg(width, height, |root| histogram::draw(root, &bars, look).unwrap());
+        let texts = drawn(&out);
+        let case = format!("{width}×{height}");
+        for name in ["random", "greedy", "eigen", "EKF", "Iterated EKF", "UKF", "Batch MAP"] {
+            assert_eq!(texts.iter().filter(|t| t.text == name).count(), 1, "{case}: {name} in the legend: {texts:?}");
+        }
+        for (k, a) in texts.iter().enumerate() {
+            assert!(a.x0 >= 0.0 && a.x1 <= width as f64, "{case}: {a:?} is clipped");
+            for b in &texts[k + 1..] {
+                assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
+            }
+        }
+    }
+}

@@ -901,13 +901,20 @@ function mcButtons(running) {
   $('mc-export').disabled = running || !mc.csv;
 }
 
-/** The table as the batch prints it (its last cell, a flag, is left out);
- *  an ANEES or a pooled NIS out of its band is marked. */
+/** The table as the batch prints it (its last cell, a flag, is left out),
+ *  in two lines a row: a filter under its strategy, a band under its value
+ *  and verdict; an ANEES or a pooled NIS out of its band is marked. */
 function mcTable(rows) {
-  $('mc-table').tBodies[0].replaceChildren(...rows.map(([strategy, ...cells]) => {
+  const cell = (text) => {
+    const [, value, band, verdict] = text.match(/^(.*) \((.*)\) ([✓✗])$/) ?? [];
+    if (!value) return el('td', {}, text);
+    return el('td', { class: verdict === '✗' ? 'bad' : null }, `${value} ${verdict}`, el('span', { class: 'band' }, ` (${band})`));
+  };
+  $('mc-table').tBodies[0].replaceChildren(...rows.map(([name, ...cells]) => {
     cells.pop();
-    return el('tr', {}, el('th', { scope: 'row' }, strategy),
-      ...cells.map((c) => el('td', { class: c.endsWith('✗') ? 'bad' : null }, c)));
+    const [strategy, filter] = name.split(' · ');
+    const head = filter ? [strategy, el('span', { class: 'filter' }, ` · ${filter}`)] : [strategy];
+    return el('tr', {}, el('th', { scope: 'row' }, ...head), ...cells.map(cell));
   }));
 }
 

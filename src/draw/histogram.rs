@@ -70,16 +70,6 @@ impl From<&MonteCarloResult> for Bars {
     }
 }
 
-impl BarRow {
-    /// "random", or "random · UKF" when the batch compares filters.
-    fn name(&self, filters: bool) -> String {
-        match filters {
-            true => format!("{} · {}", self.strategy.name(), self.filter.label()),
-            false => self.strategy.name().to_string(),
-        }
-    }
-}
-
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     result: &Bars,
@@ -91,14 +81,22 @@ pub fn draw<DB: DrawingBackend>(
     let w = w as i32;
     let px = |v: f64| look.px(v);
     let groups = result.max_contacts + 1; // 1..=max, then "not identified"
-    let filters = result.strategies.iter().any(|s| s.filter != result.strategies[0].filter);
-    // A strategy's colour; its rows with later filters lighter.
+                                          // The filters in their order; a strategy's rows with later filters lighter.
+    let mut filters: Vec<FilterKind> = Vec::new();
+    for s in &result.strategies {
+        if !filters.contains(&s.filter) {
+            filters.push(s.filter);
+        }
+    }
+    let shade = |c: RGBColor, filter: FilterKind| {
+        let f = filters.iter().position(|&x| x == filter).unwrap_or(0) as f64;
+        let t = 0.7 * f / (filters.len() - 1).max(1) as f64;
+        let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
+        RGBColor(mix(c.0, palette.paper.0), mix(c.1, palette.paper.1), mix(c.2, palette.paper.2))
+    };
     let colour_of = |k: usize| {
         let s = &result.strategies[k];
-        let later = result.strategies[..k].iter().filter(|r| r.strategy == s.strategy).count();
-        let c = colour(palette, s.strategy);
-        let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * (0.3 * later as f64).min(0.7)) as u8;
-        RGBColor(mix(c.0, palette.paper.0), mix(c.1, palette.paper.1), mix(c.2, palette.paper.2))
+        shade(colour(palette, s.strategy), s.filter)
     };
     let share = |s: &BarRow, g: usize| {
         let count =
@@ -116,22 +114,34 @@ pub fn draw<DB: DrawingBackend>(
     for (n, line) in title.iter().enumerate() {
         root.draw(&Text::new(line.clone(), (px(8.0), px(4.0) + n as i32 * title_line), title_font.clone()))?;
     }
+    // The legend, left to right in rows: one chip a row of bars; comparing
+    // filters, one a strategy in its colour and one a filter in its shade.
+    let entries: Vec<(String, RGBColor)> = if filters.len() > 1 {
+        let mut strategies: Vec<StrategyKind> = Vec::new();
+        for s in &result.strategies {
+            if !strategies.contains(&s.strategy) {
+                strategies.push(s.strategy);
+            }
+        }
+        let kinds = strategies.iter().map(|&k| (k.name().to_string(), colour(palette, k)));
+        kinds.chain(filters.iter().map(|&f| (f.label().to_string(), shade(palette.muted, f)))).collect()
+    } else {
+        result.strategies.iter().enumerate().map(|(k, s)| (s.strategy.name().to_string(), colour_of(k))).collect()
+    };
     let chip = look.tx(12.0);
     let legend_line = look.tx(13.0) + px(6.0);
     let mut y = px(8.0) + title.len() as i32 * title_line;
-    let mut x = w - px(8.0);
-    for (k, s) in result.strategies.iter().enumerate().rev() {
-        let name = s.name(filters);
+    let mut x = px(8.0);
+    for (name, c) in entries {
         let entry = chip + px(4.0) + text_w(&name)? + px(12.0);
-        if x - entry < px(8.0) && x < w - px(8.0) {
-            (x, y) = (w - px(8.0), y + legend_line);
+        if x + entry > w - px(8.0) + px(12.0) && x > px(8.0) {
+            (x, y) = (px(8.0), y + legend_line);
         }
-        x -= entry;
         let middle = y + legend_line / 2;
-        let c = colour_of(k);
         root.draw(&Rectangle::new([(x, middle - chip / 2), (x + chip, middle + chip / 2)], c.filled()))?;
         let style = label_font.clone().pos(Pos::new(HPos::Left, VPos::Center));
         root.draw(&Text::new(name, (x + chip + px(4.0), middle), style))?;
+        x += entry;
     }
 
     let mut chart = ChartBuilder::on(root)
@@ -140,6 +150,8 @@ pub fn draw<DB: DrawingBackend>(
         .x_label_area_size(look.tx(13.0) + px(9.0))
         .y_label_area_size(look.tx(40.0))
         .build_cartesian_2d(0.0..groups as f64, 0.0..top * 1.08)?;
+    // As many values up the side as fit without touching.
+    let values = ((chart.plotting_area().dim_in_pixel().1 as f64 / (1.9 * look.text_px(13.0))) as usize).clamp(1, 6);
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -148,6 +160,7 @@ pub fn draw<DB: DrawingBackend>(
         .axis_style(look.stroke(palette.axis, 1.0))
         .label_style(label_font.clone())
         .x_labels(0)
+        .y_labels(values)
         .y_label_formatter(&|v| format!("{v:.0}%"))
         .draw()?;
 

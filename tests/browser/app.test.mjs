@@ -316,7 +316,8 @@ test('a Monte Carlo batch shared over any number of workers is the one-worker ba
   assert.equal(await page.locator('#mc-results').getAttribute('data-stale'), 'false');
   // A pooled NIS out of its band is marked as an ANEES is.
   const marked = await page.locator('#mc-table td.bad').allTextContents();
-  assert.ok(marked.every((t) => t.endsWith('✗')), JSON.stringify(marked));
+  const unmarked = await page.locator('#mc-table td:not(.bad)').allTextContents();
+  assert.ok(marked.every((t) => t.includes('✗')) && !unmarked.some((t) => t.includes('✗')), JSON.stringify(marked));
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -139,8 +139,8 @@ test('the Monte Carlo panel compares the filters chosen on the same runs, with A
   const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
   assert.deepEqual(rows.map((r) => r[0]), ['random · EKF', 'random · Iterated EKF', 'random · Batch MAP']);
   for (const r of rows) {
-    assert.match(r[5], /^\d+\.\d\d \(\d+\.\d\d–\d+\.\d\d\) [✓✗]$/, 'ANEES');
-    assert.match(r[6], /^\d\.\d{3} \(\d\.\d{3}–\d\.\d{3}\) [✓✗]$/, 'pooled NIS');
+    assert.match(r[5], /^\d+\.\d\d [✓✗] \(\d+\.\d\d–\d+\.\d\d\)$/, 'ANEES');
+    assert.match(r[6], /^\d\.\d{3} [✓✗] \(\d\.\d{3}–\d\.\d{3}\)$/, 'pooled NIS');
     assert.match(r[8], /^\d+\.\d\d ms$/, 'time a run');
   }
   // The same runs: the same contacts needed, whichever filter.
