@@ -176,7 +176,7 @@ function updateRace(s) {
   // What the numbers are, and their 95% bands (the same samples, so the same for all).
   const own = s.race[0];
   const bands = own.nis ? ` (${own.nis.low.toFixed(2)}–${own.nis.high.toFixed(2)}${own.nees ? ` · ≤ ${own.nees.high.toFixed(2)}` : ''})` : ' after contact 1';
-  rows.unshift(el('li', { class: 'bands' }, `${own.nees || !own.nis ? 'NIS · NEES' : 'NIS'}${bands}:`));
+  rows.unshift(el('li', { class: 'bands' }, own.nees || !own.nis ? 'NIS · NEES' : 'NIS', el('span', { class: 'range' }, bands), ':'));
   const text = `${display.projector}|${rows.map((li) => li.textContent + li.title).join('|')}`;
   if ($('race-legend').dataset.text !== text) {
     $('race-legend').dataset.text = text;

@@ -372,19 +372,35 @@ pub fn draw<DB: DrawingBackend>(
         let (plot_w, plot_h) =
             (chart.plotting_area().dim_in_pixel().0 as f64, chart.plotting_area().dim_in_pixel().1 as f64);
         let tick = look.text_px(13.0);
-        let ticks = |room: f64, each: f64, least: usize| ((room / each) as usize).clamp(least, 5);
+        let ticks = |room: f64, each: f64| ((room / each) as usize).clamp(2, 5);
+        let one = plot_h < 2.0 * 1.9 * tick;
+        let label = |v: f64| minus(format!("{v:.prec$}", prec = decimals(hi - lo)));
         chart
             .configure_mesh()
-            .x_labels(ticks(plot_w, 3.6 * tick, 2))
-            .y_labels(ticks(plot_h, 1.9 * tick, 1))
+            .x_labels(ticks(plot_w, 3.6 * tick))
+            .y_labels(if one { 0 } else { ticks(plot_h, 1.9 * tick) })
             .disable_x_mesh()
             .max_light_lines(0)
             .bold_line_style(look.stroke(palette.grid, 1.0))
             .axis_style(look.stroke(palette.axis, 1.0))
             .label_style(label_font.clone())
             .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| minus(format!("{v:.prec$}", prec = decimals(hi - lo))))
+            .y_label_formatter(&|v| label(*v))
             .draw()?;
+        if one {
+            // Room for one value only: the roundest in the panel's range, with its grid line.
+            let v = roundest(lo, hi);
+            chart.draw_series(std::iter::once(PathElement::new(
+                [(0.0, v), (x_max, v)],
+                look.stroke(palette.grid, 1.0),
+            )))?;
+            let (x, y) = chart.backend_coord(&(0.0, v));
+            root.draw(&Text::new(
+                label(v),
+                (x - px(8.0), y),
+                label_font.clone().pos(Pos::new(HPos::Right, VPos::Center)),
+            ))?;
+        }
 
         for s in &stretches {
             let at = |k: usize| (s.start + k) as f64;
@@ -436,6 +452,23 @@ pub fn draw<DB: DrawingBackend>(
     root.present()
 }
 
+/// The value in `lo..=hi` that is a multiple of the largest step 1, 2 or 5
+/// × 10ᵏ that has one there.
+fn roundest(lo: f64, hi: f64) -> f64 {
+    let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
+    let mut decade = 10f64.powf(span.log10().ceil() + 1.0);
+    while decade > span / 1e3 {
+        for step in [decade, decade / 2.0, decade / 5.0] {
+            let v = (lo / step).ceil() * step;
+            if v <= hi {
+                return v + 0.0; // not −0
+            }
+        }
+        decade /= 10.0;
+    }
+    (lo + hi) / 2.0
+}
+
 /// Decimals for tick labels over a span.
 fn decimals(span: f64) -> usize {
     match span {
@@ -449,6 +482,16 @@ fn decimals(span: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_one_value_of_a_short_axis_is_the_roundest_in_its_range() {
+        assert_eq!(roundest(1.2, 4.8), 2.0);
+        assert_eq!(roundest(2.9, 6.1), 5.0);
+        assert_eq!(roundest(-3.0, 0.5), 0.0);
+        assert_eq!(roundest(36.2, 39.9), 38.0);
+        assert_eq!(roundest(4.98, 5.004), 5.0);
+        assert_eq!(roundest(7.0, 7.0), 7.0);
+    }
 
     #[test]
     fn the_panel_grid_follows_the_canvas_shape() {
