@@ -70,6 +70,17 @@ impl From<&MonteCarloResult> for Bars {
     }
 }
 
+/// The items, each once, in the order they first come.
+fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out = Vec::new();
+    for item in items {
+        if !out.contains(&item) {
+            out.push(item);
+        }
+    }
+    out
+}
+
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     result: &Bars,
@@ -81,13 +92,9 @@ pub fn draw<DB: DrawingBackend>(
     let w = w as i32;
     let px = |v: f64| look.px(v);
     let groups = result.max_contacts + 1; // 1..=max, then "not identified"
-                                          // The filters in their order; a strategy's rows with later filters lighter.
-    let mut filters: Vec<FilterKind> = Vec::new();
-    for s in &result.strategies {
-        if !filters.contains(&s.filter) {
-            filters.push(s.filter);
-        }
-    }
+
+    // The filters in their order; a strategy's rows with later filters lighter.
+    let filters = distinct(result.strategies.iter().map(|s| s.filter));
     let shade = |c: RGBColor, filter: FilterKind| {
         let f = filters.iter().position(|&x| x == filter).unwrap_or(0) as f64;
         let t = 0.7 * f / (filters.len() - 1).max(1) as f64;
@@ -117,12 +124,7 @@ pub fn draw<DB: DrawingBackend>(
     // The legend, left to right in rows: one chip a row of bars; comparing
     // filters, one a strategy in its colour and one a filter in its shade.
     let entries: Vec<(String, RGBColor)> = if filters.len() > 1 {
-        let mut strategies: Vec<StrategyKind> = Vec::new();
-        for s in &result.strategies {
-            if !strategies.contains(&s.strategy) {
-                strategies.push(s.strategy);
-            }
-        }
+        let strategies = distinct(result.strategies.iter().map(|s| s.strategy));
         let kinds = strategies.iter().map(|&k| (k.name().to_string(), colour(palette, k)));
         kinds.chain(filters.iter().map(|&f| (f.label().to_string(), shade(palette.muted, f)))).collect()
     } else {
