@@ -128,9 +128,14 @@ const ghostPose = () => pose(snap.estimate);
 // Every word here comes from the app's snapshot; this only puts it on the page.
 
 function updateStates(s) {
+  // A narrow strip breaks a value before its "±", never inside it.
+  const value = (text) => {
+    const [x, sd] = text.split(' ± ');
+    return sd === undefined ? text : [el('span', {}, x), ' ', el('span', {}, `± ${sd}`)];
+  };
   $('states').replaceChildren(...s.states.map((row) =>
     el('li', { dataset: { status: row.standing } },
-      el('span', { class: 'sym' }, row.symbol), ' ', el('span', { class: 'value' }, row.value), ' ', el('span', { class: 'status' }, row.label))));
+      el('span', { class: 'sym' }, row.symbol), ' ', el('span', { class: 'value' }, ...[value(row.value)].flat()), ' ', el('span', { class: 'status' }, row.label))));
   $('candidates').textContent = s.candidates;
   const c = s.consistency;
   $('consistency').textContent = c ? c.text : '';
