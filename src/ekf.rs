@@ -30,7 +30,7 @@
 #![allow(non_snake_case)]
 
 use crate::error::{Error, Kind, Result};
-use crate::filters::{Batch, Estimator, FilterKind, Seen, Ukf, UkfParams};
+use crate::filters::{Estimator, FilterKind, Seen, UkfParams};
 use crate::model::{
     measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Jacobian, Reduced, INFORMATIVE, W,
 };
@@ -442,39 +442,28 @@ pub fn filter_contact(
         None => variance_from_samples(samples)?,
     };
     let at = |k: usize| move |e: EkfError| Error::from(e).context(&format!("sample {}", k + 1));
-    let start = |e: EkfError| Error::from(e).context("prior");
-    let out = match (kind, ContactFilter::new(prior)) {
-        (FilterKind::Ekf | FilterKind::Iekf, Ok(mut filter)) => {
+    // The batch estimate of one contact: every sample in, one solve.
+    let batch = || {
+        let mut seen = Seen::first(s, &r);
+        samples.iter().for_each(|z| seen.add(z));
+        (*prior, vec![seen])
+    };
+    let out = match Estimator::start(kind, prior, ukf, g, batch) {
+        Ok(Estimator::Batch(b)) => b.ekf(),
+        Ok(mut filter) => {
             for (k, z) in samples.iter().enumerate() {
-                match kind {
-                    FilterKind::Iekf => filter.update_iterated(z, &r, s, g).map(|_| ()),
-                    _ => filter.update(z, &r, s, g).map(|_| ()),
-                }
-                .map_err(at(k))?;
+                filter.update(z, &r, s, g).map_err(at(k))?;
             }
             filter.ekf()
         }
-        (FilterKind::Ekf, Err(EkfError::ReducedSingular)) => {
+        Err(EkfError::ReducedSingular) if kind == FilterKind::Ekf => {
             let mut ekf = *prior;
             for (k, z) in samples.iter().enumerate() {
                 ekf.update_batch(z, &r, s, g).map_err(at(k))?;
             }
             ekf
         }
-        (FilterKind::Ekf | FilterKind::Iekf, Err(e)) => return Err(start(e)),
-        (FilterKind::Ukf, _) => {
-            let mut filter = Ukf { x: prior.x, P: prior.P, params: ukf, form: prior.form };
-            for (k, z) in samples.iter().enumerate() {
-                filter.update(z, &r, s, g).map_err(at(k))?;
-            }
-            Estimator::Ukf(filter).ekf()
-        }
-        (FilterKind::Batch, _) => {
-            // One contact's MAP: every sample in, one solve.
-            let mut seen = Seen::first(s, &r);
-            samples.iter().for_each(|z| seen.add(z));
-            Batch::new(prior, vec![seen], g).map_err(start)?.ekf()
-        }
+        Err(e) => return Err(Error::from(e).context("prior")),
     };
     // Rounding can leave a P that is no longer a covariance: refuse it rather than hand it back.
     check_prior(&out.P).map_err(|e| {

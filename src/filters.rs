@@ -420,6 +420,27 @@ pub enum Estimator {
 }
 
 impl Estimator {
+    /// The estimator `kind` of a contact that starts from `prior`, with the
+    /// UKF's scaling `ukf`. The batch estimate is given, by `batch` (called
+    /// for it alone), the first contact's prior and the contacts it sees.
+    pub fn start(
+        kind: FilterKind,
+        prior: &Ekf,
+        ukf: UkfParams,
+        g: &Geometry,
+        batch: impl FnOnce() -> (Ekf, Vec<Seen>),
+    ) -> Result<Estimator, EkfError> {
+        Ok(match kind {
+            FilterKind::Ekf => Estimator::Ekf(ContactFilter::new(prior)?),
+            FilterKind::Iekf => Estimator::Iekf(ContactFilter::new(prior)?),
+            FilterKind::Ukf => Estimator::Ukf(Ukf { x: prior.x, P: prior.P, params: ukf, form: prior.form }),
+            FilterKind::Batch => {
+                let (first, seen) = batch();
+                Estimator::Batch(Batch::new(&first, seen, g)?)
+            }
+        })
+    }
+
     pub fn kind(&self) -> FilterKind {
         match self {
             Estimator::Ekf(_) => FilterKind::Ekf,

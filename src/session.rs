@@ -8,9 +8,9 @@
 
 use crate::consistency::{nees, Check, RunConsistency};
 use crate::eigen::positive_semi_definite;
-use crate::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
+use crate::ekf::{variance_from_samples, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Result};
-use crate::filters::{Batch, Estimator, FilterKind, Seen, Ukf, UkfParams};
+use crate::filters::{Estimator, FilterKind, Seen, UkfParams};
 use crate::model::Geometry;
 use crate::model::INFORMATIVE;
 use crate::moves::{ContactChange, Move, TurnMap};
@@ -539,30 +539,26 @@ impl Session {
         s: f64,
         r: &Wrench,
     ) -> std::result::Result<Estimator, crate::ekf::EkfError> {
-        Ok(match self.filter {
-            FilterKind::Ekf => Estimator::Ekf(ContactFilter::new(prior)?),
-            FilterKind::Iekf => Estimator::Iekf(ContactFilter::new(prior)?),
-            FilterKind::Ukf => Estimator::Ukf(Ukf { x: prior.x, P: prior.P, params: self.ukf, form: prior.form }),
-            FilterKind::Batch => {
-                // Every finished contact, in its frame from the first, then this one.
-                let first =
-                    self.contacts.first().map_or(*prior, |c| Ekf { x: c.prior_x, P: c.prior_P, form: prior.form });
-                let mut seen: Vec<Seen> = Vec::with_capacity(self.contacts.len() + 1);
-                for c in &self.contacts {
-                    let mut next = match (seen.last(), &c.change) {
-                        (Some(last), Some(change)) => last.then(&change.map(self.turn_map), &c.r),
-                        _ => Seen::first(c.turn_sign, &c.r),
-                    };
-                    c.readings.iter().for_each(|z| next.add(z));
-                    seen.push(next);
-                }
-                seen.push(match (seen.last(), change) {
-                    (Some(last), Some(change)) => last.then(&change.map(self.turn_map), r),
-                    _ => Seen::first(s, r),
-                });
-                Estimator::Batch(Batch::new(&first, seen, &self.geometry)?)
+        // The batch estimate: from the first contact's prior, every finished
+        // contact in its frame from the first, then this one.
+        let batch = || {
+            let first = self.contacts.first().map_or(*prior, |c| Ekf { x: c.prior_x, P: c.prior_P, form: prior.form });
+            let mut seen: Vec<Seen> = Vec::with_capacity(self.contacts.len() + 1);
+            for c in &self.contacts {
+                let mut next = match (seen.last(), &c.change) {
+                    (Some(last), Some(change)) => last.then(&change.map(self.turn_map), &c.r),
+                    _ => Seen::first(c.turn_sign, &c.r),
+                };
+                c.readings.iter().for_each(|z| next.add(z));
+                seen.push(next);
             }
-        })
+            seen.push(match (seen.last(), change) {
+                (Some(last), Some(change)) => last.then(&change.map(self.turn_map), r),
+                _ => Seen::first(s, r),
+            });
+            (first, seen)
+        };
+        Estimator::start(self.filter, prior, self.ukf, &self.geometry, batch)
     }
 
     /// The estimator the run uses.
