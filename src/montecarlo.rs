@@ -581,8 +581,7 @@ impl MonteCarloResult {
     /// as printed: strategy (with the filter when the batch compares
     /// filters), mean contacts, median, most, share not identified, ANEES
     /// and pooled NIS with their bands and verdicts, the worst final error
-    /// in σ and the time a run took. The last item of each row is "bad"
-    /// when the ANEES lies outside its band.
+    /// in σ and the time a run took. A verdict out of its band is ✗.
     pub fn table(&self) -> Vec<Vec<String>> {
         let band = |c: &Check, digits: usize| {
             format!(
@@ -607,7 +606,6 @@ impl MonteCarloResult {
                     band(&s.nis, 3),
                     format!("≤ {worst:.2}"),
                     format!("{:.2} ms", 1000.0 * s.seconds_per_run),
-                    if s.nees.within { String::new() } else { "bad".to_string() },
                 ]
             })
             .collect()

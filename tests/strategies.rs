@@ -198,7 +198,7 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
     assert!(table[0][5].ends_with('✓') || table[0][5].ends_with('✗'), "{:?}", table[0]);
     assert!(table
         .iter()
-        .all(|row| row.len() == 10 && row[6].starts_with("3.") && row[7].starts_with("≤ ") && row[8].ends_with(" ms")));
+        .all(|row| row.len() == 9 && row[6].starts_with("3.") && row[7].starts_with("≤ ") && row[8].ends_with(" ms")));
     let csv = r.to_csv();
     assert!(csv.starts_with("strategy,filter,contacts,runs,share\nrandom,ekf,1,0,0.000000\n"), "{csv}");
     assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,ekf,")).count(), 10 + 1 + 1);

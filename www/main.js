@@ -893,7 +893,7 @@ document.addEventListener('change', (event) => {
 
 // ------------------------------------------------------------- Monte Carlo
 
-const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, runs: 0, started: 0, config: null, csv: '', result: null };
+const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null };
 const WORKER_URL = new URL('./montecarlo.js', import.meta.url);
 /** One worker a core, the page's thread left to the page. */
 const DEFAULT_WORKERS = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
@@ -906,9 +906,9 @@ function mcButtons(running) {
   $('mc-export').disabled = running || !mc.csv;
 }
 
-/** The table as the batch prints it (its last cell, a flag, is left out),
- *  in two lines a row: a filter under its strategy, a band under its value
- *  and verdict; an ANEES or a pooled NIS out of its band is marked. */
+/** The table as the batch prints it, in two lines a row: a filter under its
+ *  strategy, a band under its value and verdict; an ANEES or a pooled NIS
+ *  out of its band is marked. */
 function mcTable(rows) {
   const cell = (text) => {
     const [, value, band, verdict] = text.match(/^(.*) \((.*)\) ([✓✗])$/) ?? [];
@@ -916,7 +916,6 @@ function mcTable(rows) {
     return el('td', { class: verdict === '✗' ? 'bad' : null }, `${value} ${verdict}`, el('span', { class: 'band' }, ` (${band})`));
   };
   $('mc-table').tBodies[0].replaceChildren(...rows.map(([name, ...cells]) => {
-    cells.pop();
     const [strategy, filter] = name.split(' · ');
     const head = filter ? [strategy, el('span', { class: 'filter' }, ` · ${filter}`)] : [strategy];
     return el('tr', {}, el('th', { scope: 'row' }, ...head), ...cells.map(cell));
@@ -952,12 +951,16 @@ function stopMonteCarlo(message, field = null) {
 const count = (n, one, many = `${one}s`) => `${n.toLocaleString('en')} ${n === 1 ? one : many}`;
 const onWorkers = (n) => (n === 1 ? 'one worker' : `${n} workers`);
 
-/** Progress in runs (each made for every strategy and filter). */
-function mcProgress(done, total) {
-  $('mc-progress').max = total;
-  $('mc-progress').value = done;
-  const rows = total / mc.runs;
-  $('mc-status').textContent = `${Math.floor(done / rows).toLocaleString('en')} of ${count(mc.runs, 'run')} on ${onWorkers(mc.workers.length)}`;
+/** "1,470 of 3,000 runs": the runs recorded for every strategy and filter, of the batch's. */
+function runsDone() {
+  const rows = mc.batch.total() / mc.config.runs;
+  return `${Math.floor(mc.batch.done() / rows).toLocaleString('en')} of ${count(mc.config.runs, 'run')}`;
+}
+
+function mcProgress() {
+  $('mc-progress').max = mc.batch.total();
+  $('mc-progress').value = mc.batch.done();
+  $('mc-status').textContent = `${runsDone()} on ${onWorkers(mc.workers.length)}`;
 }
 
 /** Hand the next chunk of runs to a worker. */
@@ -977,9 +980,8 @@ function recordChunks() {
     mc.pending.delete(done);
     done = batch.record(chunk);
   }
-  const total = batch.total();
-  mcProgress(done, total);
-  if (done < total) return;
+  mcProgress();
+  if (done < batch.total()) return;
   mc.result = batch.result();
   mc.csv = batch.csv();
   const table = batch.table();
@@ -1039,7 +1041,6 @@ function runMonteCarlo() {
   const total = mc.batch.total();
   mc.chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
   mc.handed = 0;
-  mc.runs = runs;
   mc.started = performance.now();
   mc.config = config;
   $('mc-results').dataset.stale = 'true';
@@ -1053,12 +1054,11 @@ function runMonteCarlo() {
     worker.postMessage({ config, wasm: wasmModule() });
     mc.workers.push(worker);
   }
-  mcProgress(0, total);
+  mcProgress();
 }
 
 function cancelMonteCarlo() {
-  const done = mc.batch ? Math.floor(mc.batch.done() / (mc.batch.total() / mc.runs)) : 0;
-  stopMonteCarlo(`Cancelled after ${done.toLocaleString('en')} of ${count(mc.runs, 'run')}.`);
+  if (mc.batch) stopMonteCarlo(`Cancelled after ${runsDone()}.`);
 }
 
 function exportCsv() {
