@@ -175,6 +175,11 @@ pub struct MonteCarlo {
     next: usize,
 }
 
+/// The first item that an earlier one repeats.
+fn repeated<T: PartialEq>(items: &[T]) -> Option<&T> {
+    items.iter().enumerate().find_map(|(i, x)| items[..i].contains(x).then_some(x))
+}
+
 /// The seed of run `k`.
 fn run_seed(seed: u64, k: usize) -> u64 {
     let mut z = seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
@@ -217,14 +222,14 @@ impl MonteCarlo {
                 kinds.len(),
             ));
         }
-        if let Some(k) = kinds.iter().enumerate().find_map(|(i, k)| kinds[..i].contains(k).then_some(k)) {
+        if let Some(k) = repeated(&kinds) {
             return Err(Error::new(Kind::Type, "strategies", format!("\"{}\" appears twice", k.name())));
         }
         let filters = config.filters.clone().unwrap_or(vec![s.filter.unwrap_or_default()]);
         if filters.is_empty() {
             return Err(Error::range(Kind::Range, "filters", "name from 1 to 4 filters", 0));
         }
-        if let Some(f) = filters.iter().enumerate().find_map(|(i, f)| filters[..i].contains(f).then_some(f)) {
+        if let Some(f) = repeated(&filters) {
             return Err(Error::new(Kind::Type, "filters", format!("\"{}\" appears twice", f.name())));
         }
         let rows: Vec<(StrategyKind, FilterKind)> =
