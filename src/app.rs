@@ -64,7 +64,7 @@ pub struct App {
 #[derive(Clone, Debug)]
 pub struct Racer {
     pub filter: FilterKind,
-    /// The config its run comes from: the app's, with this filter.
+    /// The app's config its run comes from (with this filter in its place).
     config: ScenarioConfig,
     session: Option<Session>,
     /// Why it stopped, and where the app's run stood then.
@@ -251,6 +251,34 @@ fn position(session: &Session) -> (usize, usize) {
     }
 }
 
+/// `session` of the race's `filter` (or a new one) brought to where the
+/// app's run of `config` is, `target`, after `changes`: the samples it lacks
+/// filtered and the same changes made, or replayed from the start when it
+/// went another way or is ahead.
+fn level(
+    session: Option<Session>,
+    filter: FilterKind,
+    config: &ScenarioConfig,
+    target: (usize, usize),
+    changes: &[(ContactChange, bool)],
+) -> Result<Session> {
+    let same_way = |s: &Session| {
+        let made: Vec<Option<&ContactChange>> = s.changes().skip(1).map(|(c, _)| c).collect();
+        position(s) <= target && made.iter().zip(changes).all(|(a, (b, _))| *a == Some(b))
+    };
+    let mut s = match session {
+        Some(s) if same_way(&s) => s,
+        _ => session_for(&ScenarioConfig { filter: Some(filter), ..config.clone() })?,
+    };
+    while position(&s).0 < target.0 {
+        s.step(usize::MAX)?;
+        let (change, by_hand) = changes[position(&s).0 - 1].clone();
+        if by_hand { s.apply(change) } else { s.redo(change) }?;
+    }
+    s.step(target.1 - position(&s).1)?;
+    Ok(s)
+}
+
 /// The page always keeps the per-sample traces: it draws them.
 fn session_for(config: &ScenarioConfig) -> Result<Session> {
     let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
@@ -415,45 +443,25 @@ impl App {
     /// The filters raced, each brought level with the run (the run's own
     /// filter is skipped while it is one of them).
     fn race(&self) -> std::cell::Ref<'_, Vec<Racer>> {
-        let target = self.position();
         let own = self.session.filter_kind();
-        for racer in self.race.borrow_mut().iter_mut().filter(|r| r.filter != own) {
-            let config = ScenarioConfig { filter: Some(racer.filter), ..self.config.clone() };
-            if racer.config != config {
-                (racer.config, racer.session, racer.stopped) = (config, None, None);
-            }
-            if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
-                continue;
-            }
-            match self.level(racer.session.take(), &racer.config) {
-                Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
-                Err(e) => racer.stopped = Some((e.to_string(), target)),
+        let mut race = self.race.borrow_mut();
+        if race.iter().any(|r| r.filter != own) {
+            let (target, changes) = (self.position(), self.changes());
+            for racer in race.iter_mut().filter(|r| r.filter != own) {
+                if racer.config != self.config {
+                    (racer.config, racer.session, racer.stopped) = (self.config.clone(), None, None);
+                }
+                if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
+                    continue;
+                }
+                match level(racer.session.take(), racer.filter, &racer.config, target, &changes) {
+                    Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
+                    Err(e) => racer.stopped = Some((e.to_string(), target)),
+                }
             }
         }
+        drop(race);
         self.race.borrow()
-    }
-
-    /// `session` of `filter` (or a new one) brought to where the run is:
-    /// the samples it lacks filtered and the same changes made, or replayed
-    /// from the start when it went another way or is ahead.
-    fn level(&self, session: Option<Session>, config: &ScenarioConfig) -> Result<Session> {
-        let target = self.position();
-        let changes = self.changes();
-        let same_way = |s: &Session| {
-            let made: Vec<Option<&ContactChange>> = s.changes().skip(1).map(|(c, _)| c).collect();
-            position(s) <= target && made.iter().zip(&changes).all(|(a, (b, _))| *a == Some(b))
-        };
-        let mut s = match session {
-            Some(s) if same_way(&s) => s,
-            _ => session_for(config)?,
-        };
-        while position(&s).0 < target.0 {
-            s.step(usize::MAX)?;
-            let (change, by_hand) = changes[position(&s).0 - 1].clone();
-            if by_hand { s.apply(change) } else { s.redo(change) }?;
-        }
-        s.step(target.1 - position(&s).1)?;
-        Ok(s)
     }
 
     /// The race's legend: the run's own filter first, then the others.
