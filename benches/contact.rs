@@ -4,9 +4,11 @@
 //! filterpy runs of `make bench`, which time the same data.
 #![allow(non_snake_case)]
 
-use contact_ekf::ekf::{filter_contact, variance_from_samples, Ekf};
-use contact_ekf::scenario::ScenarioConfig;
-use contact_ekf::session::{Data, Session};
+use contact_ekf::filter::estimator::filter_contact;
+
+use contact_ekf::filter::estimate::{variance_from_samples, Estimate};
+use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::session::{Data, Session};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -37,7 +39,7 @@ fn main() {
         filter_contact(&prior, &samples, Some(r), 1.0, &g, Default::default(), Default::default()).expect("filter");
     let mut literal = prior;
     for z in &samples {
-        literal.update_batch(z, &r, 1.0, &g).expect("literal filter");
+        literal.update_literal(z, &r, 1.0, &g).expect("literal filter");
     }
     let dx = (fast.x - literal.x).norm() / literal.x.norm();
     let dP = (fast.P - literal.P).norm() / literal.P.norm();
@@ -57,9 +59,9 @@ fn main() {
         );
     });
     let equations = time_us(15, 200, || {
-        let mut e: Ekf = black_box(prior);
+        let mut e: Estimate = black_box(prior);
         for z in black_box(&samples) {
-            e.update_batch(z, &r, 1.0, &g).unwrap();
+            e.update_literal(z, &r, 1.0, &g).unwrap();
         }
         black_box(e);
     });
@@ -68,7 +70,7 @@ fn main() {
     println!("  literal 6×6 equations {equations:8.2} µs");
     println!("  relative difference   x {dx:.1e}, P {dP:.1e}");
 
-    let flat = |e: &Ekf| -> Vec<f64> { e.x.iter().copied().chain(e.P.transpose().iter().copied()).collect() };
+    let flat = |e: &Estimate| -> Vec<f64> { e.x.iter().copied().chain(e.P.transpose().iter().copied()).collect() };
     let json = format!(
         "{{\n\"geometry\": [{}, {}],\n\"turn_sign\": 1,\n\"prior\": {:?},\n\"variances\": {:?},\n\"samples\": {:?},\n\"literal\": {:?},\n\"native\": {:?},\n\"native_us\": {running}\n}}\n",
         g.r,

@@ -3,11 +3,12 @@
 //!
 //!     cargo run --release --example paper -- paper-seq1 [seed]
 
-use contact_ekf::presets::Preset;
-use contact_ekf::print::paper_text;
-use contact_ekf::scenario::ScenarioConfig;
-use contact_ekf::session::{standard_deviations, Session};
-use contact_ekf::state::{PerState, KEYS, SYMBOLS};
+use contact_ekf::filter::estimate::standard_deviations;
+use contact_ekf::model::presets::Preset;
+use contact_ekf::model::state::{PerState, KEYS, SYMBOLS};
+use contact_ekf::report::print::paper_text;
+use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::session::Session;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

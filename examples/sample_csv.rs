@@ -8,10 +8,10 @@
 //!   Tilt −35°, with its model mismatch), seed 0, one file per contact with a
 //!   `t` column and the columns in another order.
 
-use contact_ekf::csv::readings_csv;
-use contact_ekf::presets::Preset;
-use contact_ekf::scenario::ScenarioConfig;
-use contact_ekf::session::Session;
+use contact_ekf::model::presets::Preset;
+use contact_ekf::run::csv::readings_csv;
+use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::session::Session;
 
 fn run(preset: Preset) -> Session {
     let config = ScenarioConfig { preset: Some(preset), seed: Some(0), ..Default::default() };

@@ -4,55 +4,49 @@
 //! contacts to solve the grasping and contact uncertainties in robotic tasks",
 //! Robotica 19, 2001).
 //!
-//! The core (everything but `wasm`) is plain Rust and never touches
-//! JavaScript:
+//! # Layers
 //!
-//! - [`state`]: the six uncertainties `F, α, β, γ, y, z` and their units;
-//! - [`model`]: the measurement model of eqs. (14)/(16) and its Jacobian;
-//! - [`ekf`]: the filter of eqs. (1)–(5);
-//! - [`filters`]: the iterated EKF, the UKF and the batch MAP estimate beside it;
-//! - [`moves`]: Turn, Tilt, Reverse and the map between contacts (eq. 9);
-//! - [`observability`]: determined states and dependencies from P (eqs. 6–8);
-//! - [`strategy`]: the random strategy and scripted sequences;
-//! - [`simulate`], [`presets`]: the truth simulator and the paper's set-ups;
-//! - [`session`]: a run, contact by contact and sample by sample;
-//! - [`scenario`]: the headless API, `run_scenario`;
-//! - [`app`]: the app's controller, which decides everything the page shows;
-//! - [`uncertainty`]: the 2σ ellipses and the α, β, γ ellipsoid of every stage;
-//! - [`reproduction`]: the paper's printed numbers beside this implementation's;
-//! - [`catalogue`]: the names, units, moves, settings and limits the page lists;
-//! - [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
-//!   plotters on any backend (an HTML canvas in the app, SVG in the tests);
-//! - [`error`]: the one error type.
+//! The crate is built in layers, lowest first. **Each layer imports only from
+//! the layers below it**, never from its own layer's parent nor from one above,
+//! and no two modules import each other (`tests/layers.rs` reads every
+//! `crate::` path and fails on an upward import or a cycle):
 //!
-//! `wasm` (WebAssembly only) is the thin layer that speaks to JavaScript.
+//! 0. [`error`]: the one error type;
+//! 1. [`model`]: the six states and their units, the measurement model of
+//!    eqs. (14)/(16) and its Jacobian, the moves and the map between contacts
+//!    (eq. 9), the truth simulator, the paper's set-ups, the seeded generator;
+//! 2. [`filter`]: the EKF of eqs. (1)–(5), the iterated EKF, the UKF and the
+//!    batch MAP estimate;
+//! 3. [`analysis`]: observability from P (eqs. 6–8) and the filter's
+//!    consistency (NEES, NIS);
+//! 4. [`run`]: a session contact by contact, the strategies, the headless
+//!    scenario, Monte Carlo batches, CSV and the plain values configs are
+//!    read from;
+//! 5. [`report`]: P printed as the paper prints it, descriptions, one
+//!    sample's literal equations, the 2σ ellipses, the reproduction notes;
+//! 6. [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
+//!    plotters on any backend (an HTML canvas in the app, SVG in the tests);
+//! 7. [`app`]: the app's controller, which decides everything the page
+//!    shows, and the catalogue the page lists;
+//! 8. `wasm` (WebAssembly only): the thin layer that speaks to JavaScript.
+//!
+//! Everything below `wasm` is plain Rust and never touches JavaScript.
 
-pub mod app;
-pub mod catalogue;
-pub mod consistency;
-pub mod csv;
-pub mod describe;
-pub mod eigen;
-pub mod ekf;
 pub mod error;
-pub mod explain;
-pub mod filters;
+
 pub mod model;
-pub mod montecarlo;
-pub mod moves;
-pub mod observability;
-pub mod plain;
-pub mod presets;
-pub mod print;
-pub mod reproduction;
-pub mod rng;
-pub mod scenario;
-pub mod session;
-pub mod simulate;
-pub mod state;
-pub mod strategy;
-pub mod uncertainty;
+
+pub mod filter;
+
+pub mod analysis;
+
+pub mod run;
+
+pub mod report;
 
 pub mod draw;
+
+pub mod app;
+
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -3,12 +3,12 @@
 //! the words of the status line contact by contact.
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::app::{App, Mode, Snapshot};
-use contact_ekf::catalogue::{catalogue, settings, InputKind};
-use contact_ekf::csv::parse_wrench_csv;
+use contact_ekf::app::catalogue::{catalogue, settings, InputKind};
+use contact_ekf::app::controller::{App, Mode, Snapshot};
 use contact_ekf::error::Kind;
-use contact_ekf::moves::{ContactChange, Move};
-use contact_ekf::scenario::{RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::run::csv::parse_wrench_csv;
+use contact_ekf::run::scenario::{RecordedContact, ScenarioConfig, WrenchRow};
 
 fn finished(app: &mut App) -> Snapshot {
     app.finish_contact().unwrap();
@@ -473,8 +473,11 @@ fn inside_one_sample_follows_the_filter_or_shows_any_sample_made_so_far() {
     app.next_contact().unwrap();
     app.step(10).unwrap();
     assert_eq!(app.samples_made(), vec![200, 11]);
-    let config = ScenarioConfig { preset: Some(contact_ekf::presets::Preset::PaperSeq1), ..Default::default() };
-    assert_eq!(app.explain(Some((1, 150))).unwrap(), contact_ekf::explain::explain_sample(&config, 1, 150).unwrap());
+    let config = ScenarioConfig { preset: Some(contact_ekf::model::presets::Preset::PaperSeq1), ..Default::default() };
+    assert_eq!(
+        app.explain(Some((1, 150))).unwrap(),
+        contact_ekf::report::explain::explain_sample(&config, 1, 150).unwrap()
+    );
     assert_eq!(app.explain(Some((2, 12))).unwrap_err().path, "sample");
     assert_eq!(app.explain(Some((3, 1))).unwrap_err().path, "contact");
 }

@@ -2,8 +2,8 @@
 //! Rust as from JS (the WebAssembly tests read the same table).
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::plain::Plain;
-use contact_ekf::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::plain::Plain;
+use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
 
 /// Parse and run as `runScenario` does: the value read whole, then as a
 /// config, then the run.

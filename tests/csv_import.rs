@@ -2,11 +2,11 @@
 //! and a round trip through CSV that changes nothing.
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::csv::{covariance_csv, parse_wrench_csv, readings_csv, traces_csv, MAX_BYTES};
-use contact_ekf::moves::{ContactChange, Move};
-use contact_ekf::presets::Preset;
-use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
-use contact_ekf::session::Session;
+use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::model::presets::Preset;
+use contact_ekf::run::csv::{covariance_csv, parse_wrench_csv, readings_csv, traces_csv, MAX_BYTES};
+use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::session::Session;
 
 fn data(name: &str) -> String {
     std::fs::read_to_string(format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()

@@ -5,12 +5,12 @@
 
 use contact_ekf::draw::traces::Figures;
 use contact_ekf::draw::{heatmap, histogram, traces, Look, Palette};
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
-use contact_ekf::moves::{ContactChange, Move};
-use contact_ekf::presets::Preset;
-use contact_ekf::scenario::ScenarioConfig;
-use contact_ekf::session::Session;
-use contact_ekf::strategy::StrategyKind;
+use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::model::presets::Preset;
+use contact_ekf::run::montecarlo::{run_monte_carlo, system_clock, MonteCarloConfig, MonteCarloResult};
+use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::session::Session;
+use contact_ekf::run::strategy::StrategyKind;
 use plotters::prelude::*;
 
 fn svg(width: u32, height: u32, draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>)) -> String {
@@ -80,7 +80,7 @@ fn the_histogram_has_a_labelled_x_axis() {
         strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy]),
         ..Default::default()
     };
-    let result = run_monte_carlo(&config).unwrap();
+    let result = run_monte_carlo(&config, system_clock).unwrap();
     let out = svg(800, 300, |root| histogram::draw(root, &(&result).into(), &Look::at(1.0)).unwrap());
     let t = texts(&out);
     assert!(t.iter().any(|s| s.starts_with("Contacts until every state was determined")), "{t:?}");
@@ -182,7 +182,7 @@ fn monte_carlo(max_contacts: usize) -> MonteCarloResult {
         strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen]),
         ..Default::default()
     };
-    run_monte_carlo(&config).unwrap()
+    run_monte_carlo(&config, system_clock).unwrap()
 }
 
 #[test]
@@ -387,7 +387,7 @@ fn histogram_labels_fit_however_many_groups() {
 
 #[test]
 fn a_figure_shows_one_contact_on_its_own_axes_under_the_papers_number() {
-    let mut app = contact_ekf::app::App::new().unwrap();
+    let mut app = contact_ekf::app::controller::App::new().unwrap();
     app.load_preset("paper-seq1").unwrap();
     for _ in 0..2 {
         app.finish_contact().unwrap();
@@ -460,7 +460,7 @@ fn short_traces_keep_every_label_apart_and_label_the_sample_axis_once() {
 #[test]
 fn a_histogram_of_strategies_by_filters_names_each_once_and_keeps_its_labels_apart() {
     use contact_ekf::draw::histogram::{BarRow, Bars};
-    use contact_ekf::filters::FilterKind;
+    use contact_ekf::filter::estimator::FilterKind;
     let mut strategies = Vec::new();
     for (s, strategy) in [StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen].into_iter().enumerate() {
         for filter in FilterKind::ALL {

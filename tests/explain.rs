@@ -5,11 +5,11 @@
 #![allow(non_snake_case)]
 
 use contact_ekf::error::Kind;
-use contact_ekf::explain::explain_sample;
-use contact_ekf::presets::Preset;
-use contact_ekf::scenario::ScenarioConfig;
-use contact_ekf::session::Session;
-use contact_ekf::state::{M, N};
+use contact_ekf::model::presets::Preset;
+use contact_ekf::model::state::{M, N};
+use contact_ekf::report::explain::explain_sample;
+use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::session::Session;
 
 fn relative(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> f64 {
     let (mut diff, mut size) = (0.0, 0.0);

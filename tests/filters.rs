@@ -5,12 +5,15 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
-use contact_ekf::ekf::{ContactFilter, CovarianceUpdate, Ekf, IEKF_ITERATIONS, IEKF_TOLERANCE};
-use contact_ekf::filters::{FilterKind, UkfParams};
-use contact_ekf::model::{measure, measure_with_jacobian, Geometry};
-use contact_ekf::scenario::{run_scenario, ScenarioConfig};
-use contact_ekf::session::{ContactReport, Session};
-use contact_ekf::state::{Covariance, State, Wrench, M, N};
+use contact_ekf::filter::ekf::{ContactFilter, IEKF_ITERATIONS, IEKF_TOLERANCE};
+
+use contact_ekf::filter::estimate::{CovarianceUpdate, Estimate};
+use contact_ekf::filter::estimator::FilterKind;
+use contact_ekf::filter::ukf::UkfParams;
+use contact_ekf::model::measurement::{measure, measure_with_jacobian, Geometry};
+use contact_ekf::model::state::{Covariance, State, Wrench, M, N};
+use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::session::{ContactReport, Session};
 use nalgebra::SMatrix;
 
 type R6 = SMatrix<f64, M, M>;
@@ -23,7 +26,11 @@ fn session(filter: FilterKind, config: ScenarioConfig) -> Session {
 }
 
 fn paper(seed: u64) -> ScenarioConfig {
-    ScenarioConfig { preset: Some(contact_ekf::presets::Preset::PaperSeq1), seed: Some(seed), ..Default::default() }
+    ScenarioConfig {
+        preset: Some(contact_ekf::model::presets::Preset::PaperSeq1),
+        seed: Some(seed),
+        ..Default::default()
+    }
 }
 
 /// ‖a − b‖ / ‖b‖ over the estimate and over P.
@@ -32,7 +39,7 @@ fn relative(a: (&State, &Covariance), b: (&State, &Covariance)) -> (f64, f64) {
 }
 
 /// The iterated EKF as its equations read, on the six states and six channels.
-fn literal_iekf(prior: &Ekf, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> (State, Covariance, usize) {
+fn literal_iekf(prior: &Estimate, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> (State, Covariance, usize) {
     let (x_hat, P) = (prior.x, prior.P);
     let R = R6::from_diagonal(r);
     let sd = State::from_fn(|i, _| P[(i, i)].sqrt());
@@ -62,14 +69,14 @@ fn the_iterated_ekf_is_its_equations() {
         let run = session(FilterKind::Iekf, paper(seed));
         let g = *run.geometry();
         for c in run.contacts() {
-            let mut literal = Ekf { x: c.prior_x, P: c.prior_P, form: CovarianceUpdate::Joseph };
+            let mut literal = Estimate { x: c.prior_x, P: c.prior_P, form: CovarianceUpdate::Joseph };
             let mut fast = ContactFilter::new(&literal).unwrap();
             for z in &c.readings {
                 let (x, P, n) = literal_iekf(&literal, z, &c.r, c.turn_sign, &g);
-                literal = Ekf { x, P, ..literal };
+                literal = Estimate { x, P, ..literal };
                 iterations.push(fast.update_iterated(z, &c.r, c.turn_sign, &g).unwrap().1.max(n));
             }
-            assert_eq!(fast.ekf().x, c.x, "the session runs the same iterated filter");
+            assert_eq!(fast.estimate().x, c.x, "the session runs the same iterated filter");
             let (dx, dp) = relative((&c.x, &c.P), (&literal.x, &literal.P));
             worst = (worst.0.max(dx), worst.1.max(dp));
         }
@@ -138,7 +145,7 @@ fn the_ukf_is_its_equations() {
 
 #[test]
 fn the_ukf_refuses_a_covariance_without_a_cholesky_factor() {
-    let mut ukf = contact_ekf::filters::Ukf {
+    let mut ukf = contact_ekf::filter::ukf::Ukf {
         x: State::zeros(),
         P: Covariance::from_diagonal(&State::from([1.0, 1.0, -1.0, 1.0, 1.0, 1.0])),
         params: UkfParams::default(),
@@ -153,7 +160,7 @@ fn the_ukf_refuses_a_covariance_without_a_cholesky_factor() {
 /// The batch MAP estimate as its cost reads: the prior term and every
 /// sample's residual, one by one, minimised by plain Gauss–Newton.
 fn literal_batch(
-    first: &Ekf,
+    first: &Estimate,
     contacts: &[ContactReport],
     frames: &[(Covariance, State)],
     g: &Geometry,
@@ -188,7 +195,7 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
         (
             1,
             ScenarioConfig {
-                strategy: Some(contact_ekf::strategy::StrategyKind::Random),
+                strategy: Some(contact_ekf::run::strategy::StrategyKind::Random),
                 seed: Some(11),
                 ..Default::default()
             },
@@ -197,7 +204,7 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
         let run = session(FilterKind::Batch, config);
         let g = *run.geometry();
         let contacts = run.contacts();
-        let first = Ekf { x: contacts[0].prior_x, P: contacts[0].prior_P, form: CovarianceUpdate::Joseph };
+        let first = Estimate { x: contacts[0].prior_x, P: contacts[0].prior_P, form: CovarianceUpdate::Joseph };
         let mut frames = vec![(Covariance::identity(), State::zeros())];
         for c in &contacts[1..] {
             let map = c.change.as_ref().unwrap().map(run.turn_map());
@@ -217,14 +224,16 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
 #[test]
 fn every_filter_runs_recorded_data_and_reports_itself() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/paper-seq1.csv")).unwrap();
-    let contacts: Vec<contact_ekf::scenario::RecordedContact> = contact_ekf::csv::parse_wrench_csv(&text)
+    let contacts: Vec<contact_ekf::run::scenario::RecordedContact> = contact_ekf::run::csv::parse_wrench_csv(&text)
         .unwrap()
         .into_iter()
         .map(|rows| {
-            contact_ekf::scenario::RecordedContact(rows.into_iter().map(contact_ekf::scenario::WrenchRow).collect())
+            contact_ekf::run::scenario::RecordedContact(
+                rows.into_iter().map(contact_ekf::run::scenario::WrenchRow).collect(),
+            )
         })
         .collect();
-    let moves: Vec<contact_ekf::moves::ContactChange> =
+    let moves: Vec<contact_ekf::model::moves::ContactChange> =
         serde_json::from_str(r#"["turn", {"tilt_deg": 26}, "reverse"]"#).unwrap();
     let mut finals = Vec::new();
     for filter in FilterKind::ALL {

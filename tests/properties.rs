@@ -4,14 +4,16 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
-use contact_ekf::csv::parse_wrench_csv;
-use contact_ekf::ekf::{variance_from_samples, ContactFilter, CovarianceUpdate, Ekf};
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig};
-use contact_ekf::presets::Preset;
-use contact_ekf::rng::Rng;
-use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
-use contact_ekf::session::{Data, Session};
-use contact_ekf::state::PartialState;
+use contact_ekf::filter::estimate::{variance_from_samples, CovarianceUpdate, Estimate};
+
+use contact_ekf::filter::ekf::ContactFilter;
+use contact_ekf::model::presets::Preset;
+use contact_ekf::model::rng::Rng;
+use contact_ekf::model::state::PartialState;
+use contact_ekf::run::csv::parse_wrench_csv;
+use contact_ekf::run::montecarlo::{run_monte_carlo, system_clock, MonteCarloConfig};
+use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::session::{Data, Session};
 use nalgebra::SymmetricEigen;
 
 /// A random but plausible truth and seed.
@@ -55,7 +57,7 @@ fn covariance_stays_symmetric_positive_semi_definite() {
         let mut session = Session::new(setup).unwrap();
         session.run().unwrap();
         for c in session.contacts() {
-            let mut filter = ContactFilter::new(&Ekf { x: c.prior_x, P: c.prior_P, form }).unwrap();
+            let mut filter = ContactFilter::new(&Estimate { x: c.prior_x, P: c.prior_P, form }).unwrap();
             for z in &c.readings {
                 filter.update(z, &c.r, c.turn_sign, &geometry).unwrap();
             }
@@ -69,7 +71,7 @@ fn covariance_stays_symmetric_positive_semi_definite() {
                 nalgebra::DMatrix::from_fn(6, 6, |i, j| raw[(i, j)] / (c.prior_P[(i, i)] * c.prior_P[(j, j)]).sqrt());
             let eig = SymmetricEigen::new((&d + d.transpose()) * 0.5).eigenvalues;
             assert!(eig.min() >= -1e-12, "run {run}, contact {}: eigenvalues {eig:?}", c.index);
-            assert_eq!(c.P, filter.ekf().P, "the session keeps the symmetrised P");
+            assert_eq!(c.P, filter.estimate().P, "the session keeps the symmetrised P");
         }
     }
     eprintln!("worst asymmetry before symmetrising: {worst_asymmetry:e}");
@@ -98,9 +100,9 @@ fn running_filter_equals_the_literal_equations_in_every_contact() {
             let samples = sim.contact(&c.truth.unwrap(), c.turn_sign);
             let r = variance_from_samples(&samples).unwrap();
             assert_eq!(r, c.r);
-            let mut literal = Ekf { x: c.prior_x, P: c.prior_P, form };
+            let mut literal = Estimate { x: c.prior_x, P: c.prior_P, form };
             for z in &samples {
-                literal.update_batch(z, &r, c.turn_sign, &geometry).unwrap();
+                literal.update_literal(z, &r, c.turn_sign, &geometry).unwrap();
             }
             let dx = (c.x - literal.x).norm() / literal.x.norm();
             let dP = (c.P - literal.P).norm() / literal.P.norm();
@@ -175,8 +177,8 @@ fn fingerprints_match_the_pinned_runs() {
     let mut out = Vec::new();
     for entry in &pinned {
         let got = if let Some(mc) = entry.get("monte_carlo") {
-            let plain: contact_ekf::plain::Plain = serde_json::from_value(mc.clone()).unwrap();
-            run_monte_carlo(&MonteCarloConfig::from_plain(plain).unwrap()).unwrap().fingerprint
+            let plain: contact_ekf::run::plain::Plain = serde_json::from_value(mc.clone()).unwrap();
+            run_monte_carlo(&MonteCarloConfig::from_plain(plain).unwrap(), system_clock).unwrap().fingerprint
         } else {
             let mut config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
             if let Some(file) = entry.get("csv").and_then(|f| f.as_str()) {

@@ -3,12 +3,12 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
 
-use contact_ekf::moves::{ContactChange, Move, TurnMap};
-use contact_ekf::presets::Preset;
-use contact_ekf::print::paper_rows;
-use contact_ekf::scenario::{run_scenario, ScenarioConfig};
-use contact_ekf::session::{ContactReport, Session};
-use contact_ekf::state::{ALPHA, BETA, F, GAMMA, N, Y, Z};
+use contact_ekf::model::moves::{ContactChange, Move, TurnMap};
+use contact_ekf::model::presets::Preset;
+use contact_ekf::model::state::{ALPHA, BETA, F, GAMMA, N, Y, Z};
+use contact_ekf::report::print::paper_rows;
+use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::session::{ContactReport, Session};
 
 fn preset(p: Preset, seed: u64) -> ScenarioConfig {
     ScenarioConfig { preset: Some(p), seed: Some(seed), ..Default::default() }

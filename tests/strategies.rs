@@ -2,14 +2,14 @@
 //! strategies compared over many runs, and consistency checks.
 #![cfg(not(target_arch = "wasm32"))]
 
-use contact_ekf::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
-use contact_ekf::moves::{ContactChange, Move};
-use contact_ekf::presets::Preset;
-use contact_ekf::scenario::{run_scenario, ScenarioConfig};
-use contact_ekf::session::Session;
-use contact_ekf::simulate::Mismatch;
-use contact_ekf::state::{ALPHA, BETA, GAMMA};
-use contact_ekf::strategy::StrategyKind;
+use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::model::presets::Preset;
+use contact_ekf::model::simulate::Mismatch;
+use contact_ekf::model::state::{ALPHA, BETA, GAMMA};
+use contact_ekf::run::montecarlo::{run_monte_carlo, system_clock, MonteCarloConfig, MonteCarloResult};
+use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::session::Session;
+use contact_ekf::run::strategy::StrategyKind;
 
 fn with(kind: StrategyKind, seed: u64) -> ScenarioConfig {
     ScenarioConfig { strategy: Some(kind), seed: Some(seed), ..Default::default() }
@@ -94,8 +94,8 @@ fn predicted_gains_rank_the_moves_as_the_next_contact_bears_out() {
     s.step(usize::MAX).unwrap();
     let after = s.contacts()[1].P;
     let open = [ALPHA, BETA, GAMMA, 4, 5];
-    let logdet = |p: &contact_ekf::state::Covariance| {
-        let mut b = contact_ekf::state::Covariance::identity();
+    let logdet = |p: &contact_ekf::model::state::Covariance| {
+        let mut b = contact_ekf::model::state::Covariance::identity();
         for &i in &open {
             for &j in &open {
                 b[(i, j)] = p[(i, j)];
@@ -121,7 +121,7 @@ fn clean_runs_are_consistent_over_a_batch() {
             within += c.consistent as usize;
         }
         let mean = sum / runs as f64;
-        let band = contact_ekf::consistency::Check::mean_of(mean, 6, runs as usize);
+        let band = contact_ekf::analysis::consistency::Check::mean_of(mean, 6, runs as usize);
         assert!(band.within, "{preset:?}: mean NEES {mean} outside [{}, {}]", band.low, band.high);
         // Per run NIS against its 95% band and NEES against the band's upper
         // end (97.5%): some 93% of clean runs pass both, and at most a few
@@ -176,8 +176,12 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
         r.strategies.iter_mut().for_each(|s| s.seconds_per_run = 0.0);
         r
     };
-    let r = run_monte_carlo(&config).unwrap();
-    assert_eq!(untimed(r.clone()), untimed(run_monte_carlo(&config).unwrap()), "the same config gives the same batch");
+    let r = run_monte_carlo(&config, system_clock).unwrap();
+    assert_eq!(
+        untimed(r.clone()),
+        untimed(run_monte_carlo(&config, system_clock).unwrap()),
+        "the same config gives the same batch"
+    );
     let [random, greedy, eigen] = [&r.strategies[0], &r.strategies[1], &r.strategies[2]];
     for s in [random, greedy, eigen] {
         assert_eq!(s.runs, 400);
@@ -219,7 +223,7 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
 #[test]
 fn monte_carlo_refuses_what_it_cannot_do() {
     let parse = |v: serde_json::Value| -> Result<MonteCarloConfig, String> {
-        let plain: contact_ekf::plain::Plain = serde_json::from_value(v).unwrap();
+        let plain: contact_ekf::run::plain::Plain = serde_json::from_value(v).unwrap();
         MonteCarloConfig::from_plain(plain).map_err(|e| e.to_string())
     };
     let cases = [
@@ -252,7 +256,7 @@ fn monte_carlo_refuses_what_it_cannot_do() {
     ];
     for (json, want) in cases {
         let err = parse(json.clone())
-            .and_then(|c| run_monte_carlo(&c).map(|_| ()).map_err(|e| e.to_string()))
+            .and_then(|c| run_monte_carlo(&c, system_clock).map(|_| ()).map_err(|e| e.to_string()))
             .expect_err(&json.to_string());
         assert!(err.contains(want), "{json}: {err}");
     }
@@ -270,8 +274,9 @@ fn monte_carlo_refuses_what_it_cannot_do() {
 
 #[test]
 fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
-    use contact_ekf::montecarlo::{MonteCarlo, Outcomes, OUTCOME_NUMBERS};
-    use contact_ekf::presets::TruthRanges;
+    use contact_ekf::model::presets::TruthRanges;
+    use contact_ekf::run::montecarlo::{MonteCarlo, Outcome};
+    type Runs = Vec<(Outcome, f64)>;
     // Wide angles: some runs tilt past 90° and fail, so messages travel too.
     let mut ranges = TruthRanges::default();
     ranges.0.alpha_deg = [6.0, 84.0];
@@ -281,59 +286,46 @@ fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
         truth_ranges: Some(ranges),
         ..Default::default()
     };
-    let mut whole = MonteCarlo::new(&config).unwrap();
+    let mut whole = MonteCarlo::new(&config, system_clock).unwrap();
     whole.step(usize::MAX);
     let want = whole.result().unwrap();
     assert!(want.strategies.iter().any(|s| s.errors > 0), "no run failed: the messages go untested");
 
     // Two "workers" make chunks in an order of their own; the page records them in order.
-    let (a, b) = (MonteCarlo::new(&config).unwrap(), MonteCarlo::new(&config).unwrap());
-    let mut chunks: Vec<Outcomes> =
-        (0..300).step_by(37).map(|start| if start % 2 == 0 { &a } else { &b }.outcomes(start, 37)).collect();
-    assert_eq!(chunks.last().unwrap().numbers.len(), (300 % 37) * OUTCOME_NUMBERS);
+    let (a, b) = (MonteCarlo::new(&config, system_clock).unwrap(), MonteCarlo::new(&config, system_clock).unwrap());
+    let mut chunks: Vec<(usize, Runs)> =
+        (0..300).step_by(37).map(|start| (start, if start % 2 == 0 { &a } else { &b }.outcomes(start, 37))).collect();
+    assert_eq!(chunks.last().unwrap().1.len(), 300 % 37);
     chunks.reverse();
-    let mut merged = MonteCarlo::new(&config).unwrap();
+    let mut merged = MonteCarlo::new(&config, system_clock).unwrap();
     let before = merged.result().unwrap();
     let (first, rest) = chunks.split_last().unwrap();
 
-    // Out of turn, malformed or inconsistent: an error naming it, and nothing recorded.
-    let bad = |f: &dyn Fn(&mut Outcomes)| {
-        let mut c = first.clone();
+    // Out of turn, too many or impossible: an error naming it, and nothing recorded.
+    let bad = |f: &dyn Fn(&mut Runs)| {
+        let mut c = first.1.clone();
         f(&mut c);
-        c
+        (0, c)
     };
-    let mut cases: Vec<(Outcomes, &str)> = vec![
+    let done = |identified_at| Outcome::Done { identified_at, last: None, nis: (3.0, 1) };
+    let cases: Vec<((usize, Runs), &str)> = vec![
         (rest[0].clone(), "start must be 0, the next run to record, got"),
-        (
-            bad(&|c| {
-                c.numbers.pop();
-            }),
-            "numbers must hold 12 numbers a run for at most the 300 runs left, got 443 numbers",
-        ),
-        (bad(&|c| c.numbers[1] = 4.0), "numbers[1] must be 0 (failed), 1, 2 or 3 (done), got 4"),
-        (bad(&|c| c.numbers[OUTCOME_NUMBERS + 2] = 11.0), "numbers[14] must be −1 or a contact in 1..=10, got 11"),
-        (bad(&|c| c.numbers[0] = f64::NAN), "numbers[0] must be the run's seconds, finite and ≥ 0, got NaN"),
-        (bad(&|c| c.numbers[11] = 0.5), "numbers[11] must be a count of samples, got 0.5"),
-        (bad(&|c| c.errors.push("run 0: made up".into())), "errors: holds more messages than failed runs"),
+        (bad(&|c| c.extend(a.outcomes(0, 300))), "runs must be at most the 300 runs left, got 337"),
+        (bad(&|c| c[1] = (done(Some(11)), 0.0)), "runs[1].identified_at must be a contact in 1..=10, got 11"),
+        (bad(&|c| c[1] = (done(Some(0)), 0.0)), "runs[1].identified_at must be a contact in 1..=10, got 0"),
+        (bad(&|c| c[0].1 = f64::NAN), "runs[0].seconds must be finite and ≥ 0, got NaN"),
+        (bad(&|c| c[2].1 = -1.0), "runs[2].seconds must be finite and ≥ 0, got -1"),
     ];
-    // A chunk from the start through the first failed run, without its message.
-    let all = a.outcomes(0, 300);
-    let failed = all.numbers.chunks(OUTCOME_NUMBERS).position(|r| r[1] == 0.0).unwrap();
-    let mut missing = a.outcomes(0, failed + 1);
-    assert_eq!(missing.errors.len(), 1);
-    assert!(missing.errors[0].starts_with(&format!("run {}: ", failed / 2 + 1)), "{:?}", missing.errors);
-    missing.errors.clear();
-    cases.push((missing, "errors: holds fewer messages than failed runs"));
-    for (chunk, want) in cases {
-        let err = merged.record_outcomes(chunk).unwrap_err().to_string();
+    for ((start, runs), want) in cases {
+        let err = merged.record_runs(start, runs).unwrap_err().to_string();
         assert!(err.starts_with(want), "{err}");
         assert_eq!(merged.done(), 0);
     }
     assert_eq!(merged.result().unwrap(), before, "a refused chunk changed the batch");
 
-    merged.record_outcomes(first.clone()).unwrap();
-    for chunk in rest.iter().rev() {
-        merged.record_outcomes(chunk.clone()).unwrap();
+    merged.record_runs(first.0, first.1.clone()).unwrap();
+    for (start, runs) in rest.iter().rev() {
+        merged.record_runs(*start, runs.clone()).unwrap();
     }
     assert_eq!(merged.done(), 300);
     let got = merged.result().unwrap();
@@ -343,6 +335,5 @@ fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
         r
     };
     assert_eq!(untimed(got), untimed(want));
-    let past = merged.outcomes(300, 10);
-    assert!(past.numbers.is_empty() && past.errors.is_empty());
+    assert!(merged.outcomes(300, 10).is_empty());
 }

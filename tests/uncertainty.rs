@@ -1,10 +1,10 @@
 //! The ellipse and ellipsoid views' numbers: what one contact and each move
 //! do to the 2σ ellipses, carried into the current contact's frame.
 
-use contact_ekf::app::App;
+use contact_ekf::app::controller::App;
 use contact_ekf::error::Kind;
-use contact_ekf::state::{ALPHA, BETA, Y, Z};
-use contact_ekf::uncertainty::Stage;
+use contact_ekf::model::state::{ALPHA, BETA, Y, Z};
+use contact_ekf::report::uncertainty::Stage;
 
 fn length(v: &[f64]) -> f64 {
     v.iter().map(|c| c * c).sum::<f64>().sqrt()

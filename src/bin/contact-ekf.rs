@@ -7,11 +7,11 @@
 //!     cargo run --release --features cli --bin contact-ekf -- --help
 
 use clap::{Parser, Subcommand};
-use contact_ekf::csv::parse_wrench_csv;
 use contact_ekf::error::Error;
-use contact_ekf::montecarlo::{MonteCarlo, MonteCarloConfig};
-use contact_ekf::plain::Plain;
-use contact_ekf::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::csv::parse_wrench_csv;
+use contact_ekf::run::montecarlo::{system_clock, MonteCarlo, MonteCarloConfig};
+use contact_ekf::run::plain::Plain;
+use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,7 +19,7 @@ use std::process::ExitCode;
 
 /// The work one batch may take here: 100 times the page's budget, since
 /// this has every core and a progress line, and Ctrl-C stops it.
-const CLI_BUDGET: usize = 100 * contact_ekf::montecarlo::MAX_BATCH_SAMPLES;
+const CLI_BUDGET: usize = 100 * contact_ekf::run::montecarlo::MAX_BATCH_SAMPLES;
 
 #[derive(Parser)]
 #[command(
@@ -107,7 +107,7 @@ fn scenario(config: &PathBuf, csv: &[PathBuf], out: Option<&PathBuf>) -> Result<
 
 fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -> Result<(), Failure> {
     let config = MonteCarloConfig::from_plain(plain(config)?)?;
-    let mut batch = MonteCarlo::with_budget(&config, CLI_BUDGET)?;
+    let mut batch = MonteCarlo::with_budget(&config, CLI_BUDGET, system_clock)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         if n == 0 {

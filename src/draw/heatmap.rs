@@ -7,8 +7,8 @@
 #![allow(non_snake_case)]
 
 use super::{minus, power_of_ten, text_width, wrap, Look, FONT};
-use crate::print::paper_rows;
-use crate::state::{Covariance, State, N, SYMBOLS};
+use crate::model::state::{Covariance, State, N, SYMBOLS};
+use crate::report::print::paper_rows;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -3,9 +3,9 @@
 //! identified within the contact limit.
 
 use super::{text_width, wrap, Look, Palette};
-use crate::filters::FilterKind;
-use crate::montecarlo::MonteCarloResult;
-use crate::strategy::StrategyKind;
+use crate::filter::estimator::FilterKind;
+use crate::run::montecarlo::MonteCarloResult;
+use crate::run::strategy::StrategyKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -8,10 +8,10 @@ pub mod heatmap;
 pub mod histogram;
 pub mod traces;
 
-pub use crate::print::{minus, power_of_ten};
+pub use crate::report::print::{minus, power_of_ten};
 
 use crate::error::{Error, Kind, Num, Result};
-use crate::plain::Plain;
+use crate::run::plain::Plain;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -9,10 +9,11 @@
 //! columns, so a long run draws as fast as a short one.
 
 use super::{minus, text_width, Look};
-use crate::moves::ContactChange;
-use crate::session::{standard_deviations, Session, Trace};
-use crate::state::{State, N, SYMBOLS};
-use crate::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
+use crate::filter::estimate::standard_deviations;
+use crate::model::moves::ContactChange;
+use crate::model::state::{State, N, SYMBOLS};
+use crate::model::state::{DISPLAY_UNITS as UNITS, TO_DISPLAY as DISPLAY};
+use crate::run::session::{Session, Trace};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;

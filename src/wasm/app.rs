@@ -1,11 +1,11 @@
-//! The handle the page holds: [`crate::app::App`], forwarded. Arguments are
+//! The handle the page holds: [`crate::app::controller::App`], forwarded. Arguments are
 //! type-checked, values converted, errors turned into JS `Error`s; the
 //! decisions are all the controller's.
 
 use super::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js};
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
-use crate::moves::ContactChange;
+use crate::model::moves::ContactChange;
 use plotters::prelude::IntoDrawingArea;
 use wasm_bindgen::prelude::*;
 
@@ -13,7 +13,7 @@ use wasm_bindgen::prelude::*;
 const MAX_NAME: usize = 1000;
 
 #[wasm_bindgen]
-pub struct App(crate::app::App);
+pub struct App(crate::app::controller::App);
 
 fn drawing(what: &str) -> impl Fn(String) -> JsValue + '_ {
     move |e| js_error(Error::new(Kind::State, "", format!("drawing the {what}: {e}")))
@@ -24,7 +24,7 @@ impl App {
     /// The paper's set-up with contacts chosen at random, first contact made.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<App, JsValue> {
-        crate::app::App::new().map(App).map_err(js_error)
+        crate::app::controller::App::new().map(App).map_err(js_error)
     }
 
     /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
@@ -65,7 +65,7 @@ impl App {
     /// `"batch"`) against the run's own on its contacts and samples; an
     /// empty array ends the race.
     pub fn set_race(&mut self, filters: JsValue) -> Result<(), JsValue> {
-        let filters: Vec<crate::filters::FilterKind> = read_value(&filters, "filters")?;
+        let filters: Vec<crate::filter::estimator::FilterKind> = read_value(&filters, "filters")?;
         self.0.set_race(&filters);
         Ok(())
     }

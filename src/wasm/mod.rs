@@ -8,18 +8,20 @@
 //! says so and `panicMessage()` says where.
 
 mod app;
+mod montecarlo;
 mod read;
 
 pub use app::App;
+pub use montecarlo::{run_monte_carlo_js, MonteCarloBatch};
 
-use crate::ekf::{filter_contact, CovarianceUpdate, Ekf};
 use crate::error::{Error, Kind, Num};
-use crate::filters::FilterKind;
-use crate::model::Geometry;
-use crate::montecarlo::{MonteCarlo, MonteCarloConfig};
-use crate::plain::Plain;
-use crate::scenario::{run_scenario, ScenarioConfig};
-use crate::state::{Covariance, State, Wrench, M, N};
+use crate::filter::estimate::{CovarianceUpdate, Estimate};
+use crate::filter::estimator::filter_contact;
+use crate::filter::estimator::FilterKind;
+use crate::model::measurement::Geometry;
+use crate::model::state::{Covariance, State, Wrench, M, N};
+use crate::run::plain::Plain;
+use crate::run::scenario::{run_scenario, ScenarioConfig};
 use js_sys::{Reflect, JSON};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -76,7 +78,7 @@ pub(crate) fn read_value<T: DeserializeOwned>(value: &JsValue, what: &str) -> Re
 
 /// A config read by its own `from_plain`; `undefined` and `null` mean "all
 /// defaults". `what` names it when the value as a whole is wrong.
-fn read_with<T: Default>(
+pub(crate) fn read_with<T: Default>(
     value: &JsValue,
     what: &str,
     from_plain: impl FnOnce(Plain) -> crate::error::Result<T>,
@@ -144,17 +146,6 @@ pub(crate) fn count_arg(value: &JsValue, name: &str) -> Result<usize, JsValue> {
     Ok(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
 }
 
-#[wasm_bindgen]
-extern "C" {
-    #[wasm_bindgen(js_namespace = performance, js_name = now)]
-    fn performance_now() -> f64;
-}
-
-/// The page's (or the worker's) clock, in seconds.
-pub(crate) fn now_seconds() -> f64 {
-    performance_now() / 1000.0
-}
-
 /// A plain object built from `value` in one `JSON.parse`.
 pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
     let text = serde_json::to_string(value)
@@ -165,7 +156,7 @@ pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
 /// The names, units, moves, settings and limits the page lists.
 #[wasm_bindgen]
 pub fn catalogue() -> Result<JsValue, JsValue> {
-    to_js(&crate::catalogue::catalogue())
+    to_js(&crate::app::catalogue::catalogue())
 }
 
 /// Run a scenario to the end: `runScenario(config) → result`. See the README
@@ -185,7 +176,7 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
 pub fn explain_sample_js(config: JsValue, contact: JsValue, sample: JsValue) -> Result<JsValue, JsValue> {
     let config = read_config(&config, "config")?;
     let (contact, sample) = (count_arg(&contact, "contact")?, count_arg(&sample, "sample")?);
-    to_js(&crate::explain::explain_sample(&config, contact, sample).map_err(js_error)?)
+    to_js(&crate::report::explain::explain_sample(&config, contact, sample).map_err(js_error)?)
 }
 
 /// Numbers given as a `Float64Array` or an array, at most `max` of them.
@@ -237,7 +228,7 @@ pub fn filter_contact_js(
 ) -> Result<Vec<f64>, JsValue> {
     let fail = |path: &str, expected: &str, actual: String| js_error(Error::range(Kind::Range, path, expected, actual));
     let prior = numbers_arg(&prior, "prior", N + N * N)?;
-    let samples = numbers_arg(&samples, "samples", M * crate::scenario::MAX_SAMPLES)?;
+    let samples = numbers_arg(&samples, "samples", M * crate::run::scenario::MAX_SAMPLES)?;
     let variances = numbers_arg(&variances, "variances", M)?;
     let turn_sign = number_arg(&turn_sign, "turn_sign")?;
     let (r, l) = (number_arg(&r, "r")?, number_arg(&l, "l")?);
@@ -261,7 +252,7 @@ pub fn filter_contact_js(
         return Err(fail("turn_sign", "be 1 or -1", Num(turn_sign).to_string()));
     }
     for (name, v) in [("r", r), ("l", l)] {
-        if !(v > 0.0 && v <= crate::scenario::MAX_LENGTH_M) {
+        if !(v > 0.0 && v <= crate::run::scenario::MAX_LENGTH_M) {
             return Err(fail(name, "be a length in (0, 10] m", Num(v).to_string()));
         }
     }
@@ -273,8 +264,8 @@ pub fn filter_contact_js(
         }
     };
     let P = Covariance::from_row_slice(&prior[N..]);
-    crate::ekf::check_prior(&P).map_err(|e| js_error(e.context("prior")))?;
-    let prior = Ekf {
+    crate::filter::estimate::check_prior(&P).map_err(|e| js_error(e.context("prior")))?;
+    let prior = Estimate {
         x: State::from_row_slice(&prior[..N]),
         P,
         form: if joseph { CovarianceUpdate::Joseph } else { CovarianceUpdate::Standard },
@@ -288,83 +279,6 @@ pub fn filter_contact_js(
         return Err(js_error(Error::new(Kind::Numerical, "", "the result is not finite: the data are too extreme")));
     }
     Ok(flat)
-}
-
-/// Run a Monte Carlo batch to the end: `runMonteCarlo(config) → result`,
-/// the fields of `runScenario` plus `runs`, `strategies`, `truth_ranges`.
-#[wasm_bindgen(js_name = runMonteCarlo)]
-pub fn run_monte_carlo_js(config: JsValue) -> Result<JsValue, JsValue> {
-    let mut batch = MonteCarloBatch::new(config)?;
-    batch.0.step(usize::MAX);
-    batch.result()
-}
-
-/// A Monte Carlo batch advanced a few runs at a time, for a Web Worker that
-/// reports progress and can be stopped between steps.
-#[wasm_bindgen(js_name = MonteCarlo)]
-pub struct MonteCarloBatch(MonteCarlo);
-
-#[wasm_bindgen(js_class = MonteCarlo)]
-impl MonteCarloBatch {
-    #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsValue> {
-        let config = read_with(&config, "config", MonteCarloConfig::from_plain)?;
-        MonteCarlo::new(&config).map(MonteCarloBatch).map_err(js_error)
-    }
-
-    /// Runs to do in all (runs × strategies).
-    pub fn total(&self) -> f64 {
-        self.0.total() as f64
-    }
-
-    /// Do up to `n` more runs; returns how many are done in all.
-    pub fn step(&mut self, n: JsValue) -> Result<f64, JsValue> {
-        Ok(self.0.step(count_arg(&n, "n")?) as f64)
-    }
-
-    /// Runs recorded so far.
-    pub fn done(&self) -> f64 {
-        self.0.done() as f64
-    }
-
-    /// Make up to `count` runs from `start` without recording them:
-    /// `{ start, numbers: Float64Array, errors }`, for another batch of the
-    /// same config to `record` (a worker makes them, the page records them).
-    pub fn outcomes(&self, start: JsValue, count: JsValue) -> Result<JsValue, JsValue> {
-        let chunk = self.0.outcomes(count_arg(&start, "start")?, count_arg(&count, "count")?);
-        let object = js_sys::Object::new();
-        let errors: js_sys::Array = chunk.errors.iter().map(|e| JsValue::from_str(e)).collect();
-        for (key, value) in [
-            ("start", JsValue::from(chunk.start as f64)),
-            ("numbers", js_sys::Float64Array::from(&chunk.numbers[..]).into()),
-            ("errors", errors.into()),
-        ] {
-            Reflect::set(&object, &key.into(), &value)?;
-        }
-        Ok(object.into())
-    }
-
-    /// Record the next runs, made by `outcomes`; returns how many are done.
-    /// A chunk out of turn or malformed is an error, and nothing of it is recorded.
-    pub fn record(&mut self, outcomes: JsValue) -> Result<f64, JsValue> {
-        let chunk = read_object(&outcomes, "outcomes")?;
-        Ok(self.0.record_outcomes(chunk).map_err(|e| js_error(e.within("outcomes")))? as f64)
-    }
-
-    /// The statistics of the runs done so far.
-    pub fn result(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.result().map_err(js_error)?)
-    }
-
-    /// The statistics as CSV.
-    pub fn csv(&self) -> Result<String, JsValue> {
-        self.0.result().map(|r| r.to_csv()).map_err(js_error)
-    }
-
-    /// The table the app shows, every cell as printed (see `MonteCarloResult::table`).
-    pub fn table(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.result().map_err(js_error)?.table())
-    }
 }
 
 /// A canvas argument with its 2-D context, as plotters draws on it.
@@ -398,7 +312,7 @@ pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, look: JsValue) -> Resu
 /// line and column.
 #[wasm_bindgen(js_name = parseWrenchCsv)]
 pub fn parse_wrench_csv_js(text: JsValue) -> Result<JsValue, JsValue> {
-    let text = text_arg(&text, "text", crate::csv::MAX_BYTES)?;
-    let contacts = crate::csv::parse_wrench_csv(&text).map_err(js_error)?;
+    let text = text_arg(&text, "text", crate::run::csv::MAX_BYTES)?;
+    let contacts = crate::run::csv::parse_wrench_csv(&text).map_err(js_error)?;
     to_js(&contacts)
 }

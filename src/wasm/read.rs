@@ -9,14 +9,14 @@
 //! what is too deep or too large before copying it, and hands back plain
 //! data only: a `Float64Array` of codes, a `Float64Array` of the numbers of
 //! every array of numbers (a typed array is copied in with one `set`), and
-//! one string of keys (see [`crate::plain::tape`]). Three copies cross the
+//! one string of keys (see [`tape`]). Three copies cross the
 //! boundary, however many numbers the value holds.
 //!
 //! The JavaScript function is compiled once, with `Function`; a page whose
 //! Content-Security-Policy forbids that cannot use the package.
 
 use crate::error::{Error, Kind};
-use crate::plain::{Plain, MAX_DEPTH};
+use crate::run::plain::{Plain, MAX_DEPTH};
 use js_sys::{Array, Float64Array, Function, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
@@ -170,5 +170,133 @@ pub fn plain(value: &JsValue, what: &str) -> Result<Plain, Error> {
     let codes: Float64Array = copied.get(0).unchecked_into();
     let numbers: Float64Array = copied.get(1).unchecked_into();
     let strings = copied.get(2).as_string().unwrap_or_default();
-    Plain::from_tape(&codes.to_vec(), &numbers.to_vec(), strings.split('\u{0}'))
+    from_tape(&codes.to_vec(), &numbers.to_vec(), strings.split('\u{0}'))
+}
+
+/// The codes of a value's tape: the flat form in which the WebAssembly
+/// layer hands over a JavaScript value (see `wasm::read`), one number per
+/// code, then its payload.
+pub mod tape {
+    pub const NULL: f64 = 0.0;
+    pub const FALSE: f64 = 1.0;
+    pub const TRUE: f64 = 2.0;
+    /// Then the number.
+    pub const NUMBER: f64 = 3.0;
+    /// The next string of the string list.
+    pub const TEXT: f64 = 4.0;
+    /// Then the count, then that many values.
+    pub const LIST: f64 = 5.0;
+    /// Then the count, then that many (key from the string list, value).
+    pub const OBJECT: f64 = 6.0;
+    /// Then the count: that many numbers, taken in turn from the numbers
+    /// that come with the tape.
+    pub const NUMBERS: f64 = 7.0;
+}
+
+/// The value a tape describes: `codes` as [`tape`] lays them out,
+/// `numbers` the numbers of its packed arrays in order, and `strings`
+/// the keys and strings in the order the tape uses them.
+pub fn from_tape<'a>(
+    codes: &[f64],
+    numbers: &[f64],
+    strings: impl IntoIterator<Item = &'a str>,
+) -> Result<Plain, Error> {
+    struct Reader<'c, S> {
+        codes: &'c [f64],
+        at: usize,
+        numbers: &'c [f64],
+        taken: usize,
+        strings: S,
+    }
+    let broken = || Error::new(Kind::Type, "", "the value could not be read (a malformed tape)");
+    impl<'a, S: Iterator<Item = &'a str>> Reader<'_, S> {
+        fn next(&mut self) -> Option<f64> {
+            let v = self.codes.get(self.at).copied();
+            self.at += 1;
+            v
+        }
+        fn count(&mut self) -> Option<usize> {
+            let n = self.next()?;
+            // A count is whole and no larger than what is left of the tape.
+            (n >= 0.0 && n.fract() == 0.0 && n <= (self.codes.len() - self.at.min(self.codes.len())) as f64)
+                .then_some(n as usize)
+        }
+        fn text(&mut self) -> Option<String> {
+            self.strings.next().map(str::to_string)
+        }
+        fn value(&mut self, depth: usize) -> Option<Plain> {
+            if depth > MAX_DEPTH {
+                return None;
+            }
+            let code = self.next()?;
+            Some(match code {
+                tape::NULL => Plain::Null,
+                tape::FALSE => Plain::Bool(false),
+                tape::TRUE => Plain::Bool(true),
+                tape::NUMBER => Plain::Number(self.next()?),
+                tape::TEXT => Plain::Text(self.text()?),
+                tape::LIST => {
+                    let n = self.count()?;
+                    let mut items = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        items.push(self.value(depth + 1)?);
+                    }
+                    Plain::List(items)
+                }
+                tape::OBJECT => {
+                    let n = self.count()?;
+                    let mut entries = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        let key = self.text()?;
+                        entries.push((key, self.value(depth + 1)?));
+                    }
+                    Plain::Object(entries)
+                }
+                tape::NUMBERS => {
+                    let n = self.next()?;
+                    let left = self.numbers.len() - self.taken;
+                    if !(n >= 0.0 && n.fract() == 0.0 && n <= left as f64) {
+                        return None;
+                    }
+                    let n = n as usize;
+                    let values = self.numbers[self.taken..self.taken + n].to_vec();
+                    self.taken += n;
+                    Plain::Numbers(values)
+                }
+                _ => return None,
+            })
+        }
+    }
+    let mut reader = Reader { codes, at: 0, numbers, taken: 0, strings: strings.into_iter() };
+    let value = reader.value(0).ok_or_else(broken)?;
+    if reader.at != codes.len() || reader.taken != numbers.len() {
+        return Err(broken());
+    }
+    Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[wasm_bindgen_test::wasm_bindgen_test]
+    fn a_tape_reads_back_as_the_value() {
+        use tape::*;
+        let codes = [OBJECT, 2.0, NUMBER, 7.0, OBJECT, 1.0, NUMBERS, 3.0];
+        let v = from_tape(&codes, &[1.0, 2.5, f64::NAN], ["seed", "x", "a"]).unwrap();
+        let Plain::Object(entries) = v else { panic!("not an object") };
+        assert_eq!(entries[0], ("seed".to_string(), Plain::Number(7.0)));
+        let Plain::Object(inner) = &entries[1].1 else { panic!("not an object") };
+        let Plain::Numbers(n) = &inner[0].1 else { panic!("not numbers") };
+        assert_eq!(&n[..2], &[1.0, 2.5]);
+        assert!(n[2].is_nan());
+        // Counts past the end, unknown codes and leftovers are refused.
+        assert!(from_tape(&[LIST, 5.0, NULL], &[], []).is_err());
+        assert!(from_tape(&[9.0], &[], []).is_err());
+        assert!(from_tape(&[NULL, NULL], &[], []).is_err());
+        assert!(from_tape(&[NUMBERS, 2.0], &[1.0], []).is_err(), "more numbers than given");
+        assert!(from_tape(&[NUMBERS, 1.0], &[1.0, 2.0], []).is_err(), "numbers left over");
+        let deep: Vec<f64> = (0..=MAX_DEPTH).flat_map(|_| [LIST, 1.0]).chain([NULL]).collect();
+        assert!(from_tape(&deep, &[], []).is_err());
+    }
 }

@@ -4,10 +4,11 @@
 //! description current with these.
 #![allow(non_snake_case)]
 
-use crate::observability::Classification;
-use crate::print::{minus, shown};
-use crate::session::{standard_deviations, Session};
-use crate::state::{State, DISPLAY_UNITS, F, N, SYMBOLS};
+use crate::analysis::observability::Classification;
+use crate::filter::estimate::standard_deviations;
+use crate::model::state::{State, DISPLAY_UNITS, F, N, SYMBOLS};
+use crate::report::print::{minus, shown};
+use crate::run::session::Session;
 use serde::Serialize;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

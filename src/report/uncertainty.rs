@@ -7,12 +7,12 @@
 //! says in words what it draws.
 #![allow(non_snake_case)]
 
-use crate::eigen::block_eigen;
+use crate::analysis::observability::Classification;
 use crate::error::{Error, Kind, Result};
-use crate::moves::ContactChange;
-use crate::observability::Classification;
-use crate::session::Session;
-use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_DISPLAY};
+use crate::model::eigen::block_eigen;
+use crate::model::moves::ContactChange;
+use crate::model::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_DISPLAY};
+use crate::run::session::Session;
 use serde::Serialize;
 
 const ANGLES: [usize; 3] = [ALPHA, BETA, GAMMA];

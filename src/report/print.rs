@@ -2,7 +2,7 @@
 //! decimals, with a common power-of-ten factor when every entry is small.
 #![allow(non_snake_case)]
 
-use crate::state::{Covariance, N, SYMBOLS};
+use crate::model::state::{Covariance, N, SYMBOLS};
 
 /// The power of ten the paper would factor out: `k ≤ 0` such that the largest
 /// entry divided by `10^k` prints with a non-zero leading digit at four
@@ -62,8 +62,8 @@ pub fn power_of_ten(k: i32) -> String {
 /// A state's value in the unit it is shown in: N to 3 decimals, degrees to
 /// 2, millimetres to 2.
 pub fn shown(i: usize, si: f64) -> String {
-    let v = si * crate::state::TO_DISPLAY[i];
-    minus(if i == crate::state::F { format!("{v:.3}") } else { format!("{v:.2}") })
+    let v = si * crate::model::state::TO_DISPLAY[i];
+    minus(if i == crate::model::state::F { format!("{v:.3}") } else { format!("{v:.2}") })
 }
 
 /// A setting's value as its input shows it: up to ten significant digits,
@@ -105,6 +105,6 @@ mod tests {
         assert_eq!(setting_value(26.0), "26");
         assert_eq!(minus("-26°"), "−26°");
         assert_eq!(power_of_ten(-4), "10⁻⁴");
-        assert_eq!(shown(crate::state::Y, -0.0093), "−9.30");
+        assert_eq!(shown(crate::model::state::Y, -0.0093), "−9.30");
     }
 }

@@ -14,7 +14,7 @@
 //! P ← (I − K H) P                                   (eq. 5, selectable)
 //! ```
 //!
-//! [`Ekf::update_batch`] is that literal 6×6 form with a Cholesky solve of
+//! [`Estimate::update_literal`] is that literal 6×6 form with a Cholesky solve of
 //! `S`. [`ContactFilter`] is the form that runs, equal to it in exact
 //! arithmetic (tests and the benchmark hold the two within 1e-9 relative):
 //!
@@ -29,85 +29,13 @@
 //!   change nothing.
 #![allow(non_snake_case)]
 
-use crate::error::{Error, Kind, Result};
-use crate::filters::{Estimator, FilterKind, Seen, UkfParams};
-use crate::model::{
+use crate::filter::estimate::{CovarianceUpdate, Estimate, FilterError};
+use crate::filter::linalg::{back3, cholesky3, forward3};
+use crate::model::measurement::{
     measure_reduced, measure_with_jacobian, reduce, reduction, Geometry, Jacobian, Reduced, INFORMATIVE, W,
 };
-use crate::state::{congruence, mul, Covariance, State, Wrench, CHANNELS, M, N};
+use crate::model::state::{congruence, mul, Covariance, State, Wrench, M, N};
 use nalgebra::SMatrix;
-use serde::{Deserialize, Serialize};
-use std::fmt;
-
-/// How `P` is updated after each sample.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CovarianceUpdate {
-    /// `(I − K H) P (I − K H)ᵀ + K R Kᵀ`: keeps `P` positive semi-definite
-    /// under rounding.
-    #[default]
-    Joseph,
-    /// `(I − K H) P`: the paper's eq. (5).
-    Standard,
-}
-
-/// A sample the filter could not take; the filter is left as it was.
-#[derive(Clone, Debug, PartialEq)]
-pub enum EkfError {
-    /// `S` (or one channel's innovation variance) is not positive definite.
-    NotPositiveDefinite { channel: Option<usize>, value: f64 },
-    /// The update produced a NaN or an infinity.
-    NotFinite,
-    /// The covariance of the reduced state `(F, θ, y, z)` is singular, so the
-    /// fast form cannot start (the literal form may still run).
-    ReducedSingular,
-    /// A matrix one of the other filters factorises is not positive definite.
-    NotFactorisable(&'static str),
-    /// The batch estimate did not settle within this many steps.
-    NotConverged(usize),
-}
-
-impl fmt::Display for EkfError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            EkfError::NotPositiveDefinite { channel: Some(c), value } => write!(
-                f,
-                "the innovation variance of channel {} is {value:e}, not positive: check R and P",
-                CHANNELS[*c]
-            ),
-            EkfError::NotPositiveDefinite { channel: None, .. } => {
-                write!(f, "S = H P Hᵀ + R is not positive definite: its Cholesky factorisation failed")
-            }
-            EkfError::NotFinite => write!(f, "the update produced a NaN or an infinite value"),
-            EkfError::NotConverged(n) => write!(
-                f,
-                "the batch estimate did not converge in {n} Gauss–Newton steps: the readings are too far from the model"
-            ),
-            EkfError::NotFactorisable(what) => {
-                write!(f, "{what} is not positive definite: its Cholesky factorisation failed")
-            }
-            EkfError::ReducedSingular => {
-                write!(f, "the covariance of (F, θ = α + β + γ, y, z) is singular: its Cholesky factorisation failed")
-            }
-        }
-    }
-}
-
-impl std::error::Error for EkfError {}
-
-impl From<EkfError> for Error {
-    fn from(e: EkfError) -> Self {
-        Error::new(Kind::Numerical, "", e.to_string())
-    }
-}
-
-/// Estimate and covariance, with the covariance update form.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ekf {
-    pub x: State,
-    pub P: Covariance,
-    pub form: CovarianceUpdate,
-}
 
 /// One sample through the literal 6×6 equations (1)–(5), every quantity kept.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -128,15 +56,15 @@ pub struct Step {
     pub nis: f64,
 }
 
-impl Ekf {
+impl Estimate {
     /// The same sample through the literal 6×6 equations with a Cholesky
     /// solve of `S`: the reference the fast form is checked against, and
     /// what the page shows of one sample.
-    pub fn literal_step(&self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<Step, EkfError> {
+    pub fn literal_step(&self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<Step, FilterError> {
         let (h, H) = measure_with_jacobian(&self.x, s, g);
         let R = SMatrix::<f64, M, M>::from_diagonal(r);
         let S = congruence(&H, &self.P) + R;
-        let chol = S.cholesky().ok_or(EkfError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
+        let chol = S.cholesky().ok_or(FilterError::NotPositiveDefinite { channel: None, value: f64::NAN })?;
         // K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ, P and S being symmetric.
         let K = chol.solve(&mul(&H, &self.P)).transpose();
         let innovation = z - h;
@@ -149,13 +77,13 @@ impl Ekf {
         let P = (P + P.transpose()) * 0.5;
         let nis = innovation.dot(&chol.solve(&innovation));
         if !x.iter().chain(P.iter()).chain([&nis]).all(|v| v.is_finite()) {
-            return Err(EkfError::NotFinite);
+            return Err(FilterError::NotFinite);
         }
         Ok(Step { h, H, R, S, K, innovation, x, P, nis })
     }
 
     /// Take one sample through the literal equations.
-    pub fn update_batch(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), EkfError> {
+    pub fn update_literal(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(), FilterError> {
         let step = self.literal_step(z, r, s, g)?;
         self.x = step.x;
         self.P = step.P;
@@ -168,50 +96,13 @@ pub const IEKF_TOLERANCE: f64 = 1e-10;
 /// …or after this many linearisations.
 pub const IEKF_ITERATIONS: usize = 20;
 
-/// The lower Cholesky factor of a 3×3 `S` (its lower triangle read).
-pub(crate) fn cholesky3(S: &[[f64; 3]; 3]) -> Result<[[f64; 3]; 3], EkfError> {
-    let mut L = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..=i {
-            let v = S[i][j] - (0..j).map(|k| L[i][k] * L[j][k]).sum::<f64>();
-            if i == j {
-                if !(v > 0.0 && v.is_finite()) {
-                    return Err(EkfError::NotPositiveDefinite { channel: Some(INFORMATIVE[i]), value: v });
-                }
-                L[i][i] = v.sqrt();
-            } else {
-                L[i][j] = v / L[j][j];
-            }
-        }
-    }
-    Ok(L)
-}
-
-/// `L⁻¹ b`.
-pub(crate) fn forward3(L: &[[f64; 3]; 3], b: &[f64; 3]) -> [f64; 3] {
-    let mut y = [0.0; 3];
-    for i in 0..3 {
-        y[i] = (b[i] - (0..i).map(|k| L[i][k] * y[k]).sum::<f64>()) / L[i][i];
-    }
-    y
-}
-
-/// `L⁻ᵀ y`.
-pub(crate) fn back3(L: &[[f64; 3]; 3], y: &[f64; 3]) -> [f64; 3] {
-    let mut x = [0.0; 3];
-    for i in (0..3).rev() {
-        x[i] = (y[i] - (i + 1..3).map(|k| L[k][i] * x[k]).sum::<f64>()) / L[i][i];
-    }
-    x
-}
-
 /// `P_w`, the covariance of the reduced state.
 type ReducedCovariance = SMatrix<f64, W, W>;
 
 /// The filter over one contact's samples, on the reduced state `w`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactFilter {
-    prior: Ekf,
+    prior: Estimate,
     /// `B = P₀ Aᵀ P_w₀⁻¹`.
     B: SMatrix<f64, N, W>,
     w0: Reduced,
@@ -222,12 +113,12 @@ pub struct ContactFilter {
 
 impl ContactFilter {
     /// Start a contact from the estimate and covariance carried into it.
-    pub fn new(prior: &Ekf) -> Result<Self, EkfError> {
+    pub fn new(prior: &Estimate) -> Result<Self, FilterError> {
         let A = reduction();
         let G0 = mul(&prior.P, &A.transpose());
         let pw0 = mul(&A, &G0);
         let pw0 = (pw0 + pw0.transpose()) * 0.5;
-        let chol = pw0.cholesky().ok_or(EkfError::ReducedSingular)?;
+        let chol = pw0.cholesky().ok_or(FilterError::ReducedSingular)?;
         let B = chol.solve(&G0.transpose()).transpose();
         let w0 = reduce(&prior.x);
         Ok(ContactFilter { prior: *prior, B, w0, pw0, w: w0, pw: pw0 })
@@ -239,7 +130,7 @@ impl ContactFilter {
     /// Returns the sample's normalised innovation squared, `νᵀ S⁻¹ ν` over
     /// the informative channels (χ² with 3 degrees of freedom when the
     /// model holds).
-    pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<f64, EkfError> {
+    pub fn update(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<f64, FilterError> {
         const C: usize = INFORMATIVE.len();
         let (h, H) = measure_reduced(&self.w, s, g);
         let joseph = self.prior.form == CovarianceUpdate::Joseph;
@@ -264,7 +155,7 @@ impl ContactFilter {
         for k in 0..C {
             let s_k = S[k][k];
             if !(s_k > 0.0 && s_k.is_finite()) {
-                return Err(EkfError::NotPositiveDefinite { channel: Some(INFORMATIVE[k]), value: s_k });
+                return Err(FilterError::NotPositiveDefinite { channel: Some(INFORMATIVE[k]), value: s_k });
             }
             let inv = 1.0 / s_k;
             let u = U[k];
@@ -301,7 +192,7 @@ impl ContactFilter {
             }
         }
         if !w.iter().chain(P.iter()).all(|v| v.is_finite()) {
-            return Err(EkfError::NotFinite);
+            return Err(FilterError::NotFinite);
         }
         self.w = w;
         self.pw = P;
@@ -320,7 +211,13 @@ impl ContactFilter {
     /// chosen form. Returns the NIS of the prior's innovation (the first
     /// iteration's, as the EKF's) and the iterations made. On error the
     /// filter is left as it was.
-    pub fn update_iterated(&mut self, z: &Wrench, r: &Wrench, s: f64, g: &Geometry) -> Result<(f64, usize), EkfError> {
+    pub fn update_iterated(
+        &mut self,
+        z: &Wrench,
+        r: &Wrench,
+        s: f64,
+        g: &Geometry,
+    ) -> Result<(f64, usize), FilterError> {
         const C: usize = INFORMATIVE.len();
         let (prior, P) = (self.w, self.pw);
         let sd: [f64; W] = std::array::from_fn(|i| P[(i, i)].max(f64::MIN_POSITIVE).sqrt());
@@ -389,7 +286,7 @@ impl ContactFilter {
             }
         }
         if !w.iter().chain(Pn.iter()).chain([&nis]).all(|v| v.is_finite()) {
-            return Err(EkfError::NotFinite);
+            return Err(FilterError::NotFinite);
         }
         self.w = w;
         self.pw = Pn;
@@ -417,98 +314,16 @@ impl ContactFilter {
     }
 
     /// The current estimate and covariance, P symmetrised.
-    pub fn ekf(&self) -> Ekf {
+    pub fn estimate(&self) -> Estimate {
         let P = self.raw_covariance();
-        Ekf { x: self.x(), P: (P + P.transpose()) * 0.5, form: self.prior.form }
+        Estimate { x: self.x(), P: (P + P.transpose()) * 0.5, form: self.prior.form }
     }
-}
-
-/// Filter all of one contact's samples from `prior` with the estimator
-/// `kind`, with `R = diag(r)` or, when `r` is `None`, R from the samples
-/// themselves. A prior that is positive semi-definite but singular in the
-/// reduced state (θ known exactly, say) runs the EKF through the literal
-/// equations instead.
-pub fn filter_contact(
-    prior: &Ekf,
-    samples: &[Wrench],
-    r: Option<Wrench>,
-    s: f64,
-    g: &Geometry,
-    kind: FilterKind,
-    ukf: UkfParams,
-) -> Result<Ekf> {
-    let r = match r {
-        Some(r) => r,
-        None => variance_from_samples(samples)?,
-    };
-    let at = |k: usize| move |e: EkfError| Error::from(e).context(&format!("sample {}", k + 1));
-    // The batch estimate of one contact: every sample in, one solve.
-    let batch = || {
-        let mut seen = Seen::first(s, &r);
-        samples.iter().for_each(|z| seen.add(z));
-        (*prior, vec![seen])
-    };
-    let out = match Estimator::start(kind, prior, ukf, g, batch) {
-        Ok(Estimator::Batch(b)) => b.ekf(),
-        Ok(mut filter) => {
-            for (k, z) in samples.iter().enumerate() {
-                filter.update(z, &r, s, g).map_err(at(k))?;
-            }
-            filter.ekf()
-        }
-        Err(EkfError::ReducedSingular) if kind == FilterKind::Ekf => {
-            let mut ekf = *prior;
-            for (k, z) in samples.iter().enumerate() {
-                ekf.update_batch(z, &r, s, g).map_err(at(k))?;
-            }
-            ekf
-        }
-        Err(e) => return Err(Error::from(e).context("prior")),
-    };
-    // Rounding can leave a P that is no longer a covariance: refuse it rather than hand it back.
-    check_prior(&out.P).map_err(|e| {
-        Error::new(
-            Kind::Numerical,
-            "",
-            format!("the filtered P is no longer a covariance ({e}): the readings are too far from the model"),
-        )
-    })?;
-    Ok(out)
-}
-
-/// A covariance a caller hands in (`filterContact`'s prior): symmetric,
-/// with no negative variance, and positive semi-definite once scaled by
-/// its own standard deviations (a zero variance, a state known exactly, is
-/// allowed; the literal form then runs).
-pub fn check_prior(P: &Covariance) -> Result<()> {
-    let sd = State::from_fn(|i, _| if P[(i, i)] > 0.0 { P[(i, i)].sqrt() } else { 1.0 });
-    if let Some(i) = (0..N).find(|&i| P[(i, i)] < 0.0) {
-        return Err(Error::range(Kind::Numerical, format!("P[{i}][{i}]"), "be a variance ≥ 0", P[(i, i)]));
-    }
-    for i in 0..N {
-        for j in i + 1..N {
-            if (P[(i, j)] - P[(j, i)]).abs() > 1e-9 * sd[i] * sd[j] {
-                return Err(Error::new(
-                    Kind::Numerical,
-                    "P",
-                    format!("must be symmetric: P[{i}][{j}] = {:e} but P[{j}][{i}] = {:e}", P[(i, j)], P[(j, i)]),
-                ));
-            }
-        }
-    }
-    crate::eigen::positive_semi_definite(P, &sd, 1e-9).map_err(|smallest| {
-        Error::new(
-            Kind::Numerical,
-            "P",
-            format!("must be positive semi-definite: its smallest eigenvalue, scaled, is {smallest:.3e}"),
-        )
-    })
 }
 
 /// The covariance a contact would leave without taking its data: `n`
 /// samples linearised at the prior's estimate, each with variances `r`,
 /// which is one update with `R / n` (exact for a fixed linearisation).
-pub fn predicted_covariance(prior: &Ekf, r: &Wrench, n: usize, s: f64, g: &Geometry) -> Option<Covariance> {
+pub fn predicted_covariance(prior: &Estimate, r: &Wrench, n: usize, s: f64, g: &Geometry) -> Option<Covariance> {
     let (_, H) = measure_with_jacobian(&prior.x, s, g);
     let R = nalgebra::SMatrix::<f64, M, M>::from_diagonal(&(r / n.max(1) as f64));
     let S = congruence(&H, &prior.P) + R;
@@ -518,51 +333,14 @@ pub fn predicted_covariance(prior: &Ekf, r: &Wrench, n: usize, s: f64, g: &Geome
     Some((P + P.transpose()) * 0.5)
 }
 
-/// The smallest variance R takes from data, so that a channel that happens
-/// to be constant cannot make `S` singular.
-pub const R_FLOOR: f64 = 1e-12;
-
-/// `R` from a contact's own samples (paper §4, "having gathered the force
-/// data, work out R"): the per-channel sample variance, floored at
-/// [`R_FLOOR`]. Needs at least two samples, and readings whose variance is
-/// finite.
-pub fn variance_from_samples(samples: &[Wrench]) -> Result<Wrench> {
-    if samples.len() < 2 {
-        return Err(Error::new(
-            Kind::Range,
-            "",
-            format!(
-                "{} sample(s): working out R from the data needs at least 2 (or give measurement_sigma)",
-                samples.len()
-            ),
-        ));
-    }
-    let n = samples.len() as f64;
-    let mean = samples.iter().fold(Wrench::zeros(), |acc, z| acc + z) / n;
-    let mut var = Wrench::zeros();
-    for z in samples {
-        let d = z - mean;
-        var += d.component_mul(&d);
-    }
-    var /= n - 1.0;
-    if let Some(c) = (0..M).find(|&c| !var[c].is_finite()) {
-        return Err(Error::new(
-            Kind::Numerical,
-            "",
-            format!("the variance of the {} readings is not finite: the values are too large", CHANNELS[c]),
-        ));
-    }
-    Ok(var.map(|v| v.max(R_FLOOR)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::measure;
+    use crate::model::measurement::measure;
 
-    fn prior() -> Ekf {
+    fn prior() -> Estimate {
         let deg = std::f64::consts::PI / 180.0;
-        Ekf {
+        Estimate {
             x: State::from([4.0, 36.0 * deg, 5.0 * deg, 3.0 * deg, 0.0, 0.0]),
             P: Covariance::from_diagonal(&State::from([1.0, 0.0305, 0.0305, 0.0305, 1e-4, 1e-4])),
             form: CovarianceUpdate::Joseph,
@@ -570,22 +348,22 @@ mod tests {
     }
 
     #[test]
-    fn sequential_update_equals_the_batch_equations() {
+    fn sequential_update_equals_the_literal_equations() {
         let g = Geometry::default();
         let deg = std::f64::consts::PI / 180.0;
         let truth = State::from([5.0, 38.0 * deg, 7.0 * deg, 3.0 * deg, 0.0093, 0.0074]);
         let r = Wrench::from([0.04, 0.04, 0.04, 1e-4, 1e-4, 1e-4]);
         for form in [CovarianceUpdate::Joseph, CovarianceUpdate::Standard] {
-            let mut batch = Ekf { form, ..prior() };
+            let mut batch = Estimate { form, ..prior() };
             let mut fast = ContactFilter::new(&batch).unwrap();
             for k in 0..200 {
                 let wobble = ((k * 7919) % 13) as f64 / 13.0 - 0.5;
                 let z = measure(&truth, 1.0, &g) + Wrench::from([0.1, 0.2, -0.2, 0.01, 0.0, -0.01]) * wobble;
                 fast.update(&z, &r, 1.0, &g).unwrap();
-                batch.update_batch(&z, &r, 1.0, &g).unwrap();
+                batch.update_literal(&z, &r, 1.0, &g).unwrap();
             }
             let fast_sd = fast.sd();
-            let fast = fast.ekf();
+            let fast = fast.estimate();
             let dx = (fast.x - batch.x).norm() / batch.x.norm();
             let dp = (fast.P - batch.P).norm() / batch.P.norm();
             for i in 0..N {
@@ -605,27 +383,16 @@ mod tests {
         let bad_r = Wrench::repeat(-1e3);
         assert!(matches!(
             filter.update(&z, &bad_r, 1.0, &g),
-            Err(EkfError::NotPositiveDefinite { channel: Some(1), .. })
+            Err(FilterError::NotPositiveDefinite { channel: Some(1), .. })
         ));
         assert_eq!(filter, before);
         ekf.P[(0, 0)] = -10.0;
         let before = ekf;
-        assert_eq!(ContactFilter::new(&ekf), Err(EkfError::ReducedSingular));
+        assert_eq!(ContactFilter::new(&ekf), Err(FilterError::ReducedSingular));
         assert!(matches!(
-            ekf.update_batch(&z, &Wrench::repeat(1e-4), 1.0, &g),
-            Err(EkfError::NotPositiveDefinite { .. })
+            ekf.update_literal(&z, &Wrench::repeat(1e-4), 1.0, &g),
+            Err(FilterError::NotPositiveDefinite { .. })
         ));
         assert_eq!(ekf, before);
-    }
-
-    #[test]
-    fn variance_from_samples_is_the_sample_variance_floored() {
-        let samples = [Wrench::from([1.0, 2.0, 0.0, 0.0, 0.0, 0.0]), Wrench::from([3.0, 2.0, 0.0, 0.0, 0.0, 0.0])];
-        let v = variance_from_samples(&samples).unwrap();
-        assert_eq!(v[0], 2.0);
-        assert_eq!(v[1], R_FLOOR);
-        assert!(variance_from_samples(&samples[..1]).is_err());
-        let huge = [Wrench::repeat(1e308), Wrench::repeat(-1e308)];
-        assert!(variance_from_samples(&huge).unwrap_err().to_string().contains("not finite"));
     }
 }

@@ -4,17 +4,17 @@
 //! ranges, and the limits. The page builds its lists and labels from
 //! [`catalogue`]; nothing else writes them down.
 
-use crate::csv::{MAX_BYTES, MAX_ROWS};
-use crate::ekf::CovarianceUpdate;
-use crate::filters::FilterKind;
-use crate::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
-use crate::moves::{ContactChange, Move, TurnMap};
-use crate::presets::Preset;
-use crate::scenario::{
+use crate::filter::estimate::CovarianceUpdate;
+use crate::filter::estimator::FilterKind;
+use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::presets::Preset;
+use crate::model::state::{CHANNELS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS};
+use crate::run::csv::{MAX_BYTES, MAX_ROWS};
+use crate::run::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
+use crate::run::scenario::{
     MAX_CONTACTS, MAX_LENGTH_M, MAX_RANDOM_TILT_DEG, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH,
 };
-use crate::state::{CHANNELS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS};
-use crate::strategy::StrategyKind;
+use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -421,7 +421,7 @@ mod tests {
         let c = catalogue();
         assert!(c.combined.iter().any(|e| e.key == change.key() && e.label == "Tilt + Turn + Reverse"));
         // Every combination the strategies rank is in the page's list.
-        for change in crate::strategy::candidate_changes(&[tilt, Move::Turn, Move::Reverse]) {
+        for change in crate::run::strategy::candidate_changes(&[tilt, Move::Turn, Move::Reverse]) {
             assert!(change.0.len() == 1 || c.combined.iter().any(|e| e.key == change.key()), "{}", change.key());
         }
         assert_eq!(c.states[4].display_unit, "mm");

@@ -6,18 +6,20 @@
 //! Every method that fails leaves the session as it was.
 #![allow(non_snake_case)]
 
-use crate::consistency::{nees, Check, RunConsistency};
-use crate::eigen::positive_semi_definite;
-use crate::ekf::{variance_from_samples, CovarianceUpdate, Ekf};
+use crate::analysis::consistency::{nees, Check, RunConsistency};
+use crate::analysis::observability::Classification;
 use crate::error::{Error, Kind, Result};
-use crate::filters::{Estimator, FilterKind, Seen, UkfParams};
-use crate::model::Geometry;
-use crate::model::INFORMATIVE;
-use crate::moves::{ContactChange, Move, TurnMap};
-use crate::observability::Classification;
-use crate::simulate::Simulator;
-use crate::state::{Covariance, State, Wrench, ALPHA, N, SYMBOLS, TO_USER};
-use crate::strategy::{predicted_gains, Choice, Context, Strategy};
+use crate::filter::batch::BatchContact;
+use crate::filter::estimate::{variance_from_samples, CovarianceUpdate, Estimate};
+use crate::filter::estimator::{Estimator, FilterKind};
+use crate::filter::ukf::UkfParams;
+use crate::model::eigen::positive_semi_definite;
+use crate::model::measurement::Geometry;
+use crate::model::measurement::INFORMATIVE;
+use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::simulate::Simulator;
+use crate::model::state::{Covariance, State, Wrench, ALPHA, N, SYMBOLS, TO_USER};
+use crate::run::strategy::{predicted_gains, Choice, Context, Strategy};
 
 /// Where each contact's samples come from.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,10 +105,6 @@ pub fn check_covariance(P: &Covariance, prior_sigma: &State) -> Result<()> {
     ))
 }
 
-pub fn standard_deviations(P: &Covariance) -> State {
-    State::from_fn(|i, _| P[(i, i)].max(0.0).sqrt())
-}
-
 /// What one finished contact taught the filter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactReport {
@@ -132,7 +130,7 @@ pub struct ContactReport {
     pub r: Wrench,
     /// The wrench readings the contact was filtered on.
     pub readings: Vec<Wrench>,
-    /// Mean NIS per sample over the contact (see [`crate::consistency`]).
+    /// Mean NIS per sample over the contact (see [`crate::analysis::consistency`]).
     pub nis: f64,
     /// NEES of the final estimate against the truth, when there is one.
     pub nees: Option<f64>,
@@ -157,7 +155,7 @@ pub struct Active {
     pub by_hand: bool,
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact.
-    pub prior: Ekf,
+    pub prior: Estimate,
     filter: Estimator,
     pub samples: Vec<Wrench>,
     pub r: Wrench,
@@ -177,7 +175,7 @@ pub struct Session {
     sample_period_s: f64,
     prior_sigma: State,
     record_trace: bool,
-    ekf: Ekf,
+    ekf: Estimate,
     filter: FilterKind,
     ukf: UkfParams,
     turn_map: TurnMap,
@@ -201,7 +199,7 @@ impl Session {
             sample_period_s: setup.sample_period_s,
             prior_sigma: setup.prior_sigma,
             record_trace: setup.record_trace,
-            ekf: Ekf { x: setup.initial, P, form: setup.form },
+            ekf: Estimate { x: setup.initial, P, form: setup.form },
             filter: setup.filter,
             ukf: setup.ukf,
             turn_map: setup.turn_map,
@@ -253,7 +251,7 @@ impl Session {
     /// The tilt a hand-chosen "Tilt α" makes now: the configured magnitude,
     /// signed to keep the estimated α in band.
     pub fn tilt_now(&self) -> Option<f64> {
-        crate::observability::tilt_sign(self.filter().x[ALPHA] * TO_USER[ALPHA], self.tilt_deg)
+        crate::analysis::observability::tilt_sign(self.filter().x[ALPHA] * TO_USER[ALPHA], self.tilt_deg)
     }
 
     /// The contacts filtered to the end.
@@ -262,8 +260,8 @@ impl Session {
     }
 
     /// The current estimate and covariance (mid-contact while filtering).
-    pub fn filter(&self) -> Ekf {
-        self.active.as_ref().map_or(self.ekf, |a| a.filter.ekf())
+    pub fn filter(&self) -> Estimate {
+        self.active.as_ref().map_or(self.ekf, |a| a.filter.estimate())
     }
 
     /// How a Turn carries α in this run.
@@ -332,7 +330,7 @@ impl Session {
             active.next = k + 1;
         }
         if active.next == active.samples.len() {
-            let ekf = active.filter.ekf();
+            let ekf = active.filter.estimate();
             if let Err(e) = check_covariance(&ekf.P, &self.prior_sigma) {
                 let e = e.context(&format!("contact {}", active.index));
                 undo(active);
@@ -534,27 +532,28 @@ impl Session {
     /// frame, reached by `change`) with turn sign `s` and variances `r`.
     fn estimator(
         &self,
-        prior: &Ekf,
+        prior: &Estimate,
         change: Option<&ContactChange>,
         s: f64,
         r: &Wrench,
-    ) -> std::result::Result<Estimator, crate::ekf::EkfError> {
+    ) -> std::result::Result<Estimator, crate::filter::estimate::FilterError> {
         // The batch estimate: from the first contact's prior, every finished
         // contact in its frame from the first, then this one.
         let batch = || {
-            let first = self.contacts.first().map_or(*prior, |c| Ekf { x: c.prior_x, P: c.prior_P, form: prior.form });
-            let mut seen: Vec<Seen> = Vec::with_capacity(self.contacts.len() + 1);
+            let first =
+                self.contacts.first().map_or(*prior, |c| Estimate { x: c.prior_x, P: c.prior_P, form: prior.form });
+            let mut seen: Vec<BatchContact> = Vec::with_capacity(self.contacts.len() + 1);
             for c in &self.contacts {
                 let mut next = match (seen.last(), &c.change) {
                     (Some(last), Some(change)) => last.then(&change.map(self.turn_map), &c.r),
-                    _ => Seen::first(c.turn_sign, &c.r),
+                    _ => BatchContact::first(c.turn_sign, &c.r),
                 };
                 c.readings.iter().for_each(|z| next.add(z));
                 seen.push(next);
             }
             seen.push(match (seen.last(), change) {
                 (Some(last), Some(change)) => last.then(&change.map(self.turn_map), r),
-                _ => Seen::first(s, r),
+                _ => BatchContact::first(s, r),
             });
             (first, seen)
         };
@@ -570,7 +569,7 @@ impl Session {
         let Some(active) = self.active.take() else {
             return;
         };
-        self.ekf = active.filter.ekf();
+        self.ekf = active.filter.estimate();
         let (classification, candidates) = self.classification();
         self.contacts.push(ContactReport {
             index: active.index,

@@ -6,19 +6,21 @@
 //! Angles are in degrees and offsets in metres wherever a person reads or
 //! writes them; `covariance` is in SI units (N, rad, m).
 
-use crate::consistency::{Check, RunConsistency};
-use crate::ekf::CovarianceUpdate;
+use crate::analysis::consistency::{Check, RunConsistency};
 use crate::error::{Error, Kind, Num, Result};
-use crate::filters::{FilterKind, UkfParams};
-use crate::model::{Geometry, INFORMATIVE};
-use crate::moves::{ContactChange, Move, TurnMap};
-use crate::plain::Plain;
-use crate::presets::{Preset, PresetValues, PAPER_TILT_DEG};
-use crate::rng::Rng;
-use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
-use crate::simulate::{Mismatch, Simulator, NOISE_STREAM};
-use crate::state::{PartialState, PerState, State, Wrench, CHANNELS, KEYS, M, N};
-use crate::strategy::{Strategy, StrategyKind};
+use crate::filter::estimate::standard_deviations;
+use crate::filter::estimate::CovarianceUpdate;
+use crate::filter::estimator::FilterKind;
+use crate::filter::ukf::UkfParams;
+use crate::model::measurement::{Geometry, INFORMATIVE};
+use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::presets::{Preset, PresetValues, PAPER_TILT_DEG};
+use crate::model::rng::Rng;
+use crate::model::simulate::{Mismatch, Simulator, NOISE_STREAM};
+use crate::model::state::{PartialState, PerState, State, Wrench, CHANNELS, KEYS, M, N};
+use crate::run::plain::Plain;
+use crate::run::session::{ContactReport, Data, Session, Setup};
+use crate::run::strategy::{Strategy, StrategyKind};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -303,7 +305,7 @@ pub struct Information {
 impl Information {
     pub fn of(c: &ContactReport, tolerance: &State) -> Self {
         let all: Vec<usize> = (0..N).collect();
-        let log_det = |m: &crate::state::Covariance| crate::strategy::log_det(m, &all);
+        let log_det = |m: &crate::model::state::Covariance| crate::run::strategy::log_det(m, &all);
         let (before, after) = (standard_deviations(&c.prior_P), standard_deviations(&c.P));
         let crossed_at = std::array::from_fn(|i| {
             if before[i] <= tolerance[i] || after[i] > tolerance[i] {
@@ -337,8 +339,8 @@ pub struct TraceResult {
 /// Run a scenario to the end.
 ///
 /// ```
-/// use contact_ekf::presets::Preset;
-/// use contact_ekf::scenario::{run_scenario, ScenarioConfig};
+/// use contact_ekf::model::presets::Preset;
+/// use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
 ///
 /// // The paper's first sequence: Turn, Tilt +26°, Reverse.
 /// let config = ScenarioConfig { preset: Some(Preset::PaperSeq1), ..Default::default() };
@@ -391,7 +393,7 @@ pub fn fingerprint(values: impl IntoIterator<Item = f64>) -> String {
 }
 
 fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {
-    let column = |i: usize| rows.iter().map(|x| x[i] * crate::state::TO_USER[i]).collect();
+    let column = |i: usize| rows.iter().map(|x| x[i] * crate::model::state::TO_USER[i]).collect();
     PerState::from_array(std::array::from_fn(column))
 }
 
@@ -833,5 +835,23 @@ impl ScenarioConfig {
             data,
             record_trace,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn junk_after_the_items_and_states_by_position_are_refused() {
+        let read =
+            |json: &str| -> Result<ScenarioConfig, Error> { serde_json::from_str::<Plain>(json).unwrap().read() };
+        let e = read(r#"{"noise_sigma": [0.2, 0.2, 0.2, 0.01, 0.01, 0.01, "junk", {}]}"#).unwrap_err();
+        assert_eq!(e.path, "noise_sigma");
+        assert!(e.to_string().contains("expected 6 items, got 8"), "{e}");
+        let e = read(r#"{"truth": [5, 38, 7, 3, 0.0093, 0.0074]}"#).unwrap_err();
+        assert!(e.to_string().contains("truth: invalid type: sequence, expected an object"), "{e}");
+        let packed = Plain::Object(vec![("noise_sigma".into(), Plain::Numbers(vec![0.2; 7]))]);
+        assert!(packed.read::<ScenarioConfig>().is_err());
     }
 }

@@ -2,10 +2,10 @@
 //! with the values the paper leaves unprinted pinned down (see the
 //! reproduction notes in the README).
 
-use crate::moves::{ContactChange, Move};
-use crate::rng::Rng;
-use crate::simulate::Mismatch;
-use crate::state::PerState;
+use crate::model::moves::{ContactChange, Move};
+use crate::model::rng::Rng;
+use crate::model::simulate::Mismatch;
+use crate::model::state::PerState;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

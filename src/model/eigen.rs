@@ -7,7 +7,7 @@
 //! strategy's choices are the same bits natively and in WebAssembly.
 #![allow(non_snake_case)]
 
-use crate::state::{Covariance, State, N};
+use crate::model::state::{Covariance, State, N};
 
 /// Eigenvalues in descending order and the matching unit eigenvectors as the
 /// columns of the second matrix.

@@ -18,9 +18,9 @@
 
 #![allow(non_snake_case)]
 
-use crate::eigen::symmetric_eigen;
-use crate::moves::Move;
-use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, Y, Z};
+use crate::model::eigen::symmetric_eigen;
+use crate::model::moves::Move;
+use crate::model::state::{Covariance, State, ALPHA, BETA, GAMMA, N, SYMBOLS, Y, Z};
 
 /// Largest eigenvalue of the correlation matrix of the undetermined states
 /// whose direction counts as pinned down by the data.
@@ -192,7 +192,7 @@ pub fn tilt_sign(alpha_estimate_deg: f64, magnitude_deg: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::F;
+    use crate::model::state::F;
 
     #[test]
     fn reads_determined_states_and_dependencies() {

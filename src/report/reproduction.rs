@@ -4,15 +4,15 @@
 //! to them.
 #![allow(non_snake_case)]
 
-use crate::eigen::{block_eigen, symmetric_eigen};
 use crate::error::Result;
-use crate::model::Geometry;
-use crate::moves::TurnMap;
-use crate::presets::{Preset, PAPER_EXPERIMENT_FINAL, PAPER_NOISE};
-use crate::print::{minus, paper_rows, power_of_ten, shown};
-use crate::scenario::ScenarioConfig;
-use crate::session::{ContactReport, Session};
-use crate::state::{Covariance, PerState, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_USER, Y, Z};
+use crate::model::eigen::{block_eigen, symmetric_eigen};
+use crate::model::measurement::Geometry;
+use crate::model::moves::TurnMap;
+use crate::model::presets::{Preset, PAPER_EXPERIMENT_FINAL, PAPER_NOISE};
+use crate::model::state::{Covariance, PerState, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_USER, Y, Z};
+use crate::report::print::{minus, paper_rows, power_of_ten, shown};
+use crate::run::scenario::ScenarioConfig;
+use crate::run::session::{ContactReport, Session};
 
 /// One printed number (or claim) of the paper, ours, and why they differ.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

@@ -18,14 +18,15 @@
 //! (singles before combinations, in state order).
 #![allow(non_snake_case)]
 
-use crate::eigen::symmetric_eigen;
-use crate::ekf::{predicted_covariance, CovarianceUpdate, Ekf};
+use crate::analysis::observability::Classification;
 use crate::error::{Error, Kind, Result};
-use crate::model::{measure_with_jacobian, Geometry};
-use crate::moves::{ContactChange, Move, TurnMap};
-use crate::observability::Classification;
-use crate::rng::Rng;
-use crate::state::{Covariance, State, Wrench, M, N, SYMBOLS};
+use crate::filter::ekf::predicted_covariance;
+use crate::filter::estimate::{CovarianceUpdate, Estimate};
+use crate::model::eigen::symmetric_eigen;
+use crate::model::measurement::{measure_with_jacobian, Geometry};
+use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::rng::Rng;
+use crate::model::state::{Covariance, State, Wrench, M, N, SYMBOLS};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -130,7 +131,7 @@ pub fn predicted_gains(ctx: &Context) -> Vec<(ContactChange, f64)> {
         .into_iter()
         .filter_map(|change| {
             let map = change.map(ctx.turn_map);
-            let prior = Ekf { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
+            let prior = Estimate { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
             let after = predicted_covariance(&prior, ctx.r, ctx.samples, ctx.turn_sign * map.sign_factor, ctx.geometry)
                 .and_then(|P| log_det(&P, &open))?;
             let gain = before - after;

@@ -2,9 +2,9 @@
 //! `z = h(x_true) + bias + noise`, with an optional model mismatch of the kind
 //! the paper blames for its experimental bias.
 
-use crate::model::{measure, Geometry};
-use crate::rng::Rng;
-use crate::state::{State, Wrench, BETA, F, M};
+use crate::model::measurement::{measure, Geometry};
+use crate::model::rng::Rng;
+use crate::model::state::{State, Wrench, BETA, F, M};
 use serde::{Deserialize, Serialize};
 
 /// What the filter's model leaves out, for the experiment preset.

@@ -7,18 +7,19 @@
 //! derived from the config's seed and `k`; every strategy and filter sees
 //! the same truths and the same noise streams, so the comparison is paired.
 
-use crate::consistency::Check;
+use crate::analysis::consistency::Check;
 use crate::error::{Error, Kind, Result};
-use crate::filters::FilterKind;
-use crate::model::INFORMATIVE;
-use crate::plain::Plain;
-use crate::presets::{TruthRanges, TRUTH_STREAM};
-use crate::rng::Rng;
-use crate::scenario::{check_contact_state, thousands, ScenarioConfig};
-use crate::session::{standard_deviations, Data, Session, Setup};
-use crate::simulate::NOISE_STREAM;
-use crate::state::{PerState, N};
-use crate::strategy::{Strategy, StrategyKind};
+use crate::filter::estimate::standard_deviations;
+use crate::filter::estimator::FilterKind;
+use crate::model::measurement::INFORMATIVE;
+use crate::model::presets::{TruthRanges, TRUTH_STREAM};
+use crate::model::rng::Rng;
+use crate::model::simulate::NOISE_STREAM;
+use crate::model::state::{PerState, N};
+use crate::run::plain::Plain;
+use crate::run::scenario::{check_contact_state, thousands, ScenarioConfig};
+use crate::run::session::{Data, Session, Setup};
+use crate::run::strategy::{Strategy, StrategyKind};
 use serde::{Deserialize, Serialize};
 
 /// Default and largest number of runs per strategy.
@@ -45,12 +46,12 @@ pub struct MonteCarloConfig {
     pub truth_ranges: Option<TruthRanges>,
 }
 
-const OWN_KEYS: [&str; 4] = ["runs", "strategies", "filters", "truth_ranges"];
+const BATCH_KEYS: [&str; 4] = ["runs", "strategies", "filters", "truth_ranges"];
 
 /// The Monte Carlo keys of a config.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Own {
+struct BatchFields {
     runs: Option<usize>,
     strategies: Option<Vec<StrategyKind>>,
     filters: Option<Vec<FilterKind>>,
@@ -58,21 +59,21 @@ struct Own {
 }
 
 impl MonteCarloConfig {
-    /// Read from a plain object: the three Monte Carlo keys apart from the
+    /// Read from a plain object: the four Monte Carlo keys apart from the
     /// rest, which is a scenario; an error names its path either way.
     pub fn from_plain(value: Plain) -> Result<Self> {
         let Plain::Object(entries) = value else {
             return Err(Error::new(Kind::Type, "", format!("expected an object, got {}", value.kind())));
         };
-        let (own, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| OWN_KEYS.contains(&k.as_str()));
+        let (batch, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| BATCH_KEYS.contains(&k.as_str()));
         let scenario = ScenarioConfig::from_plain(Plain::Object(rest))?;
-        let own: Own = Plain::Object(own).read()?;
+        let batch: BatchFields = Plain::Object(batch).read()?;
         Ok(MonteCarloConfig {
             scenario,
-            runs: own.runs,
-            strategies: own.strategies,
-            filters: own.filters,
-            truth_ranges: own.truth_ranges,
+            runs: batch.runs,
+            strategies: batch.strategies,
+            filters: batch.filters,
+            truth_ranges: batch.truth_ranges,
         })
     }
 }
@@ -143,21 +144,16 @@ pub enum Outcome {
     Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)>, nis: (f64, usize) },
 }
 
-/// Numbers a run in [`Outcomes`].
-pub const OUTCOME_NUMBERS: usize = 12;
+/// A clock in seconds, for the time per run. The core has none of its
+/// own: natively it is [`system_clock`], in WebAssembly the page's
+/// `performance.now`, which the binding passes in.
+pub type Clock = fn() -> f64;
 
-/// The outcomes of consecutive runs, as a Web Worker hands them to the
-/// page: for each run from `start`, [`OUTCOME_NUMBERS`] numbers (its
-/// seconds; its status: 0 failed, 1 done, 2 done with a final error against
-/// the truth, 3 with a NEES too; the contact at which it was identified, or
-/// −1; the six squared errors in σ; the NEES; the summed NIS and its
-/// samples), and the messages of the failed runs in order.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Outcomes {
-    pub start: usize,
-    pub numbers: Vec<f64>,
-    pub errors: Vec<String>,
+/// Seconds since the first call, from the operating system's monotonic clock.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn system_clock() -> f64 {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64()
 }
 
 /// A batch in progress, advanced a few runs at a time (so a worker can
@@ -173,6 +169,7 @@ pub struct MonteCarlo {
     max_contacts: usize,
     tallies: Vec<Tally>,
     next: usize,
+    clock: Clock,
 }
 
 /// The first item that an earlier one repeats.
@@ -189,15 +186,15 @@ fn run_seed(seed: u64, k: usize) -> u64 {
 }
 
 impl MonteCarlo {
-    /// A batch within the work budget of [`MAX_BATCH_SAMPLES`].
-    pub fn new(config: &MonteCarloConfig) -> Result<Self> {
-        MonteCarlo::with_budget(config, MAX_BATCH_SAMPLES)
+    /// A batch within the work budget of [`MAX_BATCH_SAMPLES`], timed by `clock`.
+    pub fn new(config: &MonteCarloConfig, clock: Clock) -> Result<Self> {
+        MonteCarlo::with_budget(config, MAX_BATCH_SAMPLES, clock)
     }
 
     /// A batch of at most `budget` filtered samples' work (the native
     /// command-line tool, which has every core and can be stopped, allows
     /// more than the page).
-    pub fn with_budget(config: &MonteCarloConfig, budget: usize) -> Result<Self> {
+    pub fn with_budget(config: &MonteCarloConfig, budget: usize, clock: Clock) -> Result<Self> {
         let s = &config.scenario;
         if s.truth.is_some() {
             return Err(Error::new(
@@ -240,7 +237,7 @@ impl MonteCarlo {
             if a.partial_cmp(&b).is_none_or(|o| o.is_gt()) {
                 return Err(Error::range(
                     Kind::Range,
-                    format!("truth_ranges.{}", crate::state::KEYS[i]),
+                    format!("truth_ranges.{}", crate::model::state::KEYS[i]),
                     "be [low, high] with low ≤ high",
                     format!("[{a}, {b}]"),
                 ));
@@ -298,6 +295,7 @@ impl MonteCarlo {
             runs,
             max_contacts,
             next: 0,
+            clock,
         })
     }
 
@@ -326,7 +324,7 @@ impl MonteCarlo {
     /// [`MonteCarlo::record`]ed in index order give the same bits.
     /// Also returns the seconds it took.
     pub fn outcome(&self, index: usize) -> (Outcome, f64) {
-        let start = now_seconds();
+        let start = (self.clock)();
         let (k, which) = (index / self.rows.len(), index % self.rows.len());
         let seed = run_seed(self.seed, k);
         let truth = self.ranges.draw(&mut Rng::new(seed, TRUTH_STREAM)).to_si();
@@ -356,7 +354,7 @@ impl MonteCarlo {
                 Outcome::Done { identified_at, last, nis: (nis, samples) }
             }
         };
-        (outcome, now_seconds() - start)
+        (outcome, (self.clock)() - start)
     }
 
     /// Add the outcome of the next run, which took `seconds`, to the tallies.
@@ -390,95 +388,41 @@ impl MonteCarlo {
         self.next += 1;
     }
 
-    /// The outcomes of up to `count` runs from `start`, as numbers (what a
-    /// Web Worker sends back; see [`Outcomes`]).
-    pub fn outcomes(&self, start: usize, count: usize) -> Outcomes {
+    /// The outcomes of up to `count` runs from `start`, each with the
+    /// seconds it took, made without recording them (what a Web Worker
+    /// makes for the page to record).
+    pub fn outcomes(&self, start: usize, count: usize) -> Vec<(Outcome, f64)> {
         let end = self.total().min(start.saturating_add(count));
-        let mut chunk = Outcomes { start, ..Default::default() };
-        for index in start.min(end)..end {
-            let (outcome, seconds) = self.outcome(index);
-            let mut row = [0.0; OUTCOME_NUMBERS];
-            row[0] = seconds;
-            row[2] = -1.0;
-            match outcome {
-                Outcome::Failed(why) => chunk.errors.push(why),
-                Outcome::Done { identified_at, last, nis } => {
-                    row[1] = 1.0;
-                    if let Some(at) = identified_at {
-                        row[2] = at as f64;
-                    }
-                    if let Some((squared, nees)) = last {
-                        row[1] = if nees.is_some() { 3.0 } else { 2.0 };
-                        row[3..3 + N].copy_from_slice(&squared);
-                        row[9] = nees.unwrap_or(0.0);
-                    }
-                    (row[10], row[11]) = (nis.0, nis.1 as f64);
-                }
-            }
-            chunk.numbers.extend_from_slice(&row);
-        }
-        chunk
+        (start.min(end)..end).map(|index| self.outcome(index)).collect()
     }
 
-    /// Record a chunk made by [`MonteCarlo::outcomes`], perhaps by another
-    /// batch of the same config on another thread, when its runs are the
-    /// next ones: the same bits as [`MonteCarlo::step`]. The chunk is checked
-    /// whole first: one out of turn or malformed is an error naming what is
-    /// wrong, and the batch stays as it was. Returns how many runs are done.
-    pub fn record_outcomes(&mut self, chunk: Outcomes) -> Result<usize> {
-        if chunk.start != self.next {
-            return Err(Error::range(
-                Kind::State,
-                "start",
-                format!("be {}, the next run to record", self.next),
-                chunk.start,
-            ));
+    /// Record `runs`, made by [`MonteCarlo::outcomes`] from `start`, perhaps
+    /// by another batch of the same config on another thread, when they are
+    /// the next ones: the same bits as [`MonteCarlo::step`]. They are checked
+    /// whole first: runs out of turn, too many, or an outcome no run can
+    /// have are an error naming it, and the batch stays as it was. Returns
+    /// how many runs are done.
+    pub fn record_runs(&mut self, start: usize, runs: Vec<(Outcome, f64)>) -> Result<usize> {
+        if start != self.next {
+            return Err(Error::range(Kind::State, "start", format!("be {}, the next run to record", self.next), start));
         }
-        let count = chunk.numbers.len() / OUTCOME_NUMBERS;
-        if !chunk.numbers.len().is_multiple_of(OUTCOME_NUMBERS) || count > self.total() - self.next {
-            return Err(Error::range(
-                Kind::Range,
-                "numbers",
-                format!("hold {OUTCOME_NUMBERS} numbers a run for at most the {} runs left", self.total() - self.next),
-                format!("{} numbers", chunk.numbers.len()),
-            ));
+        let left = self.total() - self.next;
+        if runs.len() > left {
+            return Err(Error::range(Kind::Range, "runs", format!("be at most the {left} runs left"), runs.len()));
         }
-        let whole = |v: f64, low: f64, high: f64| v >= low && v <= high && v.fract() == 0.0;
-        let mut errors = chunk.errors.into_iter();
-        let mut outcomes = Vec::with_capacity(count);
-        for (i, row) in chunk.numbers.chunks_exact(OUTCOME_NUMBERS).enumerate() {
-            let bad = |k: usize, expected: &str| {
-                Error::range(Kind::Range, format!("numbers[{}]", i * OUTCOME_NUMBERS + k), expected, row[k])
-            };
-            if !(row[0] >= 0.0 && row[0].is_finite()) {
-                return Err(bad(0, "be the run's seconds, finite and ≥ 0"));
+        for (i, (outcome, seconds)) in runs.iter().enumerate() {
+            let at = |field: &str| format!("runs[{i}].{field}");
+            if !(*seconds >= 0.0 && seconds.is_finite()) {
+                return Err(Error::range(Kind::Range, at("seconds"), "be finite and ≥ 0", *seconds));
             }
-            let outcome = match row[1] {
-                0.0 => match errors.next() {
-                    Some(why) => Outcome::Failed(why),
-                    None => return Err(Error::new(Kind::Range, "errors", "holds fewer messages than failed runs")),
-                },
-                status if whole(status, 1.0, 3.0) => {
-                    let identified_at = match row[2] {
-                        -1.0 => None,
-                        at if whole(at, 1.0, self.max_contacts as f64) => Some(at as usize),
-                        _ => return Err(bad(2, &format!("be −1 or a contact in 1..={}", self.max_contacts))),
-                    };
-                    if !whole(row[11], 0.0, usize::MAX as f64) {
-                        return Err(bad(11, "be a count of samples"));
-                    }
-                    let squared = std::array::from_fn(|j| row[3 + j]);
-                    let last = (status >= 2.0).then_some((squared, (status == 3.0).then_some(row[9])));
-                    Outcome::Done { identified_at, last, nis: (row[10], row[11] as usize) }
+            if let Outcome::Done { identified_at: Some(c), .. } = outcome {
+                if !(1..=self.max_contacts).contains(c) {
+                    let expected = format!("be a contact in 1..={}", self.max_contacts);
+                    return Err(Error::range(Kind::Range, at("identified_at"), expected, *c));
                 }
-                _ => return Err(bad(1, "be 0 (failed), 1, 2 or 3 (done)")),
-            };
-            outcomes.push((outcome, row[0]));
+            }
         }
-        if errors.next().is_some() {
-            return Err(Error::new(Kind::Range, "errors", "holds more messages than failed runs"));
-        }
-        for (outcome, seconds) in outcomes {
+        for (outcome, seconds) in runs {
             self.record(outcome, seconds);
         }
         Ok(self.next)
@@ -533,7 +477,7 @@ impl MonteCarlo {
             let values = values.chain((s.filter != FilterKind::Ekf).then_some(s.nis.value));
             counts.chain(values).collect::<Vec<f64>>()
         });
-        let fingerprint = crate::scenario::fingerprint(numbers);
+        let fingerprint = crate::run::scenario::fingerprint(numbers);
         Ok(MonteCarloResult {
             runs: self.runs,
             max_contacts: self.max_contacts,
@@ -557,18 +501,9 @@ fn cost_per_sample(filter: FilterKind) -> usize {
 const COST_NOTE: &str =
     "a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF and 25 with the batch estimate";
 
-/// A clock, in seconds, for the time per run.
-#[cfg(not(target_arch = "wasm32"))]
-fn now_seconds() -> f64 {
-    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-    START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64()
-}
-#[cfg(target_arch = "wasm32")]
-use crate::wasm::now_seconds;
-
 /// Run a whole batch.
-pub fn run_monte_carlo(config: &MonteCarloConfig) -> Result<MonteCarloResult> {
-    let mut mc = MonteCarlo::new(config)?;
+pub fn run_monte_carlo(config: &MonteCarloConfig, clock: Clock) -> Result<MonteCarloResult> {
+    let mut mc = MonteCarlo::new(config, clock)?;
     mc.step(usize::MAX);
     mc.result()
 }

@@ -6,23 +6,24 @@
 //!
 //! Every method that fails leaves the app as it was.
 
-use crate::catalogue::{self, InputKind, SettingEntry};
-use crate::consistency::{Check, RunConsistency};
-use crate::csv;
-use crate::describe::{describe, Descriptions};
+use crate::analysis::consistency::{Check, RunConsistency};
+use crate::app::catalogue::{self, InputKind, SettingEntry};
 use crate::draw::traces::Figures;
-use crate::ekf::CovarianceUpdate;
 use crate::error::{Error, Kind, Result};
-use crate::filters::FilterKind;
-use crate::model::Geometry;
-use crate::moves::{ContactChange, Move, TurnMap};
-use crate::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
-use crate::print::{minus, paper_rows, power_of_ten, setting_value, shown};
-use crate::rng::Rng;
-use crate::scenario::{ContactResult, ScenarioConfig, ScenarioResult};
-use crate::session::{standard_deviations, ContactReport, Data, Session, Setup};
-use crate::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS, TO_USER};
-use crate::strategy::StrategyKind;
+use crate::filter::estimate::standard_deviations;
+use crate::filter::estimate::CovarianceUpdate;
+use crate::filter::estimator::FilterKind;
+use crate::model::measurement::Geometry;
+use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
+use crate::model::rng::Rng;
+use crate::model::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS, TO_USER};
+use crate::report::describe::{describe, Descriptions};
+use crate::report::print::{minus, paper_rows, power_of_ten, setting_value, shown};
+use crate::run::csv;
+use crate::run::scenario::{ContactResult, ScenarioConfig, ScenarioResult};
+use crate::run::session::{ContactReport, Data, Session, Setup};
+use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -163,7 +164,7 @@ pub struct StateRow {
     pub symbol: &'static str,
     /// "5.000 ± 0.012 N"
     pub value: String,
-    pub standing: crate::observability::Standing,
+    pub standing: crate::analysis::observability::Standing,
     /// "determined", "linked to β, γ", "open".
     pub label: String,
 }
@@ -527,7 +528,7 @@ impl App {
     /// Sample `sample` of contact `contact` (1-based) through the literal
     /// equations, for the *Inside one sample* panel; `None`: the next sample
     /// to be filtered, or the last one of a finished run.
-    pub fn explain(&self, at: Option<(usize, usize)>) -> Result<crate::explain::SampleExplanation> {
+    pub fn explain(&self, at: Option<(usize, usize)>) -> Result<crate::report::explain::SampleExplanation> {
         let made = self.samples_made();
         let last = (made.len(), made.last().copied().unwrap_or(0));
         let (contact, sample) = at.unwrap_or(last);
@@ -572,8 +573,8 @@ impl App {
 
     /// The 2σ ellipses of the states `pair` and the α, β, γ ellipsoids, for
     /// the prior and after every contact, in the current contact's frame.
-    pub fn uncertainty(&self, pair: [usize; 2]) -> Result<crate::uncertainty::Uncertainty> {
-        crate::uncertainty::uncertainty(&self.session, pair)
+    pub fn uncertainty(&self, pair: [usize; 2]) -> Result<crate::report::uncertainty::Uncertainty> {
+        crate::report::uncertainty::uncertainty(&self.session, pair)
     }
 
     /// Take back the last contact: the run as it stood when the one before
@@ -946,7 +947,7 @@ impl App {
         samples: usize,
         change: Option<&ContactChange>,
         reason: &str,
-        c: &crate::observability::Classification,
+        c: &crate::analysis::observability::Classification,
     ) -> Status {
         let s = &self.session;
         let what = change.map_or("first contact".to_string(), |c| minus(c.label()));
@@ -1134,7 +1135,7 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::F;
+    use crate::model::state::F;
 
     #[test]
     fn the_default_app_has_made_its_first_contact() {

@@ -9,7 +9,7 @@
 //!   recorded data too.
 #![allow(non_snake_case)]
 
-use crate::state::{Covariance, State};
+use crate::model::state::{Covariance, State};
 use serde::{Deserialize, Serialize};
 
 /// The share of a consistent filter's values the bounds hold.

@@ -17,7 +17,7 @@
 //! the filter nothing about the angles.
 #![allow(non_snake_case)]
 
-use crate::state::{Covariance, State, ALPHA, BETA, GAMMA, Y};
+use crate::model::state::{Covariance, State, ALPHA, BETA, GAMMA, Y};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 use serde::{Deserialize, Serialize};
@@ -283,7 +283,7 @@ impl<'de> Deserialize<'de> for ContactChange {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::{F, Z};
+    use crate::model::state::{F, Z};
 
     #[test]
     fn maps_follow_the_table() {

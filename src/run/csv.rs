@@ -9,9 +9,9 @@
 //! starting with `#` are skipped.
 
 use crate::error::{Error, Kind, Result};
-use crate::scenario::MAX_CONTACTS;
-use crate::session::Session;
-use crate::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
+use crate::model::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
+use crate::run::scenario::MAX_CONTACTS;
+use crate::run::session::Session;
 
 /// The states as the covariance CSV names them, before their SI unit.
 const SI_NAMES: [&str; N] = ["force", "alpha", "beta", "gamma", "y", "z"];

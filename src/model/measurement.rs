@@ -20,7 +20,7 @@
 //! from `libm`, so a run gives the same bits natively and in WebAssembly.
 #![allow(non_snake_case)]
 
-use crate::state::{State, Wrench, ALPHA, BETA, F, GAMMA, M, N, Y, Z};
+use crate::model::state::{State, Wrench, ALPHA, BETA, F, GAMMA, M, N, Y, Z};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 

@@ -3,14 +3,14 @@
 //! innovation ν, the Jacobian H, R, S = H P⁻ Hᵀ + R, the gain K = P⁻ Hᵀ S⁻¹,
 //! x̂⁺ and P⁺, and the sample's NIS, in SI units and the state order
 //! F, α, β, γ, y, z. The running filter uses a reduced form (see
-//! [`crate::ekf`]); these are the literal 6×6 quantities it equals.
+//! [`crate::filter::ekf`]); these are the literal 6×6 quantities it equals.
 #![allow(non_snake_case)]
 
-use crate::ekf::Step;
 use crate::error::{Error, Kind, Result};
-use crate::scenario::ScenarioConfig;
-use crate::session::Session;
-use crate::state::{M, N};
+use crate::filter::ekf::Step;
+use crate::model::state::{M, N};
+use crate::run::scenario::ScenarioConfig;
+use crate::run::session::Session;
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
@@ -51,7 +51,7 @@ impl Session {
         let active = self.active()?;
         let prior = self.filter();
         let z = active.samples[active.next];
-        let context = |e: crate::ekf::EkfError| {
+        let context = |e: crate::filter::estimate::FilterError| {
             Error::from(e).context(&format!("contact {}, sample {}", active.index, active.next + 1))
         };
         Some(prior.literal_step(&z, &active.r, self.turn_sign(), self.geometry()).map_err(context).map(
