@@ -894,7 +894,13 @@ document.addEventListener('change', (event) => {
 // ------------------------------------------------------------- Monte Carlo
 
 const mc = { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null };
-const WORKER_URL = new URL('./montecarlo.js', import.meta.url);
+/** One worker: the single-file page (make dist) carries it as a classic
+ *  script, its blob: URL in `globalThis.contactEkfWorker`; served pages start
+ *  www/montecarlo.js as a module. */
+function startWorker() {
+  if (globalThis.contactEkfWorker) return new Worker(globalThis.contactEkfWorker);
+  return new Worker(new URL('./montecarlo.js', import.meta.url), { type: 'module' });
+}
 /** One worker a core, the page's thread left to the page. */
 const DEFAULT_WORKERS = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
 const MAX_WORKERS = 64;
@@ -1046,7 +1052,7 @@ function runMonteCarlo() {
   $('mc-results').dataset.stale = 'true';
   mcButtons(true);
   for (let i = 0; i < Math.min(workers, Math.ceil(total / mc.chunk)); i++) {
-    const worker = new Worker(WORKER_URL, { type: 'module' });
+    const worker = startWorker();
     worker.onmessage = ({ data }) => onWorker(worker, data);
     worker.onerror = (event) => {
       if (mc.workers.includes(worker)) stopMonteCarlo(`A Monte Carlo worker failed: ${event.message}`);
