@@ -6,7 +6,7 @@
 // - drawEllipsoid: the α, β, γ 2σ ellipsoid in a rotatable 3-D view with the
 //   direction (1, 1, 1) of the observed sum marked (the paper's Fig. 3) and
 //   the plane of the remaining dependency (Fig. 4).
-import { PALETTES } from './scene.js';
+import { PALETTES } from './palette.js';
 
 const TAU = 2 * Math.PI;
 
