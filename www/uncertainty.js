@@ -5,7 +5,9 @@
 //   into the current contact's frame, with the truth as a cross;
 // - drawEllipsoid: the α, β, γ 2σ ellipsoid in a rotatable 3-D view with the
 //   direction (1, 1, 1) of the observed sum marked (the paper's Fig. 3) and
-//   the plane of the remaining dependency (Fig. 4).
+//   the plane of the remaining dependency (Fig. 4); the page keeps the view's
+//   orientation and passes it in.
+import { fixed } from './format.js';
 import { PALETTES } from './palette.js';
 
 const TAU = 2 * Math.PI;
@@ -50,8 +52,6 @@ function ticks(lo, hi, count) {
   for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
   return { values: out, digits: Math.max(0, -Math.floor(Math.log10(step) + 1e-9)) };
 }
-
-const fmt = (v, digits) => v.toFixed(digits).replace('-', '−');
 
 /** Points of the curve c + cos t·a + sin t·b. */
 function curve(c, a, b, n = 72) {
@@ -126,14 +126,14 @@ export function drawEllipses(ctx, look, u, names) {
   for (const v of tx.values) {
     const [x] = map([v, ymin]);
     ctx.beginPath(); ctx.moveTo(x, box.y0); ctx.lineTo(x, box.y1); ctx.stroke();
-    ctx.fillText(fmt(v, tx.digits), x, box.y1 + px * 0.3);
+    ctx.fillText(fixed(v, tx.digits), x, box.y1 + px * 0.3);
   }
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
   for (const v of ty.values) {
     const [, y] = map([xmin, v]);
     ctx.beginPath(); ctx.moveTo(box.x0, y); ctx.lineTo(box.x1, y); ctx.stroke();
-    ctx.fillText(fmt(v, ty.digits), box.x0 - px * 0.4, y);
+    ctx.fillText(fixed(v, ty.digits), box.x0 - px * 0.4, y);
   }
   ctx.strokeStyle = pal.muted;
   ctx.strokeRect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
@@ -210,7 +210,7 @@ const size = (v) => Math.hypot(...v);
 export function describeEllipses(u, names) {
   const [a, b] = u.pair.map((i) => names[i]);
   const unit = a.display_unit !== b.display_unit ? '' : a.display_unit === '°' ? '°' : ` ${a.display_unit}`;
-  const one = (st) => `${st.label}: ${size(st.axes[0]).toFixed(3)} by ${size(st.axes[1]).toFixed(3)}${unit}`;
+  const one = (st) => `${st.label}: ${fixed(size(st.axes[0]), 3)} by ${fixed(size(st.axes[1]), 3)}${unit}`;
   const earlier = u.stages.slice(0, -1).map(one);
   return `2σ ellipse of ${a.symbol} and ${b.symbol}, the semi-axes ${one(u.stages[u.stages.length - 1])}. ` +
     `Earlier, carried into this contact: ${earlier.length ? earlier.join('; ') : 'none'}.`;
@@ -219,19 +219,18 @@ export function describeEllipses(u, names) {
 /** The ellipsoid view in words. */
 export function describeEllipsoid(u) {
   const now = u.stages[u.stages.length - 1];
-  const axes = now.angle_axes.map((v) => `${size(v).toFixed(2)}°`).join(', ');
+  const axes = now.angle_axes.map((v) => `${fixed(size(v), 2)}°`).join(', ');
   const plane = now.plane ? `the remaining dependency is the plane ${now.plane.relation}` : 'no dependency left among the angles';
   return `2σ ellipsoid of α, β, γ, ${now.label}: semi-axes ${axes}; ${plane}.`;
 }
 
 // ----------------------------------------------------------------- 3-D view
 
-/** The ellipsoid view's orientation, in radians; turned by drag and arrow keys. */
-export const orbit = { yaw: -0.6, pitch: 0.35 };
-export const ORBIT_HOME = { yaw: -0.6, pitch: 0.35 };
+/** The ellipsoid view's orientation as it opens, in radians: { yaw, pitch }. */
+export const ORBIT_HOME = Object.freeze({ yaw: -0.6, pitch: 0.35 });
 
-/** World (α, β, γ) to view: turn by yaw about γ, then tilt by pitch. */
-function project(v) {
+/** World (α, β, γ) to view, seen from `orbit`: turn by yaw about γ, then tilt by pitch. */
+function projectFrom(orbit, v) {
   const cy = Math.cos(orbit.yaw), sy = Math.sin(orbit.yaw);
   const cp = Math.cos(orbit.pitch), sp = Math.sin(orbit.pitch);
   const x = cy * v[0] - sy * v[1];
@@ -240,8 +239,8 @@ function project(v) {
   return [x, cp * v[2] - sp * d, sp * v[2] + cp * d];
 }
 
-/** The outline of the ellipsoid with semi-axes `axes` seen along the view's depth. */
-function silhouette(axes) {
+/** The outline of the ellipsoid with semi-axes `axes` seen along the depth of `project`. */
+function silhouette(project, axes) {
   const q = axes.map(project);
   // The 2×2 shape matrix Σ qᵢ qᵢᵀ of the screen coordinates.
   let m00 = 0, m01 = 0, m11 = 0;
@@ -254,8 +253,10 @@ function silhouette(axes) {
   return [[e1[0] * Math.sqrt(l1), e1[1] * Math.sqrt(l1)], [-e1[1] * Math.sqrt(l2), e1[0] * Math.sqrt(l2)]];
 }
 
-export function drawEllipsoid(ctx, look, u) {
+/** The α, β, γ 2σ ellipsoids of `u`, seen from `orbit` ({ yaw, pitch }). */
+export function drawEllipsoid(ctx, look, u, orbit) {
   const s = setup(ctx, look);
+  const project = (v) => projectFrom(orbit, v);
   const { px, lw, pal } = s;
   const w = ctx.canvas.width;
   const h = ctx.canvas.height;
@@ -311,7 +312,7 @@ export function drawEllipsoid(ctx, look, u) {
   // Earlier stages: their outlines, faint.
   const earlier = u.stages.slice(0, -1);
   earlier.forEach((st, j) => {
-    const [a, b] = silhouette(st.angle_axes);
+    const [a, b] = silhouette(project, st.angle_axes);
     ctx.globalAlpha = fade(j, earlier.length) * 0.8;
     ctx.strokeStyle = pal.steel;
     ctx.lineWidth = 1.3 * lw;
@@ -323,7 +324,7 @@ export function drawEllipsoid(ctx, look, u) {
   ctx.globalAlpha = 1;
 
   // The current ellipsoid: its outline filled, and its three principal ellipses.
-  const [a, b] = silhouette(now.angle_axes);
+  const [a, b] = silhouette(project, now.angle_axes);
   path(ctx, curve([0, 0], a, b), flat);
   ctx.fillStyle = 'rgba(0, 114, 178, 0.16)';
   ctx.fill();

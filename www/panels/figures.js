@@ -1,0 +1,42 @@
+// The traces as the whole run or per contact, as the paper's figures show
+// them: which contact is shown, and its name.
+import { $ } from '../dom.js';
+
+/** The contact the per-contact view shows: the chosen one, else the current. */
+export function shownFigure(s) {
+  const n = s.snap ? Math.max(1, s.snap.contact) : 1;
+  return Math.min(s.figure.contact ?? n, n);
+}
+
+/** "Fig. 7" while a preset plays the paper's sequence, else "Contact 3". */
+export function figureName(s, k) {
+  return k <= s.snap.figures_numbered ? `Fig. ${s.snap.first_figure + k - 1}` : `Contact ${k}`;
+}
+
+/** Whole run or per contact; the figure's place among the contacts. */
+export function updateFigures(s) {
+  $('per-contact').setAttribute('aria-pressed', String(s.figure.per));
+  $('figure-nav').hidden = !s.figure.per;
+  if (!s.figure.per || !s.snap) return;
+  const k = shownFigure(s);
+  const n = s.snap.contact;
+  const text = `${figureName(s, k)} · ${k} of ${n}`;
+  if ($('figure-which').textContent !== text) $('figure-which').textContent = text;
+  $('figure-prev').disabled = k <= 1;
+  $('figure-next').disabled = k >= n;
+}
+
+/** Show the contact `delta` before or after the one shown; the last follows the run.
+ *  Whether the per-contact view is on, so that something changed. */
+export function moveFigure(s, delta) {
+  if (!s.figure.per) return false;
+  const n = s.snap.contact;
+  const k = Math.max(1, Math.min(n, shownFigure(s) + delta));
+  s.figure.contact = k === n ? null : k;
+  return true;
+}
+
+export function togglePerContact(s) {
+  s.figure.per = !s.figure.per;
+  s.figure.contact = null;
+}

@@ -1,0 +1,201 @@
+// Monte Carlo: many runs of each strategy and filter, made by Web Workers
+// (montecarlo.js) and recorded in run order by the page's own batch, then
+// shown as a histogram (drawn in Rust) and a table.
+import { drawMonteCarlo, MonteCarlo } from '../../pkg/contact_ekf.js';
+import { look } from '../display.js';
+import { $, download, el } from '../dom.js';
+import { attempt, checkBroken } from '../errors.js';
+import { count } from '../format.js';
+import { filterChoices } from './race.js';
+
+/** One worker a core, the page's thread left to the page. */
+const DEFAULT_WORKERS = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+const MAX_WORKERS = 64;
+
+/** One worker: the single-file page (make dist) carries it as a classic
+ *  script, its blob: URL in `globalThis.contactEkfWorker`; served pages start
+ *  www/montecarlo.js as a module. */
+function startWorker() {
+  if (globalThis.contactEkfWorker) return new Worker(globalThis.contactEkfWorker);
+  return new Worker(new URL('../montecarlo.js', import.meta.url), { type: 'module' });
+}
+
+/** The strategies' and filters' boxes, from the catalogue, and the workers' default. */
+export function buildMonteCarlo(s) {
+  $('mc-strategies').append(...s.names.strategies.map((k) =>
+    el('label', {}, el('input', { type: 'checkbox', value: k.name, checked: true }), ` ${k.name}`)));
+  $('mc-filters').append(...filterChoices(s).map((f) =>
+    el('label', { title: f.description }, el('input', { type: 'checkbox', value: f.name, checked: f.name === 'ekf' }), ` ${f.label}`)));
+  $('mc-workers').value = String(DEFAULT_WORKERS);
+}
+
+function mcButtons(s, running) {
+  $('mc-run').disabled = running;
+  $('mc-cancel').disabled = !running;
+  $('mc-export').disabled = running || !s.mc.csv;
+}
+
+/** The table as the batch prints it, in two lines a row: a filter under its
+ *  strategy, a band under its value and verdict; an ANEES or a pooled NIS
+ *  out of its band is marked. */
+function mcTable(rows) {
+  const cell = (text) => {
+    const [, value, band, verdict] = text.match(/^(.*) \((.*)\) ([✓✗])$/) ?? [];
+    if (!value) return el('td', {}, text);
+    return el('td', { class: verdict === '✗' ? 'bad' : null }, `${value} ${verdict}`, el('span', { class: 'band' }, ` (${band})`));
+  };
+  $('mc-table').tBodies[0].replaceChildren(...rows.map(([name, ...cells]) => {
+    const [strategy, filter] = name.split(' · ');
+    const head = filter ? [strategy, el('span', { class: 'filter' }, ` · ${filter}`)] : [strategy];
+    return el('tr', {}, el('th', { scope: 'row' }, ...head), ...cells.map(cell));
+  }));
+}
+
+/** The last batch's histogram, sized to its box. */
+export function drawHistogram(s) {
+  if (!s.mc.result) return;
+  const c = $('mc-histogram');
+  const dpr = window.devicePixelRatio || 1;
+  const box = c.parentElement.getBoundingClientRect();
+  c.width = Math.max(1, Math.round(box.width * dpr));
+  c.height = Math.max(1, Math.round(box.height * dpr));
+  attempt(s, () => drawMonteCarlo(c, s.mc.result, look(s, dpr)));
+}
+
+/** Stop every worker and forget the batch; `message` goes in the status
+ *  line, an error when `field` (the input at fault, or the button) is given.
+ *  The results shown stay, as the last batch done. */
+function stopMonteCarlo(s, message, field = null) {
+  const { mc } = s;
+  for (const w of mc.workers) w.terminate();
+  mc.workers = [];
+  mc.pending.clear();
+  mc.batch?.free();
+  mc.batch = null;
+  $('mc-status').textContent = message;
+  $('mc-status').dataset.error = String(field !== null);
+  for (const id of ['mc-runs', 'mc-workers']) $(id).toggleAttribute('aria-invalid', field?.id === id);
+  $('mc-results').dataset.stale = 'false';
+  mcButtons(s, false);
+}
+
+const onWorkers = (n) => (n === 1 ? 'one worker' : `${n} workers`);
+
+/** "1,470 of 3,000 runs": the runs recorded for every strategy and filter, of the batch's. */
+function runsDone(mc) {
+  const rows = mc.batch.total() / mc.config.runs;
+  return `${Math.floor(mc.batch.done() / rows).toLocaleString('en')} of ${count(mc.config.runs, 'run')}`;
+}
+
+function mcProgress(mc) {
+  $('mc-progress').max = mc.batch.total();
+  $('mc-progress').value = mc.batch.done();
+  $('mc-status').textContent = `${runsDone(mc)} on ${onWorkers(mc.workers.length)}`;
+}
+
+/** Hand the next chunk of runs to a worker. */
+function hand(mc, worker) {
+  const total = mc.batch.total();
+  if (mc.handed >= total) return;
+  worker.postMessage({ start: mc.handed, count: mc.chunk });
+  mc.handed += mc.chunk;
+}
+
+/** Record the chunks that come next in run order; at the last, show the result. */
+function recordChunks(s) {
+  const { mc } = s;
+  const batch = mc.batch;
+  let done = batch.done();
+  while (mc.pending.has(done)) {
+    const chunk = mc.pending.get(done);
+    mc.pending.delete(done);
+    done = batch.record(chunk);
+  }
+  mcProgress(mc);
+  if (done < batch.total()) return;
+  mc.result = batch.result();
+  mc.csv = batch.csv();
+  const table = batch.table();
+  const seconds = (performance.now() - mc.started) / 1000;
+  const workers = mc.workers.length;
+  const distinct = (key) => new Set(mc.result.strategies.map((r) => r[key])).size;
+  const what = `${count(mc.result.runs, 'run')} × ${count(distinct('strategy'), 'strategy', 'strategies')} × ${count(distinct('filter'), 'filter')}`;
+  stopMonteCarlo(s, `Done: ${what} in ${seconds < 0.1 ? 'under 0.1' : seconds.toFixed(1)} s on ${onWorkers(workers)}.`);
+  $('mc-shown').textContent = `The last batch done: ${what}.`;
+  s.measured.monteCarlo = { seconds, workers, fingerprint: mc.result.fingerprint, config: mc.config };
+  $('mc-results').hidden = false;
+  mcTable(table);
+  drawHistogram(s);
+}
+
+function onWorker(s, worker, data) {
+  const { mc } = s;
+  if (!mc.workers.includes(worker)) return; // a message from a stopped batch
+  if (data.type === 'error') {
+    stopMonteCarlo(s, data.message, $('mc-run'));
+    return;
+  }
+  if (data.type === 'outcomes') mc.pending.set(data.outcomes.start, data.outcomes);
+  // Two chunks in flight, so a worker never waits for the page between them.
+  hand(mc, worker);
+  if (data.type === 'ready') hand(mc, worker);
+  try {
+    recordChunks(s);
+  } catch (err) {
+    stopMonteCarlo(s, checkBroken(s, err) ? '' : err.message, $('mc-run'));
+  }
+}
+
+/** A whole number from 1 to `most` typed in `input`, or an error naming it. */
+function wholeIn(s, input, label, most) {
+  const text = input.value.trim();
+  const n = Number(text);
+  if (/^\d+$/.test(text) && n >= 1 && n <= most) return n;
+  stopMonteCarlo(s, `${label} must be a whole number from 1 to ${most.toLocaleString('en')}, got "${text}".`, input);
+  return null;
+}
+
+/** Start a batch of the runs, strategies and filters chosen, the settings above applied. */
+export function runMonteCarlo(s) {
+  const { mc } = s;
+  const strategies = [...document.querySelectorAll('#mc-strategies input:checked')].map((i) => i.value);
+  const filters = [...document.querySelectorAll('#mc-filters input:checked')].map((i) => i.value);
+  const runs = wholeIn(s, $('mc-runs'), 'Runs', s.names.limits.max_runs);
+  const workers = runs === null ? null : wholeIn(s, $('mc-workers'), 'Workers', MAX_WORKERS);
+  if (workers === null) return;
+  stopMonteCarlo(s, 'Starting…');
+  const config = { ...s.app.scenario_config(), runs, strategies, filters };
+  // The page's own batch checks the config and records what the workers make.
+  try {
+    mc.batch = new MonteCarlo(config);
+  } catch (err) {
+    stopMonteCarlo(s, checkBroken(s, err) ? '' : err.message, $('mc-run'));
+    return;
+  }
+  const total = mc.batch.total();
+  mc.chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
+  mc.handed = 0;
+  mc.started = performance.now();
+  mc.config = config;
+  $('mc-results').dataset.stale = 'true';
+  mcButtons(s, true);
+  for (let i = 0; i < Math.min(workers, Math.ceil(total / mc.chunk)); i++) {
+    const worker = startWorker();
+    worker.onmessage = ({ data }) => onWorker(s, worker, data);
+    worker.onerror = (event) => {
+      if (mc.workers.includes(worker)) stopMonteCarlo(s, `A Monte Carlo worker failed: ${event.message}`);
+    };
+    // The single-file page hands over the module it compiled; workers of a served page fetch it.
+    worker.postMessage({ config, wasm: globalThis.contactEkfWasm });
+    mc.workers.push(worker);
+  }
+  mcProgress(mc);
+}
+
+export function cancelMonteCarlo(s) {
+  if (s.mc.batch) stopMonteCarlo(s, `Cancelled after ${runsDone(s.mc)}.`);
+}
+
+export function exportMonteCarlo(s) {
+  download('contact-ekf-monte-carlo.csv', s.mc.csv, 'text/csv');
+}

@@ -1,0 +1,79 @@
+// The status lines, the states strip, the move buttons and playback's state,
+// and each canvas's description. Every word here comes from the app's
+// snapshot; this only puts it on the page.
+import { $, el } from '../dom.js';
+import { figureName, shownFigure } from './figures.js';
+import { drawnHere } from './heat.js';
+
+export function updateStatus(s) {
+  const { snap } = s;
+  $('status-main').textContent = snap.status.main;
+  $('status-detail').textContent = snap.status.detail;
+  $('status').dataset.identified = String(snap.identified);
+  // Screen readers hear what a contact taught, once it is done, not every
+  // sample's count while it is filtered.
+  const news = snap.filtering ? null : `${snap.status.main}. ${snap.status.detail}`;
+  if (news !== null && $('announce').textContent !== news) $('announce').textContent = news;
+}
+
+/** What P says about each state, the candidates, and the run's NIS and NEES. */
+export function updateStates(s) {
+  const { snap } = s;
+  // A narrow strip breaks a value before its "±", never inside it.
+  const value = (text) => {
+    const [x, sd] = text.split(' ± ');
+    return sd === undefined ? text : [el('span', {}, x), ' ', el('span', {}, `± ${sd}`)];
+  };
+  $('states').replaceChildren(...snap.states.map((row) =>
+    el('li', { dataset: { status: row.standing } },
+      el('span', { class: 'sym' }, row.symbol), ' ', el('span', { class: 'value' }, ...[value(row.value)].flat()), ' ', el('span', { class: 'status' }, row.label))));
+  $('candidates').textContent = snap.candidates;
+  const c = snap.consistency;
+  $('consistency').textContent = c ? c.text : '';
+  $('consistency').title = c ? c.detail : '';
+  $('consistency').dataset.consistent = String(c ? c.consistent : true);
+}
+
+/** The move buttons built from the catalogue. */
+export function buildMoves(s) {
+  $('moves').replaceChildren(...s.names.moves.map((m) =>
+    el('button', { type: 'button', id: `move-${m.key}`, class: 'move', dataset: { move: m.key } }, m.label, el('span', { class: 'gain', 'aria-hidden': 'true' }))));
+  $('combined').replaceChildren(...s.names.combined.map((c) => el('option', { value: c.key }, c.label)));
+}
+
+/** What each move would teach and whether it can be made; what playback can do. */
+export function updateControls(s) {
+  const { snap } = s;
+  $('next').disabled = !snap.can_next;
+  for (const m of snap.moves) {
+    const b = $(`move-${m.key}`);
+    b.dataset.excites = String(m.excites);
+    b.disabled = m.change === null;
+    b.querySelector('.gain').textContent = m.gain;
+    const why = snap.moves_note ? ` (${snap.moves_note})` : '';
+    b.setAttribute('aria-description', m.description + why);
+    b.title = `${m.description}${why} — key ${s.names.moves.find((n) => n.key === m.key).shortcut}`;
+  }
+  for (const option of $('combined').options) {
+    const o = snap.combined.find((c) => c.key === option.value);
+    option.textContent = o.label;
+    option.disabled = o.change === null;
+  }
+  $('move-combined').disabled = snap.combined.every((c) => c.change === null);
+  $('moves-note').textContent = snap.moves_note ?? '';
+  $('step').disabled = !snap.can_step;
+  $('back').disabled = !snap.can_step_back;
+  $('undo').disabled = !snap.can_undo;
+  $('play').textContent = s.player.playing ? 'Pause' : 'Play';
+}
+
+/** Each canvas's description, kept current for screen readers. */
+export function updateDescriptions(s) {
+  const { descriptions } = s.snap;
+  // The ellipse views describe themselves as they draw.
+  const heat = drawnHere(s.view.heat) ? [] : [['heatmap', descriptions.heatmap]];
+  const traces = s.figure.per ? `${figureName(s, shownFigure(s))}, on its own axes. ${descriptions.traces}` : descriptions.traces;
+  for (const [id, text] of [['scene', descriptions.scene], ['traces', traces], ...heat]) {
+    if (s.canvases[id].getAttribute('aria-label') !== text) s.canvases[id].setAttribute('aria-label', text);
+  }
+}
