@@ -1,7 +1,7 @@
-// Numbers as the page prints them, the minus sign as people write it (−).
+// Numbers as the page prints them: every minus sign as people write it (−).
 
-/** `text` with its minus sign as people write it. */
-export const minus = (text) => text.replace('-', '−');
+/** `text` with every hyphen-minus turned into a minus sign, the exponent's too. */
+export const minus = (text) => text.replaceAll('-', '−');
 
 /** `v` with `digits` decimals. */
 export const fixed = (v, digits) => minus(v.toFixed(digits));
