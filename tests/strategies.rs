@@ -197,12 +197,14 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
     assert_eq!(greedy.median_contacts, 3);
     let table = r.table();
     assert_eq!(table.len(), 3);
-    assert_eq!(table[1][0], "greedy");
-    assert_eq!(table[1][2], "3");
-    assert!(table[0][5].ends_with('✓') || table[0][5].ends_with('✗'), "{:?}", table[0]);
-    assert!(table
-        .iter()
-        .all(|row| row.len() == 9 && row[6].starts_with("3.") && row[7].starts_with("≤ ") && row[8].ends_with(" ms")));
+    assert_eq!((table[1].strategy, table[1].filter), ("greedy", None), "one filter: rows named by strategy alone");
+    assert_eq!(table[1].median_contacts, 3);
+    for (row, s) in table.iter().zip(&r.strategies) {
+        assert_eq!((row.nees, row.nis), (s.nees, s.nis));
+        assert!((3.0..3.1).contains(&row.nis.value), "{:?}", row.nis);
+        assert!(row.worst_error_sigma >= s.error_sigma.alpha_deg && row.ms_per_run > 0.0, "{row:?}");
+        assert_eq!(row.not_identified_percent, 100.0 * s.not_identified);
+    }
     let csv = r.to_csv();
     assert!(csv.starts_with("strategy,filter,contacts,runs,share\nrandom,ekf,1,0,0.000000\n"), "{csv}");
     assert_eq!(csv.lines().filter(|l| l.starts_with("greedy,ekf,")).count(), 10 + 1 + 1);

@@ -25,7 +25,6 @@ use crate::run::scenario::{ContactResult, ScenarioConfig, ScenarioResult};
 use crate::run::session::{ContactReport, Data, Session, Setup};
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
-use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// What the page is running.
@@ -58,7 +57,7 @@ pub struct App {
     truth_draws: u64,
     /// The filters raced against the run's own on its contacts and samples,
     /// each brought level with the run when it is read.
-    race: RefCell<Vec<Racer>>,
+    race: Vec<Racer>,
 }
 
 /// One filter of the race: its run, level with the app's, or why it stopped.
@@ -162,8 +161,12 @@ pub struct Status {
 pub struct StateRow {
     pub key: &'static str,
     pub symbol: &'static str,
-    /// "5.000 ± 0.012 N"
-    pub value: String,
+    /// The estimate as shown ("5.000"), in `unit`.
+    pub estimate: String,
+    /// Its standard deviation as shown ("0.012"), in `unit`.
+    pub sigma: String,
+    /// The unit on screen: "N", "°" or "mm".
+    pub unit: &'static str,
     pub standing: crate::analysis::observability::Standing,
     /// "determined", "linked to β, γ", "open".
     pub label: String,
@@ -205,6 +208,8 @@ pub struct ConsistencyLine {
 pub struct LogEntry {
     /// "Contact 2 — Turn 180°".
     pub title: String,
+    /// The move that led to it ("Turn 180°"), `None` for the first contact.
+    pub move_label: Option<String>,
     pub reason: String,
     /// The table: a header row, then estimate, σ, truth, status (and the
     /// paper's final estimates after the experiment's last contact).
@@ -364,7 +369,7 @@ impl App {
     pub fn new() -> Result<App> {
         let config = ScenarioConfig { strategy: Some(StrategyKind::Random), ..Default::default() };
         let session = session_for(&config)?;
-        Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: RefCell::new(Vec::new()) })
+        Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: Vec::new() })
     }
 
     pub fn session(&self) -> &Session {
@@ -380,6 +385,7 @@ impl App {
         self.session = session_for(&config)?;
         self.config = config;
         self.mode = mode;
+        self.advance_race();
         Ok(())
     }
 
@@ -429,45 +435,44 @@ impl App {
             .filter(|f| filters.contains(f))
             .map(|filter| Racer { filter, config: ScenarioConfig::default(), session: None, stopped: None })
             .collect();
-        self.race = RefCell::new(racers);
+        self.race = racers;
+        self.advance_race();
     }
 
     /// `f` of the runs of the filters raced (the run's own left out), each
-    /// brought level with the run; `None` for one that stopped.
+    /// level with the run; `None` for one that stopped.
     pub fn with_race<T>(&self, f: impl FnOnce(&[Option<&Session>]) -> T) -> T {
-        let race = self.race();
         let own = self.session.filter_kind();
-        let runs: Vec<Option<&Session>> = race.iter().filter(|r| r.filter != own).map(Racer::session).collect();
+        let runs: Vec<Option<&Session>> = self.race.iter().filter(|r| r.filter != own).map(Racer::session).collect();
         f(&runs)
     }
 
-    /// The filters raced, each brought level with the run (the run's own
-    /// filter is skipped while it is one of them).
-    fn race(&self) -> std::cell::Ref<'_, Vec<Racer>> {
+    /// Bring the filters raced level with the run (the run's own filter is
+    /// skipped while it is one of them): the race's one step, taken by every
+    /// method that changes the run, so that reading it replays nothing.
+    fn advance_race(&mut self) {
         let own = self.session.filter_kind();
-        let mut race = self.race.borrow_mut();
-        if race.iter().any(|r| r.filter != own) {
-            let (target, changes) = (self.position(), self.changes());
-            for racer in race.iter_mut().filter(|r| r.filter != own) {
-                if racer.config != self.config {
-                    (racer.config, racer.session, racer.stopped) = (self.config.clone(), None, None);
-                }
-                if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
-                    continue;
-                }
-                match level(racer.session.take(), racer.filter, &racer.config, target, &changes) {
-                    Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
-                    Err(e) => racer.stopped = Some((e.to_string(), target)),
-                }
+        if !self.race.iter().any(|r| r.filter != own) {
+            return;
+        }
+        let (target, changes) = (self.position(), self.changes());
+        for racer in self.race.iter_mut().filter(|r| r.filter != own) {
+            if racer.config != self.config {
+                (racer.config, racer.session, racer.stopped) = (self.config.clone(), None, None);
+            }
+            if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
+                continue;
+            }
+            match level(racer.session.take(), racer.filter, &racer.config, target, &changes) {
+                Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
+                Err(e) => racer.stopped = Some((e.to_string(), target)),
             }
         }
-        drop(race);
-        self.race.borrow()
     }
 
     /// The race's legend: the run's own filter first, then the others.
     pub fn race_rows(&self) -> Vec<RaceRow> {
-        let race = self.race();
+        let race = &self.race;
         if race.is_empty() {
             return Vec::new();
         }
@@ -509,6 +514,7 @@ impl App {
     /// session bit for bit.
     fn rebuild(&mut self, contacts: usize, samples: usize) -> Result<()> {
         self.session = self.rebuilt(contacts, samples)?;
+        self.advance_race();
         Ok(())
     }
 
@@ -756,12 +762,14 @@ impl App {
 
     /// Filter up to `n` samples of the current contact; returns how many.
     pub fn step(&mut self, n: usize) -> Result<usize> {
-        self.session.step(n)
+        let done = self.session.step(n)?;
+        self.advance_race();
+        Ok(done)
     }
 
     /// Filter the rest of the current contact.
     pub fn finish_contact(&mut self) -> Result<()> {
-        self.session.step(usize::MAX).map(|_| ())
+        self.step(usize::MAX).map(|_| ())
     }
 
     /// Let the strategy choose the next contact and make it (finishing the
@@ -774,13 +782,18 @@ impl App {
     /// on an error, nothing. Each step is itself all-or-nothing, so the
     /// session is copied for the undo only when there are two steps.
     fn after_contact<T>(&mut self, make: impl FnOnce(&mut Session) -> Result<T>) -> Result<T> {
-        if self.session.active().is_none() {
-            return make(&mut self.session);
-        }
-        let before = self.session.clone();
-        let outcome = self.finish_contact().and_then(|_| make(&mut self.session));
-        if outcome.is_err() {
-            self.session = before;
+        let outcome = if self.session.active().is_none() {
+            make(&mut self.session)
+        } else {
+            let before = self.session.clone();
+            let outcome = self.session.step(usize::MAX).and_then(|_| make(&mut self.session));
+            if outcome.is_err() {
+                self.session = before;
+            }
+            outcome
+        };
+        if outcome.is_ok() {
+            self.advance_race();
         }
         outcome
     }
@@ -816,7 +829,9 @@ impl App {
                 StateRow {
                     key: KEYS[i],
                     symbol: SYMBOLS[i],
-                    value: format!("{} ± {} {}", shown(i, ekf.x[i]), shown(i, sd[i]), DISPLAY_UNITS[i]),
+                    estimate: shown(i, ekf.x[i]),
+                    sigma: shown(i, sd[i]),
+                    unit: DISPLAY_UNITS[i],
                     standing,
                     label,
                 }
@@ -1065,6 +1080,7 @@ impl App {
         self.session = session;
         self.config = config;
         self.mode = mode;
+        self.advance_race();
         Ok(())
     }
 
@@ -1113,12 +1129,10 @@ impl App {
                 let result = ContactResult::of(c, self.session.tolerance(), false);
                 let checks: Vec<String> =
                     result.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &result.nis)]).collect();
+                let move_label = c.change.as_ref().map(|ch| minus(ch.label()));
                 LogEntry {
-                    title: format!(
-                        "Contact {} — {}",
-                        c.index,
-                        c.change.as_ref().map_or("First contact".to_string(), |ch| minus(ch.label()))
-                    ),
+                    title: format!("Contact {} — {}", c.index, move_label.as_deref().unwrap_or("First contact")),
+                    move_label,
                     reason: minus(c.reason.as_str()),
                     header: header.clone(),
                     rows,

@@ -133,6 +133,26 @@ struct Tally {
     first_error: Option<String>,
 }
 
+/// One row of the table the app shows (see [`MonteCarloResult::table`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TableRow {
+    pub strategy: &'static str,
+    /// The filter's label, when the batch compares filters.
+    pub filter: Option<&'static str>,
+    /// Over the runs that were identified; `None` when none was.
+    pub mean_contacts: Option<f64>,
+    pub median_contacts: usize,
+    pub max_contacts: usize,
+    pub not_identified_percent: f64,
+    /// The ANEES with its 95% band and whether it lies within (print 2 decimals).
+    pub nees: Check,
+    /// The pooled NIS with its band (print 3 decimals: its band is narrow).
+    pub nis: Check,
+    /// The largest of the six final errors in σ.
+    pub worst_error_sigma: f64,
+    pub ms_per_run: f64,
+}
+
 /// What one run of a batch came to.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
@@ -509,44 +529,26 @@ pub fn run_monte_carlo(config: &MonteCarloConfig, clock: Clock) -> Result<MonteC
 }
 
 impl MonteCarloResult {
-    /// A row's name: its strategy, with its filter when the batch compares filters.
-    fn name(&self, s: &StrategyStats) -> String {
-        match self.strategies.iter().any(|t| t.filter != s.filter) {
-            true => format!("{} · {}", s.strategy.name(), s.filter.label()),
-            false => s.strategy.name().to_string(),
-        }
-    }
-
-    /// The table the app shows, one row per strategy and filter, every cell
-    /// as printed: strategy (with the filter when the batch compares
-    /// filters), mean contacts, median, most, share not identified, ANEES
-    /// and pooled NIS with their bands and verdicts, the worst final error
-    /// in σ and the time a run took. A verdict out of its band is ✗.
-    pub fn table(&self) -> Vec<Vec<String>> {
-        let band = |c: &Check, digits: usize| {
-            format!(
-                "{:.digits$} ({:.digits$}–{:.digits$}) {}",
-                c.value,
-                c.low,
-                c.high,
-                if c.within { '✓' } else { '✗' }
-            )
-        };
+    /// The table the app shows, one row per strategy and filter: the
+    /// strategy (with the filter when the batch compares filters), mean
+    /// contacts, median, most, share not identified, ANEES and pooled NIS
+    /// with their bands and verdicts, the worst final error in σ and the
+    /// time a run took. Cells are values, not text: the page formats them.
+    pub fn table(&self) -> Vec<TableRow> {
+        let compares = self.strategies.iter().any(|t| t.filter != self.strategies[0].filter);
         self.strategies
             .iter()
-            .map(|s| {
-                let worst = s.error_sigma.to_array().into_iter().fold(0.0f64, f64::max);
-                vec![
-                    self.name(s),
-                    s.mean_contacts.map_or("—".to_string(), |m| format!("{m:.2}")),
-                    s.median_contacts.to_string(),
-                    s.max_contacts_needed.to_string(),
-                    format!("{:.2}%", 100.0 * s.not_identified),
-                    band(&s.nees, 2),
-                    band(&s.nis, 3),
-                    format!("≤ {worst:.2}"),
-                    format!("{:.2} ms", 1000.0 * s.seconds_per_run),
-                ]
+            .map(|s| TableRow {
+                strategy: s.strategy.name(),
+                filter: compares.then(|| s.filter.label()),
+                mean_contacts: s.mean_contacts,
+                median_contacts: s.median_contacts,
+                max_contacts: s.max_contacts_needed,
+                not_identified_percent: 100.0 * s.not_identified,
+                nees: s.nees,
+                nis: s.nis,
+                worst_error_sigma: s.error_sigma.to_array().into_iter().fold(0.0f64, f64::max),
+                ms_per_run: 1000.0 * s.seconds_per_run,
             })
             .collect()
     }

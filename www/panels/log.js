@@ -14,7 +14,7 @@ function showLedger(s, entries) {
     // std in the API's units: the unit on screen (N, °), else SI (m), which to_display converts.
     const shown = (k, v) => num(v * (k.unit === k.display_unit ? 1 : k.to_display));
     return el('tr', {}, el('th', { scope: 'row' }, String(c.result.index)),
-      el('td', {}, c.result.move === null ? 'first contact' : c.title.split(' — ')[1]),
+      el('td', {}, c.move_label ?? 'first contact'),
       el('td', {}, info.nats === null ? '—' : signed(info.nats, 1)),
       ...states.map((k) => {
         const at = info.crossed_at[k.key];

@@ -5,7 +5,7 @@ import { drawMonteCarlo, MonteCarlo } from '../../pkg/contact_ekf.js';
 import { look } from '../display.js';
 import { $, download, el } from '../dom.js';
 import { attempt, checkBroken } from '../errors.js';
-import { count } from '../format.js';
+import { count, fixed } from '../format.js';
 import { filterChoices } from './race.js';
 
 /** One worker a core, the page's thread left to the page. */
@@ -35,20 +35,22 @@ function mcButtons(s, running) {
   $('mc-export').disabled = running || !s.mc.csv;
 }
 
-/** The table as the batch prints it, in two lines a row: a filter under its
+/** The table from the batch's rows, two lines a row: a filter under its
  *  strategy, a band under its value and verdict; an ANEES or a pooled NIS
  *  out of its band is marked. */
 function mcTable(rows) {
-  const cell = (text) => {
-    const [, value, band, verdict] = text.match(/^(.*) \((.*)\) ([✓✗])$/) ?? [];
-    if (!value) return el('td', {}, text);
-    return el('td', { class: verdict === '✗' ? 'bad' : null }, `${value} ${verdict}`, el('span', { class: 'band' }, ` (${band})`));
-  };
-  $('mc-table').tBodies[0].replaceChildren(...rows.map(([name, ...cells]) => {
-    const [strategy, filter] = name.split(' · ');
-    const head = filter ? [strategy, el('span', { class: 'filter' }, ` · ${filter}`)] : [strategy];
-    return el('tr', {}, el('th', { scope: 'row' }, ...head), ...cells.map(cell));
-  }));
+  const band = (c, digits) => el('td', { class: c.within ? null : 'bad' }, `${fixed(c.value, digits)} ${c.within ? '✓' : '✗'}`,
+    el('span', { class: 'band' }, ` (${fixed(c.low, digits)}–${fixed(c.high, digits)})`));
+  $('mc-table').tBodies[0].replaceChildren(...rows.map((r) => el('tr', {},
+    el('th', { scope: 'row' }, r.strategy, r.filter ? el('span', { class: 'filter' }, ` · ${r.filter}`) : null),
+    el('td', {}, r.mean_contacts === null ? '—' : fixed(r.mean_contacts, 2)),
+    el('td', {}, String(r.median_contacts)),
+    el('td', {}, String(r.max_contacts)),
+    el('td', {}, `${fixed(r.not_identified_percent, 2)}%`),
+    band(r.nees, 2),
+    band(r.nis, 3),
+    el('td', {}, `≤ ${fixed(r.worst_error_sigma, 2)}`),
+    el('td', {}, `${fixed(r.ms_per_run, 2)} ms`))));
 }
 
 /** The last batch's histogram, sized to its box. */

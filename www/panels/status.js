@@ -20,13 +20,11 @@ export function updateStatus(s) {
 export function updateStates(s) {
   const { snap } = s;
   // A narrow strip breaks a value before its "±", never inside it.
-  const value = (text) => {
-    const [x, sd] = text.split(' ± ');
-    return sd === undefined ? text : [el('span', {}, x), ' ', el('span', {}, `± ${sd}`)];
-  };
   $('states').replaceChildren(...snap.states.map((row) =>
     el('li', { dataset: { status: row.standing } },
-      el('span', { class: 'sym' }, row.symbol), ' ', el('span', { class: 'value' }, ...[value(row.value)].flat()), ' ', el('span', { class: 'status' }, row.label))));
+      el('span', { class: 'sym' }, row.symbol), ' ',
+      el('span', { class: 'value' }, el('span', {}, row.estimate), ' ', el('span', {}, `± ${row.sigma} ${row.unit}`)), ' ',
+      el('span', { class: 'status' }, row.label))));
   $('candidates').textContent = snap.candidates;
   const c = snap.consistency;
   $('consistency').textContent = c ? c.text : '';
