@@ -1,19 +1,17 @@
 //! The one table of names the page and the API share: the states with their
 //! symbols and units, the moves and combined moves, the presets, the
 //! strategies, the heatmap views, the settings with their screen labels and
-//! ranges, and the limits. The page builds its lists and labels from
+//! ranges (from [`crate::app::settings`]), and the limits. The page builds its lists and labels from
 //! [`catalogue`]; nothing else writes them down.
 
+use crate::app::settings::{named, settings, Named, SettingEntry, PAGE_SAMPLES};
 use crate::filter::estimate::CovarianceUpdate;
-use crate::filter::estimator::FilterKind;
-use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::moves::{ContactChange, Move};
 use crate::model::presets::Preset;
 use crate::model::state::{CHANNELS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS};
 use crate::run::csv::{MAX_BYTES, MAX_ROWS};
 use crate::run::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
-use crate::run::scenario::{
-    MAX_CONTACTS, MAX_LENGTH_M, MAX_RANDOM_TILT_DEG, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH,
-};
+use crate::run::scenario::{MAX_CONTACTS, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH};
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 
@@ -65,46 +63,6 @@ pub struct CombinedEntry {
     pub key: String,
     pub label: String,
     pub moves: Vec<&'static str>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Named {
-    pub name: &'static str,
-    pub label: &'static str,
-    pub description: &'static str,
-}
-
-/// What kind of input a setting takes.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum InputKind {
-    Number,
-    Whole,
-    Choice,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SettingEntry {
-    /// The name `set_setting` takes.
-    pub name: &'static str,
-    /// The screen label, which error messages on the page use and screen
-    /// readers read.
-    pub label: &'static str,
-    /// The label printed beside the input, where space is short.
-    pub short: &'static str,
-    pub unit: &'static str,
-    pub kind: InputKind,
-    /// Bounds, in the setting's unit; `min_open`: the bound itself is refused.
-    pub min: f64,
-    pub min_open: bool,
-    pub max: f64,
-    /// For a choice: its names and labels.
-    pub choices: Vec<Named>,
-    /// The config path the setting writes, so an error about it finds it.
-    pub path: &'static str,
-    /// Where the page puts it: `run` (the main settings row) or `setup`
-    /// (geometry and initial guess, beside the data import).
-    pub group: &'static str,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -169,10 +127,6 @@ fn move_label(key: &str) -> &'static str {
     }
 }
 
-fn named(name: &'static str, label: &'static str, description: &'static str) -> Named {
-    Named { name, label, description }
-}
-
 impl Preset {
     pub fn label(self) -> &'static str {
         match self {
@@ -210,132 +164,6 @@ impl StrategyKind {
             StrategyKind::Scripted => "it makes the sequence’s next move",
         }
     }
-}
-
-/// The most samples per contact the page offers: its ten contacts' traces
-/// then draw within a frame (`make bench`); the API takes up to
-/// [`MAX_SAMPLES`], within its budgets.
-pub const PAGE_SAMPLES: usize = 2_000;
-
-/// The settings the page offers, in its order.
-pub fn settings() -> Vec<SettingEntry> {
-    let number = |name, label, unit, min, min_open, max, path, group| SettingEntry {
-        name,
-        label,
-        short: label,
-        unit,
-        kind: InputKind::Number,
-        min,
-        min_open,
-        max,
-        choices: Vec::new(),
-        path,
-        group,
-    };
-    let choice = |name, label, choices, path| SettingEntry {
-        name,
-        label,
-        short: label,
-        unit: "",
-        kind: InputKind::Choice,
-        min: 0.0,
-        min_open: false,
-        max: 0.0,
-        choices,
-        path,
-        group: "run",
-    };
-    let angles = 1e4;
-    vec![
-        SettingEntry {
-            kind: InputKind::Whole,
-            ..number("seed", "Seed", "", 0.0, false, 9_007_199_254_740_991.0, "seed", "run")
-        },
-        number("tilt_deg", "Δα", "°", 0.0, true, MAX_RANDOM_TILT_DEG, "tilt_deg", "run"),
-        number("noise_force", "Force σ", "N", 0.0, true, MAX_WRENCH, "noise_sigma", "run"),
-        number("noise_moment", "Moment σ", "N·m", 0.0, true, MAX_WRENCH, "noise_sigma", "run"),
-        number("prior_angle_deg", "Prior σ α β γ", "°", 0.0, true, angles, "prior_sigma", "run"),
-        number("prior_offset_mm", "Prior σ y z", "mm", 0.0, true, 1e5, "prior_sigma", "run"),
-        SettingEntry {
-            kind: InputKind::Whole,
-            short: "Samples",
-            ..number(
-                "samples",
-                "Samples per contact",
-                "",
-                2.0,
-                false,
-                PAGE_SAMPLES as f64,
-                "samples_per_contact",
-                "run",
-            )
-        },
-        choice(
-            "covariance_update",
-            "P update",
-            vec![
-                named(CovarianceUpdate::Joseph.name(), "Joseph", "(I − KH) P (I − KH)ᵀ + K R Kᵀ"),
-                named(CovarianceUpdate::Standard.name(), "eq. (5)", "(I − KH) P, as the paper prints it"),
-            ],
-            "covariance_update",
-        ),
-        choice(
-            "turn_map",
-            "Turn map",
-            vec![
-                named(TurnMap::PaperEq11.name(), "eq. (11)", "β′ = −β, α kept: the paper's eq. (11)"),
-                named(
-                    TurnMap::FixedForceDirection.name(),
-                    "force kept",
-                    "α′ = α + 2β, β′ = −β: the force keeps its direction, the pattern of the paper's eq. (17)",
-                ),
-            ],
-            "turn_map",
-        ),
-        choice(
-            "filter",
-            "Filter",
-            FilterKind::ALL.into_iter().map(|f| named(f.name(), f.label(), f.description())).collect(),
-            "filter",
-        ),
-        choice(
-            "strategy",
-            "Strategy",
-            StrategyKind::CHOOSING
-                .into_iter()
-                .chain([StrategyKind::Scripted])
-                .map(|k| named(k.name(), k.label(), k.picks()))
-                .collect(),
-            "strategy",
-        ),
-        number("r_mm", "Peg radius r", "mm", 0.0, true, MAX_LENGTH_M * 1000.0, "geometry.r", "setup"),
-        SettingEntry {
-            short: "L",
-            ..number(
-                "l_mm",
-                "Sensor-to-contact distance L",
-                "mm",
-                0.0,
-                true,
-                MAX_LENGTH_M * 1000.0,
-                "geometry.l",
-                "setup",
-            )
-        },
-        number("initial_force", "Initial F", "N", 0.0, true, MAX_WRENCH, "initial.force", "setup"),
-        SettingEntry {
-            short: "α₀",
-            ..number("initial_alpha_deg", "Initial α", "°", 0.0, true, 90.0, "initial.alpha_deg", "setup")
-        },
-        SettingEntry {
-            short: "β₀",
-            ..number("initial_beta_deg", "Initial β", "°", -45.0, true, 45.0, "initial.beta_deg", "setup")
-        },
-        SettingEntry {
-            short: "γ₀",
-            ..number("initial_gamma_deg", "Initial γ", "°", -45.0, true, 45.0, "initial.gamma_deg", "setup")
-        },
-    ]
 }
 
 impl CovarianceUpdate {
@@ -425,6 +253,6 @@ mod tests {
             assert!(change.0.len() == 1 || c.combined.iter().any(|e| e.key == change.key()), "{}", change.key());
         }
         assert_eq!(c.states[4].display_unit, "mm");
-        assert_eq!(c.settings.iter().filter(|s| s.kind == InputKind::Choice).count(), 4);
+        assert_eq!(c.settings.iter().filter(|s| s.kind == crate::app::settings::InputKind::Choice).count(), 4);
     }
 }

@@ -7,22 +7,21 @@
 //! Every method that fails leaves the app as it was.
 
 use crate::analysis::consistency::{Check, RunConsistency};
-use crate::app::catalogue::{self, InputKind, SettingEntry};
+use crate::app::catalogue;
+use crate::app::settings::{setting, table};
 use crate::draw::traces::Figures;
 use crate::error::{Error, Kind, Result};
 use crate::filter::estimate::standard_deviations;
-use crate::filter::estimate::CovarianceUpdate;
 use crate::filter::estimator::FilterKind;
-use crate::model::measurement::Geometry;
-use crate::model::moves::{ContactChange, Move, TurnMap};
+use crate::model::moves::{ContactChange, Move};
 use crate::model::presets::{Preset, TruthRanges, PAPER_EXPERIMENT_FINAL, TRUTH_STREAM};
 use crate::model::rng::Rng;
-use crate::model::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS, TO_USER};
+use crate::model::state::{PartialState, PerState, State, DISPLAY_UNITS, KEYS, N, SYMBOLS};
 use crate::report::describe::{describe, Descriptions};
-use crate::report::print::{minus, paper_rows, power_of_ten, setting_value, shown};
+use crate::report::print::{minus, paper_rows, power_of_ten, shown};
 use crate::run::csv;
 use crate::run::scenario::{ContactResult, ScenarioConfig, ScenarioResult};
-use crate::run::session::{ContactReport, Data, Session, Setup};
+use crate::run::session::{ContactReport, Session, Setup};
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -289,47 +288,6 @@ fn level(
 fn session_for(config: &ScenarioConfig) -> Result<Session> {
     let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
     Session::new(setup)
-}
-
-/// The setting called `name`.
-fn setting(name: &str) -> Result<SettingEntry> {
-    catalogue::settings().into_iter().find(|s| s.name == name).ok_or_else(|| {
-        let names: Vec<&str> = catalogue::settings().iter().map(|s| s.name).collect();
-        Error::new(Kind::Type, "name", format!("unknown setting \"{name}\", expected one of {}", names.join(", ")))
-    })
-}
-
-/// The number a setting's text holds, within the setting's bounds.
-fn read_number(s: &SettingEntry, text: &str) -> Result<f64> {
-    let text = text.trim();
-    let unit = if s.unit.is_empty() { String::new() } else { format!(" {}", s.unit) };
-    let (low, high) = (setting_value(s.min), setting_value(s.max));
-    let expected = match (s.kind, s.min_open) {
-        (InputKind::Whole, _) => format!("be a whole number from {low} to {high}"),
-        (_, true) => format!("be a number above {low}{unit} and at most {high}{unit}"),
-        (_, false) => format!("be a number from {low}{unit} to {high}{unit}"),
-    };
-    let refuse = || Error::range(Kind::Range, s.name, expected.clone(), format!("\"{text}\"")).labelled(s.label);
-    let v: f64 = text.parse().map_err(|_| refuse())?;
-    let whole_ok = s.kind != InputKind::Whole || v.fract() == 0.0;
-    let low_ok = if s.min_open { v > s.min } else { v >= s.min };
-    if v.is_finite() && whole_ok && low_ok && v <= s.max {
-        Ok(v)
-    } else {
-        Err(refuse())
-    }
-}
-
-/// An error from the scenario, shown with the setting's label when it is
-/// about the field the setting writes.
-fn about(s: &SettingEntry, e: Error) -> Error {
-    if e.path.starts_with(s.path) {
-        let mut e = e.labelled(s.label);
-        e.path = s.name.to_string();
-        e
-    } else {
-        e
-    }
 }
 
 fn check_text(name: &str, c: &Check) -> String {
@@ -642,120 +600,18 @@ impl App {
     /// it; an error names the setting by its screen label and changes nothing.
     pub fn set_setting(&mut self, name: &str, text: &str) -> Result<()> {
         let s = setting(name)?;
-        let mut config = self.config.clone();
-        let current = config.resolve()?;
-        let recorded = matches!(current.data, Data::Recorded { .. });
-        if recorded && matches!(name, "noise_force" | "noise_moment" | "samples") {
-            return Err(
-                Error::new(Kind::State, name, "recorded data has no simulated noise or sample count").labelled(s.label)
-            );
-        }
-        if s.kind == InputKind::Choice {
-            let text = text.trim();
-            if !s.choices.iter().any(|c| c.name == text) {
-                let names: Vec<&str> = s.choices.iter().map(|c| c.name).collect();
-                return Err(Error::range(
-                    Kind::Type,
-                    name,
-                    format!("be one of {}", names.join(", ")),
-                    format!("\"{text}\""),
-                )
-                .labelled(s.label));
-            }
-            match name {
-                "strategy" => {
-                    config.strategy =
-                        StrategyKind::CHOOSING.into_iter().chain([StrategyKind::Scripted]).find(|k| k.name() == text)
-                }
-                "turn_map" => config.turn_map = TurnMap::ALL.into_iter().find(|t| t.name() == text),
-                "filter" => config.filter = FilterKind::ALL.into_iter().find(|f| f.name() == text),
-                _ => {
-                    config.covariance_update =
-                        Some(if text == "standard" { CovarianceUpdate::Standard } else { CovarianceUpdate::Joseph })
-                }
-            }
-            return self.restart(config, self.mode).map_err(|e| about(&s, e));
-        }
-        let v = read_number(&s, text)?;
-        match name {
-            "seed" => config.seed = Some(v as u64),
-            "tilt_deg" => config.tilt_deg = Some(v),
-            "noise_force" | "noise_moment" => {
-                let mut noise = match &current.data {
-                    Data::Simulated { sim, .. } => sim.noise_sigma.into(),
-                    Data::Recorded { .. } => [0.0; 6],
-                };
-                let channels = if name == "noise_force" { 0..3 } else { 3..6 };
-                noise[channels].fill(v);
-                config.noise_sigma = Some(noise);
-            }
-            "prior_angle_deg" => {
-                let p = config.prior_sigma.unwrap_or_default();
-                config.prior_sigma =
-                    Some(PartialState { alpha_deg: Some(v), beta_deg: Some(v), gamma_deg: Some(v), ..p });
-            }
-            "prior_offset_mm" => {
-                let p = config.prior_sigma.unwrap_or_default();
-                config.prior_sigma = Some(PartialState { y: Some(v / 1000.0), z: Some(v / 1000.0), ..p });
-            }
-            "samples" => {
-                config.samples_per_contact =
-                    Some(usize::try_from(v as u64).map_err(|_| {
-                        Error::range(Kind::Range, name, "fit this machine's counts", v).labelled(s.label)
-                    })?)
-            }
-            "r_mm" | "l_mm" => {
-                let g = config.geometry.unwrap_or_default();
-                let m = v / 1000.0;
-                config.geometry = Some(if name == "r_mm" { Geometry { r: m, ..g } } else { Geometry { l: m, ..g } });
-            }
-            _ => {
-                let p = config.initial.unwrap_or_default();
-                let v = Some(v);
-                config.initial = Some(match name {
-                    "initial_force" => PartialState { force: v, ..p },
-                    "initial_alpha_deg" => PartialState { alpha_deg: v, ..p },
-                    "initial_beta_deg" => PartialState { beta_deg: v, ..p },
-                    _ => PartialState { gamma_deg: v, ..p },
-                });
-            }
-        }
-        self.restart(config, self.mode).map_err(|e| about(&s, e))
+        let config = s.written(&self.config, &self.config.resolve()?, text)?;
+        self.restart(config, self.mode).map_err(|e| s.labelled(e))
     }
 
     /// The text each settings input shows, by setting name; `None` for a
     /// setting that does not apply (noise and samples of recorded data).
     pub fn settings(&self) -> Result<BTreeMap<&'static str, Option<String>>> {
         let setup = self.config.resolve()?;
-        let (noise, samples) = match &setup.data {
-            Data::Simulated { sim, .. } => (Some(sim.noise_sigma), Some(sim.samples_per_contact)),
-            Data::Recorded { .. } => (None, None),
-        };
-        let v = |x: f64| Some(setting_value(x));
-        let deg = TO_USER[1];
         // Inserted one by one: `BTreeMap::from` would sort, and bring a sort into the .wasm.
-        let values = [
-            ("seed", Some(self.config.seed.unwrap_or(0).to_string())),
-            ("tilt_deg", v(setup.tilt_deg)),
-            ("noise_force", noise.map(|n| setting_value(n[0]))),
-            ("noise_moment", noise.map(|n| setting_value(n[3]))),
-            ("prior_angle_deg", v(setup.prior_sigma[1] * deg)),
-            ("prior_offset_mm", v(setup.prior_sigma[4] * 1000.0)),
-            ("samples", samples.map(|n| n.to_string())),
-            ("covariance_update", Some(setup.form.name().to_string())),
-            ("turn_map", Some(setup.turn_map.name().to_string())),
-            ("filter", Some(setup.filter.name().to_string())),
-            ("strategy", Some(setup.strategy.kind().name().to_string())),
-            ("r_mm", v(setup.geometry.r * 1000.0)),
-            ("l_mm", v(setup.geometry.l * 1000.0)),
-            ("initial_force", v(setup.initial[0])),
-            ("initial_alpha_deg", v(setup.initial[1] * deg)),
-            ("initial_beta_deg", v(setup.initial[2] * deg)),
-            ("initial_gamma_deg", v(setup.initial[3] * deg)),
-        ];
         let mut map = BTreeMap::new();
-        for (name, value) in values {
-            map.insert(name, value);
+        for s in table() {
+            map.insert(s.entry.name, s.read(&self.config, &setup));
         }
         Ok(map)
     }
