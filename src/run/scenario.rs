@@ -551,6 +551,18 @@ fn within_budget(path: &str, what: &str, a: usize, b: usize, limit: usize, why: 
     ))
 }
 
+/// The peg's radius `r` and the sensor-to-contact distance `l`: lengths in
+/// (0, [`MAX_LENGTH_M`]] m. An error names the field as `prefix` + `r` or `l`.
+pub fn check_geometry(g: &Geometry, prefix: &str) -> Result<()> {
+    for (field, v) in [("r", g.r), ("l", g.l)] {
+        if !(v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M) {
+            let expected = format!("be a length in (0, {MAX_LENGTH_M}] m");
+            return Err(Error::range(Kind::Range, format!("{prefix}{field}"), expected, Num(v)));
+        }
+    }
+    Ok(())
+}
+
 /// The UKF's scaling, checked: `0 < α ≤ 10`, `κ > −6` (so that
 /// `n + λ = α² (n + κ) > 0`), every value finite and within ±1000.
 pub fn check_ukf(p: UkfParams) -> Result<UkfParams> {
@@ -618,11 +630,7 @@ impl ScenarioConfig {
         let measurement_sigma = self.measurement_sigma.as_ref().map(|s| sigmas("measurement_sigma", s)).transpose()?;
         let sample_period_s = positive("sample_period_s", self.sample_period_s.unwrap_or(sample_period_s))?;
         let geometry = self.geometry.unwrap_or_default();
-        for (field, v) in [("geometry.r", geometry.r), ("geometry.l", geometry.l)] {
-            if !(v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M) {
-                return Err(Error::range(Kind::Range, field, format!("be a length in (0, {MAX_LENGTH_M}] m"), Num(v)));
-            }
-        }
+        check_geometry(&geometry, "geometry.")?;
         let tilt_deg = self.tilt_deg.unwrap_or(PAPER_TILT_DEG);
         if !(tilt_deg.is_finite() && tilt_deg > 0.0 && tilt_deg <= MAX_RANDOM_TILT_DEG) {
             return Err(Error::range(

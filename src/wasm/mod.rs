@@ -251,11 +251,7 @@ pub fn filter_contact_js(
     if !(turn_sign == 1.0 || turn_sign == -1.0) {
         return Err(fail("turn_sign", "be 1 or -1", Num(turn_sign).to_string()));
     }
-    for (name, v) in [("r", r), ("l", l)] {
-        if !(v > 0.0 && v <= crate::run::scenario::MAX_LENGTH_M) {
-            return Err(fail(name, "be a length in (0, 10] m", Num(v).to_string()));
-        }
-    }
+    crate::run::scenario::check_geometry(&Geometry { r, l }, "").map_err(js_error)?;
     let variances = match variances.len() {
         0 => None,
         6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(&variances)),
