@@ -11,6 +11,9 @@ export function look(s, scale = window.devicePixelRatio || 1) {
   return { scale, text: s.display.text * (p ? 1.4 : 1), line: p ? 1.8 : 1, contrast: p };
 }
 
+/** `lk` with the scene's colours, from Rust's palette, for what the page draws itself. */
+export const sceneLook = (s, lk) => ({ ...lk, palette: lk.contrast ? s.names.palettes.contrast : s.names.palettes.normal });
+
 /** The display asked for in the address, else the one kept from the last visit. */
 export function readDisplay(s) {
   const asked = new URLSearchParams(location.search).get('projector');

@@ -1,7 +1,7 @@
 // The three canvases, drawn where marked dirty: the scene (scene.js, a move
 // animated), the traces (Rust) and the heat panel's view. Each drawn frame's
 // time, and each canvas's share of it, goes into `s.measured`.
-import { look } from './display.js';
+import { look, sceneLook } from './display.js';
 import { $ } from './dom.js';
 import { attempt } from './errors.js';
 import { drawHeat } from './panels/heat.js';
@@ -60,7 +60,7 @@ export function draw(s, now) {
       if (t >= 1) player.anim = null;
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
-    timed(s, 'scene', () => drawScene(canvases.scene.getContext('2d'), lk, truth, s.view.ghost && snap.truth ? ghost : null));
+    timed(s, 'scene', () => drawScene(canvases.scene.getContext('2d'), sceneLook(s, lk), truth, s.view.ghost && snap.truth ? ghost : null));
     dirty.scene = Boolean(player.anim);
     drew = true;
   }

@@ -3,7 +3,6 @@
 // grasp error β, the contact point, the measured force with the surface
 // normal and the friction angle γ, and the sliding direction.
 // Laid out by scene-layout.js; the colours are palette.js's.
-import { PALETTES } from './palette.js';
 import { LEGEND, clamp, extent, geometry, grow, layout } from './scene-layout.js';
 
 /** The text size the last drawing settled on, and for what. */
@@ -14,7 +13,8 @@ const settled = { key: '', shrink: 1 };
  * @param ctx    CanvasRenderingContext2D of a canvas sized in device pixels
  * @param look   { scale: device-pixel ratio, text: text size multiplier (1
  *               normal), line: line width multiplier, contrast: projector
- *               colours }, or just the device-pixel ratio
+ *               mode, palette: the colours, catalogue().palettes.normal or
+ *               .contrast (Rust's palette) }
  * @param truth  {alpha, beta, gamma, y, z, F, r, l} (radians, metres, newtons)
  * @param ghost  the estimated pose with the same keys, or null
  * @returns      { bounds: [x0, y0, x1, y1] of everything drawn, labels:
@@ -22,7 +22,8 @@ const settled = { key: '', shrink: 1 };
  *               the robot is drawn }, in device pixels
  */
 export function drawScene(ctx, look, truth, ghost) {
-  const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...(typeof look === 'number' ? { scale: look } : look) };
+  const { scale, text, line, contrast, palette } = { scale: 1, text: 1, line: 1, contrast: false, ...look };
+  if (!palette) throw new Error('drawScene: the look needs its palette, catalogue().palettes.normal or .contrast');
   const w = ctx.canvas.width;
   const h = ctx.canvas.height;
   // One unit is a CSS pixel on a canvas 300 CSS pixels across its short side.
@@ -33,7 +34,7 @@ export function drawScene(ctx, look, truth, ghost) {
     w, h, u,
     lw: u * line,
     margin: 6 * u,
-    pal: contrast ? PALETTES.contrast : PALETTES.normal,
+    pal: palette,
     g: geometry(truth),
     e: ghost ? geometry(ghost) : null,
     r: truth.r,

@@ -8,16 +8,15 @@
 //   the plane of the remaining dependency (Fig. 4); the page keeps the view's
 //   orientation and passes it in.
 import { fixed } from './format.js';
-import { PALETTES } from './palette.js';
 
 const TAU = 2 * Math.PI;
 
 function setup(ctx, look) {
-  const { scale, text, line, contrast } = { scale: 1, text: 1, line: 1, contrast: false, ...look };
+  const { scale, text, line, contrast, palette: pal } = { scale: 1, text: 1, line: 1, contrast: false, ...look };
+  if (!pal) throw new Error('the look needs its palette, catalogue().palettes.normal or .contrast');
   // 13 CSS px × look.text, more on a big canvas (a 4K monitor), as the scene's.
   const big = Math.min(2, Math.max(1, Math.min(ctx.canvas.width, ctx.canvas.height) / scale / 300) ** 0.75);
   const px = 13 * text * scale * big;
-  const pal = contrast ? PALETTES.contrast : PALETTES.normal;
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.fillStyle = '#ffffff';
   ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);

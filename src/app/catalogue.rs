@@ -5,6 +5,7 @@
 //! [`catalogue`]; nothing else writes them down.
 
 use crate::app::settings::{named, settings, Named, SettingEntry, PAGE_SAMPLES};
+use crate::draw::{Palette, SceneColours};
 use crate::filter::estimate::CovarianceUpdate;
 use crate::model::moves::{ContactChange, Move};
 use crate::model::presets::Preset;
@@ -29,6 +30,14 @@ pub struct Catalogue {
     pub views: Vec<Named>,
     pub settings: Vec<SettingEntry>,
     pub limits: Limits,
+    /// The scene's colours: `normal`, and `contrast` for projector mode.
+    pub palettes: Palettes,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Palettes {
+    pub normal: SceneColours,
+    pub contrast: SceneColours,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -234,6 +243,7 @@ pub fn catalogue() -> Catalogue {
             max_batch_samples: MAX_BATCH_SAMPLES,
             max_wrench: MAX_WRENCH,
         },
+        palettes: Palettes { normal: Palette::STANDARD.scene, contrast: Palette::PROJECTOR.scene },
     }
 }
 

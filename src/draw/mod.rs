@@ -14,6 +14,7 @@ use crate::error::{Error, Kind, Num, Result};
 use crate::run::plain::Plain;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use serde::Serialize;
 
 pub const FONT: plotters::style::FontFamily<'static> = plotters::style::FontFamily::SansSerif;
 
@@ -133,6 +134,29 @@ pub struct Palette {
     pub scripted: RGBColor,
     /// The heatmap's diverging scale from −1 through 0 to +1.
     pub heat: [(f64, RGBColor); 7],
+    /// The scene's and the uncertainty views' colours, which the page draws.
+    pub scene: SceneColours,
+}
+
+/// The colours of the scene and the uncertainty views, as CSS colours: the
+/// page draws them itself and reads them from the catalogue. Every text
+/// colour has at least 4.5:1 contrast on white.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SceneColours {
+    pub ink: &'static str,
+    pub muted: &'static str,
+    /// The estimate, the force and the sensor.
+    pub blue: &'static str,
+    /// The truth and the friction angle.
+    pub vermillion: &'static str,
+    /// The surface normal and the observed direction.
+    pub green: &'static str,
+    pub orange: &'static str,
+    /// The robot's metal.
+    pub steel: &'static str,
+    pub body: &'static str,
+    pub finger: &'static str,
+    pub peg: &'static str,
 }
 
 /// ColorBrewer RdBu, from −1 (blue) through 0 (white) to +1 (red): safe for
@@ -163,6 +187,18 @@ impl Palette {
         eigen: RGBColor(0, 158, 115),
         scripted: RGBColor(204, 121, 167),
         heat: RD_BU,
+        scene: SceneColours {
+            ink: "#1e1e1e",
+            muted: "#6b6b6b",
+            blue: "#0072b2",
+            vermillion: "#c15400",
+            green: "#00734f",
+            orange: "#e69f00",
+            steel: "#8d99a6",
+            body: "#4a5560",
+            finger: "rgba(90, 102, 114, 0.9)",
+            peg: "#d9dde2",
+        },
     };
 
     /// For a projector, which washes colours out: black ink and axes, a
@@ -182,6 +218,18 @@ impl Palette {
         eigen: RGBColor(0, 110, 80),
         scripted: RGBColor(160, 60, 120),
         heat: RD_BU,
+        scene: SceneColours {
+            ink: "#000000",
+            muted: "#3d3d3d",
+            blue: "#005a8c",
+            vermillion: "#a94400",
+            green: "#00664a",
+            orange: "#d98c00",
+            steel: "#66727f",
+            body: "#252d35",
+            finger: "rgba(45, 54, 63, 0.95)",
+            peg: "#d4d9de",
+        },
     };
 
     /// The colour of `t` in [−1, 1] on the diverging scale.
@@ -267,6 +315,15 @@ mod tests {
         for p in [Palette::STANDARD, Palette::PROJECTOR] {
             for (name, c) in [("ink", p.ink), ("muted", p.muted)] {
                 assert!(contrast(c, p.paper) >= 4.5, "{name} {c:?}: {:.2}", contrast(c, p.paper));
+            }
+            // The scene's text colours, as the page reads them.
+            let s = p.scene;
+            for (name, css) in
+                [("ink", s.ink), ("muted", s.muted), ("blue", s.blue), ("vermillion", s.vermillion), ("green", s.green)]
+            {
+                let byte = |i: usize| u8::from_str_radix(&css[i..i + 2], 16).unwrap();
+                let c = RGBColor(byte(1), byte(3), byte(5));
+                assert!(contrast(c, p.paper) >= 4.5, "scene {name} {css}: {:.2}", contrast(c, p.paper));
             }
             for k in 0..=200 {
                 let fill = p.heat(-1.0 + k as f64 / 100.0);

@@ -53,12 +53,17 @@ const canvases = [
 async function draw({ w, h }, look, truth, ghost, png = false) {
   return (await page()).evaluate(async ({ w, h, look, truth, ghost, png }) => {
     const { drawScene } = await import('/www/scene.js');
+    // The page's palette, from Rust's catalogue (the page has initialised the module).
+    const { catalogue } = await import('/pkg/contact_ekf.js');
+    const { palettes } = catalogue();
+    look = { ...(typeof look === 'number' ? { scale: look } : look) };
+    look.palette = look.contrast ? palettes.contrast : palettes.normal;
     const canvas = document.createElement('canvas');
     canvas.width = w;
     canvas.height = h;
     const ctx = canvas.getContext('2d');
     const placed = drawScene(ctx, look, truth, ghost);
-    ctx.font = typeof look === 'number' ? `${13 * look}px system-ui, sans-serif` : `${13 * look.text * look.scale}px system-ui, sans-serif`;
+    ctx.font = `${13 * (look.text ?? 1) * (look.scale ?? 1)}px system-ui, sans-serif`;
     const least = Object.fromEntries(placed.labels.map((l) => [l.text, ctx.measureText(l.text).width]));
     return { ...placed, least, png: png ? canvas.toDataURL('image/png') : null };
   }, { w, h, look, truth, ghost, png });

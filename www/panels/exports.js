@@ -1,7 +1,7 @@
 // Exports: the run as JSON, its readings, traces and P as CSV, and the
 // canvases as 1920×1080 PNGs for slides. What goes wrong is said on the
 // page, never thrown.
-import { look } from '../display.js';
+import { look, sceneLook } from '../display.js';
 import { download } from '../dom.js';
 import { drawTraces, ghostPose, truthPose } from '../draw.js';
 import { attempt } from '../errors.js';
@@ -35,7 +35,7 @@ function savePng(s, file, scale, draw) {
 /** The scene, the traces and the heat panel's view, each as a PNG. */
 export function savePngs(s) {
   const ghost = s.view.ghost && s.snap.truth ? ghostPose(s) : null;
-  savePng(s, 'contact-ekf-scene.png', 2.2, (c, lk) => attempt(s, () => drawScene(c.getContext('2d'), lk, truthPose(s), ghost)).ok);
+  savePng(s, 'contact-ekf-scene.png', 2.2, (c, lk) => attempt(s, () => drawScene(c.getContext('2d'), sceneLook(s, lk), truthPose(s), ghost)).ok);
   savePng(s, 'contact-ekf-traces.png', 2.2, (c, lk) => drawTraces(s, c, lk).ok);
   savePng(s, 'contact-ekf-heatmap.png', 2.6, (c, lk) => drawHeat(s, c, lk).ok);
 }

@@ -1,14 +1,15 @@
 // The heat panel: P as a heatmap (drawn in Rust), or its 2σ ellipses or
 // ellipsoid (uncertainty.js), which also say in words what they show; the
 // views' buttons, the ellipses' pair, and the ellipsoid turned by drag and keys.
+import { sceneLook } from '../display.js';
 import { $, el } from '../dom.js';
 import { attempt } from '../errors.js';
 import { ORBIT_HOME, describeEllipses, describeEllipsoid, drawEllipses, drawEllipsoid } from '../uncertainty.js';
 
 /** The views drawn here from App.uncertainty(), not by Rust. */
 const SHAPES = {
-  ellipse: (ctx, lk, u, s) => drawEllipses(ctx, lk, u, s.names.states),
-  ellipsoid: (ctx, lk, u, s) => drawEllipsoid(ctx, lk, u, s.orbit),
+  ellipse: (ctx, lk, u, s) => drawEllipses(ctx, sceneLook(s, lk), u, s.names.states),
+  ellipsoid: (ctx, lk, u, s) => drawEllipsoid(ctx, sceneLook(s, lk), u, s.orbit),
 };
 
 /** Whether the view `name` is drawn here, describing itself as it draws. */
