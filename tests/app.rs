@@ -4,8 +4,9 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use contact_ekf::app::catalogue::catalogue;
-use contact_ekf::app::controller::{App, Mode, Snapshot};
+use contact_ekf::app::controller::App;
 use contact_ekf::app::settings::{settings, InputKind};
+use contact_ekf::app::snapshot::{Mode, Snapshot};
 use contact_ekf::error::Kind;
 use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::run::csv::parse_wrench_csv;

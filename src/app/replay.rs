@@ -1,0 +1,66 @@
+//! Runs made again: the page's session of a config, a run replayed from
+//! its moves (Undo, Back and shared links), and a run brought level with
+//! another's position (the race). The same config and moves give the same
+//! session bit for bit.
+
+use crate::error::Result;
+use crate::filter::estimator::FilterKind;
+use crate::model::moves::ContactChange;
+use crate::run::scenario::ScenarioConfig;
+use crate::run::session::{Session, Setup};
+
+/// A session of `config` with `moves` made again, one contact after the
+/// other: by hand, or through the strategy when it would choose the same.
+pub fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
+    let mut session = session_for(config)?;
+    for (i, (change, by_hand)) in moves.into_iter().enumerate() {
+        session.step(usize::MAX)?;
+        let made = if by_hand { session.apply(change) } else { session.redo(change) };
+        made.map_err(|e| e.context(&format!("moves[{i}]")))?;
+    }
+    Ok(session)
+}
+
+/// Where a run is: contacts made (the one being filtered included) and
+/// samples filtered in the last of them.
+pub fn position(session: &Session) -> (usize, usize) {
+    match (session.active(), session.contacts().last()) {
+        (Some(a), _) => (a.index, a.next),
+        (None, Some(c)) => (c.index, c.samples()),
+        (None, None) => (0, 0),
+    }
+}
+
+/// `session` of the race's `filter` (or a new one) brought to where the
+/// app's run of `config` is, `target`, after `changes`: the samples it lacks
+/// filtered and the same changes made, or replayed from the start when it
+/// went another way or is ahead.
+pub fn level(
+    session: Option<Session>,
+    filter: FilterKind,
+    config: &ScenarioConfig,
+    target: (usize, usize),
+    changes: &[(ContactChange, bool)],
+) -> Result<Session> {
+    let same_way = |s: &Session| {
+        let made: Vec<Option<&ContactChange>> = s.changes().skip(1).map(|(c, _)| c).collect();
+        position(s) <= target && made.iter().zip(changes).all(|(a, (b, _))| *a == Some(b))
+    };
+    let mut s = match session {
+        Some(s) if same_way(&s) => s,
+        _ => session_for(&ScenarioConfig { filter: Some(filter), ..config.clone() })?,
+    };
+    while position(&s).0 < target.0 {
+        s.step(usize::MAX)?;
+        let (change, by_hand) = changes[position(&s).0 - 1].clone();
+        if by_hand { s.apply(change) } else { s.redo(change) }?;
+    }
+    s.step(target.1 - position(&s).1)?;
+    Ok(s)
+}
+
+/// The page always keeps the per-sample traces: it draws them.
+pub fn session_for(config: &ScenarioConfig) -> Result<Session> {
+    let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
+    Session::new(setup)
+}

@@ -1,0 +1,368 @@
+//! What the page shows, decided here: the status in plain words, the states
+//! panel, the move buttons, the consistency line and the canvases'
+//! descriptions, every text ready to print, numbers apart where the page
+//! lays them out.
+
+use crate::analysis::consistency::{Check, RunConsistency};
+use crate::analysis::observability::Classification;
+use crate::app::catalogue;
+use crate::app::log::{check_text, labels};
+use crate::app::race::RaceRow;
+use crate::draw::traces::Figures;
+use crate::filter::estimate::standard_deviations;
+use crate::model::moves::{ContactChange, Move};
+use crate::model::presets::Preset;
+use crate::model::state::{PerState, DISPLAY_UNITS, KEYS, N, SYMBOLS};
+use crate::report::describe::{describe, Descriptions};
+use crate::report::print::{minus, shown};
+use crate::run::session::Session;
+use crate::run::strategy::StrategyKind;
+use serde::Serialize;
+
+/// What the page is running.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// The paper's set-up, contacts chosen by a strategy.
+    Default,
+    Preset(Preset),
+    /// A drawn truth, contacts chosen by a strategy.
+    RandomTruth,
+    /// Recorded wrench data, following the moves that were made.
+    Recorded,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Default => "default",
+            Mode::Preset(p) => p.name(),
+            Mode::RandomTruth => "random-truth",
+            Mode::Recorded => "recorded",
+        }
+    }
+}
+
+/// A snapshot of what the page shows, every text ready to print.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Snapshot {
+    pub mode: &'static str,
+    /// The scenario in words: "Paper sequence 1", "random truth, greedy strategy".
+    pub scenario: String,
+    /// A scripted run plays through by itself.
+    pub auto_play: bool,
+    /// The contact being filtered, or the last one.
+    pub contact: usize,
+    pub filtering: bool,
+    pub sample: usize,
+    pub samples: usize,
+    /// The change that led to this contact, as the API writes it.
+    pub change: Option<ContactChange>,
+    /// What the robot does while that change animates.
+    pub doing: Option<&'static str>,
+    pub status: Status,
+    /// The caption over the scene.
+    pub caption: String,
+    pub turn_sign: i32,
+    /// User units (degrees, metres), for drawing the scene.
+    pub truth: Option<PerState<f64>>,
+    pub estimate: PerState<f64>,
+    pub states: Vec<StateRow>,
+    /// The marked moves and what the numbers on the buttons mean.
+    pub candidates: String,
+    pub moves: Vec<MoveButton>,
+    pub combined: Vec<CombinedOption>,
+    pub can_next: bool,
+    pub can_step: bool,
+    pub identified: bool,
+    pub contacts_done: usize,
+    pub r: f64,
+    pub l: f64,
+    pub strategy: &'static str,
+    pub consistency: Option<ConsistencyLine>,
+    /// Undo can take back a contact (there is one after the first).
+    pub can_undo: bool,
+    /// A sample has been filtered that Back can take back.
+    pub can_step_back: bool,
+    /// Why the move buttons are off, when they are.
+    pub moves_note: Option<&'static str>,
+    /// The canvases in words, for screen readers.
+    pub descriptions: Descriptions,
+    /// While a preset plays the paper's sequence, contacts
+    /// `1..=figures_numbered` are the paper's Figs. `first_figure`, … (the
+    /// per-contact view's captions).
+    pub first_figure: usize,
+    pub figures_numbered: usize,
+    /// The race's legend, empty when no filter is raced.
+    pub race: Vec<RaceRow>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Status {
+    pub main: String,
+    pub detail: String,
+}
+
+/// One row of the states panel.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StateRow {
+    pub key: &'static str,
+    pub symbol: &'static str,
+    /// The estimate as shown ("5.000"), in `unit`.
+    pub estimate: String,
+    /// Its standard deviation as shown ("0.012"), in `unit`.
+    pub sigma: String,
+    /// The unit on screen: "N", "°" or "mm".
+    pub unit: &'static str,
+    pub standing: crate::analysis::observability::Standing,
+    /// "determined", "linked to β, γ", "open".
+    pub label: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MoveButton {
+    pub key: &'static str,
+    /// What pressing it makes, as `apply_move` takes it; `None` when the move
+    /// cannot be made now.
+    pub change: Option<ContactChange>,
+    /// It excites an undetermined state (the button is marked ●).
+    pub excites: bool,
+    /// "+17.1": the predicted information gain in nats, or empty.
+    pub gain: String,
+    /// For screen readers and the tooltip.
+    pub description: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CombinedOption {
+    pub key: String,
+    /// "Tilt + Turn (+21.4)".
+    pub label: String,
+    pub change: Option<ContactChange>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConsistencyLine {
+    /// "NEES 5.8 ✓ · NIS 1.01 ✓ (95% bounds)".
+    pub text: String,
+    /// The bounds, "NEES 5.83 ∈ [1.24, 14.45], NIS 1.01 ∈ [0.96, 1.04]".
+    pub detail: String,
+    pub consistent: bool,
+}
+
+fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
+    let mark = |name: &str, k: &Check, digits: usize| {
+        format!("{name} {:.digits$} {}", k.value, if k.within { '✓' } else { '✗' })
+    };
+    let parts: Vec<String> = c.nees.iter().map(|k| mark("NEES", k, 1)).chain([mark("NIS", &c.nis, 2)]).collect();
+    let parts = parts.join(" · ");
+    let text = if c.consistent { format!("{parts} (95% bounds)") } else { format!("{parts}: the model does not fit") };
+    let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
+    ConsistencyLine { text, detail: detail.join(", "), consistent: c.consistent }
+}
+
+fn plural(n: usize, word: &str) -> String {
+    format!("{n} {word}{}", if n == 1 { "" } else { "s" })
+}
+
+/// What the page shows of `session`, run in `mode`, its traces numbered as
+/// `figures` and `race` its race's legend.
+pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -> Snapshot {
+    let ekf = s.filter();
+    let (c, candidates) = s.classification();
+    let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
+        (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.clone(), a.reason.clone()),
+        (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.clone(), r.reason.clone()),
+        (None, None) => (0, false, 0, 0, None, String::new()),
+    };
+    let sd = standard_deviations(&ekf.P);
+    let states = (0..N)
+        .map(|i| {
+            let (standing, label) = c.standing(i);
+            StateRow {
+                key: KEYS[i],
+                symbol: SYMBOLS[i],
+                estimate: shown(i, ekf.x[i]),
+                sigma: shown(i, sd[i]),
+                unit: DISPLAY_UNITS[i],
+                standing,
+                label,
+            }
+        })
+        .collect();
+    let room = s.contacts().len() + usize::from(filtering) < s.max_contacts() && mode != Mode::Recorded;
+    let gains: Vec<(String, f64)> =
+        s.predicted_gains().into_iter().map(|(change, nats)| (change.key(), nats)).collect();
+    let gain = |key: &str| gains.iter().find(|(k, _)| k == key).map(|(_, g)| *g);
+    let gain_text = |key: &str| gain(key).map_or(String::new(), |g| format!("+{g:.1}"));
+    let tilt = s.tilt_now().map(|delta_deg| Move::Tilt { delta_deg });
+    let single = |key: &str| match key {
+        "turn" => Some(Move::Turn),
+        "reverse" => Some(Move::Reverse),
+        _ => tilt,
+    };
+    let names = catalogue::catalogue();
+    let moves = names
+        .moves
+        .into_iter()
+        .map(|m| {
+            let made = single(m.key).filter(|_| room);
+            let excites = candidates.iter().any(|c| c.key() == m.key);
+            let mut description = format!(
+                "{}: {}",
+                made.map_or(m.label.to_string(), |mv| minus(mv.label())),
+                if excites { "excites an undetermined state" } else { "excites nothing undetermined" }
+            );
+            if let Some(g) = gain(m.key) {
+                description.push_str(&format!("; predicted information gain {g:.1} nats"));
+            }
+            if m.key == "tilt" && tilt.is_none() {
+                description = "No tilt of Δα keeps the estimated α within [5°, 85°]".to_string();
+            }
+            MoveButton {
+                key: m.key,
+                change: made.map(ContactChange::single),
+                excites,
+                gain: gain_text(m.key),
+                description,
+            }
+        })
+        .collect();
+    let combined = names
+        .combined
+        .into_iter()
+        .map(|entry| {
+            let parts: Option<Vec<Move>> = entry.moves.iter().map(|k| single(k)).collect();
+            let g = gain_text(&entry.key);
+            CombinedOption {
+                label: if g.is_empty() { entry.label } else { format!("{} ({g})", entry.label) },
+                change: parts.filter(|_| room).map(ContactChange),
+                key: entry.key,
+            }
+        })
+        .collect();
+    let candidates_text = if candidates.is_empty() {
+        "Every state is determined.".to_string()
+    } else {
+        let mut t = format!("Marked (●): {}", labels(&candidates));
+        if !gains.is_empty() {
+            t.push_str("; +n on a button: its predicted information gain in nats");
+        }
+        t
+    };
+    let mut caption = format!("Contact {contact}{}", if s.turn_sign() < 0.0 { " · peg turned 180°" } else { "" });
+    if s.truth().is_none() {
+        caption.push_str(" · recorded data: the pose shown is the estimate");
+    }
+    let geometry = s.geometry();
+    Snapshot {
+        mode: mode.name(),
+        scenario: scenario_words(s, mode),
+        auto_play: s.strategy().kind() == StrategyKind::Scripted,
+        contact,
+        filtering,
+        sample,
+        samples,
+        doing: change.as_ref().map(ContactChange::doing),
+        change: change.clone(),
+        status: status(
+            s,
+            mode,
+            &Position { filtering, contact, sample, samples, change: change.as_ref(), reason: &reason },
+            &c,
+        ),
+        caption,
+        turn_sign: s.turn_sign() as i32,
+        truth: s.truth().map(PerState::from_si),
+        estimate: PerState::from_si(&ekf.x),
+        states,
+        candidates: candidates_text,
+        moves,
+        combined,
+        can_next: filtering || s.can_advance(),
+        can_step: filtering,
+        identified: !filtering && s.identified(),
+        contacts_done: s.contacts().len(),
+        r: geometry.r,
+        l: geometry.l,
+        strategy: s.strategy().kind().name(),
+        consistency: s.consistency().as_ref().map(consistency_line),
+        can_undo: contact > 1,
+        can_step_back: contact > 1 || sample > 0,
+        moves_note: (mode == Mode::Recorded)
+            .then_some("The recording fixed the moves: Next contact plays the next recorded contact."),
+        descriptions: describe(s, &c),
+        race,
+        first_figure: figures.first,
+        figures_numbered: figures.numbered,
+    }
+}
+
+/// The scenario in words, for the status line.
+fn scenario_words(session: &Session, mode: Mode) -> String {
+    let strategy = session.strategy().kind();
+    match mode {
+        Mode::Preset(p) if strategy == StrategyKind::Scripted => p.label().to_string(),
+        Mode::Preset(p) => format!("{}, {} strategy", p.label(), strategy.name()),
+        Mode::Recorded => "recorded data".to_string(),
+        Mode::RandomTruth => format!("random truth, {} strategy", strategy.name()),
+        Mode::Default => format!("the paper’s set-up, {} strategy", strategy.name()),
+    }
+}
+
+/// Where the run stands: the contact being filtered (or the last one), its
+/// samples, and the change and reason that led to it.
+struct Position<'a> {
+    filtering: bool,
+    contact: usize,
+    sample: usize,
+    samples: usize,
+    change: Option<&'a ContactChange>,
+    reason: &'a str,
+}
+
+/// The status line: what the filter is doing or knows, and what comes next.
+fn status(s: &Session, mode: Mode, at: &Position, c: &Classification) -> Status {
+    let Position { filtering, contact, sample, samples, change, reason } = *at;
+    let what = change.map_or("first contact".to_string(), |c| minus(c.label()));
+    if filtering {
+        return Status {
+            main: format!("Contact {contact}: {what} — filtering sample {sample} of {samples}"),
+            detail: minus(reason),
+        };
+    }
+    let identified_at = s.contacts().iter().find(|r| r.classification.identified()).map(|r| r.index);
+    let can_advance = s.can_advance();
+    let strategy = s.strategy().kind();
+    match (s.identified(), can_advance, identified_at) {
+        (true, false, Some(at)) => {
+            return Status {
+                main: format!("Identified: all six uncertainties determined after {}", plural(at, "contact")),
+                detail: format!(
+                    "{} made ({}). The log below shows P after each one.",
+                    plural(s.contacts().len(), "contact"),
+                    scenario_words(s, mode)
+                ),
+            }
+        }
+        (true, true, _) => {
+            return Status {
+                main: format!("All six determined after contact {contact}"),
+                detail: "The sequence continues with its next move.".to_string(),
+            }
+        }
+        _ => {}
+    }
+    let open: Vec<&str> = (0..N).filter(|&i| !c.determined[i]).map(|i| SYMBOLS[i]).collect();
+    let detail = if !can_advance && s.contacts().len() >= s.max_contacts() {
+        format!("The contact limit ({}) is reached. Reset or pick another scenario.", s.max_contacts())
+    } else if mode == Mode::Recorded && !can_advance {
+        "The recording is done: every contact it holds is filtered.".to_string()
+    } else if strategy == StrategyKind::Scripted && can_advance {
+        "The next move of the sequence follows.".to_string()
+    } else if strategy == StrategyKind::Scripted {
+        "The sequence is done. Choose a move by hand, or Reset.".to_string()
+    } else {
+        format!("Still open: {}. Press Next contact ({}), or pick one yourself.", open.join(", "), strategy.picks())
+    };
+    Status { main: format!("Contact {contact} done. Known: {}", c.describe()), detail }
+}
