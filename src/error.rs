@@ -13,6 +13,7 @@ use serde::Serialize;
 use std::fmt;
 
 /// What kind of problem an [`Error`] reports.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Kind {

@@ -24,7 +24,7 @@ fn num(v: &JsValue, path: &str) -> f64 {
 }
 
 fn run(config: JsValue) -> Result<JsValue, String> {
-    run_scenario_js(config).map_err(|e| {
+    run_scenario_js(config).map(JsValue::from).map_err(|e| {
         assert!(e.is_instance_of::<js_sys::Error>(), "thrown value is not an Error");
         String::from(e.unchecked_into::<js_sys::Error>().message())
     })
@@ -141,6 +141,7 @@ fn values_json_cannot_carry_are_refused_too() {
 #[wasm_bindgen_test]
 fn monte_carlo_as_plain_objects() {
     let r = contact_ekf::wasm::run_monte_carlo_js(js(r#"{ runs: 50, strategies: ["random", "greedy"], seed: 4 }"#))
+        .map(JsValue::from)
         .unwrap();
     assert_eq!(num(&r, "runs"), 50.0);
     assert_eq!(get(&r, "strategies.0.strategy").as_string().as_deref(), Some("random"));
@@ -156,7 +157,7 @@ fn monte_carlo_as_plain_objects() {
             .unwrap();
     assert_eq!(batch.total(), 100.0);
     while batch.step(JsValue::from(7)).unwrap() < 100.0 {}
-    let stepped = batch.result().unwrap();
+    let stepped = JsValue::from(batch.result().unwrap());
     // Every statistic is in the fingerprint; only the time per run differs.
     assert_eq!(get(&stepped, "fingerprint").as_string(), get(&r, "fingerprint").as_string());
     assert!(num(&stepped, "strategies.0.seconds_per_run") > 0.0);

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 pub const CONFIDENCE: f64 = 0.95;
 
 /// A value and the bounds a consistent filter keeps it within.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Check {
     pub value: f64,
@@ -73,6 +74,7 @@ fn bounds(dof: usize) -> (f64, f64) {
 
 /// A run's verdict: the final estimate against the truth (when there is
 /// one) and the innovations of all its samples.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RunConsistency {
     pub nees: Option<Check>,

@@ -33,6 +33,7 @@ pub const SHARED: f64 = 0.2;
 pub const ALPHA_BAND_DEG: (f64, f64) = (5.0, 85.0);
 
 /// Where one state stands after a P.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Standing {

@@ -17,6 +17,7 @@ use crate::run::scenario::{
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Catalogue {
     pub states: Vec<StateEntry>,
@@ -33,6 +34,7 @@ pub struct Catalogue {
     pub limits: Limits,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StateEntry {
     /// The API key: `force`, `alpha_deg`, …
@@ -47,6 +49,7 @@ pub struct StateEntry {
     pub to_display: f64,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MoveEntry {
     /// `turn`, `tilt`, `reverse`: the name of the button and of its key.
@@ -59,6 +62,7 @@ pub struct MoveEntry {
     pub action: &'static str,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CombinedEntry {
     /// `tilt+turn`: the keys of its moves in state order.
@@ -67,6 +71,7 @@ pub struct CombinedEntry {
     pub moves: Vec<&'static str>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Named {
     pub name: &'static str,
@@ -75,6 +80,7 @@ pub struct Named {
 }
 
 /// What kind of input a setting takes.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum InputKind {
@@ -83,6 +89,7 @@ pub enum InputKind {
     Choice,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SettingEntry {
     /// The name `set_setting` takes.
@@ -107,6 +114,7 @@ pub struct SettingEntry {
     pub group: &'static str,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Limits {
     pub max_file_bytes: usize,

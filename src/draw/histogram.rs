@@ -37,12 +37,14 @@ fn step(needed: f64, groups: usize) -> usize {
 
 /// What the histogram reads of a [`MonteCarloResult`], and all that the
 /// page hands back for it (the rest of the result is not read).
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct Bars {
     pub max_contacts: usize,
     pub strategies: Vec<BarRow>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct BarRow {
     pub strategy: StrategyKind,

@@ -21,6 +21,7 @@ pub const FONT: plotters::style::FontFamily<'static> = plotters::style::FontFami
 pub const MIN_TEXT: f64 = 13.0;
 
 /// How a chart is drawn.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Look {

@@ -21,6 +21,7 @@ use crate::model::state::{State, Wrench};
 use serde::{Deserialize, Serialize};
 
 /// Which estimator a run uses.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FilterKind {

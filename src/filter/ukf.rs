@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 /// The UKF's scaling: `λ = α² (n + κ) − n`; `β` weighs the centre point
 /// in the covariance (2 is optimal for a Gaussian prior).
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct UkfParams {

@@ -34,6 +34,7 @@ pub const DEFAULT_R: f64 = 0.0125;
 pub type Jacobian = SMatrix<f64, M, N>;
 
 /// Peg radius `r` and sensor-to-contact distance `L`, in metres.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Geometry {

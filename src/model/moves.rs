@@ -24,6 +24,11 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// One known robot action.
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, type = "\"turn\" | \"reverse\" | { tilt_deg: number }")
+)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Move {
     /// Rotate the peg 180° about the gripper axis (excites β).
@@ -73,10 +78,12 @@ impl Move {
 }
 
 /// The moves made in one change of contact, applied together.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null, type = "Move | Move[]"))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactChange(pub Vec<Move>);
 
 /// How a Turn carries the contact angle α.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TurnMap {
     /// `β → −β`, α kept: the paper's eq. 11.

@@ -8,6 +8,7 @@ use crate::model::simulate::Mismatch;
 use crate::model::state::PerState;
 use serde::{Deserialize, Serialize};
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Preset {
     /// First contact, Turn, Tilt(+26°), Reverse (paper Figs. 5–8).
@@ -107,6 +108,7 @@ impl Preset {
 /// Ranges a random truth is drawn from, uniformly and independently per
 /// state, in user units (`{ "force": [3, 8], "alpha_deg": [25, 55], … }`);
 /// keys left out keep their defaults.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null, type = "PerState<[number, number]>"))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(transparent)]
 pub struct TruthRanges(pub PerState<[f64; 2]>);

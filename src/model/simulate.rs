@@ -8,6 +8,7 @@ use crate::model::state::{State, Wrench, BETA, F, M};
 use serde::{Deserialize, Serialize};
 
 /// What the filter's model leaves out, for the experiment preset.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Mismatch {

@@ -58,6 +58,7 @@ pub const MEANINGS: [&str; N] = [
 ];
 
 /// One value per state, keyed as the API names them.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PerState<T> {
     pub force: T,
@@ -95,6 +96,7 @@ impl PerState<f64> {
 }
 
 /// The same values with some keys absent: how a config overrides a preset.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PartialState {

@@ -11,6 +11,7 @@ use crate::report::print::{minus, shown};
 use crate::run::session::Session;
 use serde::Serialize;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Descriptions {
     pub scene: String,

@@ -14,6 +14,7 @@ use crate::run::session::Session;
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SampleExplanation {
     /// 1-based.

@@ -18,6 +18,7 @@ use serde::Serialize;
 const ANGLES: [usize; 3] = [ALPHA, BETA, GAMMA];
 
 /// One stage of the run: the prior, after a contact, or the contact being filtered.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Stage {
     /// 0 for the prior of contact 1; otherwise the contact.
@@ -40,6 +41,7 @@ pub struct Stage {
 
 /// A plane through the ellipsoid's centre, spanned by two unit vectors in
 /// (α, β, γ), with the relation the data left: "α + β + γ = C".
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Plane {
     pub spans: [Vec<f64>; 2],
@@ -47,6 +49,7 @@ pub struct Plane {
 }
 
 /// What the ellipse and ellipsoid views draw.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Uncertainty {
     pub pair: [usize; 2],

@@ -34,15 +34,22 @@ pub const MAX_STRATEGIES: usize = 4;
 pub const MAX_BATCH_SAMPLES: usize = 200_000_000;
 
 /// `runMonteCarlo`'s config: every field of a scenario, plus these.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MonteCarloConfig {
+    #[cfg_attr(target_arch = "wasm32", serde(flatten))]
     pub scenario: ScenarioConfig,
     /// Runs per strategy (default 2,000, at most 100,000).
+    #[cfg_attr(target_arch = "wasm32", tsify(optional))]
     pub runs: Option<usize>,
     /// Strategies to compare (default `["random"]`).
+    #[cfg_attr(target_arch = "wasm32", tsify(optional))]
     pub strategies: Option<Vec<StrategyKind>>,
     /// Filters to compare (default: the config's `filter`, or `["ekf"]`).
+    #[cfg_attr(target_arch = "wasm32", tsify(optional))]
     pub filters: Option<Vec<FilterKind>>,
+    /// Ranges of the random truths; keys left out keep their defaults.
+    #[cfg_attr(target_arch = "wasm32", tsify(optional, type = "Partial<TruthRanges>"))]
     pub truth_ranges: Option<TruthRanges>,
 }
 
@@ -79,6 +86,7 @@ impl MonteCarloConfig {
 }
 
 /// What a batch found for one strategy with one filter.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StrategyStats {
     pub strategy: StrategyKind,
@@ -106,6 +114,7 @@ pub struct StrategyStats {
     pub first_error: Option<String>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MonteCarloResult {
     pub runs: usize,

@@ -41,6 +41,7 @@ pub const DEFAULT_TOLERANCE: PerState<f64> =
     PerState { force: 0.05, alpha_deg: 0.5, beta_deg: 0.5, gamma_deg: 0.5, y: 0.0005, z: 0.0005 };
 
 /// A scenario, as `runScenario` takes it. Every field is optional.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioConfig {
@@ -100,6 +101,11 @@ pub struct ScenarioConfig {
 }
 
 /// One recorded sample `[Fx, Fy, Fz, Mx, My, Mz]`.
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, type = "[number, number, number, number, number, number]")
+)]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct WrenchRow(pub [f64; M]);
 
@@ -132,6 +138,11 @@ impl<'de> Deserialize<'de> for WrenchRow {
 
 /// One recorded contact: an array of `[Fx, Fy, Fz, Mx, My, Mz]` rows, or
 /// one flat array (a `Float64Array`, say) of six numbers per sample.
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, type = "WrenchRow[] | Float64Array | number[]")
+)]
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 #[serde(transparent)]
 pub struct RecordedContact(pub Vec<WrenchRow>);
@@ -239,6 +250,7 @@ fn bulk_measurements(value: &Plain) -> Option<Vec<RecordedContact>> {
 }
 
 /// What `runScenario` returns.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioResult {
     pub contacts: Vec<ContactResult>,
@@ -257,6 +269,7 @@ pub struct ScenarioResult {
     pub fingerprint: String,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactResult {
     pub index: usize,
@@ -290,6 +303,7 @@ pub struct ContactResult {
 /// What one contact taught: the drop in log det P over it (in nats, as the
 /// move buttons' predicted gains count them), each state's σ carried in and
 /// left after it, and the sample at which a σ came within its tolerance.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Information {
     /// log det P carried in − log det P after; `None` when either is singular.
@@ -322,6 +336,7 @@ impl Information {
     }
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DependencyResult {
     pub a: &'static str,
@@ -330,6 +345,7 @@ pub struct DependencyResult {
 }
 
 /// Estimate and standard deviation after every sample, per state.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TraceResult {
     pub estimate: PerState<Vec<f64>>,

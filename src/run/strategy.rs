@@ -29,6 +29,7 @@ use crate::model::rng::Rng;
 use crate::model::state::{Covariance, State, Wrench, M, N, SYMBOLS};
 use serde::{Deserialize, Serialize};
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StrategyKind {

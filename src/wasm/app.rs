@@ -2,11 +2,12 @@
 //! type-checked, values converted, errors turned into JS `Error`s; the
 //! decisions are all the controller's.
 
-use super::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js};
+use super::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js, to_ts};
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
 use crate::model::moves::ContactChange;
 use plotters::prelude::IntoDrawingArea;
+use tsify::Ts;
 use wasm_bindgen::prelude::*;
 
 /// Names and setting texts are short.
@@ -28,7 +29,10 @@ impl App {
     }
 
     /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
-    pub fn load_preset(&mut self, name: JsValue) -> Result<(), JsValue> {
+    pub fn load_preset(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Preset")] name: JsValue,
+    ) -> Result<(), JsValue> {
         self.0.load_preset(&text_arg(&name, "name", MAX_NAME)?).map_err(js_error)
     }
 
@@ -56,7 +60,11 @@ impl App {
     }
 
     /// Change one setting from the text of its input (names in `catalogue().settings`).
-    pub fn set_setting(&mut self, name: JsValue, text: JsValue) -> Result<(), JsValue> {
+    pub fn set_setting(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+    ) -> Result<(), JsValue> {
         let (name, text) = (text_arg(&name, "name", MAX_NAME)?, text_arg(&text, "text", MAX_NAME)?);
         self.0.set_setting(&name, &text).map_err(js_error)
     }
@@ -64,19 +72,23 @@ impl App {
     /// Race these filters (an array of `"ekf"`, `"iekf"`, `"ukf"`,
     /// `"batch"`) against the run's own on its contacts and samples; an
     /// empty array ends the race.
-    pub fn set_race(&mut self, filters: JsValue) -> Result<(), JsValue> {
+    pub fn set_race(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "FilterKind[]")] filters: JsValue,
+    ) -> Result<(), JsValue> {
         let filters: Vec<crate::filter::estimator::FilterKind> = read_value(&filters, "filters")?;
         self.0.set_race(&filters);
         Ok(())
     }
 
     /// The text each settings input shows, by setting name (`null`: does not apply).
+    #[wasm_bindgen(unchecked_return_type = "Settings")]
     pub fn settings(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.settings().map_err(js_error)?)
     }
 
     /// Filter up to `n` samples of the current contact; returns how many.
-    pub fn step(&mut self, n: JsValue) -> Result<f64, JsValue> {
+    pub fn step(&mut self, #[wasm_bindgen(unchecked_param_type = "number")] n: JsValue) -> Result<f64, JsValue> {
         let n = count_arg(&n, "n")?;
         self.0.step(n).map(|k| k as f64).map_err(js_error)
     }
@@ -93,23 +105,30 @@ impl App {
 
     /// Make the next contact with a change chosen by hand, as the API writes
     /// moves: `"turn"`, `{ tilt_deg: 26 }`, `["turn", "reverse"]`.
-    pub fn apply_move(&mut self, change: JsValue) -> Result<(), JsValue> {
+    pub fn apply_move(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ContactChange")] change: JsValue,
+    ) -> Result<(), JsValue> {
         let change: ContactChange = read_value(&change, "change")?;
         self.0.apply_move(change).map_err(js_error)
     }
 
     /// A snapshot of what the page shows.
+    #[wasm_bindgen(unchecked_return_type = "Snapshot")]
     pub fn state(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.snapshot())
     }
 
     /// The scenario as `runScenario` would take it, without its truth.
-    pub fn scenario_config(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.scenario_config())
+    pub fn scenario_config(&self) -> Result<Ts<crate::run::scenario::ScenarioConfig>, JsValue> {
+        to_ts(&self.0.scenario_config())
     }
 
     /// Run recorded wrench data: `{ measurements, moves }` as `runScenario` takes them.
-    pub fn load_recorded(&mut self, recorded: JsValue) -> Result<(), JsValue> {
+    pub fn load_recorded(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ScenarioConfig")] recorded: JsValue,
+    ) -> Result<(), JsValue> {
         if recorded.is_undefined() || recorded.is_null() {
             return Err(js_error(Error::new(Kind::Type, "recorded", "expected { measurements, moves }")));
         }
@@ -118,8 +137,8 @@ impl App {
     }
 
     /// The run as `runScenario` returns it, with the per-sample traces.
-    pub fn result(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.result())
+    pub fn result(&self) -> Result<Ts<crate::run::scenario::ScenarioResult>, JsValue> {
+        to_ts(&self.0.result())
     }
 
     pub fn readings_csv(&self) -> String {
@@ -135,6 +154,7 @@ impl App {
     }
 
     /// What a shareable link holds: `{ config, moves, recorded }`.
+    #[wasm_bindgen(unchecked_return_type = "Link")]
     pub fn link_state(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.link_state())
     }
@@ -142,7 +162,12 @@ impl App {
     /// Open a shared link: start `config` and make `moves` again, by hand
     /// where `by_hand` (optional, one boolean per move) says so. Fails as a
     /// whole, leaving the app as it was.
-    pub fn replay(&mut self, config: JsValue, moves: JsValue, by_hand: JsValue) -> Result<(), JsValue> {
+    pub fn replay(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "ScenarioConfig | null | undefined")] config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ContactChange[]")] moves: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "boolean[] | null")] by_hand: JsValue,
+    ) -> Result<(), JsValue> {
         let config = read_config(&config, "config")?;
         let moves: Vec<ContactChange> = read_value(&moves, "moves")?;
         let by_hand: Vec<bool> =
@@ -157,24 +182,33 @@ impl App {
 
     /// The 2σ ellipses of states `a` and `b` (0-based, state order) and the
     /// α, β, γ ellipsoids, for the prior and after every contact so far.
-    pub fn uncertainty(&self, a: JsValue, b: JsValue) -> Result<JsValue, JsValue> {
+    pub fn uncertainty(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number")] a: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] b: JsValue,
+    ) -> Result<Ts<crate::report::uncertainty::Uncertainty>, JsValue> {
         let pair = [count_arg(&a, "a")?, count_arg(&b, "b")?];
-        to_js(&self.0.uncertainty(pair).map_err(js_error)?)
+        to_ts(&self.0.uncertainty(pair).map_err(js_error)?)
     }
 
     /// One sample through eqs. (1)–(5), as `explainSample` gives it:
     /// contact and sample 1-based, or both `null` for the next sample to be
     /// filtered (the last one, when the run is done).
-    pub fn explain(&self, contact: JsValue, sample: JsValue) -> Result<JsValue, JsValue> {
+    pub fn explain(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number | null")] contact: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number | null")] sample: JsValue,
+    ) -> Result<Ts<crate::report::explain::SampleExplanation>, JsValue> {
         let at = if contact.is_null() && sample.is_null() {
             None
         } else {
             Some((count_arg(&contact, "contact")?, count_arg(&sample, "sample")?))
         };
-        to_js(&self.0.explain(at).map_err(js_error)?)
+        to_ts(&self.0.explain(at).map_err(js_error)?)
     }
 
     /// Every finished contact, for the contact log.
+    #[wasm_bindgen(unchecked_return_type = "LogEntry[]")]
     pub fn log(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.log())
     }
@@ -183,7 +217,12 @@ impl App {
     /// page); `look` is the device-pixel ratio or `{ scale, text, line, contrast }`;
     /// `contact` (1-based) draws that contact alone, as a figure of the
     /// paper, and `null` or nothing the whole run.
-    pub fn draw_traces(&self, canvas: JsValue, look: JsValue, contact: JsValue) -> Result<(), JsValue> {
+    pub fn draw_traces(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "number | null")] contact: JsValue,
+    ) -> Result<(), JsValue> {
         let look = look_arg(&look)?;
         let contact =
             if contact.is_null() || contact.is_undefined() { None } else { Some(count_arg(&contact, "contact")?) };
@@ -195,7 +234,12 @@ impl App {
     }
 
     /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.
-    pub fn draw_heatmap(&self, canvas: JsValue, view: JsValue, look: JsValue) -> Result<(), JsValue> {
+    pub fn draw_heatmap(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "\"raw\" | \"correlation\" | \"relative\"")] view: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
+    ) -> Result<(), JsValue> {
         let name = text_arg(&view, "view", MAX_NAME)?;
         let view = View::parse(&name).ok_or_else(|| {
             js_error(Error::new(

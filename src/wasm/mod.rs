@@ -2,14 +2,21 @@
 //! checks its arguments' types (a `TypeError` naming the argument), reads
 //! structured values through `read` (which never lets JS code run inside
 //! a WebAssembly frame), calls the core, and hands back plain objects built
-//! by one `JSON.parse`. Core errors become JS `Error`s in one place,
+//! by serde-wasm-bindgen's JSON-compatible serializer. Core errors become JS `Error`s in one place,
 //! `js_error`, with `path`, `kind`, `expected` and `actual` as properties.
 //! Nothing panics across the boundary; if a bug ever does, `hasPanicked()`
 //! says so and `panicMessage()` says where.
+//!
+//! The `.d.ts` of the package is typed from the Rust types: each config and
+//! result derives `tsify::Tsify` (on wasm32 only), a result is returned as
+//! [`Ts<T>`] of its Rust type, and an argument, which stays a `JsValue` for
+//! the reader, names its interface with `unchecked_param_type`. What no
+//! Rust type derives yet is written in `types`.
 
 mod app;
 mod montecarlo;
 mod read;
+mod types;
 
 pub use app::App;
 pub use montecarlo::{run_monte_carlo_js, MonteCarloBatch};
@@ -22,10 +29,11 @@ use crate::model::measurement::Geometry;
 use crate::model::state::{Covariance, State, Wrench, M, N};
 use crate::run::plain::Plain;
 use crate::run::scenario::{run_scenario, ScenarioConfig};
-use js_sys::{Reflect, JSON};
+use js_sys::Reflect;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::sync::OnceLock;
+use tsify::{Ts, Tsify};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -146,26 +154,34 @@ pub(crate) fn count_arg(value: &JsValue, name: &str) -> Result<usize, JsValue> {
     Ok(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
 }
 
-/// A plain object built from `value` in one `JSON.parse`.
-pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
-    let text = serde_json::to_string(value)
-        .map_err(|e| js_error(Error::new(Kind::Numerical, "", format!("could not build the result: {e}"))))?;
-    JSON::parse(&text).map_err(|_| js_error(Error::new(Kind::Numerical, "", "could not build the result")))
+/// A plain JS value built from `value` as `JSON.parse` would build it from
+/// its JSON: objects for structs and maps, arrays, `null` for `None`.
+pub(crate) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| js_error(Error::new(Kind::Numerical, "", format!("could not build the result: {e}"))))
+}
+
+/// [`to_js`], typed in the `.d.ts` as the interface `T` derives.
+pub(crate) fn to_ts<T: Serialize + Tsify>(value: &T) -> Result<Ts<T>, JsValue> {
+    to_js(value).map(Ts::new_unchecked)
 }
 
 /// The names, units, moves, settings and limits the page lists.
 #[wasm_bindgen]
-pub fn catalogue() -> Result<JsValue, JsValue> {
-    to_js(&crate::app::catalogue::catalogue())
+pub fn catalogue() -> Result<Ts<crate::app::catalogue::Catalogue>, JsValue> {
+    to_ts(&crate::app::catalogue::catalogue())
 }
 
 /// Run a scenario to the end: `runScenario(config) → result`. See the README
 /// for the fields.
 #[wasm_bindgen(js_name = runScenario)]
-pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
+pub fn run_scenario_js(
+    #[wasm_bindgen(unchecked_optional_param_type = "ScenarioConfig | null")] config: JsValue,
+) -> Result<Ts<crate::run::scenario::ScenarioResult>, JsValue> {
     let config = read_config(&config, "config")?;
     let result = run_scenario(&config).map_err(js_error)?;
-    to_js(&result)
+    to_ts(&result)
 }
 
 /// Sample `sample` of contact `contact` (both 1-based) of the run `config`
@@ -173,10 +189,14 @@ pub fn run_scenario_js(config: JsValue) -> Result<JsValue, JsValue> {
 /// turn_sign, x_prior, P_prior, z, h, H, R, S, K, innovation, x_post, P_post,
 /// nis }`, SI units, states in the order F, α, β, γ, y, z.
 #[wasm_bindgen(js_name = explainSample)]
-pub fn explain_sample_js(config: JsValue, contact: JsValue, sample: JsValue) -> Result<JsValue, JsValue> {
+pub fn explain_sample_js(
+    #[wasm_bindgen(unchecked_param_type = "ScenarioConfig | null | undefined")] config: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number")] contact: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number")] sample: JsValue,
+) -> Result<Ts<crate::report::explain::SampleExplanation>, JsValue> {
     let config = read_config(&config, "config")?;
     let (contact, sample) = (count_arg(&contact, "contact")?, count_arg(&sample, "sample")?);
-    to_js(&crate::report::explain::explain_sample(&config, contact, sample).map_err(js_error)?)
+    to_ts(&crate::report::explain::explain_sample(&config, contact, sample).map_err(js_error)?)
 }
 
 /// Numbers given as a `Float64Array` or an array, at most `max` of them.
@@ -217,14 +237,14 @@ fn numbers_arg(value: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, JsVa
 #[wasm_bindgen(js_name = filterContact)]
 #[allow(non_snake_case, clippy::too_many_arguments)] // the positional API of filterContact
 pub fn filter_contact_js(
-    prior: JsValue,
-    samples: JsValue,
-    variances: JsValue,
-    turn_sign: JsValue,
-    r: JsValue,
-    l: JsValue,
-    joseph: JsValue,
-    filter: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array | number[]")] prior: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array | number[]")] samples: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array | number[]")] variances: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "1 | -1")] turn_sign: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number")] r: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number")] l: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "boolean")] joseph: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "FilterKind")] filter: JsValue,
 ) -> Result<Vec<f64>, JsValue> {
     let fail = |path: &str, expected: &str, actual: String| js_error(Error::range(Kind::Range, path, expected, actual));
     let prior = numbers_arg(&prior, "prior", N + N * N)?;
@@ -298,7 +318,11 @@ pub(crate) fn look_arg(value: &JsValue) -> Result<crate::draw::Look, JsValue> {
 
 /// Draw a Monte Carlo result as a histogram of contacts needed, per strategy.
 #[wasm_bindgen(js_name = drawMonteCarlo)]
-pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, look: JsValue) -> Result<(), JsValue> {
+pub fn draw_monte_carlo(
+    #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Bars")] result: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
+) -> Result<(), JsValue> {
     use plotters::prelude::IntoDrawingArea;
     let result: crate::draw::histogram::Bars = read_object(&result, "result")?;
     let look = look_arg(&look)?;
@@ -310,8 +334,8 @@ pub fn draw_monte_carlo(canvas: JsValue, result: JsValue, look: JsValue) -> Resu
 /// Read a wrench CSV file: `parseWrenchCsv(text) → measurements`, one array
 /// of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact, or an `Error` naming the
 /// line and column.
-#[wasm_bindgen(js_name = parseWrenchCsv)]
-pub fn parse_wrench_csv_js(text: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = parseWrenchCsv, unchecked_return_type = "WrenchRow[][]")]
+pub fn parse_wrench_csv_js(#[wasm_bindgen(unchecked_param_type = "string")] text: JsValue) -> Result<JsValue, JsValue> {
     let text = text_arg(&text, "text", crate::run::csv::MAX_BYTES)?;
     let contacts = crate::run::csv::parse_wrench_csv(&text).map_err(js_error)?;
     to_js(&contacts)

@@ -2,12 +2,13 @@
 //! once, or a few runs at a time, and the flat form in which a worker hands
 //! its runs' outcomes to the page.
 
-use super::{count_arg, js_error, read_object, read_with, to_js};
+use super::{count_arg, js_error, read_object, read_with, to_js, to_ts};
 use crate::error::{Error, Kind, Result};
 use crate::model::state::N;
-use crate::run::montecarlo::{MonteCarlo, MonteCarloConfig, Outcome};
+use crate::run::montecarlo::{MonteCarlo, MonteCarloConfig, MonteCarloResult, Outcome};
 use js_sys::Reflect;
 use serde::Deserialize;
+use tsify::Ts;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -30,10 +31,11 @@ pub const OUTCOME_NUMBERS: usize = 12;
 /// the truth, 3 with a NEES too; the contact at which it was identified, or
 /// −1; the six squared errors in σ; the NEES; the summed NIS and its
 /// samples), and the messages of the failed runs in order.
-#[derive(Deserialize)]
+#[derive(Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
-struct Outcomes {
+pub struct Outcomes {
     start: usize,
+    #[tsify(type = "Float64Array")]
     numbers: Vec<f64>,
     errors: Vec<String>,
 }
@@ -110,7 +112,9 @@ fn decode(chunk: &Outcomes) -> Result<Vec<(Outcome, f64)>> {
 /// Run a Monte Carlo batch to the end: `runMonteCarlo(config) → result`,
 /// the fields of `runScenario` plus `runs`, `strategies`, `truth_ranges`.
 #[wasm_bindgen(js_name = runMonteCarlo)]
-pub fn run_monte_carlo_js(config: JsValue) -> Result<JsValue, JsValue> {
+pub fn run_monte_carlo_js(
+    #[wasm_bindgen(unchecked_optional_param_type = "MonteCarloConfig | null")] config: JsValue,
+) -> Result<Ts<MonteCarloResult>, JsValue> {
     let mut batch = MonteCarloBatch::new(config)?;
     batch.0.step(usize::MAX);
     batch.result()
@@ -124,7 +128,9 @@ pub struct MonteCarloBatch(MonteCarlo);
 #[wasm_bindgen(js_class = MonteCarlo)]
 impl MonteCarloBatch {
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<MonteCarloBatch, JsValue> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_optional_param_type = "MonteCarloConfig | null")] config: JsValue,
+    ) -> Result<MonteCarloBatch, JsValue> {
         let config = read_with(&config, "config", MonteCarloConfig::from_plain)?;
         MonteCarlo::new(&config, now_seconds).map(MonteCarloBatch).map_err(js_error)
     }
@@ -135,7 +141,7 @@ impl MonteCarloBatch {
     }
 
     /// Do up to `n` more runs; returns how many are done in all.
-    pub fn step(&mut self, n: JsValue) -> Result<f64, JsValue> {
+    pub fn step(&mut self, #[wasm_bindgen(unchecked_param_type = "number")] n: JsValue) -> Result<f64, JsValue> {
         Ok(self.0.step(count_arg(&n, "n")?) as f64)
     }
 
@@ -147,7 +153,11 @@ impl MonteCarloBatch {
     /// Make up to `count` runs from `start` without recording them:
     /// `{ start, numbers: Float64Array, errors }`, for another batch of the
     /// same config to `record` (a worker makes them, the page records them).
-    pub fn outcomes(&self, start: JsValue, count: JsValue) -> Result<JsValue, JsValue> {
+    pub fn outcomes(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number")] start: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] count: JsValue,
+    ) -> Result<Ts<Outcomes>, JsValue> {
         let start = count_arg(&start, "start")?;
         let (numbers, errors) = encode(&self.0.outcomes(start, count_arg(&count, "count")?));
         let object = js_sys::Object::new();
@@ -159,20 +169,23 @@ impl MonteCarloBatch {
         ] {
             Reflect::set(&object, &key.into(), &value)?;
         }
-        Ok(object.into())
+        Ok(Ts::new_unchecked(object.into()))
     }
 
     /// Record the next runs, made by `outcomes`; returns how many are done.
     /// A chunk out of turn or malformed is an error, and nothing of it is recorded.
-    pub fn record(&mut self, outcomes: JsValue) -> Result<f64, JsValue> {
+    pub fn record(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Outcomes")] outcomes: JsValue,
+    ) -> Result<f64, JsValue> {
         let chunk: Outcomes = read_object(&outcomes, "outcomes")?;
         let runs = decode(&chunk).map_err(|e| js_error(e.within("outcomes")))?;
         Ok(self.0.record_runs(chunk.start, runs).map_err(|e| js_error(e.within("outcomes")))? as f64)
     }
 
     /// The statistics of the runs done so far.
-    pub fn result(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.result().map_err(js_error)?)
+    pub fn result(&self) -> Result<Ts<MonteCarloResult>, JsValue> {
+        to_ts(&self.0.result().map_err(js_error)?)
     }
 
     /// The statistics as CSV.
@@ -181,6 +194,7 @@ impl MonteCarloBatch {
     }
 
     /// The table the app shows, every cell as printed (see `MonteCarloResult::table`).
+    #[wasm_bindgen(unchecked_return_type = "TableRow[]")]
     pub fn table(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.result().map_err(js_error)?.table())
     }
