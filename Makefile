@@ -4,7 +4,7 @@
 PORT ?= 8080
 CARGO_TEST = cargo test --release --features cli
 
-.PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz fuzz bench setup pkg pkg-node dist clean
+.PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz test-types fuzz bench setup pkg pkg-node dist clean
 
 run: pkg
 	node scripts/serve.mjs $(PORT)
@@ -28,7 +28,7 @@ pkg-node:
 	$(WASM_OPT) pkg-node/contact_ekf_bg.wasm -o pkg-node/contact_ekf_bg.wasm
 
 test: setup
-	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz
+	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz test-types
 
 # rustfmt, clippy natively and for the browser, and the API docs, warnings as errors.
 lint:
@@ -48,6 +48,18 @@ test-node: pkg-node
 
 test-browser: pkg dist
 	node --test --test-concurrency=1 tests/browser/
+
+# The package's .d.ts under tsc --strict: an example of the API compiles,
+# and a config with mistyped keys does not, with errors that name them.
+TSC = node_modules/.bin/tsc --strict --noEmit --target esnext --module esnext --moduleResolution bundler --lib esnext,dom
+test-types: pkg
+	$(TSC) tests/types/uses-the-api.ts
+	@out=$$($(TSC) tests/types/mistyped-key.ts 2>&1); status=$$?; echo "$$out"; \
+	if [ $$status -eq 0 ]; then echo "test-types: tests/types/mistyped-key.ts compiled, and must not"; exit 1; fi; \
+	for key in sedd alhpa_deg; do \
+	  echo "$$out" | grep -q "'$$key' does not exist" || { echo "test-types: no error names '$$key'"; exit 1; }; \
+	done; \
+	echo "test-types: the example compiles; the mistyped keys are refused by name"
 
 # A seeded share of the fuzzer, light cases only: a few minutes.
 test-fuzz: pkg-node

@@ -2,7 +2,7 @@
 # Installs what building and testing contact-ekf needs, skipping what is present:
 # clippy, the wasm32 target, wasm-pack, the wasm-bindgen CLI matching Cargo.lock, the
 # npm packages of package-lock.json (binaryen's wasm-opt, esbuild, playwright-core,
-# axe-core), and Debian's Chromium.
+# axe-core, typescript), and Debian's Chromium.
 # Usage: scripts/setup.sh [build|browser|all]   (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -42,7 +42,7 @@ rust_tools() {
 }
 
 npm_packages() {
-  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -x node_modules/.bin/esbuild ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; then
+  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -x node_modules/.bin/esbuild ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ] || [ ! -x node_modules/.bin/tsc ]; then
     say "installing npm packages"
     npm ci --no-audit --no-fund
   fi
