@@ -16,6 +16,7 @@ use crate::run::scenario::{MAX_CONTACTS, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Catalogue {
     pub states: Vec<StateEntry>,
@@ -34,12 +35,14 @@ pub struct Catalogue {
     pub palettes: Palettes,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Palettes {
     pub normal: SceneColours,
     pub contrast: SceneColours,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StateEntry {
     /// The API key: `force`, `alpha_deg`, …
@@ -54,6 +57,7 @@ pub struct StateEntry {
     pub to_display: f64,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MoveEntry {
     /// `turn`, `tilt`, `reverse`: the name of the button and of its key.
@@ -66,6 +70,7 @@ pub struct MoveEntry {
     pub action: &'static str,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CombinedEntry {
     /// `tilt+turn`: the keys of its moves in state order.
@@ -74,6 +79,7 @@ pub struct CombinedEntry {
     pub moves: Vec<&'static str>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Limits {
     pub max_file_bytes: usize,

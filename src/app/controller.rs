@@ -37,6 +37,7 @@ pub struct App {
 }
 
 /// What a shareable link holds.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Link {
     pub config: ScenarioConfig,

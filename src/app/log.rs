@@ -13,6 +13,7 @@ use crate::run::session::{ContactReport, Session};
 use serde::Serialize;
 
 /// One contact of the log.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LogEntry {
     /// "Contact 2 — Turn 180°".

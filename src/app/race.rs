@@ -32,6 +32,7 @@ impl Racer {
 
 /// A line of the race's legend: the filter, its dash, its NIS (and NEES,
 /// with a truth) against their 95% bands, or why it stopped.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RaceRow {
     pub filter: &'static str,

@@ -16,6 +16,7 @@ use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 
 /// What kind of input a setting takes.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum InputKind {
@@ -25,6 +26,7 @@ pub enum InputKind {
 }
 
 /// A setting as the catalogue lists it.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SettingEntry {
     /// The name `set_setting` takes.
@@ -50,6 +52,7 @@ pub struct SettingEntry {
 }
 
 /// A choice's name, its label and what it means.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Named {
     pub name: &'static str,

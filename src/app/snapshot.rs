@@ -43,6 +43,7 @@ impl Mode {
 }
 
 /// A snapshot of what the page shows, every text ready to print.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Snapshot {
     pub mode: &'static str,
@@ -96,6 +97,7 @@ pub struct Snapshot {
     pub race: Vec<RaceRow>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Status {
     pub main: String,
@@ -103,6 +105,7 @@ pub struct Status {
 }
 
 /// One row of the states panel.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StateRow {
     pub key: &'static str,
@@ -118,6 +121,7 @@ pub struct StateRow {
     pub label: String,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MoveButton {
     pub key: &'static str,
@@ -132,6 +136,7 @@ pub struct MoveButton {
     pub description: String,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CombinedOption {
     pub key: String,
@@ -140,6 +145,7 @@ pub struct CombinedOption {
     pub change: Option<ContactChange>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ConsistencyLine {
     /// "NEES 5.8 ✓ · NIS 1.01 ✓ (95% bounds)".

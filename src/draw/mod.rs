@@ -22,6 +22,7 @@ pub const FONT: plotters::style::FontFamily<'static> = plotters::style::FontFami
 pub const MIN_TEXT: f64 = 13.0;
 
 /// How a chart is drawn.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Look {
@@ -141,6 +142,7 @@ pub struct Palette {
 /// The colours of the scene and the uncertainty views, as CSS colours: the
 /// page draws them itself and reads them from the catalogue. Every text
 /// colour has at least 4.5:1 contrast on white.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SceneColours {
     pub ink: &'static str,
