@@ -40,8 +40,11 @@ lint:
 test-native:
 	$(CARGO_TEST)
 
+# The integration tests of tests/*.rs under Node too (each `#[test]` is a
+# wasm-bindgen test there). Release: the debug build takes minutes to run the
+# Monte Carlo and property tests, the release one seconds.
 test-wasm:
-	wasm-pack test --node
+	wasm-pack test --node --release
 
 test-node: pkg-node
 	node --test tests/node/

@@ -1,7 +1,10 @@
 //! The app's controller, natively: what the page shows and does, without a
 //! browser. Settings good and bad, every move, links, recorded data, and
 //! the words of the status line contact by contact.
-#![cfg(not(target_arch = "wasm32"))]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::app::catalogue::{catalogue, settings, InputKind};
 use contact_ekf::app::controller::{App, Mode, Snapshot};
@@ -268,9 +271,9 @@ fn a_link_replays_the_run_step_for_step() {
     assert_eq!(other.snapshot(), before);
 }
 
-fn recorded(file: &str) -> Vec<RecordedContact> {
-    let text = std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    parse_wrench_csv(&text)
+/// A recorded file of `tests/data`, compiled in (WebAssembly has no files).
+fn recorded(text: &str) -> Vec<RecordedContact> {
+    parse_wrench_csv(text)
         .unwrap()
         .into_iter()
         .map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect()))
@@ -285,8 +288,11 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
         ContactChange::single(Move::Tilt { delta_deg: 26.0 }),
         ContactChange::single(Move::Reverse),
     ];
-    let given =
-        ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), moves: Some(moves), ..Default::default() };
+    let given = ScenarioConfig {
+        measurements: Some(recorded(include_str!("data/paper-seq1.csv"))),
+        moves: Some(moves),
+        ..Default::default()
+    };
     app.load_recorded(given).unwrap();
     assert_eq!(app.mode(), Mode::Recorded);
     let settings = app.settings().unwrap();
@@ -308,7 +314,8 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     assert!(app.link_state().recorded);
     assert!(s.consistency.unwrap().text.starts_with("NIS "));
     // A link made from recorded data replays as recorded data when the data come with it.
-    let config = ScenarioConfig { measurements: Some(recorded("paper-seq1.csv")), ..app.link_state().config };
+    let config =
+        ScenarioConfig { measurements: Some(recorded(include_str!("data/paper-seq1.csv"))), ..app.link_state().config };
     let mut other = App::new().unwrap();
     other.replay(config, app.link_state().moves, &[]).unwrap();
     assert_eq!(other.mode(), Mode::Recorded);

@@ -1,6 +1,9 @@
 //! Bad configs give an error naming the field and what was expected, from
 //! Rust as from JS (the WebAssembly tests read the same table).
-#![cfg(not(target_arch = "wasm32"))]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::run::plain::Plain;
 use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};

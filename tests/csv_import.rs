@@ -1,6 +1,9 @@
 //! Recorded wrench data in, results out: the sample files, the bad files,
 //! and a round trip through CSV that changes nothing.
-#![cfg(not(target_arch = "wasm32"))]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::model::presets::Preset;
@@ -8,8 +11,33 @@ use contact_ekf::run::csv::{covariance_csv, parse_wrench_csv, readings_csv, trac
 use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::session::Session;
 
+/// The files of `tests/data` these tests read, compiled in (WebAssembly has
+/// no files): every file `bad-csv.json` names must be listed here.
+const DATA: &[(&str, &str)] = &[
+    ("bad-csv.json", include_str!("data/bad-csv.json")),
+    ("paper-seq1.csv", include_str!("data/paper-seq1.csv")),
+    ("experiment-contact-1.csv", include_str!("data/experiment-contact-1.csv")),
+    ("experiment-contact-2.csv", include_str!("data/experiment-contact-2.csv")),
+    ("experiment-contact-3.csv", include_str!("data/experiment-contact-3.csv")),
+    ("experiment-contact-4.csv", include_str!("data/experiment-contact-4.csv")),
+    ("bad/missing-header.csv", include_str!("data/bad/missing-header.csv")),
+    ("bad/wrong-column.csv", include_str!("data/bad/wrong-column.csv")),
+    ("bad/missing-mz.csv", include_str!("data/bad/missing-mz.csv")),
+    ("bad/column-count.csv", include_str!("data/bad/column-count.csv")),
+    ("bad/not-a-number.csv", include_str!("data/bad/not-a-number.csv")),
+    ("bad/nan.csv", include_str!("data/bad/nan.csv")),
+    ("bad/infinity.csv", include_str!("data/bad/infinity.csv")),
+    ("bad/empty-field.csv", include_str!("data/bad/empty-field.csv")),
+    ("bad/empty-contact.csv", include_str!("data/bad/empty-contact.csv")),
+    ("bad/header-only.csv", include_str!("data/bad/header-only.csv")),
+    ("bad/bad-contact.csv", include_str!("data/bad/bad-contact.csv")),
+    ("bad/duplicate.csv", include_str!("data/bad/duplicate.csv")),
+    ("bad/empty.csv", include_str!("data/bad/empty.csv")),
+];
+
 fn data(name: &str) -> String {
-    std::fs::read_to_string(format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    let found = DATA.iter().find(|(file, _)| *file == name);
+    found.unwrap_or_else(|| panic!("tests/data/{name} is not in csv_import.rs's DATA")).1.to_string()
 }
 
 fn recorded(measurements: Vec<Vec<[f64; 6]>>, moves: Vec<ContactChange>, preset: Preset) -> ScenarioConfig {

@@ -1,19 +1,66 @@
 //! The charts, drawn natively to SVG with the code the app draws them with
 //! on a canvas: the heatmap prints P as the paper does, the traces and the
 //! Monte Carlo histogram carry their labels.
-#![cfg(not(target_arch = "wasm32"))]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::draw::traces::Figures;
 use contact_ekf::draw::{heatmap, histogram, traces, Look, Palette};
 use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::model::presets::Preset;
-use contact_ekf::run::montecarlo::{run_monte_carlo, system_clock, MonteCarloConfig, MonteCarloResult};
+use contact_ekf::run::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
 use contact_ekf::run::scenario::ScenarioConfig;
 use contact_ekf::run::session::Session;
 use contact_ekf::run::strategy::StrategyKind;
 use plotters::prelude::*;
 
+#[cfg(not(target_arch = "wasm32"))]
+use contact_ekf::run::montecarlo::system_clock;
+
+/// Monte Carlo's clock in WebAssembly, which has no `std::time::Instant`.
+#[cfg(target_arch = "wasm32")]
+fn system_clock() -> f64 {
+    js_sys::Date::now() / 1000.0
+}
+
+/// In WebAssembly plotters measures text in the browser's DOM (its
+/// `style/font/web.rs`: a `<span>`'s `offsetWidth` and `offsetHeight`), and
+/// Node has none. This gives it a stand-in `window` whose spans measure text
+/// as plotters does natively (`style/font/naive.rs`: em = size / 1.24², width
+/// 0.7 em per UTF-8 byte, height em + 0.24 em, each rounded), so that the
+/// charts come out as the native tests see them. Natively: nothing to do.
+fn measure_text_as_natively() {
+    #[cfg(target_arch = "wasm32")]
+    {
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        ONCE.call_once(|| {
+            js_sys::Function::new_no_args(
+                r#"
+                const bytes = (s) => new TextEncoder().encode(s).length;
+                class Span {
+                    textContent = "";
+                    style = "";
+                    setAttribute(name, value) { if (name === "style") this.style = value; }
+                    get em() { return Number(/font-size: ([^;]+)px/.exec(this.style)[1]) / 1.24 / 1.24; }
+                    get offsetWidth() { return Math.round(this.em * 0.7 * bytes(this.textContent)); }
+                    get offsetHeight() { return Math.round(this.em) + Math.round(this.em * 0.24); }
+                    remove() {}
+                }
+                globalThis.Window = { [Symbol.hasInstance]: (o) => o === globalThis };
+                globalThis.HTMLElement = { [Symbol.hasInstance]: (o) => o instanceof Span };
+                globalThis.document = { body: { append() {} }, createElement: () => new Span() };
+                "#,
+            )
+            .call0(&wasm_bindgen::JsValue::NULL)
+            .unwrap();
+        });
+    }
+}
+
 fn svg(width: u32, height: u32, draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>)) -> String {
+    measure_text_as_natively();
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
@@ -111,6 +158,7 @@ impl Drawn {
 }
 
 fn drawn(svg: &str) -> Vec<Drawn> {
+    measure_text_as_natively();
     svg.split("<text")
         .skip(1)
         .map(|t| {

@@ -1,8 +1,11 @@
 //! One sample through the literal equations (1)–(5), as `explainSample`
 //! shows it: equal to the running filter after every sample, and to the
 //! equations written out by hand.
-#![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::error::Kind;
 use contact_ekf::model::presets::Preset;

@@ -2,8 +2,11 @@
 //! literal equations, written here over the full six-state model and every
 //! channel, one sample (or one residual) at a time; the UKF also against
 //! filterpy's `UnscentedKalmanFilter` when Python has filterpy.
-#![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::filter::ekf::{ContactFilter, IEKF_ITERATIONS, IEKF_TOLERANCE};
 
@@ -223,8 +226,8 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
 
 #[test]
 fn every_filter_runs_recorded_data_and_reports_itself() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/paper-seq1.csv")).unwrap();
-    let contacts: Vec<contact_ekf::run::scenario::RecordedContact> = contact_ekf::run::csv::parse_wrench_csv(&text)
+    let text = include_str!("data/paper-seq1.csv");
+    let contacts: Vec<contact_ekf::run::scenario::RecordedContact> = contact_ekf::run::csv::parse_wrench_csv(text)
         .unwrap()
         .into_iter()
         .map(|rows| {
@@ -269,6 +272,8 @@ fn a_bad_ukf_scaling_is_refused_by_name() {
 
 /// The same contact through filterpy's `UnscentedKalmanFilter`
 /// (`bench/filterpy_ukf.py`), when Python has filterpy: equal to 1e-8.
+/// Native only: it runs Python in a process.
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn the_ukf_matches_filterpy() {
     let have = std::process::Command::new("python3").args(["-c", "import filterpy"]).output();
@@ -301,6 +306,7 @@ fn the_ukf_matches_filterpy() {
 }
 
 /// Every contact of `run` as the filterpy script reads it.
+#[cfg(not(target_arch = "wasm32"))]
 fn ukf_reference_data(run: &Session) -> serde_json::Value {
     let g = run.geometry();
     let contacts: Vec<serde_json::Value> = run

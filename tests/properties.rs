@@ -1,8 +1,11 @@
 //! Properties over many runs: P stays symmetric positive semi-definite, the
 //! running filter equals the literal equations, the same seed gives the same
 //! run bit for bit.
-#![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::filter::estimate::{variance_from_samples, CovarianceUpdate, Estimate};
 
@@ -11,10 +14,19 @@ use contact_ekf::model::presets::Preset;
 use contact_ekf::model::rng::Rng;
 use contact_ekf::model::state::PartialState;
 use contact_ekf::run::csv::parse_wrench_csv;
-use contact_ekf::run::montecarlo::{run_monte_carlo, system_clock, MonteCarloConfig};
+use contact_ekf::run::montecarlo::{run_monte_carlo, MonteCarloConfig};
 use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::session::{Data, Session};
 use nalgebra::SymmetricEigen;
+
+#[cfg(not(target_arch = "wasm32"))]
+use contact_ekf::run::montecarlo::system_clock;
+
+/// Monte Carlo's clock in WebAssembly, which has no `std::time::Instant`.
+#[cfg(target_arch = "wasm32")]
+fn system_clock() -> f64 {
+    js_sys::Date::now() / 1000.0
+}
 
 /// A random but plausible truth and seed.
 fn random_config(rng: &mut Rng, form: CovarianceUpdate) -> ScenarioConfig {
@@ -114,6 +126,7 @@ fn running_filter_equals_the_literal_equations_in_every_contact() {
 }
 
 /// The fingerprints of twenty random configs, as lines `fingerprint <i> <hex>`.
+#[cfg(not(target_arch = "wasm32"))]
 fn fingerprint_lines() -> Vec<String> {
     let mut rng = Rng::new(9, 0);
     (0..20)
@@ -124,7 +137,9 @@ fn fingerprint_lines() -> Vec<String> {
         .collect()
 }
 
-/// Run by `same_seed_same_run_bit_for_bit` in a second process.
+/// Run by `same_seed_same_run_bit_for_bit` in a second process (native
+/// only: WebAssembly has no processes).
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn print_fingerprints_for_a_second_process() {
     if std::env::var_os("CONTACT_EKF_SECOND_PROCESS").is_some() {
@@ -147,20 +162,24 @@ fn same_seed_same_run_bit_for_bit() {
         let other = ScenarioConfig { seed: Some(config.seed.unwrap() + 1), ..config };
         assert_ne!(run_scenario(&other).unwrap().fingerprint, a.fingerprint);
     }
-    // And in another process, which starts from nothing this one has set up.
-    let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "print_fingerprints_for_a_second_process", "--nocapture", "--test-threads=1"])
-        .env("CONTACT_EKF_SECOND_PROCESS", "1")
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let theirs: Vec<String> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .filter(|l| l.starts_with("fingerprint "))
-        .map(String::from)
-        .collect();
-    assert_eq!(theirs, fingerprint_lines());
+    // And in another process, which starts from nothing this one has set up
+    // (native only: WebAssembly has no processes).
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", "print_fingerprints_for_a_second_process", "--nocapture", "--test-threads=1"])
+            .env("CONTACT_EKF_SECOND_PROCESS", "1")
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let theirs: Vec<String> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .filter(|l| l.starts_with("fingerprint "))
+            .map(String::from)
+            .collect();
+        assert_eq!(theirs, fingerprint_lines());
+    }
 }
 
 /// The runs whose fingerprints are pinned in `tests/data/fingerprints.json`:
@@ -171,9 +190,9 @@ fn same_seed_same_run_bit_for_bit() {
 /// deliberate change to the numbers.
 #[test]
 fn fingerprints_match_the_pinned_runs() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fingerprints.json");
-    let pinned: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let bless = std::env::var_os("CONTACT_EKF_BLESS").is_some();
+    let pinned: Vec<serde_json::Value> = serde_json::from_str(include_str!("data/fingerprints.json")).unwrap();
+    // Blessing writes the file: native only.
+    let bless = cfg!(not(target_arch = "wasm32")) && std::env::var_os("CONTACT_EKF_BLESS").is_some();
     let mut out = Vec::new();
     for entry in &pinned {
         let got = if let Some(mc) = entry.get("monte_carlo") {
@@ -182,9 +201,13 @@ fn fingerprints_match_the_pinned_runs() {
         } else {
             let mut config: ScenarioConfig = serde_json::from_value(entry["config"].clone()).unwrap();
             if let Some(file) = entry.get("csv").and_then(|f| f.as_str()) {
-                let text =
-                    std::fs::read_to_string(format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-                let contacts = parse_wrench_csv(&text).unwrap();
+                // The recorded files the pinned runs read, compiled in (WebAssembly has no files).
+                let text = match file {
+                    "paper-seq1.csv" => include_str!("data/paper-seq1.csv"),
+                    "experiment-contact-1.csv" => include_str!("data/experiment-contact-1.csv"),
+                    _ => panic!("tests/data/{file} is not in fingerprints_match_the_pinned_runs's list"),
+                };
+                let contacts = parse_wrench_csv(text).unwrap();
                 config.measurements = Some(
                     contacts.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())).collect(),
                 );
@@ -199,6 +222,7 @@ fn fingerprints_match_the_pinned_runs() {
         out.push(blessed);
     }
     if bless {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fingerprints.json");
         std::fs::write(path, serde_json::to_string_pretty(&out).unwrap() + "\n").unwrap();
     }
 }

@@ -1,7 +1,10 @@
 //! The reference facts of the model (docs: "Reference facts a correct
 //! implementation shows"), checked on full runs.
-#![cfg(not(target_arch = "wasm32"))]
 #![allow(non_snake_case)]
+
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::model::moves::{ContactChange, Move, TurnMap};
 use contact_ekf::model::presets::Preset;

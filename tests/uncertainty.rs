@@ -1,6 +1,10 @@
 //! The ellipse and ellipsoid views' numbers: what one contact and each move
 //! do to the 2σ ellipses, carried into the current contact's frame.
 
+// In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 use contact_ekf::app::controller::App;
 use contact_ekf::error::Kind;
 use contact_ekf::model::state::{ALPHA, BETA, Y, Z};
