@@ -234,14 +234,7 @@ fn monte_carlo_compares_strategies_on_the_same_runs() {
     assert_eq!(at("nis_within"), r.strategies[0].nis.within.to_string());
 }
 
-// In WebAssembly the work product is a 32-bit usize that saturates
-// (src/run/montecarlo.rs, `runs.saturating_mul(cost)…`): the batch is still
-// refused, but the message says "= 4,294,967,295" for 400,000,000,000.
 #[test]
-#[cfg_attr(
-    target_arch = "wasm32",
-    ignore = "wasm32: the batch-work product saturates at u32::MAX in src/run/montecarlo.rs, so the message is wrong"
-)]
 fn monte_carlo_refuses_what_it_cannot_do() {
     let parse = |v: serde_json::Value| -> Result<MonteCarloConfig, String> {
         let plain: contact_ekf::run::plain::Plain = serde_json::from_value(v).unwrap();

@@ -183,6 +183,8 @@ pub fn chi2_quantile(p: f64, k: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn quantiles_match_the_tables() {

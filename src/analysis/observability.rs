@@ -194,6 +194,8 @@ pub fn tilt_sign(alpha_estimate_deg: f64, magnitude_deg: f64) -> Option<f64> {
 mod tests {
     use super::*;
     use crate::model::state::F;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn reads_determined_states_and_dependencies() {

@@ -431,6 +431,8 @@ impl App {
 mod tests {
     use super::*;
     use crate::model::state::F;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn the_default_app_has_made_its_first_contact() {

@@ -420,6 +420,8 @@ fn noise_with(setup: &Setup, channels: std::ops::Range<usize>, v: f64) -> [f64; 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// Every setting shows what was written into it: its read and its write
     /// are the two halves of one entry.

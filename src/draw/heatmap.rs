@@ -241,6 +241,8 @@ pub fn draw<DB: DrawingBackend>(
 mod tests {
     use super::*;
     use crate::draw::Palette;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn colour_map_is_white_at_zero_and_signed() {

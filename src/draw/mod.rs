@@ -311,6 +311,8 @@ pub fn wrap<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn every_text_colour_reads_on_white_and_on_every_cell() {

@@ -483,6 +483,8 @@ fn decimals(span: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn the_one_value_of_a_short_axis_is_the_roundest_in_its_range() {

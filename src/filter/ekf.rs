@@ -337,6 +337,8 @@ pub fn predicted_covariance(prior: &Estimate, r: &Wrench, n: usize, s: f64, g: &
 mod tests {
     use super::*;
     use crate::model::measurement::measure;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn prior() -> Estimate {
         let deg = std::f64::consts::PI / 180.0;

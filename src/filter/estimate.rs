@@ -154,6 +154,8 @@ pub fn standard_deviations(P: &Covariance) -> State {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn variance_from_samples_is_the_sample_variance_floored() {

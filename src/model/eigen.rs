@@ -102,6 +102,8 @@ pub fn positive_semi_definite(P: &Covariance, sigma: &State, tolerance: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn decomposes_a_covariance() {

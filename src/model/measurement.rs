@@ -113,6 +113,8 @@ pub fn measure_with_jacobian(x: &State, s: f64, g: &Geometry) -> (Wrench, Jacobi
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn jacobian_by_central_differences(x: &State, s: f64, g: &Geometry) -> Jacobian {
         let mut J = Jacobian::zeros();

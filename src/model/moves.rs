@@ -291,6 +291,8 @@ impl<'de> Deserialize<'de> for ContactChange {
 mod tests {
     use super::*;
     use crate::model::state::{F, Z};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn maps_follow_the_table() {

@@ -81,6 +81,8 @@ pub fn setting_value(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn scale_factor_as_in_eqs_19_and_20() {

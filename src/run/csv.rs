@@ -281,6 +281,8 @@ pub fn covariance_csv(session: &Session) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn reads_any_column_order_units_and_delimiters() {

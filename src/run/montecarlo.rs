@@ -295,22 +295,25 @@ impl MonteCarlo {
             Data::Recorded { .. } => 0,
         };
         let cost: usize = rows.iter().map(|&(_, f)| cost_per_sample(f)).sum();
-        let work = runs.saturating_mul(cost).saturating_mul(samples).saturating_mul(max_contacts);
-        if work > budget {
+        // In u64: a 32-bit usize (WebAssembly) would saturate and misstate the product.
+        let wide = |n: usize| n as u64;
+        let work =
+            wide(runs).saturating_mul(wide(cost)).saturating_mul(wide(samples)).saturating_mul(wide(max_contacts));
+        if work > wide(budget) {
             return Err(Error::range(
                 Kind::Budget,
                 "runs",
                 format!(
                     "keep runs × rows × samples per contact × max_contacts at most {} (the work of one batch; \
                      a row is a strategy with a filter, and {})",
-                    thousands(budget),
+                    thousands(budget as u64),
                     COST_NOTE
                 ),
                 format!(
                     "{} × {} × {} × {} = {}",
-                    thousands(runs),
+                    thousands(runs as u64),
                     cost,
-                    thousands(samples),
+                    thousands(samples as u64),
                     max_contacts,
                     thousands(work)
                 ),

@@ -555,15 +555,15 @@ fn check_moves(moves: &[ContactChange]) -> Result<()> {
 
 /// `a × b`, refused over `limit` with an error that names the product.
 fn within_budget(path: &str, what: &str, a: usize, b: usize, limit: usize, why: &str) -> Result<()> {
-    let product = a.saturating_mul(b);
-    if product <= limit {
+    let product = (a as u64).saturating_mul(b as u64);
+    if product <= limit as u64 {
         return Ok(());
     }
     Err(Error::range(
         Kind::Budget,
         path,
-        format!("keep {what} at most {} ({why})", thousands(limit)),
-        format!("{} × {} = {}", thousands(a), thousands(b), thousands(product)),
+        format!("keep {what} at most {} ({why})", thousands(limit as u64)),
+        format!("{} × {} = {}", thousands(a as u64), thousands(b as u64), thousands(product)),
     ))
 }
 
@@ -596,7 +596,7 @@ pub fn check_ukf(p: UkfParams) -> Result<UkfParams> {
 }
 
 /// 1234567 as "1,234,567".
-pub fn thousands(n: usize) -> String {
+pub fn thousands(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
@@ -744,16 +744,19 @@ impl ScenarioConfig {
                     return Err(Error::range(
                         Kind::Budget,
                         "measurements",
-                        format!("hold at most {} samples in all", thousands(MAX_RUN_SAMPLES)),
-                        thousands(total),
+                        format!("hold at most {} samples in all", thousands(MAX_RUN_SAMPLES as u64)),
+                        thousands(total as u64),
                     ));
                 }
                 if record_trace && total > MAX_TRACE_SAMPLES {
                     return Err(Error::range(
                         Kind::Budget,
                         "measurements",
-                        format!("hold at most {} samples in all when record_trace is on", thousands(MAX_TRACE_SAMPLES)),
-                        thousands(total),
+                        format!(
+                            "hold at most {} samples in all when record_trace is on",
+                            thousands(MAX_TRACE_SAMPLES as u64)
+                        ),
+                        thousands(total as u64),
                     ));
                 }
                 let mut out = Vec::with_capacity(contacts.len());
@@ -865,6 +868,8 @@ impl ScenarioConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn junk_after_the_items_and_states_by_position_are_refused() {
