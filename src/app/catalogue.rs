@@ -9,7 +9,9 @@ use crate::draw::{Palette, SceneColours};
 use crate::filter::estimate::CovarianceUpdate;
 use crate::model::moves::{ContactChange, Move};
 use crate::model::presets::Preset;
-use crate::model::state::{CHANNELS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS};
+use crate::model::state::{
+    CHANNELS, CHANNEL_UNITS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS,
+};
 use crate::run::csv::{MAX_BYTES, MAX_ROWS};
 use crate::run::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
 use crate::run::scenario::{MAX_CONTACTS, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH};
@@ -21,6 +23,8 @@ use serde::Serialize;
 pub struct Catalogue {
     pub states: Vec<StateEntry>,
     pub channels: [&'static str; 6],
+    /// The unit of each channel: N or N·m.
+    pub channel_units: [&'static str; 6],
     /// The single moves, in the order of the move buttons.
     pub moves: Vec<MoveEntry>,
     /// The combined moves the page offers, in the order of its list.
@@ -204,6 +208,7 @@ pub fn catalogue() -> Catalogue {
             })
             .collect(),
         channels: CHANNELS,
+        channel_units: CHANNEL_UNITS,
         moves: MOVE_LABELS
             .iter()
             .map(|&(key, label, excites, shortcut, action)| MoveEntry { key, label, excites, shortcut, action })

@@ -3,7 +3,7 @@
 //! legend that compares them.
 
 use crate::analysis::consistency::Check;
-use crate::app::replay::level;
+use crate::app::replay::catch_up;
 use crate::draw::Palette;
 use crate::filter::estimate::standard_deviations;
 use crate::filter::estimator::FilterKind;
@@ -88,7 +88,7 @@ impl Race {
             if racer.stopped.as_ref().is_some_and(|(_, at)| *at <= target) {
                 continue;
             }
-            match level(racer.session.take(), racer.filter, &racer.config, target, changes) {
+            match catch_up(racer.session.take(), racer.filter, &racer.config, target, changes) {
                 Ok(session) => (racer.session, racer.stopped) = (Some(session), None),
                 Err(e) => racer.stopped = Some((e.to_string(), target)),
             }

@@ -35,7 +35,7 @@ pub fn position(session: &Session) -> (usize, usize) {
 /// app's run of `config` is, `target`, after `changes`: the samples it lacks
 /// filtered and the same changes made, or replayed from the start when it
 /// went another way or is ahead.
-pub fn level(
+pub fn catch_up(
     session: Option<Session>,
     filter: FilterKind,
     config: &ScenarioConfig,

@@ -33,6 +33,8 @@ pub const KEYS: [&str; N] = ["force", "alpha_deg", "beta_deg", "gamma_deg", "y",
 pub const SYMBOLS: [&str; N] = ["F", "α", "β", "γ", "y", "z"];
 /// Wrench channel names, in channel order.
 pub const CHANNELS: [&str; M] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+/// The unit of each channel.
+pub const CHANNEL_UNITS: [&str; M] = ["N", "N", "N", "N·m", "N·m", "N·m"];
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 

@@ -26,6 +26,9 @@ import type {
   ScenarioConfig,
   ScenarioResult,
   Snapshot,
+  StateRow,
+  LogEntry,
+  TableRow,
   StrategyStats,
   Uncertainty,
 } from '../../pkg/contact_ekf.js';
@@ -93,7 +96,10 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
   const chunk: Outcomes = worker.outcomes(0, worker.total());
   const numbers: Float64Array = chunk.numbers;
   const done: number = page.record(chunk);
-  console.log(numbers.length, done, page.table()[0][0], page.csv());
+  const table: TableRow[] = page.table();
+  const band: boolean = table[0].nis.within;
+  const filterShown: string | null = table[0].filter;
+  console.log(numbers.length, done, band, filterShown, table[0].mean_contacts, page.csv());
   const look: Look = { scale: 2, contrast: true };
   const { drawMonteCarlo } = await import('../../pkg/contact_ekf.js');
   drawMonteCarlo(canvas, page.result(), look);
@@ -113,7 +119,10 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
   const snapshot: Snapshot = app.state();
   const settings = app.settings();
   const seed: string | null = settings['seed'];
-  console.log(filtered, more, snapshot.caption, snapshot.states[0].standing, seed);
+  const state: StateRow = snapshot.states[0];
+  const log: LogEntry[] = app.log();
+  const label: string | null = log[0]?.move_label ?? null;
+  console.log(filtered, more, snapshot.caption, state.standing, `${state.estimate} ± ${state.sigma} ${state.unit}`, label, seed);
   const back: ScenarioConfig = app.scenario_config();
   const link = app.link_state();
   app.replay(link.config, link.moves, link.by_hand);

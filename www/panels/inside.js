@@ -56,7 +56,7 @@ export function updateInside(s) {
   $('inside-form').textContent = document.querySelector('[name="covariance_update"]').value === 'standard'
     ? 'P⁺ = (I − K H) P⁻ (the paper’s eq. 5)' : 'P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)';
   $('inside-channels').tBodies[0].replaceChildren(...names.channels.map((c, i) =>
-    el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${c.startsWith('F') ? 'N' : 'N·m'})`),
+    el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${names.channel_units[i]})`),
       el('td', {}, num(e.z[i])), el('td', {}, num(e.h[i])), el('td', {}, num(e.innovation[i])), el('td', {}, num(e.S[i][i])))));
   $('inside-states').tBodies[0].replaceChildren(...names.states.map((k, i) => {
     const [sd0, sd1] = [Math.sqrt(Math.max(0, e.P_prior[i][i])), Math.sqrt(Math.max(0, e.P_post[i][i]))];
