@@ -7,7 +7,7 @@
 use contact_ekf::filter::estimator::filter_contact;
 
 use contact_ekf::filter::estimate::{variance_from_samples, Estimate};
-use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::session::{Data, Session};
 use std::hint::black_box;
 use std::time::Instant;

@@ -7,7 +7,7 @@ use contact_ekf::filter::estimate::standard_deviations;
 use contact_ekf::model::presets::Preset;
 use contact_ekf::model::state::{PerState, KEYS, SYMBOLS};
 use contact_ekf::report::print::paper_text;
-use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::session::Session;
 
 fn main() {

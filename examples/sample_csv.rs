@@ -9,8 +9,8 @@
 //!   `t` column and the columns in another order.
 
 use contact_ekf::model::presets::Preset;
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::csv::readings_csv;
-use contact_ekf::run::scenario::ScenarioConfig;
 use contact_ekf::run::session::Session;
 
 fn run(preset: Preset) -> Session {

@@ -12,8 +12,8 @@ use contact_ekf::app::settings::{settings, InputKind};
 use contact_ekf::app::snapshot::{Mode, Snapshot};
 use contact_ekf::error::Kind;
 use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::csv::parse_wrench_csv;
-use contact_ekf::run::scenario::{RecordedContact, ScenarioConfig, WrenchRow};
 
 fn finished(app: &mut App) -> Snapshot {
     app.finish_contact().unwrap();

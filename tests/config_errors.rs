@@ -5,8 +5,9 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::plain::Plain;
-use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::scenario::run_scenario;
 
 /// Parse and run as `runScenario` does: the value read whole, then as a
 /// config, then the run.

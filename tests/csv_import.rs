@@ -7,8 +7,9 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::model::presets::Preset;
+use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::csv::{covariance_csv, parse_wrench_csv, readings_csv, traces_csv, MAX_BYTES};
-use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::scenario::run_scenario;
 use contact_ekf::run::session::Session;
 
 /// The files of `tests/data` these tests read, compiled in (WebAssembly has

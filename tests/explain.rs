@@ -11,7 +11,7 @@ use contact_ekf::error::Kind;
 use contact_ekf::model::presets::Preset;
 use contact_ekf::model::state::{M, N};
 use contact_ekf::report::explain::explain_sample;
-use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::session::Session;
 
 fn relative(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> f64 {

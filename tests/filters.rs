@@ -15,7 +15,8 @@ use contact_ekf::filter::estimator::FilterKind;
 use contact_ekf::filter::ukf::UkfParams;
 use contact_ekf::model::measurement::{measure, measure_with_jacobian, Geometry};
 use contact_ekf::model::state::{Covariance, State, Wrench, M, N};
-use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::config::ScenarioConfig;
+use contact_ekf::run::scenario::run_scenario;
 use contact_ekf::run::session::{ContactReport, Session};
 use nalgebra::SMatrix;
 
@@ -227,12 +228,12 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
 #[test]
 fn every_filter_runs_recorded_data_and_reports_itself() {
     let text = include_str!("data/paper-seq1.csv");
-    let contacts: Vec<contact_ekf::run::scenario::RecordedContact> = contact_ekf::run::csv::parse_wrench_csv(text)
+    let contacts: Vec<contact_ekf::run::config::RecordedContact> = contact_ekf::run::csv::parse_wrench_csv(text)
         .unwrap()
         .into_iter()
         .map(|rows| {
-            contact_ekf::run::scenario::RecordedContact(
-                rows.into_iter().map(contact_ekf::run::scenario::WrenchRow).collect(),
+            contact_ekf::run::config::RecordedContact(
+                rows.into_iter().map(contact_ekf::run::config::WrenchRow).collect(),
             )
         })
         .collect();

@@ -13,9 +13,10 @@ use contact_ekf::filter::ekf::ContactFilter;
 use contact_ekf::model::presets::Preset;
 use contact_ekf::model::rng::Rng;
 use contact_ekf::model::state::PartialState;
+use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::csv::parse_wrench_csv;
 use contact_ekf::run::montecarlo::{run_monte_carlo, MonteCarloConfig};
-use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::scenario::run_scenario;
 use contact_ekf::run::session::{Data, Session};
 use nalgebra::SymmetricEigen;
 

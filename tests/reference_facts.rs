@@ -10,7 +10,8 @@ use contact_ekf::model::moves::{ContactChange, Move, TurnMap};
 use contact_ekf::model::presets::Preset;
 use contact_ekf::model::state::{ALPHA, BETA, F, GAMMA, N, Y, Z};
 use contact_ekf::report::print::paper_rows;
-use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::config::ScenarioConfig;
+use contact_ekf::run::scenario::run_scenario;
 use contact_ekf::run::session::{ContactReport, Session};
 
 fn preset(p: Preset, seed: u64) -> ScenarioConfig {

@@ -9,8 +9,9 @@ use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::model::presets::Preset;
 use contact_ekf::model::simulate::Mismatch;
 use contact_ekf::model::state::{ALPHA, BETA, GAMMA};
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
-use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+use contact_ekf::run::scenario::run_scenario;
 use contact_ekf::run::session::Session;
 use contact_ekf::run::strategy::StrategyKind;
 

@@ -8,7 +8,7 @@
 //! turns the same input into an `Err` that becomes a `TypeError`.
 #![cfg(target_arch = "wasm32")]
 
-use contact_ekf::run::scenario::ScenarioConfig;
+use contact_ekf::run::config::ScenarioConfig;
 use js_sys::Function;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_test::wasm_bindgen_test;

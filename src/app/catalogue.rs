@@ -12,9 +12,9 @@ use crate::model::presets::Preset;
 use crate::model::state::{
     CHANNELS, CHANNEL_UNITS, DISPLAY_UNITS, KEYS, MEANINGS, N, SI_UNITS, SYMBOLS, TO_DISPLAY, USER_UNITS,
 };
+use crate::run::config::{MAX_CONTACTS, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH};
 use crate::run::csv::{MAX_BYTES, MAX_ROWS};
 use crate::run::montecarlo::{MAX_BATCH_SAMPLES, MAX_RUNS, MAX_STRATEGIES};
-use crate::run::scenario::{MAX_CONTACTS, MAX_RUN_SAMPLES, MAX_SAMPLES, MAX_TRACE_SAMPLES, MAX_WRENCH};
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 

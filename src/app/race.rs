@@ -9,7 +9,7 @@ use crate::filter::estimate::standard_deviations;
 use crate::filter::estimator::FilterKind;
 use crate::model::moves::ContactChange;
 use crate::report::print::shown;
-use crate::run::scenario::ScenarioConfig;
+use crate::run::config::ScenarioConfig;
 use crate::run::session::Session;
 use serde::Serialize;
 

@@ -6,7 +6,7 @@
 use crate::error::Result;
 use crate::filter::estimator::FilterKind;
 use crate::model::moves::ContactChange;
-use crate::run::scenario::ScenarioConfig;
+use crate::run::config::ScenarioConfig;
 use crate::run::session::{Session, Setup};
 
 /// A session of `config` with `moves` made again, one contact after the

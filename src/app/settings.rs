@@ -10,7 +10,7 @@ use crate::filter::estimator::FilterKind;
 use crate::model::moves::TurnMap;
 use crate::model::state::{PartialState, TO_USER};
 use crate::report::print::setting_value;
-use crate::run::scenario::{ScenarioConfig, MAX_LENGTH_M, MAX_RANDOM_TILT_DEG, MAX_WRENCH};
+use crate::run::config::{ScenarioConfig, MAX_LENGTH_M, MAX_RANDOM_TILT_DEG, MAX_WRENCH};
 use crate::run::session::{Data, Setup};
 use crate::run::strategy::StrategyKind;
 use serde::Serialize;
@@ -62,7 +62,7 @@ pub struct Named {
 
 /// The most samples per contact the page offers: its ten contacts' traces
 /// then draw within a frame (`make bench`); the API takes up to
-/// [`MAX_SAMPLES`](crate::run::scenario::MAX_SAMPLES), within its budgets.
+/// [`MAX_SAMPLES`](crate::run::config::MAX_SAMPLES), within its budgets.
 pub const PAGE_SAMPLES: usize = 2_000;
 
 /// A value checked against its setting: a number within its bounds, or one

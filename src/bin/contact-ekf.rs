@@ -8,10 +8,11 @@
 
 use clap::{Parser, Subcommand};
 use contact_ekf::error::Error;
+use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
 use contact_ekf::run::csv::parse_wrench_csv;
 use contact_ekf::run::montecarlo::{system_clock, MonteCarlo, MonteCarloConfig};
 use contact_ekf::run::plain::Plain;
-use contact_ekf::run::scenario::{run_scenario, RecordedContact, ScenarioConfig, WrenchRow};
+use contact_ekf::run::scenario::run_scenario;
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::PathBuf;

@@ -9,7 +9,7 @@
 use crate::error::{Error, Kind, Result};
 use crate::filter::ekf::Step;
 use crate::model::state::{M, N};
-use crate::run::scenario::ScenarioConfig;
+use crate::run::config::ScenarioConfig;
 use crate::run::session::Session;
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;

@@ -11,7 +11,7 @@ use crate::model::moves::TurnMap;
 use crate::model::presets::{Preset, PAPER_EXPERIMENT_FINAL, PAPER_NOISE};
 use crate::model::state::{Covariance, PerState, State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_USER, Y, Z};
 use crate::report::print::{minus, paper_rows, power_of_ten, shown};
-use crate::run::scenario::ScenarioConfig;
+use crate::run::config::ScenarioConfig;
 use crate::run::session::{ContactReport, Session};
 
 /// One printed number (or claim) of the paper, ours, and why they differ.

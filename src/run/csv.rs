@@ -10,7 +10,7 @@
 
 use crate::error::{Error, Kind, Result};
 use crate::model::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
-use crate::run::scenario::MAX_CONTACTS;
+use crate::run::config::MAX_CONTACTS;
 use crate::run::session::Session;
 
 /// The states as the covariance CSV names them, before their SI unit.

@@ -121,7 +121,7 @@ impl App {
     }
 
     /// The scenario as `runScenario` would take it, without its truth.
-    pub fn scenario_config(&self) -> Result<Ts<crate::run::scenario::ScenarioConfig>, JsValue> {
+    pub fn scenario_config(&self) -> Result<Ts<crate::run::config::ScenarioConfig>, JsValue> {
         to_ts(&self.0.scenario_config())
     }
 

@@ -27,8 +27,9 @@ use crate::filter::estimator::filter_contact;
 use crate::filter::estimator::FilterKind;
 use crate::model::measurement::Geometry;
 use crate::model::state::{Covariance, State, Wrench, M, N};
+use crate::run::config::ScenarioConfig;
 use crate::run::plain::Plain;
-use crate::run::scenario::{run_scenario, ScenarioConfig};
+use crate::run::scenario::run_scenario;
 use js_sys::Reflect;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -248,7 +249,7 @@ pub fn filter_contact_js(
 ) -> Result<Vec<f64>, JsValue> {
     let fail = |path: &str, expected: &str, actual: String| js_error(Error::range(Kind::Range, path, expected, actual));
     let prior = numbers_arg(&prior, "prior", N + N * N)?;
-    let samples = numbers_arg(&samples, "samples", M * crate::run::scenario::MAX_SAMPLES)?;
+    let samples = numbers_arg(&samples, "samples", M * crate::run::config::MAX_SAMPLES)?;
     let variances = numbers_arg(&variances, "variances", M)?;
     let turn_sign = number_arg(&turn_sign, "turn_sign")?;
     let (r, l) = (number_arg(&r, "r")?, number_arg(&l, "l")?);
@@ -271,7 +272,7 @@ pub fn filter_contact_js(
     if !(turn_sign == 1.0 || turn_sign == -1.0) {
         return Err(fail("turn_sign", "be 1 or -1", Num(turn_sign).to_string()));
     }
-    crate::run::scenario::check_geometry(&Geometry { r, l }, "").map_err(js_error)?;
+    crate::run::config::check_geometry(&Geometry { r, l }, "").map_err(js_error)?;
     let variances = match variances.len() {
         0 => None,
         6 if variances.iter().all(|&v| v > 0.0) => Some(Wrench::from_row_slice(&variances)),
