@@ -125,7 +125,8 @@ pub struct TraceResult {
 ///
 /// ```
 /// use contact_ekf::model::presets::Preset;
-/// use contact_ekf::run::scenario::{run_scenario, ScenarioConfig};
+/// use contact_ekf::run::config::ScenarioConfig;
+/// use contact_ekf::run::scenario::run_scenario;
 ///
 /// // The paper's first sequence: Turn, Tilt +26°, Reverse.
 /// let config = ScenarioConfig { preset: Some(Preset::PaperSeq1), ..Default::default() };
