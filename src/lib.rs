@@ -7,9 +7,9 @@
 //! # Layers
 //!
 //! The crate is built in layers, lowest first. **Each layer imports only from
-//! the layers below it**, never from its own layer's parent nor from one above,
-//! and no two modules import each other (`tests/layers.rs` reads every
-//! `crate::` path and fails on an upward import or a cycle):
+//! the layers below it**, and no two modules import each other, directly or
+//! through others (`tests/layers.rs` reads every path of the code and fails
+//! on an upward import or a cycle):
 //!
 //! 0. [`error`]: the one error type;
 //! 1. [`model`]: the six states and their units, the measurement model of

@@ -84,7 +84,7 @@ export function drawScene(ctx, look, truth, ghost) {
 
   ctx.save();
   ctx.setTransform(1, 0, 0, 1, 0, 0);
-  ctx.fillStyle = '#fff';
+  ctx.fillStyle = palette.paper;
   ctx.fillRect(0, 0, w, h);
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
@@ -116,7 +116,7 @@ export function drawScene(ctx, look, truth, ghost) {
     const centre = [(p.box[0] + p.box[2]) / 2, (p.box[1] + p.box[3]) / 2];
     ctx.font = p.font;
     ctx.lineWidth = (p.box[3] - p.box[1]) * 0.25;
-    ctx.strokeStyle = '#fff';
+    ctx.strokeStyle = palette.paper;
     ctx.strokeText(p.text, ...centre);
     ctx.fillStyle = p.colour;
     ctx.fillText(p.text, ...centre);

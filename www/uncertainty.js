@@ -1,5 +1,5 @@
 // Uncertainty you can see, drawn on the heatmap's canvas from the numbers of
-// App.uncertainty() (src/uncertainty.rs, display units):
+// App.uncertainty() (src/report/uncertainty.rs, display units):
 // - drawEllipses: the 2σ ellipse of a pair of states, now (filled) and for
 //   the prior and after each earlier contact (faint, numbered), all carried
 //   into the current contact's frame, with the truth as a cross;
@@ -18,7 +18,7 @@ function setup(ctx, look) {
   const big = Math.min(2, Math.max(1, Math.min(ctx.canvas.width, ctx.canvas.height) / scale / 300) ** 0.75);
   const px = 13 * text * scale * big;
   ctx.setTransform(1, 0, 0, 1, 0, 0);
-  ctx.fillStyle = '#ffffff';
+  ctx.fillStyle = pal.paper;
   ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
   ctx.lineJoin = 'round';
   // Projector mode keeps every text at its full size (18 px and more).
@@ -119,7 +119,7 @@ export function drawEllipses(ctx, look, u, names) {
   ctx.fillStyle = pal.muted;
   const tx = ticks(xmin, xmax, Math.max(2, Math.floor((box.x1 - box.x0) / (px * 4.5))));
   const ty = ticks(ymin, ymax, Math.max(2, Math.floor((box.y1 - box.y0) / (px * 3))));
-  ctx.strokeStyle = '#e6e6e6';
+  ctx.strokeStyle = pal.grid;
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
   for (const v of tx.values) {
@@ -164,7 +164,7 @@ export function drawEllipses(ctx, look, u, names) {
   });
   ctx.setLineDash([]);
   ctx.globalAlpha = 1;
-  ctx.fillStyle = 'rgba(0, 114, 178, 0.18)';
+  ctx.fillStyle = pal.blue_fill;
   ctx.strokeStyle = pal.blue;
   ctx.lineWidth = 2.2 * lw;
   path(ctx, curve(now.center, now.axes[0], now.axes[1]), map);
@@ -278,7 +278,7 @@ export function drawEllipsoid(ctx, look, u, orbit) {
     const corner = (a, b) => c0.map((c, i) => c + L * (a * p[i] + b * q[i]));
     const corners = [corner(1, 1), corner(-1, 1), corner(-1, -1), corner(1, -1)];
     path(ctx, [...corners, corners[0]], screen);
-    ctx.fillStyle = 'rgba(0, 115, 79, 0.10)';
+    ctx.fillStyle = pal.green_fill;
     ctx.fill();
     ctx.strokeStyle = pal.green;
     ctx.lineWidth = lw;
@@ -325,7 +325,7 @@ export function drawEllipsoid(ctx, look, u, orbit) {
   // The current ellipsoid: its outline filled, and its three principal ellipses.
   const [a, b] = silhouette(project, now.angle_axes);
   path(ctx, curve([0, 0], a, b), flat);
-  ctx.fillStyle = 'rgba(0, 114, 178, 0.16)';
+  ctx.fillStyle = pal.blue_fill;
   ctx.fill();
   ctx.strokeStyle = pal.blue;
   ctx.lineWidth = 2 * lw;

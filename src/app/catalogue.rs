@@ -31,7 +31,6 @@ pub struct Catalogue {
     pub combined: Vec<CombinedEntry>,
     pub presets: Vec<Named>,
     pub strategies: Vec<Named>,
-    pub covariance_updates: Vec<Named>,
     pub views: Vec<Named>,
     pub settings: Vec<SettingEntry>,
     pub limits: Limits,
@@ -223,11 +222,6 @@ pub fn catalogue() -> Catalogue {
             .collect(),
         presets: Preset::ALL.into_iter().map(|p| named(p.name(), p.label(), p.description())).collect(),
         strategies: StrategyKind::CHOOSING.into_iter().map(|k| named(k.name(), k.label(), k.picks())).collect(),
-        covariance_updates: settings()
-            .into_iter()
-            .find(|s| s.name == "covariance_update")
-            .map(|s| s.choices)
-            .unwrap_or_default(),
         views: crate::draw::heatmap::View::ALL
             .into_iter()
             .map(|v| named(v.name(), v.label(), v.description()))

@@ -45,8 +45,10 @@ pub struct RaceRow {
     pub colour: [String; 2],
     pub nis: Option<Check>,
     pub nees: Option<Check>,
-    /// The estimate of α now, as the states panel prints it.
-    pub alpha: String,
+    /// The estimate of α now and its σ, in degrees, as the states panel
+    /// prints them; `None` for a filter that stopped.
+    pub alpha: Option<String>,
+    pub alpha_sigma: Option<String>,
     pub stopped: Option<String>,
 }
 
@@ -124,10 +126,8 @@ impl Race {
                 colour: [hex(&Palette::STANDARD), hex(&Palette::PROJECTOR)],
                 nis: consistency.map(|c| c.nis),
                 nees: consistency.and_then(|c| c.nees),
-                alpha: session.map_or(String::new(), |s| {
-                    let e = s.filter();
-                    format!("{} ± {} °", shown(1, e.x[1]), shown(1, standard_deviations(&e.P)[1]))
-                }),
+                alpha: session.map(|s| shown(1, s.filter().x[1])),
+                alpha_sigma: session.map(|s| shown(1, standard_deviations(&s.filter().P)[1])),
                 stopped,
             }
         };

@@ -173,21 +173,21 @@ fn plural(n: usize, word: &str) -> String {
 /// What the page shows of `session`, run in `mode`, its traces numbered as
 /// `figures` and `race` its race's legend.
 pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -> Snapshot {
-    let ekf = s.filter();
+    let estimate = s.filter();
     let (c, candidates) = s.classification();
     let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
         (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.clone(), a.reason.clone()),
         (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.clone(), r.reason.clone()),
         (None, None) => (0, false, 0, 0, None, String::new()),
     };
-    let sd = standard_deviations(&ekf.P);
+    let sd = standard_deviations(&estimate.P);
     let states = (0..N)
         .map(|i| {
             let (standing, label) = c.standing(i);
             StateRow {
                 key: KEYS[i],
                 symbol: SYMBOLS[i],
-                estimate: shown(i, ekf.x[i]),
+                estimate: shown(i, estimate.x[i]),
                 sigma: shown(i, sd[i]),
                 unit: DISPLAY_UNITS[i],
                 standing,
@@ -279,7 +279,7 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         caption,
         turn_sign: s.turn_sign() as i32,
         truth: s.truth().map(PerState::from_si),
-        estimate: PerState::from_si(&ekf.x),
+        estimate: PerState::from_si(&estimate.x),
         states,
         candidates: candidates_text,
         moves,

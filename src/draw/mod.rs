@@ -159,6 +159,13 @@ pub struct SceneColours {
     pub body: &'static str,
     pub finger: &'static str,
     pub peg: &'static str,
+    pub paper: &'static str,
+    /// The uncertainty views' grid lines.
+    pub grid: &'static str,
+    /// The fill of the current 2σ ellipse and ellipsoid: the estimate's blue, faint.
+    pub blue_fill: &'static str,
+    /// The fill of the plane of the remaining dependency: the green, fainter.
+    pub green_fill: &'static str,
 }
 
 /// ColorBrewer RdBu, from −1 (blue) through 0 (white) to +1 (red): safe for
@@ -200,6 +207,10 @@ impl Palette {
             body: "#4a5560",
             finger: "rgba(90, 102, 114, 0.9)",
             peg: "#d9dde2",
+            paper: "#ffffff",
+            grid: "#e6e6e6",
+            blue_fill: "rgba(0, 114, 178, 0.18)",
+            green_fill: "rgba(0, 115, 79, 0.10)",
         },
     };
 
@@ -231,6 +242,10 @@ impl Palette {
             body: "#252d35",
             finger: "rgba(45, 54, 63, 0.95)",
             peg: "#d4d9de",
+            paper: "#ffffff",
+            grid: "#c8c8c8",
+            blue_fill: "rgba(0, 90, 140, 0.22)",
+            green_fill: "rgba(0, 102, 74, 0.14)",
         },
     };
 

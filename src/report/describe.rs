@@ -30,17 +30,17 @@ fn pose(x: &State) -> String {
 }
 
 pub fn describe(session: &Session, c: &Classification) -> Descriptions {
-    let ekf = session.filter();
-    let sd = standard_deviations(&ekf.P);
+    let estimate = session.filter();
+    let sd = standard_deviations(&estimate.P);
     let (contact, sample, samples, start_x, start_sd) = match (session.active(), session.contacts().last()) {
         (Some(a), _) => (a.index, a.next, a.samples.len(), a.prior.x, standard_deviations(&a.prior.P)),
         (None, Some(r)) => (r.index, r.samples(), r.samples(), r.prior_x, standard_deviations(&r.prior_P)),
-        (None, None) => (0, 0, 0, ekf.x, sd),
+        (None, None) => (0, 0, 0, estimate.x, sd),
     };
     let turned = if session.turn_sign() < 0.0 { ", the peg turned 180°" } else { "" };
     let at = format!("contact {contact}, sample {sample} of {samples}");
 
-    let shown_pose = session.truth().copied().unwrap_or(ekf.x);
+    let shown_pose = session.truth().copied().unwrap_or(estimate.x);
     let mut scene = format!(
         "Contact {contact}{turned}. The peg touches the surface at a contact angle α of {}, held with a grasp error β of {} and offsets y {}, z {}. The force, {}, leans γ {} from the surface normal: the friction angle.",
         with_unit(1, shown_pose[1]),
@@ -51,7 +51,7 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
         with_unit(3, shown_pose[3]),
     );
     scene.push_str(&if session.truth().is_some() {
-        format!(" The dashed outline is the estimate: {}.", pose(&ekf.x))
+        format!(" The dashed outline is the estimate: {}.", pose(&estimate.x))
     } else {
         " Recorded data has no truth: the pose drawn is the estimate.".to_string()
     });
@@ -59,7 +59,7 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
     let tolerance = session.tolerance();
     let rows: Vec<String> = (0..N)
         .map(|i| {
-            let moved = ekf.x[i] - start_x[i];
+            let moved = estimate.x[i] - start_x[i];
             let trend = if moved.abs() < tolerance[i] {
                 "steady".to_string()
             } else {
@@ -70,7 +70,7 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
             } else {
                 String::new()
             };
-            format!("{} {} ± {}, {trend}{narrowed}", SYMBOLS[i], shown(i, ekf.x[i]), with_unit(i, sd[i]))
+            format!("{} {} ± {}, {trend}{narrowed}", SYMBOLS[i], shown(i, estimate.x[i]), with_unit(i, sd[i]))
         })
         .collect();
     let traces = format!("Estimates ± σ at {at}, and what this contact did: {}.", rows.join("; "));
@@ -79,7 +79,7 @@ pub fn describe(session: &Session, c: &Classification) -> Descriptions {
     let links: Vec<(f64, usize, usize)> = (0..N)
         .flat_map(|i| (i + 1..N).map(move |j| (i, j)))
         .filter_map(|(i, j)| {
-            let rho = ekf.P[(i, j)] / (sd[i] * sd[j]);
+            let rho = estimate.P[(i, j)] / (sd[i] * sd[j]);
             (rho.is_finite() && rho.abs() >= 0.3).then_some((rho, i, j))
         })
         .collect();

@@ -8,6 +8,7 @@
 
 use crate::error::{Error, Kind, Result};
 use crate::filter::ekf::Step;
+use crate::filter::estimate::CovarianceUpdate;
 use crate::model::state::{M, N};
 use crate::run::config::ScenarioConfig;
 use crate::run::session::Session;
@@ -35,6 +36,8 @@ pub struct SampleExplanation {
     pub x_post: [f64; N],
     pub P_post: [[f64; N]; N],
     pub nis: f64,
+    /// The covariance update this sample went through, written out.
+    pub update: &'static str,
 }
 
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> [[f64; C]; R] {
@@ -72,6 +75,10 @@ impl Session {
                 x_post: items(&x),
                 P_post: rows(&P),
                 nis,
+                update: match prior.form {
+                    CovarianceUpdate::Standard => "P⁺ = (I − K H) P⁻ (the paper’s eq. 5)",
+                    CovarianceUpdate::Joseph => "P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)",
+                },
             },
         ))
     }

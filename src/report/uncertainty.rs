@@ -157,9 +157,16 @@ pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
         stages.push(stage(c.index, format!("after contact {}{moved}", c.index), false, c.x, c.P, &c.classification));
     }
     if let Some(active) = session.active() {
-        let ekf = session.filter();
+        let estimate = session.filter();
         let label = format!("contact {}, sample {} of {}", active.index, active.next, active.samples.len());
-        stages.push(stage(active.index, label, true, ekf.x, ekf.P, &Classification::of(&ekf.P, tolerance)));
+        stages.push(stage(
+            active.index,
+            label,
+            true,
+            estimate.x,
+            estimate.P,
+            &Classification::of(&estimate.P, tolerance),
+        ));
     }
     let truth = session.truth();
     Ok(Uncertainty {

@@ -175,7 +175,7 @@ pub struct Session {
     sample_period_s: f64,
     prior_sigma: State,
     record_trace: bool,
-    ekf: Estimate,
+    estimate: Estimate,
     filter: FilterKind,
     ukf: UkfParams,
     turn_map: TurnMap,
@@ -199,7 +199,7 @@ impl Session {
             sample_period_s: setup.sample_period_s,
             prior_sigma: setup.prior_sigma,
             record_trace: setup.record_trace,
-            ekf: Estimate { x: setup.initial, P, form: setup.form },
+            estimate: Estimate { x: setup.initial, P, form: setup.form },
             filter: setup.filter,
             ukf: setup.ukf,
             turn_map: setup.turn_map,
@@ -237,9 +237,9 @@ impl Session {
     /// What the current P says (mid-contact while filtering), and the moves
     /// that would excite what it leaves undetermined.
     pub fn classification(&self) -> (Classification, Vec<Move>) {
-        let ekf = self.filter();
-        let c = Classification::of(&ekf.P, &self.tolerance);
-        let candidates = c.candidates(ekf.x[ALPHA] * TO_USER[ALPHA], self.tilt_deg);
+        let estimate = self.filter();
+        let c = Classification::of(&estimate.P, &self.tolerance);
+        let candidates = c.candidates(estimate.x[ALPHA] * TO_USER[ALPHA], self.tilt_deg);
         (c, candidates)
     }
 
@@ -261,7 +261,7 @@ impl Session {
 
     /// The current estimate and covariance (mid-contact while filtering).
     pub fn filter(&self) -> Estimate {
-        self.active.as_ref().map_or(self.ekf, |a| a.filter.estimate())
+        self.active.as_ref().map_or(self.estimate, |a| a.filter.estimate())
     }
 
     /// How a Turn carries α in this run.
@@ -330,8 +330,8 @@ impl Session {
             active.next = k + 1;
         }
         if active.next == active.samples.len() {
-            let ekf = active.filter.estimate();
-            if let Err(e) = check_covariance(&ekf.P, &self.prior_sigma) {
+            let estimate = active.filter.estimate();
+            if let Err(e) = check_covariance(&estimate.P, &self.prior_sigma) {
                 let e = e.context(&format!("contact {}", active.index));
                 undo(active);
                 return Err(e);
@@ -368,7 +368,7 @@ impl Session {
         Context {
             x: &last.x,
             P: &last.P,
-            form: self.ekf.form,
+            form: self.estimate.form,
             turn_map: self.turn_map,
             r: &last.r,
             samples: last.samples(),
@@ -449,7 +449,7 @@ impl Session {
             return Err(Error::new(Kind::State, "", format!("max_contacts ({}) reached", self.max_contacts)));
         }
         let index = self.contacts.len() + 1;
-        let mut ekf = self.ekf;
+        let mut estimate = self.estimate;
         let mut turn_sign = self.turn_sign;
         // Only the simulator and its truth change; recorded data is read in place.
         let mut simulated = match &self.data {
@@ -458,15 +458,15 @@ impl Session {
         };
         if let Some(change) = &change {
             let map = change.map(self.turn_map);
-            ekf.x = map.state(&ekf.x);
-            ekf.P = map.covariance(&ekf.P);
+            estimate.x = map.state(&estimate.x);
+            estimate.P = map.covariance(&estimate.P);
             turn_sign *= map.sign_factor;
             let (alpha, whose) = match &mut simulated {
                 Some((_, truth)) => {
                     *truth = map.state(truth);
                     (truth[ALPHA], "true")
                 }
-                None => (ekf.x[ALPHA], "estimated"),
+                None => (estimate.x[ALPHA], "estimated"),
             };
             let alpha_deg = alpha * TO_USER[ALPHA];
             if !(alpha_deg > 0.0 && alpha_deg < 90.0) {
@@ -497,7 +497,7 @@ impl Session {
             Some(sigma) => sigma.component_mul(&sigma),
             None => variance_from_samples(&samples).map_err(|e| e.context(&format!("contact {index}")))?,
         };
-        let filter = self.estimator(&ekf, change.as_ref(), turn_sign, &r).map_err(|e| {
+        let filter = self.estimator(&estimate, change.as_ref(), turn_sign, &r).map_err(|e| {
             Error::new(
                 Kind::Numerical,
                 format!("contact {index}"),
@@ -511,7 +511,7 @@ impl Session {
             reason,
             by_hand,
             truth,
-            prior: ekf,
+            prior: estimate,
             filter,
             samples,
             r,
@@ -519,7 +519,7 @@ impl Session {
             nis_sum: 0.0,
             trace,
         });
-        self.ekf = ekf;
+        self.estimate = estimate;
         self.turn_sign = turn_sign;
         if let (Data::Simulated { sim, truth }, Some((new_sim, new_truth))) = (&mut self.data, simulated) {
             *sim = new_sim;
@@ -569,7 +569,7 @@ impl Session {
         let Some(active) = self.active.take() else {
             return;
         };
-        self.ekf = active.filter.estimate();
+        self.estimate = active.filter.estimate();
         let (classification, candidates) = self.classification();
         self.contacts.push(ContactReport {
             index: active.index,
@@ -580,14 +580,14 @@ impl Session {
             truth: active.truth,
             prior_x: active.prior.x,
             prior_P: active.prior.P,
-            x: self.ekf.x,
-            P: self.ekf.P,
+            x: self.estimate.x,
+            P: self.estimate.P,
             classification,
             candidates,
             r: active.r,
             nis: active.nis_sum / active.samples.len().max(1) as f64,
             readings: active.samples,
-            nees: active.truth.and_then(|t| nees(&self.ekf.x, &t, &self.ekf.P)),
+            nees: active.truth.and_then(|t| nees(&self.estimate.x, &t, &self.estimate.P)),
             trace: active.trace,
         });
     }

@@ -2,7 +2,7 @@
 //! type-checked, values converted, errors turned into JS `Error`s; the
 //! decisions are all the controller's.
 
-use super::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js, to_ts};
+use super::convert::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js, to_ts};
 use crate::app::controller::Link;
 use crate::app::snapshot::Snapshot;
 use crate::draw::{self, heatmap::View};

@@ -2,7 +2,7 @@
 //! once, or a few runs at a time, and the flat form in which a worker hands
 //! its runs' outcomes to the page.
 
-use super::{count_arg, js_error, read_object, read_with, to_js, to_ts};
+use super::convert::{count_arg, js_error, read_object, read_with, to_js, to_ts};
 use crate::error::{Error, Kind, Result};
 use crate::model::state::N;
 use crate::run::montecarlo::{MonteCarlo, MonteCarloConfig, MonteCarloResult, Outcome};

@@ -17,7 +17,7 @@ const page = () => (opened ??= env.browser.newPage().then(async (p) => {
 }));
 
 const DEG = Math.PI / 180;
-// The paper's truth, in the keys and units of main.js's pose().
+// The paper's truth, in the keys and units of draw.js's pose().
 const paper = { alpha: 40 * DEG, beta: 5 * DEG, gamma: 3 * DEG, y: 0.007, z: 0.004, F: 5, r: 0.0125, l: 0.1 };
 const poses = {
   paper,
@@ -29,7 +29,7 @@ const poses = {
 };
 /** An estimate some way off the truth, as early in a run. */
 const estimate = (q) => ({ ...q, alpha: q.alpha + 6 * DEG, beta: q.beta - 4 * DEG, gamma: q.gamma + 3 * DEG, y: q.y - 0.003, z: q.z + 0.002, F: q.F - 1 });
-// As main.js's look(): text steps 0.85 to 2, projector text 1.4× and lines 1.8×.
+// As display.js's look(): text steps 0.85 to 2, projector text 1.4× and lines 1.8×.
 const looks = {
   normal: { text: 1, line: 1, contrast: false },
   smallest: { text: 0.85, line: 1, contrast: false },

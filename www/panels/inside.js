@@ -52,9 +52,7 @@ export function updateInside(s) {
   $('scrub').setAttribute('aria-valuetext', title);
   $('follow').setAttribute('aria-pressed', String(s.inside.at === null));
   $('inside-title').textContent = `Inside one sample: ${title}${s.inside.at === null && snap.filtering ? ', next to filter' : ''}`;
-  // The settings form holds the P update in use.
-  $('inside-form').textContent = document.querySelector('[name="covariance_update"]').value === 'standard'
-    ? 'P⁺ = (I − K H) P⁻ (the paper’s eq. 5)' : 'P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)';
+  $('inside-form').textContent = e.update;
   $('inside-channels').tBodies[0].replaceChildren(...names.channels.map((c, i) =>
     el('tr', { dataset: { informs: String(e.H[i].some((v) => v !== 0)) } }, el('th', { scope: 'row' }, `${c} (${names.channel_units[i]})`),
       el('td', {}, num(e.z[i])), el('td', {}, num(e.h[i])), el('td', {}, num(e.innovation[i])), el('td', {}, num(e.S[i][i])))));
