@@ -1,5 +1,5 @@
 //! The headless API: [`run_scenario`] takes a
-//! [`ScenarioConfig`](crate::run::config::ScenarioConfig) and returns a
+//! [`ScenarioConfig`] and returns a
 //! [`ScenarioResult`]. The WebAssembly export `runScenario` is this function
 //! on plain JS objects; the field names here are the API.
 //!

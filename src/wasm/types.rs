@@ -8,11 +8,11 @@ use wasm_bindgen::prelude::*;
 const HAND_WRITTEN: &'static str = r#"
 /*
  * contact-ekf: every export below is typed. The interfaces are derived from
- * the Rust types (tsify); the few written by hand say so. The one `any` left
- * is in InitOutput at the end: wasm-bindgen's raw WebAssembly exports, whose
- * externref slots take whatever JS value (the module reads and checks it
- * itself). That is truly open, and not meant to be called: use the typed
- * functions and classes.
+ * the Rust types (tsify); the two written by hand are below. Every `any` in
+ * this file is in InitOutput at its end: wasm-bindgen's raw WebAssembly
+ * exports, whose externref slots take whatever JS value (the module reads
+ * and checks it itself). That is truly open, and not meant to be called:
+ * use the typed functions and classes.
  */
 /** A contact-ekf `Error`: what `path` names is wrong, of `kind`; `expected` and `actual` when it is a value out of range. */
 export interface ContactEkfError extends Error {

@@ -15,7 +15,13 @@ test('the panel follows Step, scrubs back to an earlier contact, shows SI on req
   await button(page, 'Inside one sample').click();
   assert.equal(await button(page, 'Inside one sample').getAttribute('aria-pressed'), 'true');
   assert.equal(await page.locator('#heatmap').isVisible(), false, 'the panel takes the heatmap\'s place');
-  const first = await title(page);
+  let first = await title(page);
+  // On a slow machine the first contact may be done, or nearly, before Pause
+  // lands: Back then leaves a sample of it for Step to take.
+  while (!first.endsWith('next to filter') || Number(first.match(/sample (\d+) of 200/)[1]) > 198) {
+    await button(page, 'Back').click();
+    first = await title(page);
+  }
   const n = Number(first.match(/sample (\d+) of 200/)[1]);
   assert.match(first, /^Inside one sample: Contact 1 · sample \d+ of 200, next to filter$/);
   // What the panel shows as x̂⁺ is what Step makes the estimate.
