@@ -13,6 +13,8 @@ const env = useBrowser();
 let opened;
 const page = () => (opened ??= env.browser.newPage().then(async (p) => {
   await p.goto(env.server.url);
+  // The page's module is initialised: its catalogue holds the palette.
+  await p.waitForSelector('body[data-ready="true"]');
   return p;
 }));
 
