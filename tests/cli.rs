@@ -70,6 +70,18 @@ fn bad_input_is_a_message_and_a_failing_exit() {
     assert_eq!(String::from_utf8_lossy(&out.stderr), "contact-ekf: truth.alpha_deg must lie in (0°, 90°), got 95\n");
     let out = run(&["montecarlo", bad.to_str().unwrap(), "--threads", "0"]);
     assert!(!out.status.success());
+    // Threads beyond four a core are refused, with the bound.
+    let good = dir.join("good.json");
+    std::fs::write(&good, r#"{ "runs": 1 }"#).unwrap();
+    let out = run(&["montecarlo", good.to_str().unwrap(), "--threads", "10000"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--threads must be from 1 to "), "{err}");
+    // An endless input is refused after its first 50 MB, not read whole.
+    for args in [&["scenario", "/dev/zero"][..], &["scenario", bad.to_str().unwrap(), "--csv", "/dev/zero"]] {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("/dev/zero: more than 50 MB"), "{err}");
+    }
     let out = run(&["scenario", dir.join("missing.json").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&out.stderr).starts_with("contact-ekf: "), "{out:?}");
     std::fs::write(&bad, "{ not json").unwrap();

@@ -323,6 +323,7 @@ fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
         (0, c)
     };
     let done = |identified_at| Outcome::Done { identified_at, last: None, nis: (3.0, 1) };
+    let forged = |nis: f64, samples: usize, last| Outcome::Done { identified_at: None, last, nis: (nis, samples) };
     let cases: Vec<((usize, Runs), &str)> = vec![
         (rest[0].clone(), "start must be 0, the next run to record, got"),
         (bad(&|c| c.extend(a.outcomes(0, 300))), "runs must be at most the 300 runs left, got 337"),
@@ -330,6 +331,22 @@ fn a_batch_made_in_chunks_elsewhere_and_recorded_in_order_is_the_same_batch() {
         (bad(&|c| c[1] = (done(Some(0)), 0.0)), "runs[1].identified_at must be a contact in 1..=10, got 0"),
         (bad(&|c| c[0].1 = f64::NAN), "runs[0].seconds must be finite and ≥ 0, got NaN"),
         (bad(&|c| c[2].1 = -1.0), "runs[2].seconds must be finite and ≥ 0, got -1"),
+        // Forged numbers: every value of a run is checked, so a batch's sums stay finite.
+        (bad(&|c| c[1] = (forged(f64::NAN, 1, None), 0.0)), "runs[1].nis must be from 0 to 1e100, got NaN"),
+        (bad(&|c| c[1] = (forged(-1e306, 1, None), 0.0)), "runs[1].nis must be from 0 to 1e100, got -1e306"),
+        (bad(&|c| c[1] = (forged(1e308, 1, None), 0.0)), "runs[1].nis must be from 0 to 1e100, got 1e308"),
+        (
+            bad(&|c| c[1] = (forged(3.0, 4_294_967_295, None), 0.0)),
+            "runs[1].samples must be at most 2000, the samples a run can filter, got 4294967295",
+        ),
+        (
+            bad(&|c| c[1] = (forged(3.0, 1, Some(([1.0, 1.0, f64::INFINITY, 1.0, 1.0, 1.0], None))), 0.0)),
+            "runs[1].squared_error[2] must be from 0 to 1e100, got inf",
+        ),
+        (
+            bad(&|c| c[1] = (forged(3.0, 1, Some(([1.0; 6], Some(-2.0)))), 0.0)),
+            "runs[1].nees must be from 0 to 1e100, got -2",
+        ),
     ];
     for ((start, runs), want) in cases {
         let err = merged.record_runs(start, runs).unwrap_err().to_string();

@@ -9,12 +9,12 @@
 use clap::{Parser, Subcommand};
 use contact_ekf::error::Error;
 use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
-use contact_ekf::run::csv::parse_wrench_csv;
+use contact_ekf::run::csv::{parse_wrench_csv, MAX_BYTES};
 use contact_ekf::run::montecarlo::{system_clock, MonteCarlo, MonteCarloConfig};
 use contact_ekf::run::plain::Plain;
 use contact_ekf::run::scenario::run_scenario;
 use rayon::prelude::*;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -71,14 +71,23 @@ impl From<Error> for Failure {
     }
 }
 
+/// The text of `path` (`-`: standard input), reading no more than
+/// [`MAX_BYTES`] of it: a larger input (`/dev/zero`, say) is refused
+/// without reading the rest.
 fn read(path: &PathBuf) -> Result<String, Failure> {
-    let text = if path.as_os_str() == "-" {
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).map(|_| text)
+    let fail = |e: std::io::Error| Failure(format!("{}: {e}", path.display()));
+    let source: Box<dyn std::io::Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdin())
     } else {
-        std::fs::read_to_string(path)
+        Box::new(std::fs::File::open(path).map_err(fail)?)
     };
-    text.map_err(|e| Failure(format!("{}: {e}", path.display())))
+    let mut bytes = Vec::new();
+    source.take(MAX_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(fail)?;
+    if bytes.len() > MAX_BYTES {
+        let mb = MAX_BYTES / 1_048_576;
+        return Err(Failure(format!("{}: more than {mb} MB, the most this tool reads", path.display())));
+    }
+    String::from_utf8(bytes).map_err(|_| Failure(format!("{}: not UTF-8 text", path.display())))
 }
 
 fn plain(path: &PathBuf) -> Result<Plain, Failure> {
@@ -111,8 +120,13 @@ fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -
     let mut batch = MonteCarlo::with_budget(&config, CLI_BUDGET, system_clock)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
-        if n == 0 {
-            return Err(Failure("--threads must be at least 1, got 0".to_string()));
+        // More threads than cores only add switching: four per core at most.
+        let most = 4 * std::thread::available_parallelism().map_or(1, |n| n.get());
+        if !(1..=most).contains(&n) {
+            return Err(Failure(format!(
+                "--threads must be from 1 to {most} (4 × this machine's {} cores), got {n}",
+                most / 4
+            )));
         }
         pool = pool.num_threads(n);
     }

@@ -8,7 +8,7 @@
 //! the same truths and the same noise streams, so the comparison is paired.
 
 use crate::analysis::consistency::Check;
-use crate::error::{Error, Kind, Result};
+use crate::error::{Error, Kind, Num, Result};
 use crate::filter::estimate::standard_deviations;
 use crate::filter::estimator::FilterKind;
 use crate::model::measurement::INFORMATIVE;
@@ -174,6 +174,10 @@ pub enum Outcome {
     Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)>, nis: (f64, usize) },
 }
 
+/// The largest NIS sum, squared error or NEES a recorded run may hold: far
+/// past any real run, small enough that a batch's sums stay finite.
+pub const MAX_RUN_VALUE: f64 = 1e100;
+
 /// A clock in seconds, for the time per run. The core has none of its
 /// own: natively it is [`system_clock`], in WebAssembly the page's
 /// `performance.now`, which the binding passes in.
@@ -197,6 +201,8 @@ pub struct MonteCarlo {
     seed: u64,
     runs: usize,
     max_contacts: usize,
+    /// The most samples a run can filter: samples per contact × the contact limit.
+    samples_per_run: usize,
     tallies: Vec<Tally>,
     next: usize,
     clock: Clock,
@@ -327,6 +333,7 @@ impl MonteCarlo {
             seed: s.seed.unwrap_or(0),
             runs,
             max_contacts,
+            samples_per_run: samples.saturating_mul(max_contacts),
             next: 0,
             clock,
         })
@@ -448,10 +455,36 @@ impl MonteCarlo {
             if !(*seconds >= 0.0 && seconds.is_finite()) {
                 return Err(Error::range(Kind::Range, at("seconds"), "be finite and ≥ 0", *seconds));
             }
-            if let Outcome::Done { identified_at: Some(c), .. } = outcome {
-                if !(1..=self.max_contacts).contains(c) {
-                    let expected = format!("be a contact in 1..={}", self.max_contacts);
-                    return Err(Error::range(Kind::Range, at("identified_at"), expected, *c));
+            let Outcome::Done { identified_at, last, nis } = outcome else { continue };
+            if let Some(c) = identified_at.filter(|c| !(1..=self.max_contacts).contains(c)) {
+                let expected = format!("be a contact in 1..={}", self.max_contacts);
+                return Err(Error::range(Kind::Range, at("identified_at"), expected, c));
+            }
+            let value = |v: f64| (0.0..=MAX_RUN_VALUE).contains(&v);
+            if !value(nis.0) {
+                return Err(Error::range(
+                    Kind::Range,
+                    at("nis"),
+                    format!("be from 0 to {MAX_RUN_VALUE:e}"),
+                    Num(nis.0),
+                ));
+            }
+            if nis.1 > self.samples_per_run {
+                let expected = format!("be at most {}, the samples a run can filter", self.samples_per_run);
+                return Err(Error::range(Kind::Range, at("samples"), expected, nis.1));
+            }
+            if let Some((squared, nees)) = last {
+                let expected = format!("be from 0 to {MAX_RUN_VALUE:e}");
+                if let Some(k) = (0..N).find(|&k| !value(squared[k])) {
+                    return Err(Error::range(
+                        Kind::Range,
+                        at(&format!("squared_error[{k}]")),
+                        expected,
+                        Num(squared[k]),
+                    ));
+                }
+                if let Some(v) = nees.filter(|&v| !value(v)) {
+                    return Err(Error::range(Kind::Range, at("nees"), expected, Num(v)));
                 }
             }
         }

@@ -179,3 +179,29 @@ test('11. CSV exports hold no NaN, links keep recorded data recorded, traces sta
   assert.ok(big.traces_csv().length > 0);
   assert.ok(big.result().contacts.length >= 1);
 });
+
+test('12. a Monte Carlo chunk with forged numbers is refused whole, and the batch stays as it was', () => {
+  const config = { runs: 5, seed: 2 };
+  const worker = new m.MonteCarlo(config);
+  const page = new m.MonteCarlo(config);
+  const chunk = worker.outcomes(0, 5);
+  const before = JSON.stringify(page.result());
+  // Twelve numbers a run: seconds, status, contact, six squared errors, NEES, NIS sum, samples.
+  const forge = (k, v) => ({ ...chunk, numbers: Float64Array.from(chunk.numbers, (x, i) => (i === 12 + k ? v : x)) });
+  for (const [k, v, pattern] of [
+    [10, NaN, /runs\[1\]\.nis must be from 0 to 1e100, got NaN/],
+    [10, -1e306, /runs\[1\]\.nis must be from 0 to 1e100/],
+    [10, 1e308, /runs\[1\]\.nis must be from 0 to 1e100/],
+    [11, 4294967295, /runs\[1\]\.samples must be at most 2000/],
+    [3, Infinity, /runs\[1\]\.squared_error\[0\] must be from 0 to 1e100/],
+  ]) {
+    refuses(() => page.record(forge(k, v)), pattern);
+    assert.strictEqual(page.done(), 0);
+  }
+  assert.strictEqual(JSON.stringify(page.result()), before);
+  assert.strictEqual(page.record(chunk), 5);
+  const csv = page.csv();
+  assert.ok(!/NaN|inf/i.test(csv), csv);
+  worker.free();
+  page.free();
+});
