@@ -25,6 +25,11 @@ use wasm_bindgen::{JsCast, JsValue};
 pub const MAX_VALUES: usize = 15_000_000;
 /// The longest string a config may hold (names and moves are short).
 pub const MAX_STRING: usize = 10_000;
+/// The most characters all the strings and keys of one argument may hold
+/// together: a script of a thousand moves takes a few thousand. Counted
+/// before anything is copied into the module, so that a refused value
+/// costs no memory.
+pub const MAX_TEXT: usize = 1_000_000;
 
 const COPY: &str = r#"
 const codes = [];
@@ -36,6 +41,7 @@ let loose = [];
 let packed = 0;
 const stack = [];
 let count = 0;
+let textTotal = 0;
 // The path is kept as keys and indices, and spelt out only for an error.
 const where = () => stack.map((p, i) => (typeof p === 'number' ? `[${p}]` : i ? `.${p}` : p)).join('');
 const fail = (message) => ({ walker: true, message, path: where() });
@@ -45,6 +51,8 @@ const take = (n) => {
 };
 const text = (s) => {
   if (s.length > maxString) throw fail(`a string of ${s.length} characters, more than the ${maxString} it can take`);
+  textTotal += s.length;
+  if (textTotal > maxText) throw fail(`holds more than ${maxText} characters of strings and keys in all`);
   if (s.indexOf('\u0000') >= 0) throw fail('a string holds a NUL character');
   strings.push(s);
 };
@@ -149,13 +157,14 @@ return [new Float64Array(codes), numbers, strings.join('\u0000')];
 "#;
 
 thread_local! {
-    static COPIER: Function = Function::new_with_args("value, maxDepth, maxValues, maxString", COPY);
+    static COPIER: Function = Function::new_with_args("value, maxDepth, maxValues, maxString, maxText", COPY);
 }
 
 /// `value` as a plain value, or an error naming where (under `what`) it
 /// could not be read. Never lets a JS exception through.
 pub fn plain(value: &JsValue, what: &str) -> Result<Plain, Error> {
-    let args = Array::of4(value, &(MAX_DEPTH as f64).into(), &(MAX_VALUES as f64).into(), &(MAX_STRING as f64).into());
+    let limits = [MAX_DEPTH, MAX_VALUES, MAX_STRING, MAX_TEXT].map(|n| JsValue::from(n as f64));
+    let args = Array::of5(value, &limits[0], &limits[1], &limits[2], &limits[3]);
     let copied = COPIER
         .with(|f| f.apply(&JsValue::NULL, &args))
         .map_err(|_| Error::new(Kind::Type, what, "could not be read: it threw an exception"))?;

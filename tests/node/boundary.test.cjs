@@ -205,3 +205,11 @@ test('12. a Monte Carlo chunk with forged numbers is refused whole, and the batc
   worker.free();
   page.free();
 });
+
+test('13. a value with too much text is refused by the copier, before any of it enters the module', () => {
+  // 500 million characters that serde would only refuse as an unknown field after copying them in.
+  const bogus = new Array(50000).fill('\u0800'.repeat(10000));
+  refuses(() => m.runScenario({ bogus }), /bogus\[99\]: holds more than 1000000 characters of strings and keys in all/);
+  refuses(() => new m.MonteCarlo({ runs: 1, bogus }), /holds more than 1000000 characters/);
+  ok();
+});
