@@ -39,7 +39,7 @@ export function updateRace(s) {
   if (race.length === 0) { s.app.set_race(filterChoices(s).map((c) => c.name)); return; }
   const rows = race.map((r) => {
     const facts = r.stopped ? ['stopped'] : [r.nis ? check(r.nis) : '–', r.nees ? check(r.nees) : null];
-    return el('li', { title: `${r.label}: ${r.stopped ?? `α ${r.alpha} ± ${r.alpha_sigma} °`}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },
+    return el('li', { title: `${r.label}: ${r.stopped ?? `α ${r.alpha} ± ${r.alpha_sigma} ${s.names.states[1].display_unit}`}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },
       line(r.colour[s.display.projector ? 1 : 0], r.dash), el('strong', {}, r.short), ' ', facts.filter(Boolean).join(' · '));
   });
   // What the numbers are, and their 95% bands (the same samples, so the same for all).
