@@ -183,6 +183,21 @@ fn the_page_offers_what_it_draws_in_a_frame_and_the_budget_covers_the_rest() {
          (the memory of a run that records its traces), got 500,000 × 10 = 5,000,000"
     );
     assert_eq!(app.snapshot(), before);
+    // The batch filter solves again over every contact so far at each
+    // sample: a link of 61 contacts of 200 samples is within a run's budget
+    // but more than the page replays at once, and is refused before it runs.
+    let batch: ScenarioConfig = serde_json::from_value(serde_json::json!({
+        "filter": "batch", "samples_per_contact": 200, "max_contacts": 61, "tolerance": { "force": 1e-150 }
+    }))
+    .unwrap();
+    let moves = vec![ContactChange::single(Move::Turn); 60];
+    let e = app.replay(batch.clone(), moves.clone(), &[true; 60]).unwrap_err();
+    assert_eq!((e.kind, e.path.as_str()), (Kind::Budget, "moves"));
+    assert!(e.to_string().contains("at most 2,000,000 EKF samples of work, what the page replays at once"), "{e}");
+    assert!(e.to_string().ends_with("got 61 contacts with the batch filter = 3,782,000"), "{e}");
+    assert_eq!(app.snapshot(), before);
+    // A shorter link of the same run replays.
+    app.replay(batch, moves[..20].to_vec(), &[true; 20]).unwrap();
 }
 
 #[test]

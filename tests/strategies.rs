@@ -248,11 +248,11 @@ fn monte_carlo_refuses_what_it_cannot_do() {
         (serde_json::json!({ "strategies": ["random", "greedy", "random"] }), "strategies: \"random\" appears twice"),
         (
             serde_json::json!({ "runs": 100000, "strategies": ["random", "greedy"], "samples_per_contact": 20000, "max_contacts": 100 }),
-            "runs must keep runs × rows × samples per contact × max_contacts at most 200,000,000 (the work of one batch; a row is a strategy with a filter, and a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF and 25 with the batch estimate), got 100,000 × 2 × 20,000 × 100 = 400,000,000,000",
+            "runs must keep runs × the work of one run of every row at most 200,000,000 EKF samples (the work of one batch; a row is a strategy with a filter, a run makes up to max_contacts contacts of samples_per_contact samples, and a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF, and 10 × the contacts so far with the batch estimate, which solves again over all of them), got 100,000 × 4,000,000 (20,000 samples × 100 contacts) = 400,000,000,000",
         ),
         (
             serde_json::json!({ "runs": 10000, "filters": ["ekf", "batch"] }),
-            "got 10,000 × 26 × 200 × 10 = 520,000,000",
+            "got 10,000 × 112,000 (200 samples × 10 contacts) = 1,120,000,000",
         ),
         (serde_json::json!({ "filters": [] }), "filters must name from 1 to 4 filters, got 0"),
         (serde_json::json!({ "filters": ["ukf", "ukf"] }), "filters: \"ukf\" appears twice"),

@@ -3,22 +3,51 @@
 //! another's position (the race). The same config and moves give the same
 //! session bit for bit.
 
-use crate::error::Result;
+use crate::error::{Error, Kind, Result};
 use crate::filter::estimator::FilterKind;
 use crate::model::moves::ContactChange;
-use crate::run::config::ScenarioConfig;
+use crate::run::config::{thousands, ScenarioConfig};
 use crate::run::session::{Session, Setup};
+
+/// The most work, in EKF samples ([`FilterKind::work`]), that the page
+/// replays at once (a shared link, Undo, Back): about 0.2 s in WebAssembly
+/// here. A link that asks for more is refused with a message, before any
+/// of it runs; `runScenario` and the command-line tool take up to
+/// [`MAX_RUN_WORK`](crate::run::config::MAX_RUN_WORK).
+pub const PAGE_REPLAY_WORK: u64 = 2_000_000;
 
 /// A session of `config` with `moves` made again, one contact after the
 /// other: by hand, or through the strategy when it would choose the same.
 pub fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
-    let mut session = session_for(config)?;
+    let moves: Vec<(ContactChange, bool)> = moves.into_iter().collect();
+    let setup = page_setup(config)?;
+    within_page(&setup, moves.len() + 1)?;
+    let mut session = Session::new(setup)?;
     for (i, (change, by_hand)) in moves.into_iter().enumerate() {
         session.step(usize::MAX)?;
         let made = if by_hand { session.apply(change) } else { session.redo(change) };
         made.map_err(|e| e.context(&format!("moves[{i}]")))?;
     }
     Ok(session)
+}
+
+/// Refuses a replay of `contacts` contacts of `setup` past [`PAGE_REPLAY_WORK`].
+fn within_page(setup: &Setup, contacts: usize) -> Result<()> {
+    let work = setup.work(contacts);
+    if work <= PAGE_REPLAY_WORK {
+        return Ok(());
+    }
+    Err(Error::range(
+        Kind::Budget,
+        "moves",
+        format!(
+            "ask for at most {} EKF samples of work, what the page replays at once (run it with runScenario or \
+             the command-line tool; {})",
+            thousands(PAGE_REPLAY_WORK),
+            FilterKind::WORK_NOTE
+        ),
+        format!("{contacts} contacts with the {} filter = {}", setup.filter.name(), thousands(work)),
+    ))
 }
 
 /// Where a run is: contacts made (the one being filtered included) and
@@ -48,7 +77,11 @@ pub fn catch_up(
     };
     let mut s = match session {
         Some(s) if same_way(&s) => s,
-        _ => session_for(&ScenarioConfig { filter: Some(filter), ..config.clone() })?,
+        _ => {
+            let setup = page_setup(&ScenarioConfig { filter: Some(filter), ..config.clone() })?;
+            within_page(&setup, target.0)?;
+            Session::new(setup)?
+        }
     };
     while position(&s).0 < target.0 {
         s.step(usize::MAX)?;
@@ -61,6 +94,9 @@ pub fn catch_up(
 
 /// The page always keeps the per-sample traces: it draws them.
 pub fn session_for(config: &ScenarioConfig) -> Result<Session> {
-    let setup: Setup = ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()?;
-    Session::new(setup)
+    Session::new(page_setup(config)?)
+}
+
+fn page_setup(config: &ScenarioConfig) -> Result<Setup> {
+    ScenarioConfig { record_trace: Some(true), ..config.clone() }.resolve()
 }

@@ -68,6 +68,32 @@ impl FilterKind {
         }
     }
 
+    /// The work of a run whose contacts take `samples` samples each, in
+    /// EKF samples (one linearisation and one 3×3 update). The iterated EKF
+    /// and the UKF cost about 5 a sample (the README's Monte Carlo table).
+    /// The batch estimate solves again over every contact so far at each
+    /// sample, about 10 for each of them: contact `c` costs `10 c` a sample,
+    /// so its work grows with the square of the contacts (100 a sample over
+    /// four contacts, as a flat 25 once assumed).
+    pub fn work(self, samples: impl IntoIterator<Item = usize>) -> u64 {
+        samples
+            .into_iter()
+            .enumerate()
+            .map(|(c, n)| {
+                let per_sample = match self {
+                    FilterKind::Ekf => 1,
+                    FilterKind::Iekf | FilterKind::Ukf => 5,
+                    FilterKind::Batch => 10 * (c as u64 + 1),
+                };
+                per_sample.saturating_mul(n as u64)
+            })
+            .fold(0u64, u64::saturating_add)
+    }
+
+    /// How [`FilterKind::work`] counts, for an error message.
+    pub const WORK_NOTE: &'static str = "a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF, and \
+         10 × the contacts so far with the batch estimate, which solves again over all of them";
+
     pub fn description(self) -> &'static str {
         match self {
             FilterKind::Ekf => "The paper's EKF: one linearisation per sample",

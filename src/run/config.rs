@@ -253,6 +253,9 @@ pub const MAX_WRENCH: f64 = 1e6;
 /// The work budget of one run: samples per contact × the contact limit (or,
 /// for recorded data, all its samples).
 pub const MAX_RUN_SAMPLES: usize = 2_000_000;
+/// The work budget of one run, in EKF samples ([`FilterKind::work`]): about
+/// 0.7 s natively, whatever the filter.
+pub const MAX_RUN_WORK: u64 = 10_000_000;
 /// The memory budget of one run that keeps its per-sample traces (the page
 /// always does): samples per contact × the contact limit.
 pub const MAX_TRACE_SAMPLES: usize = 200_000;
@@ -646,6 +649,33 @@ impl ScenarioConfig {
             }
         };
 
+        let filter = self.filter.unwrap_or_default();
+        let (path, samples): (&str, Vec<usize>) = match &data {
+            Data::Recorded { contacts } => ("measurements", contacts.iter().map(Vec::len).collect()),
+            Data::Simulated { sim, .. } => ("max_contacts", vec![sim.samples_per_contact; max_contacts]),
+        };
+        let work = filter.work(samples.iter().copied());
+        if work > MAX_RUN_WORK {
+            let shape = match &data {
+                Data::Recorded { .. } => {
+                    format!("{} samples in {} contacts", thousands(samples.iter().sum::<usize>() as u64), samples.len())
+                }
+                Data::Simulated { sim, .. } => {
+                    format!("{} samples × {max_contacts} contacts", thousands(sim.samples_per_contact as u64))
+                }
+            };
+            return Err(Error::range(
+                Kind::Budget,
+                path,
+                format!(
+                    "keep the run's work at most {} EKF samples (the work of one run; {})",
+                    thousands(MAX_RUN_WORK),
+                    FilterKind::WORK_NOTE
+                ),
+                format!("{shape} with the {} filter = {}", filter.name(), thousands(work)),
+            ));
+        }
+
         Ok(Setup {
             geometry,
             initial,
@@ -653,7 +683,7 @@ impl ScenarioConfig {
             tolerance,
             measurement_sigma,
             form: self.covariance_update.unwrap_or_default(),
-            filter: self.filter.unwrap_or_default(),
+            filter,
             ukf: check_ukf(self.ukf.unwrap_or_default())?,
             turn_map: self.turn_map.unwrap_or_default(),
             strategy,

@@ -300,27 +300,29 @@ impl MonteCarlo {
             Data::Simulated { sim, .. } => sim.samples_per_contact,
             Data::Recorded { .. } => 0,
         };
-        let cost: usize = rows.iter().map(|&(_, f)| cost_per_sample(f)).sum();
-        // In u64: a 32-bit usize (WebAssembly) would saturate and misstate the product.
-        let wide = |n: usize| n as u64;
-        let work =
-            wide(runs).saturating_mul(wide(cost)).saturating_mul(wide(samples)).saturating_mul(wide(max_contacts));
-        if work > wide(budget) {
+        // One run of every row, in EKF samples; in u64: a 32-bit usize
+        // (WebAssembly) would saturate and misstate the product.
+        let per_run = rows
+            .iter()
+            .map(|&(_, f)| f.work(std::iter::repeat_n(samples, max_contacts)))
+            .fold(0u64, u64::saturating_add);
+        let work = (runs as u64).saturating_mul(per_run);
+        if work > budget as u64 {
             return Err(Error::range(
                 Kind::Budget,
                 "runs",
                 format!(
-                    "keep runs × rows × samples per contact × max_contacts at most {} (the work of one batch; \
-                     a row is a strategy with a filter, and {})",
+                    "keep runs × the work of one run of every row at most {} EKF samples (the work of one \
+                     batch; a row is a strategy with a filter, a run makes up to max_contacts contacts of \
+                     samples_per_contact samples, and {})",
                     thousands(budget as u64),
-                    COST_NOTE
+                    FilterKind::WORK_NOTE
                 ),
                 format!(
-                    "{} × {} × {} × {} = {}",
+                    "{} × {} ({} samples × {max_contacts} contacts) = {}",
                     thousands(runs as u64),
-                    cost,
+                    thousands(per_run),
                     thousands(samples as u64),
-                    max_contacts,
                     thousands(work)
                 ),
             ));
@@ -553,19 +555,6 @@ impl MonteCarlo {
         })
     }
 }
-
-/// The work of one sample for each filter, in EKF samples: the time of a
-/// run with it over the time with the EKF (the README's Monte Carlo table).
-fn cost_per_sample(filter: FilterKind) -> usize {
-    match filter {
-        FilterKind::Ekf => 1,
-        FilterKind::Iekf | FilterKind::Ukf => 5,
-        FilterKind::Batch => 25,
-    }
-}
-
-const COST_NOTE: &str =
-    "a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF and 25 with the batch estimate";
 
 /// Run a whole batch.
 pub fn run_monte_carlo(config: &MonteCarloConfig, clock: Clock) -> Result<MonteCarloResult> {

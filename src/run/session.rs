@@ -56,6 +56,17 @@ pub struct Setup {
     pub record_trace: bool,
 }
 
+impl Setup {
+    /// The work of the run's first `contacts` contacts, in EKF samples
+    /// ([`FilterKind::work`]).
+    pub fn work(&self, contacts: usize) -> u64 {
+        match &self.data {
+            Data::Simulated { sim, .. } => self.filter.work(std::iter::repeat_n(sim.samples_per_contact, contacts)),
+            Data::Recorded { contacts: recorded } => self.filter.work(recorded.iter().take(contacts).map(Vec::len)),
+        }
+    }
+}
+
 /// Estimate and standard deviation after every sample of one contact.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace {

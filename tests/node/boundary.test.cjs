@@ -85,7 +85,7 @@ test('5. work and memory budgets refuse, with the product and the limit, what wo
   assert.strictEqual(e.path, 'samples_per_contact');
   refuses(() => m.runScenario({ samples_per_contact: 1e6, max_contacts: 1000 }), /at most 2,000,000 \(the work of one run\)/);
   refuses(() => new m.MonteCarlo({ runs: 100000, strategies: ['random', 'greedy', 'eigen'], samples_per_contact: 100000 }),
-    /runs must keep runs × rows × samples per contact × max_contacts at most 200,000,000/);
+    /runs must keep runs × the work of one run of every row at most 200,000,000 EKF samples/);
   // After all that, a 100,000-row file still reads.
   const rows = Array.from({ length: 100000 }, (_, k) => `0,${-3.3 + (k % 7) * 1e-3},-3.7,0.34,0,0`).join('\n');
   assert.strictEqual(m.parseWrenchCsv(`Fx,Fy,Fz,Mx,My,Mz\n${rows}\n`)[0].length, 100000);
@@ -211,5 +211,20 @@ test('13. a value with too much text is refused by the copier, before any of it 
   const bogus = new Array(50000).fill('\u0800'.repeat(10000));
   refuses(() => m.runScenario({ bogus }), /bogus\[99\]: holds more than 1000000 characters of strings and keys in all/);
   refuses(() => new m.MonteCarlo({ runs: 1, bogus }), /holds more than 1000000 characters/);
+  ok();
+});
+
+test('14. the batch filter\'s work, which grows with the square of the contacts, counts against the budget', () => {
+  // Each sample re-solves over every contact so far: 40 samples × 1000
+  // contacts is 200 million EKF samples of work, not 40,000.
+  const batch = { filter: 'batch', samples_per_contact: 40, max_contacts: 1000, tolerance: { force: 1e-150 } };
+  const e = refuses(() => m.runScenario(batch), /max_contacts must keep the run's work at most 10,000,000 EKF samples.*= 200,200,000/);
+  assert.strictEqual(e.kind, 'budget');
+  refuses(() => m.explainSample(batch, 1, 1), /run's work at most 10,000,000/);
+  refuses(() => new m.MonteCarlo({ runs: 1, filters: ['batch'], samples_per_contact: 200, max_contacts: 1000, tolerance: { force: 1e-150 } }),
+    /max_contacts must keep the run's work at most 10,000,000 EKF samples.*200 samples × 1000 contacts with the batch filter = 1,001,000,000/);
+  // The EKF's work on the same run is linear, and it runs.
+  const ekf = m.runScenario({ ...batch, filter: 'ekf', max_contacts: 50 });
+  assert.strictEqual(ekf.contacts.length, 50);
   ok();
 });
