@@ -4,3 +4,4 @@
 
 pub mod consistency;
 pub mod observability;
+pub mod verdict;

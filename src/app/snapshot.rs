@@ -5,6 +5,7 @@
 
 use crate::analysis::consistency::{Check, RunConsistency};
 use crate::analysis::observability::Classification;
+use crate::analysis::verdict::Status as VerdictStatus;
 use crate::app::catalogue;
 use crate::app::log::{check_text, labels};
 use crate::app::race::RaceRow;
@@ -335,6 +336,24 @@ fn status(s: &Session, mode: Mode, at: &Position, c: &Classification) -> Status 
             main: format!("Contact {contact}: {what} — filtering sample {sample} of {samples}"),
             detail: minus(reason),
         };
+    }
+    let verdict = s.verdict();
+    match verdict.status {
+        VerdictStatus::Diverged => {
+            return Status {
+                main: format!("Diverged at contact {contact}: not identified"),
+                detail: format!("{}. The run stops here.", verdict.reason),
+            }
+        }
+        VerdictStatus::Inconsistent if s.contacts().last().is_some_and(|r| r.classification.identified()) => {
+            return Status {
+                main: format!(
+                    "Inconsistent after contact {contact}: P says all six are determined, but not identified"
+                ),
+                detail: format!("{}.", verdict.reason),
+            }
+        }
+        _ => {}
     }
     let identified_at = s.contacts().iter().find(|r| r.classification.identified()).map(|r| r.index);
     let can_advance = s.can_advance();

@@ -382,7 +382,9 @@ impl MonteCarlo {
         let outcome = match Session::new(setup).and_then(|mut s| s.run().map(|_| s)) {
             Err(e) => Outcome::Failed(format!("run {}: {e}", k + 1)),
             Ok(session) => {
-                let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
+                let identified = session.identified();
+                let identified_at =
+                    session.contacts().iter().find(|c| identified && c.classification.identified()).map(|c| c.index);
                 let last = session.contacts().last().zip(session.truth()).map(|(last, t)| {
                     let sd = standard_deviations(&last.P);
                     let squared = std::array::from_fn(|i| {

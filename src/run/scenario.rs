@@ -7,6 +7,7 @@
 //! writes them; `covariance` is in SI units (N, rad, m).
 
 use crate::analysis::consistency::{Check, RunConsistency};
+use crate::analysis::verdict::Status;
 use crate::error::Result;
 use crate::filter::estimate::standard_deviations;
 use crate::filter::estimator::FilterKind;
@@ -23,10 +24,21 @@ use serde::Serialize;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioResult {
     pub contacts: Vec<ContactResult>,
-    /// Every state determined after the last contact.
+    /// Every state determined after the last contact, by an estimate that
+    /// has not diverged, on readings that agree with the model: `status`
+    /// is `"identified"`.
     pub identified: bool,
-    /// The first contact after which every state was determined.
+    /// The first contact after which every state was determined, when the
+    /// run is identified.
     pub identified_at: Option<usize>,
+    /// `"identified"`, `"undetermined"` (a state is still open when the
+    /// run stops), `"inconsistent"` (the mean NIS is more than 100 times
+    /// its expected value: wrong units, a bias, R far too small) or
+    /// `"diverged"` (the estimate left every physical range, or P is no
+    /// covariance by its own scale; the run stops there).
+    pub status: Status,
+    /// Why, in a sentence.
+    pub status_note: String,
     pub contacts_used: usize,
     /// The estimator the samples went through.
     pub filter: FilterKind,
@@ -153,11 +165,16 @@ impl ScenarioResult {
     pub fn of(session: &Session, with_trace: bool) -> Self {
         let contacts: Vec<ContactResult> =
             session.contacts().iter().map(|c| ContactResult::of(c, session.tolerance(), with_trace)).collect();
-        let identified_at = session.contacts().iter().find(|c| c.classification.identified()).map(|c| c.index);
+        let verdict = session.verdict();
+        let identified = verdict.status == Status::Identified;
+        let identified_at =
+            session.contacts().iter().find(|c| identified && c.classification.identified()).map(|c| c.index);
         ScenarioResult {
             consistency: session.consistency(),
-            identified: session.identified(),
+            identified,
             identified_at,
+            status: verdict.status,
+            status_note: verdict.reason,
             contacts_used: contacts.len(),
             filter: session.filter_kind(),
             contacts,

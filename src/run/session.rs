@@ -8,6 +8,7 @@
 
 use crate::analysis::consistency::{nees, Check, RunConsistency};
 use crate::analysis::observability::Classification;
+use crate::analysis::verdict::{verdict, Status, Verdict};
 use crate::error::{Error, Kind, Result};
 use crate::filter::batch::BatchContact;
 use crate::filter::estimate::{variance_from_samples, CovarianceUpdate, Estimate};
@@ -304,9 +305,21 @@ impl Session {
         self.active.as_ref()
     }
 
-    /// Every state determined after the last finished contact.
+    /// Every state determined after the last finished contact, by an
+    /// estimate that has not diverged, on readings that agree with the
+    /// model ([`Session::verdict`]).
     pub fn identified(&self) -> bool {
-        self.contacts.last().is_some_and(|c| c.classification.identified())
+        self.verdict().status == Status::Identified
+    }
+
+    /// What the run amounts to after its last finished contact.
+    pub fn verdict(&self) -> Verdict {
+        match (self.contacts.last(), self.consistency()) {
+            (Some(last), Some(c)) => {
+                verdict(&last.x, &last.P, last.classification.identified(), c.nis.value, INFORMATIVE.len())
+            }
+            _ => Verdict { status: Status::Undetermined, reason: "No contact is finished yet".to_string() },
+        }
     }
 
     /// Filter up to `n` samples of the active contact; returns how many were
@@ -367,6 +380,10 @@ impl Session {
     /// choice, and the choice. `None` when it would make no contact.
     fn next_choice(&self) -> Result<Option<(Strategy, Choice)>> {
         if self.active.is_some() || self.contacts.len() >= self.max_contacts {
+            return Ok(None);
+        }
+        // A diverged filter would choose its moves on nonsense: the run stops.
+        if self.verdict().status == Status::Diverged {
             return Ok(None);
         }
         let Some(last) = self.contacts.last() else { return Ok(None) };
