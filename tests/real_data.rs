@@ -44,10 +44,16 @@ fn nonsense_is_never_counted_as_identified() {
 #[test]
 fn readings_far_from_the_model_are_inconsistent_not_identified() {
     // R ten times too small: NIS about 300 a sample, 100 times the 3 expected.
-    let sim = run_scenario(&config(serde_json::json!({ "preset": "paper-seq1", "measurement_sigma": [0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005] })))
+    let sim = run_scenario(&config(
+        serde_json::json!({ "preset": "paper-seq1", "measurement_sigma": [0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005] }),
+    ))
     .unwrap();
     let nis = sim.consistency.unwrap().nis.value;
     assert!(nis > 300.0, "{nis}");
     assert_eq!((sim.identified, sim.status, sim.identified_at), (false, Status::Inconsistent, None));
-    assert!(sim.status_note.starts_with("The readings disagree with the model: the mean NIS is"), "{}", sim.status_note);
+    assert!(
+        sim.status_note.starts_with("The readings disagree with the model: the mean NIS is"),
+        "{}",
+        sim.status_note
+    );
 }

@@ -104,7 +104,7 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
         };
     }
     let expected = dof as f64;
-    if !(nis_mean <= INCONSISTENT_FACTOR * expected) {
+    if nis_mean.is_nan() || nis_mean > INCONSISTENT_FACTOR * expected {
         return Verdict {
             status: Status::Inconsistent,
             reason: format!(
@@ -181,7 +181,7 @@ mod tests {
     fn a_p_that_is_no_covariance_by_its_own_scale_has_diverged() {
         let (x, mut P) = healthy();
         // Tiny variances, perfectly healthy at their own scale…
-        P = P * 1e-20;
+        P *= 1e-20;
         assert_eq!(verdict(&x, &P, true, 3.0, 3).status, Status::Identified);
         // …and a correlation past −1 between α and β, which the prior's
         // scale (σ₀² ≫ these entries) would hide.
