@@ -74,9 +74,12 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
         1..=3 => DISPLAY_UNITS[i],
         _ => " m",
     };
-    if let Some(i) =
-        (0..N).find(|&i| !(user(i) > PHYSICAL[i].0 && user(i) <= PHYSICAL[i].1 || i > 0 && user(i) == PHYSICAL[i].0))
-    {
+    // A force of 0 pushes nothing; every other range is closed.
+    let inside = |i: usize| {
+        let (lo, hi) = PHYSICAL[i];
+        (lo..=hi).contains(&user(i)) && (i > 0 || user(i) > lo)
+    };
+    if let Some(i) = (0..N).find(|&i| !inside(i)) {
         let (lo, hi) = PHYSICAL[i];
         return Verdict {
             status: Status::Diverged,
