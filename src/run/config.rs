@@ -5,11 +5,12 @@
 //! Angles are in degrees and offsets in metres wherever a person reads or
 //! writes them.
 
+use crate::analysis::consistency::chi2_quantile;
 use crate::error::{Error, Kind, Num, Result};
-use crate::filter::estimate::CovarianceUpdate;
+use crate::filter::estimate::{variance_from_samples, CovarianceUpdate};
 use crate::filter::estimator::FilterKind;
 use crate::filter::ukf::UkfParams;
-use crate::model::measurement::Geometry;
+use crate::model::measurement::{Geometry, INFORMATIVE};
 use crate::model::moves::{ContactChange, Move, TurnMap};
 use crate::model::presets::{Preset, PresetValues, PAPER_TILT_DEG};
 use crate::model::rng::Rng;
@@ -95,6 +96,80 @@ pub struct ScenarioConfig {
     pub measurements: Option<Vec<RecordedContact>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub record_trace: Option<bool>,
+    /// Recorded data only: readings taken with no contact, whose mean is
+    /// the sensor's bias (subtracted from every reading) and whose
+    /// per-channel variance is R (unless `measurement_sigma` is given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tare: Option<Tare>,
+    /// Outlier gating: a probability in [0.5, 1), e.g. 0.999. A sample
+    /// whose NIS exceeds that quantile of χ²(3) (the three informative
+    /// channels) is not used to update; each contact counts its `gated`
+    /// samples.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gate: Option<f64>,
+}
+
+/// An unloaded segment: exactly one of `samples` (the first this many
+/// samples of the first recorded contact, taken before it touched; they
+/// are taken out of it) and `readings` (a separate recording, e.g. another
+/// file, with no contact).
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tare {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub readings: Option<RecordedContact>,
+}
+
+/// What a tare gives: the mean of its readings, and their variances.
+fn tare_of(tare: &Tare, first: &mut Vec<Wrench>) -> Result<(Wrench, Wrench)> {
+    let unloaded: Vec<Wrench> = match (tare.samples, &tare.readings) {
+        (Some(n), None) => {
+            if n < 2 || n >= first.len() {
+                return Err(Error::range(
+                    Kind::Range,
+                    "tare.samples",
+                    format!(
+                        "lie in 2..={}: at least two unloaded samples, and at least one of the first contact's {} \
+                         left to filter",
+                        first.len().saturating_sub(1),
+                        first.len()
+                    ),
+                    n,
+                ));
+            }
+            first.drain(..n).collect()
+        }
+        (None, Some(rows)) => {
+            if rows.len() < 2 || rows.len() > MAX_SAMPLES {
+                return Err(Error::range(
+                    Kind::Range,
+                    "tare.readings",
+                    format!("hold from 2 to {} readings", thousands(MAX_SAMPLES as u64)),
+                    rows.len(),
+                ));
+            }
+            for (k, row) in rows.0.iter().enumerate() {
+                if let Some(c) = row.0.iter().position(|v| !(v.is_finite() && v.abs() <= MAX_WRENCH)) {
+                    wrench_value(&format!("tare.readings[{k}][{c}] ({})", CHANNELS[c]), row.0[c])?;
+                }
+            }
+            rows.0.iter().map(|r| Wrench::from(r.0)).collect()
+        }
+        _ => {
+            return Err(Error::new(
+                Kind::Type,
+                "tare",
+                "give exactly one of samples (the first contact's first unloaded samples) and readings (a \
+                 separate unloaded recording)",
+            ))
+        }
+    };
+    let variance = variance_from_samples(&unloaded).map_err(|e| e.context("tare"))?;
+    let mean = unloaded.iter().fold(Wrench::zeros(), |a, z| a + z) / unloaded.len() as f64;
+    Ok((mean, variance))
 }
 
 /// One recorded sample `[Fx, Fy, Fz, Mx, My, Mz]`.
@@ -505,6 +580,7 @@ impl ScenarioConfig {
         }
         let strategy = Strategy::new(kind, seed, moves.clone());
 
+        let mut tare_sigma = None;
         let data = match &self.measurements {
             Some(contacts) => {
                 for (field, given) in [
@@ -565,7 +641,7 @@ impl ScenarioConfig {
                 }
                 let mut out = Vec::with_capacity(contacts.len());
                 for (m, rows) in contacts.iter().enumerate() {
-                    let needed = if measurement_sigma.is_some() { 1 } else { 2 };
+                    let needed = if measurement_sigma.is_some() || self.tare.is_some() { 1 } else { 2 };
                     if rows.len() < needed {
                         return Err(Error::new(
                             Kind::Range,
@@ -596,9 +672,23 @@ impl ScenarioConfig {
                     }
                     out.push(rows.iter().map(|r| Wrench::from(r.0)).collect());
                 }
+                if let Some(tare) = &self.tare {
+                    let (bias, variance) = tare_of(tare, &mut out[0])?;
+                    for z in out.iter_mut().flatten() {
+                        *z -= bias;
+                    }
+                    tare_sigma = Some(variance.map(f64::sqrt));
+                }
                 Data::Recorded { contacts: out }
             }
             None => {
+                if self.tare.is_some() {
+                    return Err(Error::new(
+                        Kind::Type,
+                        "tare",
+                        "only recorded measurements take it; a simulated sensor has no bias to tare",
+                    ));
+                }
                 let truth = check_contact_state("truth", &self.truth.unwrap_or_default().over(truth))?;
                 let noise_sigma = sigmas("noise_sigma", self.noise_sigma.as_ref().unwrap_or(&noise_sigma))?;
                 let samples_per_contact = self.samples_per_contact.unwrap_or(DEFAULT_SAMPLES);
@@ -676,12 +766,26 @@ impl ScenarioConfig {
             ));
         }
 
+        let gate_nis = match self.gate {
+            None => None,
+            Some(p) if (0.5..1.0).contains(&p) => Some(chi2_quantile(p, INFORMATIVE.len())),
+            Some(p) => {
+                return Err(Error::range(
+                    Kind::Range,
+                    "gate",
+                    "be a probability from 0.5 up to, not including, 1 (e.g. 0.999)",
+                    Num(p),
+                ))
+            }
+        };
+
         Ok(Setup {
+            gate_nis,
             geometry,
             initial,
             prior_sigma,
             tolerance,
-            measurement_sigma,
+            measurement_sigma: measurement_sigma.or(tare_sigma),
             form: self.covariance_update.unwrap_or_default(),
             filter,
             ukf: check_ukf(self.ukf.unwrap_or_default())?,

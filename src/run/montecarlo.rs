@@ -393,8 +393,8 @@ impl MonteCarlo {
                     });
                     (squared, last.nees)
                 });
-                let samples = session.contacts().iter().map(|c| c.samples()).sum();
-                let nis = session.contacts().iter().map(|c| c.nis * c.samples() as f64).sum();
+                let samples = session.contacts().iter().map(|c| c.used()).sum();
+                let nis = session.contacts().iter().map(|c| c.nis * c.used() as f64).sum();
                 Outcome::Done { identified_at, last, nis: (nis, samples) }
             }
         };

@@ -70,7 +70,9 @@ pub struct ContactResult {
     /// √R used for this contact, per channel.
     pub measurement_sigma: [f64; M],
     pub samples: usize,
-    /// Mean NIS per sample, with its 95% bounds.
+    /// Samples the gate kept out of the update (0 without a `gate`).
+    pub gated: usize,
+    /// Mean NIS per sample used, with its 95% bounds.
     pub nis: Check,
     /// NEES of the contact's final estimate against the truth.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -221,7 +223,8 @@ impl ContactResult {
             candidates: c.candidates.clone(),
             measurement_sigma: std::array::from_fn(|i| c.r[i].sqrt()),
             samples: c.samples(),
-            nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.samples()),
+            gated: c.gated,
+            nis: Check::mean_of(c.nis, INFORMATIVE.len(), c.used()),
             nees: c.nees.map(|v| Check::single(v, N)),
             information: Information::of(c, tolerance),
             trace: with_trace

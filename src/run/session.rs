@@ -55,6 +55,9 @@ pub struct Setup {
     pub data: Data,
     /// Keep the estimate and σ after every sample.
     pub record_trace: bool,
+    /// A sample whose NIS exceeds this is not used to update (the `gate`
+    /// probability's χ² quantile); `None`: every sample is used.
+    pub gate_nis: Option<f64>,
 }
 
 impl Setup {
@@ -142,8 +145,10 @@ pub struct ContactReport {
     pub r: Wrench,
     /// The wrench readings the contact was filtered on.
     pub readings: Vec<Wrench>,
-    /// Mean NIS per sample over the contact (see [`crate::analysis::consistency`]).
+    /// Mean NIS per sample used over the contact (see [`crate::analysis::consistency`]).
     pub nis: f64,
+    /// Samples the gate kept out of the update (their NIS past its limit).
+    pub gated: usize,
     /// NEES of the final estimate against the truth, when there is one.
     pub nees: Option<f64>,
     /// Estimate and σ after every sample (empty unless traces are recorded).
@@ -154,6 +159,11 @@ impl ContactReport {
     /// Samples the contact was filtered on.
     pub fn samples(&self) -> usize {
         self.readings.len()
+    }
+
+    /// Samples that updated the estimate: all but those gated.
+    pub fn used(&self) -> usize {
+        self.readings.len() - self.gated
     }
 }
 
@@ -174,6 +184,8 @@ pub struct Active {
     /// Samples filtered so far.
     pub next: usize,
     nis_sum: f64,
+    /// Samples gated so far.
+    pub gated: usize,
     pub trace: Trace,
 }
 
@@ -187,6 +199,7 @@ pub struct Session {
     sample_period_s: f64,
     prior_sigma: State,
     record_trace: bool,
+    gate_nis: Option<f64>,
     estimate: Estimate,
     filter: FilterKind,
     ukf: UkfParams,
@@ -211,6 +224,7 @@ impl Session {
             sample_period_s: setup.sample_period_s,
             prior_sigma: setup.prior_sigma,
             record_trace: setup.record_trace,
+            gate_nis: setup.gate_nis,
             estimate: Estimate { x: setup.initial, P, form: setup.form },
             filter: setup.filter,
             ukf: setup.ukf,
@@ -329,19 +343,28 @@ impl Session {
         let Some(active) = self.active.as_mut() else {
             return Ok(0);
         };
-        let (filter, next, nis_sum, traced) =
-            (active.filter.clone(), active.next, active.nis_sum, active.trace.x.len());
+        let (filter, next, nis_sum, gated, traced) =
+            (active.filter.clone(), active.next, active.nis_sum, active.gated, active.trace.x.len());
         let undo = |active: &mut Active| {
             active.filter = filter;
             active.next = next;
             active.nis_sum = nis_sum;
+            active.gated = gated;
             active.trace.x.truncate(traced);
             active.trace.sd.truncate(traced);
         };
         let end = active.samples.len().min(next.saturating_add(n));
         for k in next..end {
+            // With a gate, the filter before the sample, to take it back.
+            let before = self.gate_nis.map(|_| active.filter.clone());
             match active.filter.update(&active.samples[k], &active.r, self.turn_sign, &self.geometry) {
-                Ok(nis) => active.nis_sum += nis,
+                Ok(nis) => match (self.gate_nis, before) {
+                    (Some(limit), Some(before)) if !(nis <= limit) => {
+                        active.filter = before;
+                        active.gated += 1;
+                    }
+                    _ => active.nis_sum += nis,
+                },
                 Err(e) => {
                     let e = Error::from(e).context(&format!("contact {}, sample {}", active.index, k + 1));
                     undo(active);
@@ -425,8 +448,8 @@ impl Session {
     /// pooled over every sample filtered.
     pub fn consistency(&self) -> Option<RunConsistency> {
         let last = self.contacts.last()?;
-        let samples: usize = self.contacts.iter().map(ContactReport::samples).sum();
-        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.samples() as f64).sum();
+        let samples: usize = self.contacts.iter().map(ContactReport::used).sum();
+        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.used() as f64).sum();
         let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
         let nees = last.nees.map(|v| Check::single(v, N));
         Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
@@ -545,6 +568,7 @@ impl Session {
             r,
             next: 0,
             nis_sum: 0.0,
+            gated: 0,
             trace,
         });
         self.estimate = estimate;
@@ -613,7 +637,8 @@ impl Session {
             classification,
             candidates,
             r: active.r,
-            nis: active.nis_sum / active.samples.len().max(1) as f64,
+            nis: active.nis_sum / (active.samples.len() - active.gated).max(1) as f64,
+            gated: active.gated,
             readings: active.samples,
             nees: active.truth.and_then(|t| nees(&self.estimate.x, &t, &self.estimate.P)),
             trace: active.trace,
