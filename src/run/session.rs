@@ -359,7 +359,7 @@ impl Session {
             let before = self.gate_nis.map(|_| active.filter.clone());
             match active.filter.update(&active.samples[k], &active.r, self.turn_sign, &self.geometry) {
                 Ok(nis) => match (self.gate_nis, before) {
-                    (Some(limit), Some(before)) if !(nis <= limit) => {
+                    (Some(limit), Some(before)) if nis.is_nan() || nis > limit => {
                         active.filter = before;
                         active.gated += 1;
                     }
