@@ -165,3 +165,167 @@ fn a_bad_tare_or_gate_is_refused_by_name() {
     let sim = run_scenario(&config(serde_json::json!({ "tare": { "samples": 10 } }))).unwrap_err().to_string();
     assert!(sim.starts_with("tare: only recorded measurements take it"), "{sim}");
 }
+
+use contact_ekf::run::csv::{import_wrench_csv, ImportOptions, WrenchImport};
+
+fn options(v: serde_json::Value) -> ImportOptions {
+    serde_json::from_value(v).unwrap()
+}
+
+/// One contact's readings written as a log: `header`, then per sample
+/// `row(k, z)`, after `preamble` lines.
+fn log(preamble: &str, header: &str, rows: &[[f64; 6]], row: impl Fn(usize, &[f64; 6]) -> String) -> String {
+    let mut out = String::from(preamble);
+    out.push_str(header);
+    out.push('\n');
+    for (k, z) in rows.iter().enumerate() {
+        out.push_str(&row(k, z));
+        out.push('\n');
+    }
+    out
+}
+
+/// The import's first contact equals `rows` to `tolerance` (N and N·m).
+fn same_readings(import: &WrenchImport, rows: &[[f64; 6]], tolerance: f64) {
+    assert_eq!(import.measurements.len(), 1);
+    assert_eq!(import.measurements[0].len(), rows.len());
+    for (a, b) in import.measurements[0].iter().zip(rows) {
+        for c in 0..6 {
+            assert!((a[c] - b[c]).abs() <= tolerance, "channel {c}: {} against {}", a[c], b[c]);
+        }
+    }
+}
+
+#[test]
+fn logs_in_each_format_and_unit_read_as_the_same_readings_in_si() {
+    let (contacts, _, _) = recorded_run();
+    let rows = &contacts[0];
+    // ATI Net F/T: metadata lines, Status and RDT columns, Tx..Tz, raw
+    // counts (1,000,000 per N and per N·m), a clock-time column.
+    let ati = log(
+        "Net F/T Data Log\nSerial Number:,FT12345\nCalibration:,FT12345 SI-65-5\nCounts per Force:,1000000\n\
+         Counts per Torque:,1000000\nForce Units:,N\nTorque Units:,N-m\n\n",
+        "Status (hex),RDT Sequence,F/T Sequence,Fx,Fy,Fz,Tx,Ty,Tz,Time",
+        rows,
+        |k, z| {
+            let c: Vec<String> = z.iter().map(|v| format!("{}", (v * 1e6).round())).collect();
+            format!("0x00000000,{},{},{},10:15:{:02}.{:03} AM", 1000 + k, 2000 + k, c.join(","), k / 1000, k % 1000)
+        },
+    );
+    let counts = options(
+        serde_json::json!({ "force_unit": "counts", "torque_unit": "counts", "counts_per_force": 1e6, "counts_per_torque": 1e6 }),
+    );
+    let read = import_wrench_csv(&ati, &counts).unwrap();
+    same_readings(&read, rows, 5e-7);
+    assert_eq!(read.header_line, 9);
+    assert_eq!(read.sample_period_s, None);
+    let roles: Vec<&str> = read.columns.iter().map(|c| c.role.as_str()).collect();
+    assert_eq!(roles, ["ignored", "ignored", "ignored", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "ignored"]);
+    // Without the counts, the file is refused by name, never read as SI.
+    let e = import_wrench_csv(&ati, &options(serde_json::json!({ "force_unit": "counts" }))).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "line 9, column 4 (Fx): the column is in counts: give counts_per_force, the sensor's counts per newton"
+    );
+
+    // ROS's `rostopic echo -p` of a WrenchStamped topic at 1 kHz: times in ns.
+    let ros = log(
+        "",
+        "%time,field.header.seq,field.header.stamp,field.header.frame_id,field.wrench.force.x,field.wrench.force.y,\
+         field.wrench.force.z,field.wrench.torque.x,field.wrench.torque.y,field.wrench.torque.z",
+        rows,
+        |k, z| {
+            let t = 1_700_000_000_000_000_000u64 + k as u64 * 1_000_000;
+            let v: Vec<String> = z.iter().map(|v| v.to_string()).collect();
+            format!("{},{k},{t},ft_sensor,{}", t + 350_000, v.join(","))
+        },
+    );
+    let read = import_wrench_csv(&ros, &ImportOptions::default()).unwrap();
+    same_readings(&read, rows, 0.0);
+    assert!((read.sample_period_s.unwrap() - 0.001).abs() < 1e-9, "{:?}", read.sample_period_s);
+
+    // Units in the header, each converted to SI.
+    for (force, f, torque, t) in [
+        ("N", 1.0, "N·mm", 1e-3),
+        ("lbf", 4.4482216152605, "lbf·in", 0.1129848290276167),
+        ("kN", 1000.0, "N-cm", 0.01),
+        ("N", 1.0, "ft-lbf", 1.3558179483314004),
+    ] {
+        let header = format!("t (ms),Fx ({force}),Fy ({force}),Fz ({force}),Mx [{torque}],My [{torque}],Mz [{torque}]");
+        let text = log("# a lab's own logger\n", &header, rows, |k, z| {
+            let scaled: Vec<String> = (0..6).map(|c| (z[c] / if c < 3 { f } else { t }).to_string()).collect();
+            format!("{},{}", k as f64 * 5.0, scaled.join(","))
+        });
+        let read = import_wrench_csv(&text, &ImportOptions::default()).unwrap();
+        same_readings(&read, rows, 1e-12);
+        assert!((read.sample_period_s.unwrap() - 0.005).abs() < 1e-12);
+        assert_eq!(read.columns[4].unit, torque.replace('-', "·").replace("ft·lbf", "lbf·ft"));
+        assert!(!read.columns[4].assumed);
+    }
+
+    // An unknown unit, or a force unit on a torque, is refused.
+    let bad = |header: &str| {
+        import_wrench_csv(&format!("{header}\n1,2,3,4,5,6\n"), &ImportOptions::default()).unwrap_err().to_string()
+    };
+    assert_eq!(
+        bad("Fx,Fy,Fz,Mx (N·dm),My,Mz"),
+        "line 1, column 4 (Mx (N·dm)): unknown torque unit \"N·dm\"; expected N·m, N·mm, N·cm, lbf·in, lbf·ft or counts"
+    );
+    assert_eq!(
+        bad("Fx,Fy,Fz,Mx (N),My,Mz"),
+        "line 1, column 4 (Mx (N)): \"N\" is not a torque unit; expected N·m, N·mm, N·cm, lbf·in, lbf·ft or counts"
+    );
+    assert_eq!(
+        bad("Fx (g),Fy,Fz,Mx,My,Mz"),
+        "line 1, column 1 (Fx (g)): unknown force unit \"g\"; expected N, kN, lbf or counts"
+    );
+}
+
+#[test]
+fn columns_a_log_names_its_own_way_are_mapped_by_hand() {
+    let (contacts, _, _) = recorded_run();
+    let rows = &contacts[0][..20];
+    let text = log("", "time_s;force_1;force_2;force_3;moment_1;moment_2;moment_3", rows, |k, z| {
+        let v: Vec<String> = z.iter().map(|v| v.to_string()).collect();
+        format!("{};{}", k as f64 * 0.002, v.join(";"))
+    });
+    let e = import_wrench_csv(&text, &ImportOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("line 1: the header has no Fx column"), "{e}");
+    assert!(e.to_string().ends_with("its columns are \"time_s\", \"force_1\", \"force_2\", \"force_3\", \"moment_1\", \"moment_2\", \"moment_3\""), "{e}");
+    let map = options(serde_json::json!({ "columns": {
+        "t": "time_s", "Fx": "force_1", "Fy": "force_2", "Fz": "force_3", "Mx": "moment_1", "My": "moment_2", "Mz": "moment_3"
+    } }));
+    let read = import_wrench_csv(&text, &map).unwrap();
+    same_readings(&read, rows, 0.0);
+    assert!((read.sample_period_s.unwrap() - 0.002).abs() < 1e-12);
+    let e = import_wrench_csv(&text, &options(serde_json::json!({ "columns": { "Fx": "force_9" } }))).unwrap_err();
+    assert!(e.to_string().starts_with("columns.Fx: the header (line 1) has no column \"force_9\""), "{e}");
+    let e = import_wrench_csv(&text, &options(serde_json::json!({ "columns": { "Fw": "force_1" } }))).unwrap_err();
+    assert_eq!(e.to_string(), "columns.Fw: is not a column this tool reads; map Fx, Fy, Fz, Mx, My, Mz, t or contact");
+}
+
+#[test]
+fn torques_in_newton_millimetres_are_no_longer_taken_as_newton_metres() {
+    let (contacts, moves, truth) = recorded_run();
+    let text = |c: &[[f64; 6]]| {
+        log("", "Fx (N),Fy (N),Fz (N),Mx (N·mm),My (N·mm),Mz (N·mm)", c, |_, z| {
+            (0..6).map(|i| (z[i] * if i < 3 { 1.0 } else { 1000.0 }).to_string()).collect::<Vec<_>>().join(",")
+        })
+    };
+    let imported: Vec<Vec<[f64; 6]>> = contacts
+        .iter()
+        .map(|c| import_wrench_csv(&text(c), &ImportOptions::default()).unwrap().measurements.remove(0))
+        .collect();
+    let right = run_log(&imported, &moves, serde_json::json!({}));
+    assert_eq!(right.status, Status::Identified);
+    let y = right.contacts.last().unwrap().estimate.y;
+    assert!((y - truth[4]).abs() < 0.0005, "y {y} against {}", truth[4]);
+    // The same numbers taken as N·m, as the importer once did: y and z come
+    // out hundreds of millimetres off, and the run is not called identified.
+    let misread: Vec<Vec<[f64; 6]>> = contacts
+        .iter()
+        .map(|c| c.iter().map(|z| std::array::from_fn(|i| z[i] * if i < 3 { 1.0 } else { 1000.0 })).collect())
+        .collect();
+    let wrong = run_log(&misread, &moves, serde_json::json!({}));
+    assert!(!wrong.identified, "{:?}", wrong.status);
+}

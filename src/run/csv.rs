@@ -8,10 +8,11 @@
 //! Commas, semicolons or tabs separate the fields; blank lines and lines
 //! starting with `#` are skipped.
 
-use crate::error::{Error, Kind, Result};
+use crate::error::{Error, Kind, Num, Result};
 use crate::model::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
 use crate::run::config::MAX_CONTACTS;
 use crate::run::session::Session;
+use serde::{Deserialize, Serialize};
 
 /// The states as the covariance CSV names them, before their SI unit.
 const SI_NAMES: [&str; N] = ["force", "alpha", "beta", "gamma", "y", "z"];
@@ -25,20 +26,157 @@ pub const MAX_ROWS: usize = 1_000_000;
 /// `measurements`.
 pub type Measurements = Vec<Vec<[f64; M]>>;
 
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Column {
     Channel(usize),
     Time,
     Contact,
+    Ignored,
 }
 
-fn column_of(name: &str) -> Option<Column> {
-    let bare = name.split(['(', '[']).next().unwrap_or("").trim().to_ascii_lowercase();
-    match bare.as_str() {
-        "t" | "time" => Some(Column::Time),
-        "contact" => Some(Column::Contact),
-        other => CHANNELS.iter().position(|c| c.to_ascii_lowercase() == other).map(Column::Channel),
+/// What a column's name says it holds: a channel (`Fx … Mz`, ATI's `Tx …
+/// Tz`, ROS's `field.wrench.force.x` or `field.force.x`), the time (`t`,
+/// `time`, `timestamp`, ROS's `%time` and `field.header.stamp`), the
+/// contact number, or nothing this tool reads.
+fn column_of(bare: &str) -> Column {
+    let name = bare.to_ascii_lowercase();
+    let ros = name.strip_prefix("field.").map(|f| f.strip_prefix("wrench.").unwrap_or(f));
+    let axis = |a: &str| ["x", "y", "z"].iter().position(|x| *x == a);
+    if let Some(field) = ros {
+        if let Some(c) = field.strip_prefix("force.").and_then(axis) {
+            return Column::Channel(c);
+        }
+        if let Some(c) = field.strip_prefix("torque.").and_then(axis) {
+            return Column::Channel(3 + c);
+        }
+        if field == "header.stamp" {
+            return Column::Time;
+        }
+        return Column::Ignored;
     }
+    match name.as_str() {
+        "t" | "time" | "timestamp" | "%time" => Column::Time,
+        "contact" => Column::Contact,
+        _ => {
+            let mut chars = name.chars();
+            match (chars.next(), chars.next().and_then(|c| axis(&c.to_string())), chars.next()) {
+                (Some('f'), Some(c), None) => Column::Channel(c),
+                (Some('m' | 't'), Some(c), None) => Column::Channel(3 + c),
+                _ => Column::Ignored,
+            }
+        }
+    }
+}
+
+/// A column's name and the unit after it: `Fx (N)`, `Fx [N]`, `Mx N·mm`
+/// is not read as a unit (a unit goes in brackets).
+fn name_and_unit(field: &str) -> (&str, Option<&str>) {
+    let field = field.trim();
+    match field.find(['(', '[']) {
+        Some(k) => {
+            let unit = field[k + 1..].trim_end_matches([')', ']']).trim();
+            (field[..k].trim(), Some(unit))
+        }
+        None => (field, None),
+    }
+}
+
+/// The units a header may give, with their factor to SI; `None`: counts.
+const FORCE_UNITS: [(&str, &str, Option<f64>); 4] = [
+    ("n", "N", Some(1.0)),
+    ("kn", "kN", Some(1000.0)),
+    ("lbf", "lbf", Some(4.448_221_615_260_5)),
+    ("counts", "counts", None),
+];
+const TORQUE_UNITS: [(&str, &str, Option<f64>); 8] = [
+    ("nm", "N·m", Some(1.0)),
+    ("nmm", "N·mm", Some(1e-3)),
+    ("ncm", "N·cm", Some(1e-2)),
+    ("lbfin", "lbf·in", Some(0.112_984_829_027_616_7)),
+    ("inlbf", "lbf·in", Some(0.112_984_829_027_616_7)),
+    ("lbfft", "lbf·ft", Some(1.355_817_948_331_400_4)),
+    ("ftlbf", "lbf·ft", Some(1.355_817_948_331_400_4)),
+    ("counts", "counts", None),
+];
+const TIME_UNITS: [(&str, &str, Option<f64>); 5] = [
+    ("s", "s", Some(1.0)),
+    ("ms", "ms", Some(1e-3)),
+    ("us", "µs", Some(1e-6)),
+    ("µs", "µs", Some(1e-6)),
+    ("ns", "ns", Some(1e-9)),
+];
+
+/// `unit` looked up in `table`, spelled any common way: `N·mm`, `N-mm`,
+/// `Nmm`, `N*mm`, `N mm`, `N.mm` are one unit.
+fn unit_in(table: &[(&str, &'static str, Option<f64>)], unit: &str) -> Option<(&'static str, Option<f64>)> {
+    let key: String = unit
+        .to_lowercase()
+        .replace("μ", "µ")
+        .chars()
+        .filter(|c| !matches!(c, ' ' | '·' | '⋅' | '*' | '-' | '.' | '×'))
+        .collect();
+    let key = if key == "count" || key == "cts" { "counts".to_string() } else { key };
+    table.iter().find(|(k, _, _)| *k == key).map(|&(_, name, factor)| (name, factor))
+}
+
+/// How a log is read where its header does not say: the column of each
+/// channel, the units of unit-less columns, and the counts of a sensor
+/// that logs raw counts. Every field is optional.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportOptions {
+    /// The header name of a column for any of `Fx, Fy, Fz, Mx, My, Mz, t,
+    /// contact` whose name the file spells its own way: `{ "Fx": "force_1" }`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub columns: Option<std::collections::BTreeMap<String, String>>,
+    /// The unit of force columns whose header gives none (default N):
+    /// N, kN, lbf or counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_unit: Option<String>,
+    /// The unit of torque columns whose header gives none (default N·m):
+    /// N·m, N·mm, N·cm, lbf·in, lbf·ft or counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_unit: Option<String>,
+    /// Counts per newton, for force columns in counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub counts_per_force: Option<f64>,
+    /// Counts per newton-metre, for torque columns in counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub counts_per_torque: Option<f64>,
+}
+
+/// One column of an imported log, as it was read.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImportedColumn {
+    /// The header's text.
+    pub name: String,
+    /// `Fx … Mz`, `t`, `contact`, or `ignored`.
+    pub role: String,
+    /// The unit read (`N·mm`, `counts`, `s`…), or `""`.
+    pub unit: String,
+    /// The unit was not in the header: the option's, or SI.
+    pub assumed: bool,
+    /// The factor to SI (N, N·m, s) each value was multiplied by.
+    pub to_si: f64,
+}
+
+/// A wrench log read: its contacts in SI units, and how it was read.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WrenchImport {
+    /// One array of `[Fx, Fy, Fz, Mx, My, Mz]` rows (N, N·m) per contact:
+    /// what `runScenario` takes as `measurements`.
+    pub measurements: Measurements,
+    /// The median step of the time column within a contact, in s; `None`
+    /// without one.
+    pub sample_period_s: Option<f64>,
+    /// Every column of the header, in order.
+    pub columns: Vec<ImportedColumn>,
+    /// The 1-based line of the header; lines before it (a logger's
+    /// metadata) are skipped.
+    pub header_line: usize,
 }
 
 /// The fields of one line, split at `delimiter`; a field may be quoted
@@ -99,8 +237,256 @@ fn format_error(line: usize, column: Option<(usize, &str)>, message: impl Into<S
     Error::new(Kind::Format, path, message)
 }
 
-/// Read a wrench file; an error names the line (1-based) and column.
+/// Lines before the header a file may hold (a logger's metadata).
+pub const MAX_METADATA_LINES: usize = 200;
+
+/// Read a wrench file with no options; an error names the line (1-based)
+/// and column.
 pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
+    import_wrench_csv(text, &ImportOptions::default()).map(|i| i.measurements)
+}
+
+/// The lines of `text` that hold something: 1-based numbers, comments
+/// (`#`) and blank lines left out.
+fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| {
+        let t = l.trim();
+        !t.is_empty() && !t.starts_with('#')
+    })
+}
+
+/// The delimiter of a line: comma, semicolon or tab, whichever it holds.
+fn delimiter_of(line: &str) -> char {
+    [',', ';', '\t'].into_iter().find(|d| line.contains(*d)).unwrap_or(',')
+}
+
+/// The header's line and names, as [`import_wrench_csv`] would take them:
+/// the first line that names three channels or more (or a column of
+/// `options.columns`), else the line before the first line of numbers,
+/// for the page to offer its columns to map.
+pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<(usize, Vec<String>)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mapped: Vec<&str> = options.columns.iter().flatten().map(|(_, v)| v.as_str()).collect();
+    let mut previous: Option<(usize, Vec<String>)> = None;
+    for (line, content) in content_lines(text).take(MAX_METADATA_LINES + 1) {
+        let names: Vec<String> = match fields(content, delimiter_of(content)) {
+            Ok(f) => f.into_iter().map(|n| n.trim().to_string()).collect(),
+            Err(_) => continue,
+        };
+        let channels = names
+            .iter()
+            .filter(|n| mapped.contains(&n.as_str()) || matches!(column_of(name_and_unit(n).0), Column::Channel(_)))
+            .count();
+        if channels >= 3 {
+            return Ok((line, names));
+        }
+        let numbers = names.iter().filter(|n| n.parse::<f64>().is_ok()).count();
+        if names.len() >= 6 && numbers * 2 >= names.len() {
+            return match previous {
+                Some(header) => Ok(header),
+                None => Err(format_error(
+                    line,
+                    None,
+                    "missing header: the first line holds numbers; expected column names Fx, Fy, Fz, Mx, My, Mz",
+                )),
+            };
+        }
+        previous = Some((line, names));
+    }
+    match previous {
+        None => Err(Error::new(Kind::Format, "", "the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz")),
+        Some(_) => Err(Error::new(
+            Kind::Format,
+            "",
+            format!(
+                "no header in the first {MAX_METADATA_LINES} lines names Fx, Fy, Fz, Mx, My, Mz (or Tx, Ty, Tz, or \
+                 ROS's field.wrench.force.x …), and no line of numbers follows one"
+            ),
+        )),
+    }
+}
+
+/// The column each header name stands for, with its unit's factor to SI.
+fn read_header(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<(Column, ImportedColumn)>> {
+    let mut mapped: Vec<(Column, &str)> = Vec::new();
+    for (key, name) in options.columns.iter().flatten() {
+        let column = match key.as_str() {
+            "t" => Column::Time,
+            "contact" => Column::Contact,
+            k => match CHANNELS.iter().position(|c| *c == k) {
+                Some(c) => Column::Channel(c),
+                None => {
+                    return Err(Error::new(
+                        Kind::Range,
+                        format!("columns.{key}"),
+                        "is not a column this tool reads; map Fx, Fy, Fz, Mx, My, Mz, t or contact",
+                    ))
+                }
+            },
+        };
+        if !names.iter().any(|n| n == name) {
+            return Err(Error::new(
+                Kind::Range,
+                format!("columns.{key}"),
+                format!("the header (line {line}) has no column \"{name}\"; it has {}", quoted(names)),
+            ));
+        }
+        mapped.push((column, name));
+    }
+    let si = |table: &[(&str, &'static str, Option<f64>)], given: &Option<String>, field: &str| -> Result<_> {
+        match given {
+            None => Ok((table[0].1, table[0].2, true)),
+            Some(u) => unit_in(table, u).map(|(n, f)| (n, f, true)).ok_or_else(|| {
+                Error::new(
+                    Kind::Range,
+                    field,
+                    format!("\"{u}\" is not a unit this tool reads; expected {}", spelled(table)),
+                )
+            }),
+        }
+    };
+    let force_default = si(&FORCE_UNITS, &options.force_unit, "force_unit")?;
+    let torque_default = si(&TORQUE_UNITS, &options.torque_unit, "torque_unit")?;
+    let counts = |per: Option<f64>, field: &str, what: &str, k: usize, name: &str| -> Result<f64> {
+        match per {
+            Some(c) if c.is_finite() && c > 0.0 => Ok(1.0 / c),
+            Some(c) => Err(Error::range(Kind::Range, field, "be a positive finite number", Num(c))),
+            None => Err(format_error(
+                line,
+                Some((k + 1, name)),
+                format!("the column is in counts: give {field}, the sensor's counts per {what}"),
+            )),
+        }
+    };
+    // Of several time columns, the sensor's own stamp, then a plain time,
+    // then ROS's time of receipt (`%time`).
+    let rank = |name: &str| match name_and_unit(name).0 {
+        n if column_of(n) != Column::Time => None,
+        "field.header.stamp" => Some(0),
+        "%time" => Some(2),
+        _ => Some(1),
+    };
+    let time = (0..names.len()).filter_map(|k| rank(&names[k]).map(|r| (r, k))).min().map(|(_, k)| k);
+    let mut out: Vec<(Column, ImportedColumn)> = Vec::with_capacity(names.len());
+    for (k, name) in names.iter().enumerate() {
+        let (bare, unit) = name_and_unit(name);
+        let automatic = match column_of(bare) {
+            Column::Time if time != Some(k) => Column::Ignored,
+            c => c,
+        };
+        let column = match mapped.iter().find(|(_, n)| n == name) {
+            Some((c, _)) => *c,
+            None if mapped.iter().any(|(c, _)| *c == automatic) => Column::Ignored,
+            None => automatic,
+        };
+        if column != Column::Ignored && out.iter().any(|(c, _)| *c == column) {
+            return Err(format_error(line, Some((k + 1, "")), format!("\"{name}\" appears twice")));
+        }
+        let at = Some((k + 1, name.as_str()));
+        let (unit, factor, assumed) = match column {
+            Column::Channel(c) => {
+                let (table, default, what) = if c < 3 {
+                    (&FORCE_UNITS[..], force_default, "force")
+                } else {
+                    (&TORQUE_UNITS[..], torque_default, "torque")
+                };
+                let (unit, factor, assumed) = match unit {
+                    None => default,
+                    Some(u) => match unit_in(table, u) {
+                        Some((n, f)) => (n, f, false),
+                        None => {
+                            let other = if c < 3 { &TORQUE_UNITS[..] } else { &FORCE_UNITS[..] };
+                            let why = if unit_in(other, u).is_some() {
+                                format!("\"{u}\" is not a {what} unit")
+                            } else {
+                                format!("unknown {what} unit \"{u}\"")
+                            };
+                            return Err(format_error(line, at, format!("{why}; expected {}", spelled(table))));
+                        }
+                    },
+                };
+                let factor = match factor {
+                    Some(f) => f,
+                    None if c < 3 => counts(options.counts_per_force, "counts_per_force", "newton", k, name)?,
+                    None => counts(options.counts_per_torque, "counts_per_torque", "newton-metre", k, name)?,
+                };
+                (unit, factor, assumed)
+            }
+            Column::Time => {
+                // ROS writes nanoseconds, and says nothing.
+                let ros = bare.starts_with('%') || bare.starts_with("field.");
+                match unit {
+                    None if ros => ("ns", 1e-9, true),
+                    None => ("s", 1.0, true),
+                    Some(u) => match unit_in(&TIME_UNITS, u) {
+                        Some((n, Some(f))) => (n, f, false),
+                        _ => {
+                            return Err(format_error(
+                                line,
+                                at,
+                                format!("unknown time unit \"{u}\"; expected {}", spelled(&TIME_UNITS)),
+                            ))
+                        }
+                    },
+                }
+            }
+            Column::Contact | Column::Ignored => ("", 1.0, false),
+        };
+        let role = match column {
+            Column::Channel(c) => CHANNELS[c],
+            Column::Time => "t",
+            Column::Contact => "contact",
+            Column::Ignored => "ignored",
+        };
+        out.push((
+            column,
+            ImportedColumn {
+                name: name.clone(),
+                role: role.to_string(),
+                unit: unit.to_string(),
+                assumed,
+                to_si: factor,
+            },
+        ));
+    }
+    for (c, channel) in CHANNELS.iter().enumerate() {
+        if !out.iter().any(|(col, _)| *col == Column::Channel(c)) {
+            return Err(format_error(
+                line,
+                None,
+                format!(
+                    "the header has no {channel} column; it must name Fx, Fy, Fz, Mx, My, Mz (Tx, Ty, Tz, and ROS's \
+                     field.wrench.force.x … are read too), or map it: its columns are {}",
+                    quoted(names)
+                ),
+            ));
+        }
+    }
+    Ok(out)
+}
+
+fn quoted(names: &[String]) -> String {
+    names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")
+}
+
+/// The units of a table as a person spells them: "N, kN, lbf or counts".
+fn spelled(table: &[(&str, &str, Option<f64>)]) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for (_, n, _) in table {
+        if !names.contains(n) {
+            names.push(n);
+        }
+    }
+    let (last, rest) = names.split_last().expect("a unit table is not empty");
+    format!("{} or {last}", rest.join(", "))
+}
+
+/// Read a wrench log: comment and metadata lines before its header, any
+/// column order, the common names (ATI's, ROS's), units in the header
+/// converted to SI, raw counts, a time column for the sample period, and
+/// columns mapped by `options` where the names cannot be matched. An error
+/// names the line (1-based) and column.
+pub fn import_wrench_csv(text: &str, options: &ImportOptions) -> Result<WrenchImport> {
     if text.len() > MAX_BYTES {
         return Err(Error::range(
             Kind::Budget,
@@ -112,53 +498,16 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
     }
     // Excel's "CSV UTF-8" starts with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| {
-        let t = l.trim();
-        !t.is_empty() && !t.starts_with('#')
-    });
-    let Some((header_line, header)) = lines.next() else {
-        return Err(Error::new(Kind::Format, "", "the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz"));
-    };
-    let delimiter = [',', ';', '\t'].into_iter().find(|d| header.contains(*d)).unwrap_or(',');
-    let names: Vec<String> = fields(header, delimiter)
-        .map_err(|m| format_error(header_line, None, m))?
-        .into_iter()
-        .map(|n| n.trim().to_string())
-        .collect();
-    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
-        return Err(format_error(
-            header_line,
-            None,
-            "missing header: the first line holds numbers; expected column names Fx, Fy, Fz, Mx, My, Mz",
-        ));
-    }
-    let mut columns = Vec::with_capacity(names.len());
-    for (k, name) in names.iter().enumerate() {
-        let column = column_of(name).ok_or_else(|| {
-            format_error(
-                header_line,
-                Some((k + 1, "")),
-                format!("unknown column \"{name}\"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact"),
-            )
-        })?;
-        if columns.contains(&column) {
-            return Err(format_error(header_line, Some((k + 1, "")), format!("\"{name}\" appears twice")));
-        }
-        columns.push(column);
-    }
-    for (c, channel) in CHANNELS.iter().enumerate() {
-        if !columns.contains(&Column::Channel(c)) {
-            return Err(format_error(
-                header_line,
-                None,
-                format!("the header has no {channel} column; it must name Fx, Fy, Fz, Mx, My, Mz"),
-            ));
-        }
-    }
+    let (header_line, names) = wrench_csv_header(text, options)?;
+    let header = content_lines(text).find(|(l, _)| *l == header_line).map_or("", |(_, h)| h);
+    let delimiter = delimiter_of(header);
+    let mut columns = read_header(header_line, &names, options)?;
 
     let mut contacts: Vec<Vec<[f64; M]>> = Vec::new();
+    let mut times: Vec<Vec<f64>> = Vec::new();
+    let mut time_origin: Option<i64> = None;
     let mut rows = 0;
-    for (line, text) in lines {
+    for (line, text) in content_lines(text).filter(|(l, _)| *l > header_line) {
         rows += 1;
         if rows > MAX_ROWS {
             return Err(Error::new(
@@ -177,20 +526,41 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
         }
         let mut row = [0.0; M];
         let mut contact = 1usize;
-        for (k, (field, column)) in fields.iter().zip(&columns).enumerate() {
+        let mut time = None;
+        for (k, field) in fields.iter().enumerate() {
+            let (column, info) = &mut columns[k];
+            if *column == Column::Ignored {
+                continue;
+            }
             let at = Some((k + 1, names[k].as_str()));
             let field = field.trim();
             if field.is_empty() {
                 return Err(format_error(line, at, "empty, expected a number"));
             }
-            let value: f64 =
-                field.parse().map_err(|_| format_error(line, at, format!("\"{field}\" is not a number")))?;
+            let value: f64 = match field.parse() {
+                Ok(v) => v,
+                // A logger's clock time ("10:15:23 AM") is no number: the
+                // column is left out, and sample_period_s comes from the config.
+                Err(_) if *column == Column::Time && rows == 1 => {
+                    (*column, info.role) = (Column::Ignored, "ignored".to_string());
+                    continue;
+                }
+                Err(_) => return Err(format_error(line, at, format!("\"{field}\" is not a number"))),
+            };
             if !value.is_finite() {
                 return Err(format_error(line, at, format!("{field} is not a finite number")));
             }
             match column {
-                Column::Channel(c) => row[*c] = value,
-                Column::Time => {}
+                Column::Channel(c) => row[*c] = value * info.to_si,
+                // Integer stamps (ROS's nanoseconds since 1970, past 2⁵³)
+                // are counted from the file's first, exactly.
+                Column::Time => match field.parse::<i64>() {
+                    Ok(stamp) => {
+                        let origin = *time_origin.get_or_insert(stamp);
+                        time = Some(stamp.wrapping_sub(origin) as f64 * info.to_si);
+                    }
+                    Err(_) => time = Some(value * info.to_si),
+                },
                 Column::Contact => {
                     if !(value >= 1.0 && value.fract() == 0.0 && value <= MAX_CONTACTS as f64) {
                         return Err(format_error(
@@ -201,12 +571,20 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
                     }
                     contact = usize::try_from(value as u64).unwrap_or(MAX_CONTACTS);
                 }
+                Column::Ignored => {}
             }
+        }
+        if let Some(c) = row.iter().position(|v| !v.is_finite()) {
+            return Err(format_error(line, Some((c + 1, CHANNELS[c])), "too large once converted to SI"));
         }
         if contacts.len() < contact {
             contacts.resize_with(contact, Vec::new);
+            times.resize_with(contact, Vec::new);
         }
         contacts[contact - 1].push(row);
+        if let Some(t) = time {
+            times[contact - 1].push(t);
+        }
     }
     if rows == 0 {
         return Err(format_error(header_line, None, "no data rows after the header: the contact is empty"));
@@ -218,7 +596,16 @@ pub fn parse_wrench_csv(text: &str) -> Result<Measurements> {
             format!("contact {} has no rows: contacts must be numbered 1, 2, 3, … without gaps", empty + 1),
         ));
     }
-    Ok(contacts)
+    let mut steps: Vec<f64> =
+        times.iter().flat_map(|t| t.windows(2).map(|w| w[1] - w[0])).filter(|d| *d > 0.0 && d.is_finite()).collect();
+    steps.sort_by(f64::total_cmp);
+    let sample_period_s = steps.get(steps.len() / 2).copied();
+    Ok(WrenchImport {
+        measurements: contacts,
+        sample_period_s,
+        columns: columns.into_iter().map(|(_, c)| c).collect(),
+        header_line,
+    })
 }
 
 /// The readings of every contact of a session as one wrench file, with `t`
@@ -306,8 +693,8 @@ mod tests {
         assert_eq!(parse_wrench_csv(text).unwrap(), vec![vec![[0.5, -3.25, -3.7, 0.3, 0.0, 0.0]]]);
         let e = parse_wrench_csv("Fx,Fy,Fz,Mx,My,Mz\n\"1,2,3,4,5,6\n").unwrap_err();
         assert_eq!(e.to_string(), "line 2: a quoted field is not closed on its line");
-        let e = parse_wrench_csv("\u{feff}Fx,Fy,Fz,Mx,My,Tz\n1,2,3,4,5,6\n").unwrap_err();
-        assert_eq!(e.path, "line 1, column 6");
+        let e = parse_wrench_csv("\u{feff}Fx,Fy,Fz,Mx,My,Mz (N·dm)\n1,2,3,4,5,6\n").unwrap_err();
+        assert_eq!(e.path, "line 1, column 6 (Mz (N·dm))");
         assert_eq!(e.kind, Kind::Format);
     }
 }
