@@ -96,3 +96,69 @@ fn bad_input_is_a_message_and_a_failing_exit() {
     assert!(help.contains("--csv") && help.contains("--out"), "{help}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The `runScenario` result of `config` on `files` of `tests/data/logs`.
+fn logged(config: &str, files: &[&str], import: Option<&str>) -> serde_json::Value {
+    let dir = std::env::temp_dir().join(format!("contact-ekf-logs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("config.json");
+    std::fs::write(&path, config).unwrap();
+    let paths: Vec<PathBuf> = files.iter().map(|f| data(&format!("logs/{f}"))).collect();
+    let mut args = vec!["scenario", path.to_str().unwrap(), "--csv"];
+    args.extend(paths.iter().map(|p| p.to_str().unwrap()));
+    if let Some(import) = import {
+        args.extend(["--import", import]);
+    }
+    let out = run(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn sensor_logs_in_other_formats_and_units_give_the_same_run() {
+    let moves = r#""moves": ["turn", {"tilt_deg": 26}, "reverse"]"#;
+    let config = format!("{{{moves}}}");
+    let n = |k: usize, name: &str| (1..=k).map(|i| format!("{name}-contact-{i}.csv")).collect::<Vec<_>>();
+    let ati: Vec<String> = n(4, "ati-netft");
+    let ros: Vec<String> = n(4, "ros");
+    let counts =
+        r#"{"force_unit": "counts", "torque_unit": "counts", "counts_per_force": 1e6, "counts_per_torque": 1e6}"#;
+    let runs = [
+        logged(&config, &ati.iter().map(String::as_str).collect::<Vec<_>>(), Some(counts)),
+        logged(&config, &ros.iter().map(String::as_str).collect::<Vec<_>>(), None),
+        logged(&config, &["lbf-nmm.csv"], None),
+    ];
+    for r in &runs {
+        assert_eq!(r["status"], "identified", "{}", r["status_note"]);
+        let e = &r["contacts"][3]["estimate"];
+        // Paper sequence 1's last contact: F 5 N, α 64°, β −7°, γ −3°.
+        assert!((e["force"].as_f64().unwrap() - 5.0).abs() < 0.01, "{e}");
+        assert!((e["alpha_deg"].as_f64().unwrap() - 64.0).abs() < 0.5, "{e}");
+    }
+    // Counts rounded to whole numbers, lbf and N·mm: the same run to rounding.
+    let alpha = |r: &serde_json::Value| r["contacts"][3]["estimate"]["alpha_deg"].as_f64().unwrap();
+    assert!((alpha(&runs[0]) - alpha(&runs[1])).abs() < 1e-3);
+    assert!((alpha(&runs[2]) - alpha(&runs[1])).abs() < 1e-9);
+    // The ATI log says it holds counts: without the options it is refused, never read as newtons.
+    let config_path = std::env::temp_dir().join(format!("contact-ekf-ati-{}.json", std::process::id()));
+    std::fs::write(&config_path, "{}").unwrap();
+    let path = data("logs/ati-netft-contact-1.csv");
+    let out = run(&["scenario", config_path.to_str().unwrap(), "--csv", path.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("line 4: the file says \"Counts per Force:,1000000\", but its header gives no units"),
+        "{said}"
+    );
+    // A biased log with spikes: its tare segment and the gate recover the truth.
+    let biased = logged(&config, &["biased-with-tare.csv"], None);
+    assert_ne!(biased["status"], "identified");
+    let f = biased["contacts"][3]["estimate"]["force"].as_f64().unwrap();
+    assert!((f - 5.0).abs() > 0.5, "F {f}");
+    let fixed =
+        logged(&format!(r#"{{{moves}, "tare": {{"samples": 100}}, "gate": 0.999}}"#), &["biased-with-tare.csv"], None);
+    assert_eq!(fixed["status"], "identified", "{}", fixed["status_note"]);
+    assert_eq!(fixed["contacts"][0]["gated"], 2);
+    let f = fixed["contacts"][3]["estimate"]["force"].as_f64().unwrap();
+    assert!((f - 5.0).abs() < 0.01, "F {f}");
+}

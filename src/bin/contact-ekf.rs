@@ -9,7 +9,7 @@
 use clap::{Parser, Subcommand};
 use contact_ekf::error::Error;
 use contact_ekf::run::config::{RecordedContact, ScenarioConfig, WrenchRow};
-use contact_ekf::run::csv::{parse_wrench_csv, MAX_BYTES};
+use contact_ekf::run::csv::{import_wrench_csv, ImportOptions, MAX_BYTES};
 use contact_ekf::run::montecarlo::{system_clock, MonteCarlo, MonteCarloConfig};
 use contact_ekf::run::plain::Plain;
 use contact_ekf::run::scenario::run_scenario;
@@ -44,6 +44,11 @@ enum Command {
         /// simulated data.
         #[arg(long, num_args = 1..)]
         csv: Vec<PathBuf>,
+        /// How to read the CSV files where their headers do not say, as
+        /// importWrenchCsv's options (JSON): `{"torque_unit": "N·mm"}`,
+        /// `{"columns": {"Fx": "force_1"}}`, counts per unit.
+        #[arg(long)]
+        import: Option<String>,
         /// Write the result here instead of to standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -102,13 +107,26 @@ fn write(out: Option<&PathBuf>, value: &impl serde::Serialize) -> Result<(), Fai
     }
 }
 
-fn scenario(config: &PathBuf, csv: &[PathBuf], out: Option<&PathBuf>) -> Result<(), Failure> {
+fn scenario(config: &PathBuf, csv: &[PathBuf], import: Option<&str>, out: Option<&PathBuf>) -> Result<(), Failure> {
     let mut config = ScenarioConfig::from_plain(plain(config)?)?;
+    let options: ImportOptions = match import {
+        None => ImportOptions::default(),
+        Some(json) => {
+            let value: Plain = serde_json::from_str(json).map_err(|e| Failure(format!("--import: not JSON: {e}")))?;
+            value.read().map_err(|e| Failure(format!("--import: {e}")))?
+        }
+    };
     if !csv.is_empty() {
         let mut contacts = Vec::new();
         for file in csv {
-            let parsed = parse_wrench_csv(&read(file)?).map_err(|e| Failure(format!("{}: {e}", file.display())))?;
-            contacts.extend(parsed.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())));
+            let read =
+                import_wrench_csv(&read(file)?, &options).map_err(|e| Failure(format!("{}: {e}", file.display())))?;
+            // The time column gives the sample period, unless the config does.
+            if config.sample_period_s.is_none() {
+                config.sample_period_s = read.sample_period_s;
+            }
+            contacts
+                .extend(read.measurements.into_iter().map(|c| RecordedContact(c.into_iter().map(WrenchRow).collect())));
         }
         config.measurements = Some(contacts);
     }
@@ -151,7 +169,7 @@ fn montecarlo(config: &PathBuf, threads: Option<usize>, out: Option<&PathBuf>) -
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let done = match &cli.command {
-        Command::Scenario { config, csv, out } => scenario(config, csv, out.as_ref()),
+        Command::Scenario { config, csv, import, out } => scenario(config, csv, import.as_deref(), out.as_ref()),
         Command::Montecarlo { config, threads, out } => montecarlo(config, *threads, out.as_ref()),
     };
     match done {

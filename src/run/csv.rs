@@ -260,14 +260,22 @@ fn delimiter_of(line: &str) -> char {
     [',', ';', '\t'].into_iter().find(|d| line.contains(*d)).unwrap_or(',')
 }
 
+/// A log's header: its 1-based line and its column names.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CsvHeader {
+    pub line: usize,
+    pub names: Vec<String>,
+}
+
 /// The header's line and names, as [`import_wrench_csv`] would take them:
 /// the first line that names three channels or more (or a column of
 /// `options.columns`), else the line before the first line of numbers,
 /// for the page to offer its columns to map.
-pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<(usize, Vec<String>)> {
+pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeader> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mapped: Vec<&str> = options.columns.iter().flatten().map(|(_, v)| v.as_str()).collect();
-    let mut previous: Option<(usize, Vec<String>)> = None;
+    let mut previous: Option<CsvHeader> = None;
     for (line, content) in content_lines(text).take(MAX_METADATA_LINES + 1) {
         let names: Vec<String> = match fields(content, delimiter_of(content)) {
             Ok(f) => f.into_iter().map(|n| n.trim().to_string()).collect(),
@@ -278,7 +286,7 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<(usize, 
             .filter(|n| mapped.contains(&n.as_str()) || matches!(column_of(name_and_unit(n).0), Column::Channel(_)))
             .count();
         if channels >= 3 {
-            return Ok((line, names));
+            return Ok(CsvHeader { line, names });
         }
         let numbers = names.iter().filter(|n| n.parse::<f64>().is_ok()).count();
         if names.len() >= 6 && numbers * 2 >= names.len() {
@@ -291,7 +299,7 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<(usize, 
                 )),
             };
         }
-        previous = Some((line, names));
+        previous = Some(CsvHeader { line, names });
     }
     match previous {
         None => Err(Error::new(Kind::Format, "", "the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz")),
@@ -498,10 +506,31 @@ pub fn import_wrench_csv(text: &str, options: &ImportOptions) -> Result<WrenchIm
     }
     // Excel's "CSV UTF-8" starts with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let (header_line, names) = wrench_csv_header(text, options)?;
+    let CsvHeader { line: header_line, names } = wrench_csv_header(text, options)?;
     let header = content_lines(text).find(|(l, _)| *l == header_line).map_or("", |(_, h)| h);
     let delimiter = delimiter_of(header);
     let mut columns = read_header(header_line, &names, options)?;
+    // A logger that says it writes counts (ATI's "Counts per Force") is not
+    // read as newtons by default.
+    let assumed_si = columns.iter().any(|(c, i)| match c {
+        Column::Channel(k) => i.assumed && if *k < 3 { &options.force_unit } else { &options.torque_unit }.is_none(),
+        _ => false,
+    });
+    if let Some((line, said)) = content_lines(text)
+        .take_while(|(l, _)| *l < header_line)
+        .find(|(_, l)| assumed_si && l.to_ascii_lowercase().contains("counts per"))
+    {
+        return Err(format_error(
+            line,
+            None,
+            format!(
+                "the file says \"{}\", but its header gives no units: its readings may be raw counts; give \
+                 force_unit and torque_unit (\"counts\", with counts_per_force and counts_per_torque, or N and \
+                 N·m)",
+                said.trim()
+            ),
+        ));
+    }
 
     let mut contacts: Vec<Vec<[f64; M]>> = Vec::new();
     let mut times: Vec<Vec<f64>> = Vec::new();

@@ -207,6 +207,41 @@ pub fn draw_monte_carlo(
         .map_err(|e| js_error(Error::new(Kind::State, "", format!("drawing the histogram: {e}"))))
 }
 
+/// Read a sensor's log: `importWrenchCsv(text, options?) → { measurements,
+/// sample_period_s, columns, header_line }`. Metadata lines before the
+/// header, ATI's and ROS's column names, units in the header (converted to
+/// SI), raw counts and a time column are read; `options` maps columns the
+/// names do not match and gives the units and counts the header does not.
+#[wasm_bindgen(js_name = importWrenchCsv)]
+pub fn import_wrench_csv_js(
+    #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "ImportOptions | null")] options: JsValue,
+) -> Result<Ts<crate::run::csv::WrenchImport>, JsValue> {
+    let text = text_arg(&text, "text", crate::run::csv::MAX_BYTES)?;
+    let options = import_options(&options)?;
+    to_ts(&crate::run::csv::import_wrench_csv(&text, &options).map_err(js_error)?)
+}
+
+/// The header a log's import would read, or the line before its first
+/// line of numbers: `wrenchCsvHeader(text, options?) → { line, names }`,
+/// for a page to offer its columns to map.
+#[wasm_bindgen(js_name = wrenchCsvHeader)]
+pub fn wrench_csv_header_js(
+    #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "ImportOptions | null")] options: JsValue,
+) -> Result<Ts<crate::run::csv::CsvHeader>, JsValue> {
+    let text = text_arg(&text, "text", crate::run::csv::MAX_BYTES)?;
+    let options = import_options(&options)?;
+    to_ts(&crate::run::csv::wrench_csv_header(&text, &options).map_err(js_error)?)
+}
+
+fn import_options(value: &JsValue) -> Result<crate::run::csv::ImportOptions, JsValue> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(Default::default());
+    }
+    read_object(value, "options")
+}
+
 /// Read a wrench CSV file: `parseWrenchCsv(text) → measurements`, one array
 /// of `[Fx, Fy, Fz, Mx, My, Mz]` rows per contact, or an `Error` naming the
 /// line and column.
