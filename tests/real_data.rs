@@ -289,12 +289,16 @@ fn columns_a_log_names_its_own_way_are_mapped_by_hand() {
         let v: Vec<String> = z.iter().map(|v| v.to_string()).collect();
         format!("{};{}", k as f64 * 0.002, v.join(";"))
     });
+    let header = contact_ekf::run::csv::wrench_csv_header(&text, &ImportOptions::default()).unwrap();
+    assert_eq!((header.line, header.names.len()), (1, 7));
+    assert_eq!(header.unmatched, ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]);
     let e = import_wrench_csv(&text, &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().starts_with("line 1: the header has no Fx column"), "{e}");
     assert!(e.to_string().ends_with("its columns are \"time_s\", \"force_1\", \"force_2\", \"force_3\", \"moment_1\", \"moment_2\", \"moment_3\""), "{e}");
     let map = options(serde_json::json!({ "columns": {
         "t": "time_s", "Fx": "force_1", "Fy": "force_2", "Fz": "force_3", "Mx": "moment_1", "My": "moment_2", "Mz": "moment_3"
     } }));
+    assert!(contact_ekf::run::csv::wrench_csv_header(&text, &map).unwrap().unmatched.is_empty());
     let read = import_wrench_csv(&text, &map).unwrap();
     same_readings(&read, rows, 0.0);
     assert!((read.sample_period_s.unwrap() - 0.002).abs() < 1e-12);

@@ -34,8 +34,19 @@ pub struct Catalogue {
     pub views: Vec<Named>,
     pub settings: Vec<SettingEntry>,
     pub limits: Limits,
+    /// The units the importer reads where a log's header gives none.
+    pub import_units: ImportUnits,
     /// The scene's colours: `normal`, and `contrast` for projector mode.
     pub palettes: Palettes,
+}
+
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImportUnits {
+    /// N first: the unit a header without one is read in.
+    pub force: Vec<&'static str>,
+    /// N·m first.
+    pub torque: Vec<&'static str>,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
@@ -235,6 +246,10 @@ pub fn catalogue() -> Catalogue {
             ])
             .collect(),
         settings: settings(),
+        import_units: {
+            let (force, torque) = crate::run::csv::import_units();
+            ImportUnits { force, torque }
+        },
         limits: Limits {
             max_file_bytes: MAX_BYTES,
             max_rows: MAX_ROWS,

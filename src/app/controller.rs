@@ -264,6 +264,7 @@ impl App {
             moves: None,
             mismatch: None,
             measurements: None,
+            tare: None,
             ..self.config.clone()
         };
         self.restart(config, Mode::RandomTruth)?;
@@ -353,16 +354,20 @@ impl App {
         ScenarioConfig { truth: None, ..self.config.clone() }
     }
 
-    /// Run recorded wrench data, `{ measurements, moves }` as `runScenario`
-    /// takes them, keeping the current prior, geometry, tolerances and R.
+    /// Run recorded wrench data, `{ measurements, moves, tare, gate,
+    /// sample_period_s }` as `runScenario` takes them, keeping the current
+    /// prior, geometry, tolerances and R.
     pub fn load_recorded(&mut self, given: ScenarioConfig) -> Result<()> {
-        let ScenarioConfig { measurements, moves, .. } = given;
+        let ScenarioConfig { measurements, moves, tare, gate, sample_period_s, .. } = given;
         if measurements.is_none() {
             return Err(Error::new(Kind::Type, "measurements", "recorded data needs its measurements"));
         }
         let config = ScenarioConfig {
             measurements,
             moves,
+            tare,
+            gate,
+            sample_period_s: sample_period_s.or(self.config.sample_period_s),
             preset: None,
             truth: None,
             strategy: None,
@@ -395,7 +400,7 @@ impl App {
     /// the changes of contact made so far.
     pub fn link_state(&self) -> Link {
         Link {
-            config: ScenarioConfig { measurements: None, ..self.config.clone() },
+            config: ScenarioConfig { measurements: None, tare: None, ..self.config.clone() },
             moves: self.session.contacts().iter().filter_map(|c| c.change.clone()).collect(),
             by_hand: self.session.contacts().iter().filter(|c| c.change.is_some()).map(|c| c.by_hand).collect(),
             recorded: self.mode == Mode::Recorded,

@@ -106,6 +106,23 @@ const TIME_UNITS: [(&str, &str, Option<f64>); 5] = [
     ("ns", "ns", Some(1e-9)),
 ];
 
+/// The force and the torque units the importer reads, as a person spells
+/// them (the page's lists).
+pub fn import_units() -> (Vec<&'static str>, Vec<&'static str>) {
+    (distinct(&FORCE_UNITS), distinct(&TORQUE_UNITS))
+}
+
+/// The units of a table, each once, in its order.
+fn distinct(table: &[(&str, &'static str, Option<f64>)]) -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for (_, n, _) in table {
+        if !out.contains(n) {
+            out.push(n);
+        }
+    }
+    out
+}
+
 /// `unit` looked up in `table`, spelled any common way: `N·mm`, `N-mm`,
 /// `Nmm`, `N*mm`, `N mm`, `N.mm` are one unit.
 fn unit_in(table: &[(&str, &'static str, Option<f64>)], unit: &str) -> Option<(&'static str, Option<f64>)> {
@@ -266,6 +283,18 @@ fn delimiter_of(line: &str) -> char {
 pub struct CsvHeader {
     pub line: usize,
     pub names: Vec<String>,
+    /// The channels (`Fx … Mz`) no column names or maps: a page asks the
+    /// user to map them.
+    pub unmatched: Vec<String>,
+}
+
+impl CsvHeader {
+    fn new(line: usize, names: Vec<String>, options: &ImportOptions) -> Result<CsvHeader> {
+        let roles = roles(line, &names, options)?;
+        let unmatched =
+            (0..M).filter(|c| !roles.contains(&Column::Channel(*c))).map(|c| CHANNELS[c].to_string()).collect();
+        Ok(CsvHeader { line, names, unmatched })
+    }
 }
 
 /// The header's line and names, as [`import_wrench_csv`] would take them:
@@ -275,7 +304,7 @@ pub struct CsvHeader {
 pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeader> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mapped: Vec<&str> = options.columns.iter().flatten().map(|(_, v)| v.as_str()).collect();
-    let mut previous: Option<CsvHeader> = None;
+    let mut previous: Option<(usize, Vec<String>)> = None;
     for (line, content) in content_lines(text).take(MAX_METADATA_LINES + 1) {
         let names: Vec<String> = match fields(content, delimiter_of(content)) {
             Ok(f) => f.into_iter().map(|n| n.trim().to_string()).collect(),
@@ -286,12 +315,12 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeade
             .filter(|n| mapped.contains(&n.as_str()) || matches!(column_of(name_and_unit(n).0), Column::Channel(_)))
             .count();
         if channels >= 3 {
-            return Ok(CsvHeader { line, names });
+            return CsvHeader::new(line, names, options);
         }
         let numbers = names.iter().filter(|n| n.parse::<f64>().is_ok()).count();
         if names.len() >= 6 && numbers * 2 >= names.len() {
             return match previous {
-                Some(header) => Ok(header),
+                Some((line, names)) => CsvHeader::new(line, names, options),
                 None => Err(format_error(
                     line,
                     None,
@@ -299,7 +328,7 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeade
                 )),
             };
         }
-        previous = Some(CsvHeader { line, names });
+        previous = Some((line, names));
     }
     match previous {
         None => Err(Error::new(Kind::Format, "", "the file is empty: expected a header naming Fx, Fy, Fz, Mx, My, Mz")),
@@ -314,8 +343,10 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeade
     }
 }
 
-/// The column each header name stands for, with its unit's factor to SI.
-fn read_header(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<(Column, ImportedColumn)>> {
+/// What each header name stands for: a column `options.columns` maps, else
+/// what its name says (of several time columns, the sensor's own stamp,
+/// then a plain time, then ROS's time of receipt, `%time`).
+fn roles(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<Column>> {
     let mut mapped: Vec<(Column, &str)> = Vec::new();
     for (key, name) in options.columns.iter().flatten() {
         let column = match key.as_str() {
@@ -341,6 +372,35 @@ fn read_header(line: usize, names: &[String], options: &ImportOptions) -> Result
         }
         mapped.push((column, name));
     }
+    let rank = |name: &str| match name_and_unit(name).0 {
+        n if column_of(n) != Column::Time => None,
+        "field.header.stamp" => Some(0),
+        "%time" => Some(2),
+        _ => Some(1),
+    };
+    let time = (0..names.len()).filter_map(|k| rank(&names[k]).map(|r| (r, k))).min().map(|(_, k)| k);
+    let mut out: Vec<Column> = Vec::with_capacity(names.len());
+    for (k, name) in names.iter().enumerate() {
+        let automatic = match column_of(name_and_unit(name).0) {
+            Column::Time if time != Some(k) => Column::Ignored,
+            c => c,
+        };
+        let column = match mapped.iter().find(|(_, n)| n == name) {
+            Some((c, _)) => *c,
+            None if mapped.iter().any(|(c, _)| *c == automatic) => Column::Ignored,
+            None => automatic,
+        };
+        if column != Column::Ignored && out.contains(&column) {
+            return Err(format_error(line, Some((k + 1, "")), format!("\"{name}\" appears twice")));
+        }
+        out.push(column);
+    }
+    Ok(out)
+}
+
+/// The column each header name stands for, with its unit's factor to SI.
+fn read_header(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<(Column, ImportedColumn)>> {
+    let roles = roles(line, names, options)?;
     let si = |table: &[(&str, &'static str, Option<f64>)], given: &Option<String>, field: &str| -> Result<_> {
         match given {
             None => Ok((table[0].1, table[0].2, true)),
@@ -366,30 +426,9 @@ fn read_header(line: usize, names: &[String], options: &ImportOptions) -> Result
             )),
         }
     };
-    // Of several time columns, the sensor's own stamp, then a plain time,
-    // then ROS's time of receipt (`%time`).
-    let rank = |name: &str| match name_and_unit(name).0 {
-        n if column_of(n) != Column::Time => None,
-        "field.header.stamp" => Some(0),
-        "%time" => Some(2),
-        _ => Some(1),
-    };
-    let time = (0..names.len()).filter_map(|k| rank(&names[k]).map(|r| (r, k))).min().map(|(_, k)| k);
     let mut out: Vec<(Column, ImportedColumn)> = Vec::with_capacity(names.len());
-    for (k, name) in names.iter().enumerate() {
+    for (k, (name, &column)) in names.iter().zip(&roles).enumerate() {
         let (bare, unit) = name_and_unit(name);
-        let automatic = match column_of(bare) {
-            Column::Time if time != Some(k) => Column::Ignored,
-            c => c,
-        };
-        let column = match mapped.iter().find(|(_, n)| n == name) {
-            Some((c, _)) => *c,
-            None if mapped.iter().any(|(c, _)| *c == automatic) => Column::Ignored,
-            None => automatic,
-        };
-        if column != Column::Ignored && out.iter().any(|(c, _)| *c == column) {
-            return Err(format_error(line, Some((k + 1, "")), format!("\"{name}\" appears twice")));
-        }
         let at = Some((k + 1, name.as_str()));
         let (unit, factor, assumed) = match column {
             Column::Channel(c) => {
@@ -478,13 +517,8 @@ fn quoted(names: &[String]) -> String {
 }
 
 /// The units of a table as a person spells them: "N, kN, lbf or counts".
-fn spelled(table: &[(&str, &str, Option<f64>)]) -> String {
-    let mut names: Vec<&str> = Vec::new();
-    for (_, n, _) in table {
-        if !names.contains(n) {
-            names.push(n);
-        }
-    }
+fn spelled(table: &[(&str, &'static str, Option<f64>)]) -> String {
+    let names = distinct(table);
     let (last, rest) = names.split_last().expect("a unit table is not empty");
     format!("{} or {last}", rest.join(", "))
 }
@@ -506,7 +540,7 @@ pub fn import_wrench_csv(text: &str, options: &ImportOptions) -> Result<WrenchIm
     }
     // Excel's "CSV UTF-8" starts with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let CsvHeader { line: header_line, names } = wrench_csv_header(text, options)?;
+    let CsvHeader { line: header_line, names, .. } = wrench_csv_header(text, options)?;
     let header = content_lines(text).find(|(l, _)| *l == header_line).map_or("", |(_, h)| h);
     let delimiter = delimiter_of(header);
     let mut columns = read_header(header_line, &names, options)?;
