@@ -505,3 +505,22 @@ fn inside_one_sample_follows_the_filter_or_shows_any_sample_made_so_far() {
     assert_eq!(app.explain(Some((2, 12))).unwrap_err().path, "sample");
     assert_eq!(app.explain(Some((3, 1))).unwrap_err().path, "contact");
 }
+
+#[test]
+fn a_diverged_run_says_so_and_stops() {
+    let mut app = App::new().unwrap();
+    let config: ScenarioConfig = serde_json::from_value(serde_json::json!({
+        "preset": "paper-seq1", "mismatch": { "sensor_bias": [0, 1e5, 0, 0, 0, 0] }, "samples_per_contact": 20
+    }))
+    .unwrap();
+    app.replay(config, Vec::new(), &[]).unwrap();
+    let done = finished(&mut app);
+    assert_eq!(done.status.main, "Diverged at contact 1: not identified");
+    assert!(done
+        .status
+        .detail
+        .starts_with("The estimate has left every physical range: α = 2.44e5° lies outside −90…90°"));
+    assert!(done.status.detail.ends_with("The run stops here."), "{}", done.status.detail);
+    assert!(!done.identified);
+    assert!(!done.can_next);
+}

@@ -10,6 +10,7 @@ import { fitCanvases } from './draw.js';
 import { showError } from './errors.js';
 import { buildHelp } from './keys.js';
 import { buildViews } from './panels/heat.js';
+import { fillImportUnits } from './panels/import.js';
 import { buildMonteCarlo } from './panels/montecarlo.js';
 import { buildSettings } from './panels/settings.js';
 import { openLink } from './panels/share.js';
@@ -28,6 +29,7 @@ async function start(s) {
   buildMoves(s);
   buildViews(s);
   buildMonteCarlo(s);
+  fillImportUnits(s);
   buildHelp();
   readDisplay(s);
   redisplay(s);

@@ -93,13 +93,21 @@ export function wire(s) {
   $('mc-export').addEventListener('click', () => exportMonteCarlo(s));
   new ResizeObserver(() => drawHistogram(s)).observe($('mc-histogram').parentElement);
 
-  $('csv-files').addEventListener('change', (event) => importFiles(s, event.target.files));
+  $('csv-files').addEventListener('change', (event) => {
+    importFiles(s, [...event.target.files]);
+    // The same files chosen again (after a unit is corrected) read again.
+    event.target.value = '';
+  });
+  // A unit or a count changed: the files chosen are read again with it.
+  for (const id of ['import-force-unit', 'import-torque-unit', 'import-counts-force', 'import-counts-torque']) {
+    $(id).addEventListener('change', () => { if (s.imported.files.length > 0) importFiles(s, s.imported.files); });
+  }
   $('drop').addEventListener('dragover', (event) => { event.preventDefault(); $('drop').dataset.over = 'true'; });
   $('drop').addEventListener('dragleave', () => { $('drop').dataset.over = 'false'; });
   $('drop').addEventListener('drop', (event) => {
     event.preventDefault();
     $('drop').dataset.over = 'false';
-    importFiles(s, event.dataTransfer.files);
+    importFiles(s, [...event.dataTransfer.files]);
   });
   $('import-run').addEventListener('click', () => runImported(s));
 

@@ -126,11 +126,11 @@ fn distinct(table: &[(&str, &'static str, Option<f64>)]) -> Vec<&'static str> {
 /// `unit` looked up in `table`, spelled any common way: `N·mm`, `N-mm`,
 /// `Nmm`, `N*mm`, `N mm`, `N.mm` are one unit.
 fn unit_in(table: &[(&str, &'static str, Option<f64>)], unit: &str) -> Option<(&'static str, Option<f64>)> {
+    // ASCII case only (µ has none to fold), and the Greek mu read as the micro sign.
     let key: String = unit
-        .to_lowercase()
-        .replace("μ", "µ")
         .chars()
         .filter(|c| !matches!(c, ' ' | '·' | '⋅' | '*' | '-' | '.' | '×'))
+        .map(|c| if c == 'μ' { 'µ' } else { c.to_ascii_lowercase() })
         .collect();
     let key = if key == "count" || key == "cts" { "counts".to_string() } else { key };
     table.iter().find(|(k, _, _)| *k == key).map(|&(_, name, factor)| (name, factor))

@@ -416,7 +416,7 @@ test('recorded wrench files run like simulated ones, and bad files are refused w
   const before = { status: await statusMain(page), log: await page.locator('#log').innerHTML() };
   for (const [file, message] of [
     ['bad/not-a-number.csv', 'not-a-number.csv: line 4, column 4 (Mx): "abc" is not a number'],
-    ['bad/wrong-column.csv', 'wrong-column.csv: line 1, column 6: unknown column "Tz"; expected Fx, Fy, Fz, Mx, My, Mz, and optionally t and contact'],
+    ['bad/nan.csv', 'nan.csv: line 2, column 2 (Fy): NaN is not a finite number'],
     ['bad/empty-contact.csv', 'empty-contact.csv: contact 2 has no rows: contacts must be numbered 1, 2, 3, … without gaps'],
   ]) {
     await page.setInputFiles('#csv-files', dataFile(file));
@@ -434,6 +434,69 @@ test('recorded wrench files run like simulated ones, and bad files are refused w
   const rows = await page.locator('#log > li').first().locator('tr td:first-child').allTextContents();
   assert.ok(!rows.includes('truth'), `recorded data shows a truth row: ${rows}`);
   assert.match(await page.locator('#consistency').textContent(), /^NIS \d\.\d\d ✓/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a log with its own column names is mapped by hand once, and a logger\'s counts, bias and spikes are read right', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await fastest(page);
+  await contactsDone(page, 1);
+  const { readFile } = await import('node:fs/promises');
+  const text = (await readFile(dataFile('paper-seq1.csv'), 'utf8'))
+    .replace('contact,t,Fx,Fy,Fz,Mx,My,Mz', 'contact,time_s,force_1,force_2,force_3,moment_1,moment_2,moment_3');
+  const file = { name: 'own-names.csv', mimeType: 'text/csv', buffer: Buffer.from(text) };
+  await page.setInputFiles('#csv-files', file);
+  const dialog = page.locator('#column-map');
+  await dialog.waitFor();
+  assert.match(await page.locator('#column-map-why').textContent(), /own-names\.csv: the header on line 1 does not name Fx, Fy, Fz, Mx, My, Mz\./);
+  for (const [role, column] of [['Fx', 'force_1'], ['Fy', 'force_2'], ['Fz', 'force_3'], ['Mx', 'moment_1'], ['My', 'moment_2'], ['Mz', 'moment_3'], ['t', 'time_s'], ['contact', 'contact']]) {
+    await dialog.locator(`select[data-role="${role}"]`).selectOption(column);
+  }
+  await page.screenshot({ path: join(output, 'import-column-map.png') });
+  await button(page, 'Use these columns').click();
+  await page.locator('#import-run').waitFor();
+  assert.equal(await page.locator('#import-table tbody tr').count(), 4);
+  assert.match(await page.locator('#import-summary').textContent(), /t ← “time_s” in s \(assumed\), Fx ← “force_1” in N \(assumed\).*; a sample every 1 ms\./);
+  // The same header again: the map is remembered, no dialog.
+  await page.setInputFiles('#csv-files', file);
+  await page.locator('#import-table tbody tr').nth(3).waitFor();
+  assert.equal(await dialog.isVisible(), false);
+  await importAndRun(page, file, ['turn', 'tilt:26', 'reverse']);
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
+
+  // ATI Net F/T's logs in counts: the file says so, and is refused until
+  // the counts are given; then it runs to the same end.
+  const ati = [1, 2, 3, 4].map((k) => dataFile(`logs/ati-netft-contact-${k}.csv`));
+  await page.setInputFiles('#csv-files', ati);
+  await page.waitForFunction(() => document.getElementById('import-error').textContent.includes('its readings may be raw counts'));
+  await page.selectOption('#import-force-unit', 'counts');
+  await page.selectOption('#import-torque-unit', 'counts');
+  await page.fill('#import-counts-force', '1000000');
+  await page.fill('#import-counts-torque', '1000000');
+  // The last field's change reads the chosen files again, with the counts.
+  await page.locator('#import-counts-torque').blur();
+  await page.locator('#import-table tbody tr').nth(3).waitFor();
+  assert.equal(await page.locator('#import-error').textContent(), '');
+  await importAndRun(page, ati, ['turn', 'tilt:26', 'reverse']);
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
+  assert.match(await page.locator('#import-summary').textContent(), /left out “Status \(hex\)”, “RDT Sequence”, “F\/T Sequence”, “Time”/);
+
+  // A biased log with spikes: as it is, not identified; with its tare
+  // segment and the gate, identified.
+  await page.selectOption('#import-force-unit', '');
+  await page.selectOption('#import-torque-unit', '');
+  const biased = dataFile('logs/biased-with-tare.csv');
+  await importAndRun(page, biased, ['turn', 'tilt:26', 'reverse']);
+  await page.waitForFunction(() => /Contact 4 done|Inconsistent|Diverged/.test(document.querySelector('#status-main').textContent), null, { timeout: 20000 });
+  assert.doesNotMatch(await statusMain(page), /^Identified/);
+  await page.setInputFiles('#csv-files', biased);
+  await page.locator('#import-run').waitFor();
+  await page.fill('#import-tare', '100');
+  await page.check('#import-gate');
+  await importAndRun(page, biased, ['turn', 'tilt:26', 'reverse']);
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
+  await page.screenshot({ path: join(output, 'import-tare-gate.png'), fullPage: true });
   assert.deepEqual(problems, []);
   await page.close();
 });
