@@ -304,8 +304,15 @@ fn columns_a_log_names_its_own_way_are_mapped_by_hand() {
     assert!((read.sample_period_s.unwrap() - 0.002).abs() < 1e-12);
     let e = import_wrench_csv(&text, &options(serde_json::json!({ "columns": { "Fx": "force_9" } }))).unwrap_err();
     assert!(e.to_string().starts_with("columns.Fx: the header (line 1) has no column \"force_9\""), "{e}");
-    let e = import_wrench_csv(&text, &options(serde_json::json!({ "columns": { "Fw": "force_1" } }))).unwrap_err();
-    assert_eq!(e.to_string(), "columns.Fw: is not a column this tool reads; map Fx, Fy, Fz, Mx, My, Mz, t or contact");
+    // A key that is no column is refused as the API reads options.
+    let plain: contact_ekf::run::plain::Plain =
+        serde_json::from_value(serde_json::json!({ "columns": { "Fw": "force_1" } })).unwrap();
+    let e = plain.read::<ImportOptions>().unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("unknown field `Fw`, expected one of `Fx`, `Fy`, `Fz`, `Mx`, `My`, `Mz`, `t`, `contact`"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -146,7 +146,7 @@ pub struct ImportOptions {
     /// The header name of a column for any of `Fx, Fy, Fz, Mx, My, Mz, t,
     /// contact` whose name the file spells its own way: `{ "Fx": "force_1" }`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub columns: Option<std::collections::BTreeMap<String, String>>,
+    pub columns: Option<ColumnMap>,
     /// The unit of force columns whose header gives none (default N):
     /// N, kN, lbf or counts.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -161,6 +161,45 @@ pub struct ImportOptions {
     /// Counts per newton-metre, for torque columns in counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub counts_per_torque: Option<f64>,
+}
+
+/// Which header name holds each column this tool reads.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct ColumnMap {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub Fx: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub Fy: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub Fz: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub Mx: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub My: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub Mz: Option<String>,
+    /// The time column (s unless its header gives a unit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<String>,
+}
+
+impl ColumnMap {
+    /// Each column mapped, with the header name that holds it.
+    fn mapped(&self) -> impl Iterator<Item = (&'static str, Column, &str)> {
+        let channels = [&self.Fx, &self.Fy, &self.Fz, &self.Mx, &self.My, &self.Mz];
+        let rest = [(&self.t, "t", Column::Time), (&self.contact, "contact", Column::Contact)];
+        channels
+            .into_iter()
+            .enumerate()
+            .map(|(c, v)| (v, CHANNELS[c], Column::Channel(c)))
+            .chain(rest)
+            .filter_map(|(v, key, column)| v.as_deref().map(|name| (key, column, name)))
+    }
 }
 
 /// One column of an imported log, as it was read.
@@ -303,7 +342,7 @@ impl CsvHeader {
 /// for the page to offer its columns to map.
 pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeader> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mapped: Vec<&str> = options.columns.iter().flatten().map(|(_, v)| v.as_str()).collect();
+    let mapped: Vec<&str> = options.columns.iter().flat_map(ColumnMap::mapped).map(|(_, _, name)| name).collect();
     let mut previous: Option<(usize, Vec<String>)> = None;
     for (line, content) in content_lines(text).take(MAX_METADATA_LINES + 1) {
         let names: Vec<String> = match fields(content, delimiter_of(content)) {
@@ -348,21 +387,7 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeade
 /// then a plain time, then ROS's time of receipt, `%time`).
 fn roles(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<Column>> {
     let mut mapped: Vec<(Column, &str)> = Vec::new();
-    for (key, name) in options.columns.iter().flatten() {
-        let column = match key.as_str() {
-            "t" => Column::Time,
-            "contact" => Column::Contact,
-            k => match CHANNELS.iter().position(|c| *c == k) {
-                Some(c) => Column::Channel(c),
-                None => {
-                    return Err(Error::new(
-                        Kind::Range,
-                        format!("columns.{key}"),
-                        "is not a column this tool reads; map Fx, Fy, Fz, Mx, My, Mz, t or contact",
-                    ))
-                }
-            },
-        };
+    for (key, column, name) in options.columns.iter().flat_map(ColumnMap::mapped) {
         if !names.iter().any(|n| n == name) {
             return Err(Error::new(
                 Kind::Range,
@@ -661,14 +686,49 @@ pub fn import_wrench_csv(text: &str, options: &ImportOptions) -> Result<WrenchIm
     }
     let mut steps: Vec<f64> =
         times.iter().flat_map(|t| t.windows(2).map(|w| w[1] - w[0])).filter(|d| *d > 0.0 && d.is_finite()).collect();
-    steps.sort_by(f64::total_cmp);
-    let sample_period_s = steps.get(steps.len() / 2).copied();
+    let sample_period_s = median(&mut steps);
     Ok(WrenchImport {
         measurements: contacts,
         sample_period_s,
         columns: columns.into_iter().map(|(_, c)| c).collect(),
         header_line,
     })
+}
+
+/// The median of `values` (the upper one of an even count), by
+/// quickselect: a step lost or doubled here and there leaves the sample
+/// period as it is. `None` when there are none.
+fn median(values: &mut [f64]) -> Option<f64> {
+    let k = values.len() / 2;
+    let (mut lo, mut hi) = (0, values.len().checked_sub(1)?);
+    while lo < hi {
+        let pivot = values[(lo + hi) / 2];
+        let (mut i, mut j) = (lo, hi);
+        while i <= j {
+            while values[i] < pivot {
+                i += 1;
+            }
+            while values[j] > pivot {
+                j -= 1;
+            }
+            if i <= j {
+                values.swap(i, j);
+                i += 1;
+                if j == 0 {
+                    break;
+                }
+                j -= 1;
+            }
+        }
+        if k <= j {
+            hi = j;
+        } else if k >= i {
+            lo = i;
+        } else {
+            break;
+        }
+    }
+    Some(values[k])
 }
 
 /// The readings of every contact of a session as one wrench file, with `t`
@@ -739,6 +799,19 @@ mod tests {
         let text = "# recorded 2026-12-01\nMz;My [N·m];Mx;Fz (N);Fy;Fx;t\n0.001;0;0.3;-3.7;-3.3;0.01;0\n\n0;0.002;0.31;-3.6;-3.4;0;0.005\n";
         let m = parse_wrench_csv(text).unwrap();
         assert_eq!(m, vec![vec![[0.01, -3.3, -3.7, 0.3, 0.0, 0.001], [0.0, -3.4, -3.6, 0.31, 0.002, 0.0]]]);
+    }
+
+    #[test]
+    fn the_median_is_the_middle_value() {
+        assert_eq!(median(&mut []), None);
+        assert_eq!(median(&mut [2.0]), Some(2.0));
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), Some(3.0));
+        let mut steps: Vec<f64> = (0..1001).map(|k| ((k * 7919) % 1001) as f64).collect();
+        assert_eq!(median(&mut steps), Some(500.0));
+        let mut equal = vec![0.001; 999];
+        equal.extend([0.002, 0.0005, 0.003]);
+        assert_eq!(median(&mut equal), Some(0.001));
     }
 
     #[test]
