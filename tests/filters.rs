@@ -204,6 +204,8 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
                 ..Default::default()
             },
         ),
+        // The geometric Turn reaches z through β: still an affine map.
+        (2, ScenarioConfig { turn_map: Some(contact_ekf::model::moves::TurnMap::Geometry), ..paper(2) }),
     ] {
         let run = session(FilterKind::Batch, config);
         let g = *run.geometry();
@@ -211,7 +213,7 @@ fn the_batch_estimate_is_the_map_of_every_sample() {
         let first = Estimate { x: contacts[0].prior_x, P: contacts[0].prior_P, form: CovarianceUpdate::Joseph };
         let mut frames = vec![(Covariance::identity(), State::zeros())];
         for c in &contacts[1..] {
-            let map = c.change.as_ref().unwrap().map(run.turn_map());
+            let map = c.change.as_ref().unwrap().map(run.turn_map(), run.geometry());
             let (T, b) = frames.last().unwrap();
             frames.push((map.T * T, map.state(b)));
         }

@@ -187,7 +187,7 @@ fn the_map_carries_estimate_and_covariance_into_the_next_contact() {
     s.apply(change.clone()).unwrap();
     s.step(usize::MAX).unwrap();
     let (c1, c2) = (&s.contacts()[0], &s.contacts()[1]);
-    let map = change.map(TurnMap::PaperEq11);
+    let map = change.map(TurnMap::PaperEq11, s.geometry());
     assert_eq!(c2.prior_x, map.T * c1.x + map.b);
     assert_eq!(c2.prior_P, map.T * c1.P * map.T.transpose());
     assert_eq!(c2.turn_sign, -1.0);

@@ -312,7 +312,12 @@ pub fn table() -> Vec<Setting> {
                     named(
                         TurnMap::FixedForceDirection.name(),
                         "force kept",
-                        "α′ = α + 2β, β′ = −β: the force keeps its direction, the pattern of the paper's eq. (17)",
+                        "α′ = α + 2β, β′ = −β: the force keeps its direction, the rank of the paper's eq. (17)",
+                    ),
+                    named(
+                        TurnMap::Geometry.name(),
+                        "geometry",
+                        "α′ = α + 2β, β′ = −β, y′ = −y, z′ = z − 2rβ: the Turn of Figs. 1–2, the contact at the peg's other edge",
                     ),
                 ],
                 "turn_map",

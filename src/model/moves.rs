@@ -11,13 +11,17 @@
 //! its map is the product of theirs.
 //!
 //! The paper's eq. 11 turns with `β → −β` and α kept ([`TurnMap::PaperEq11`],
-//! the default). Its printed eq. 17 fits a turn that keeps the force
-//! direction instead, `α → α + 2β, β → −β` ([`TurnMap::FixedForceDirection`]):
-//! the sum α + β + γ is then the same before and after, and the Turn teaches
-//! the filter nothing about the angles.
+//! the default). A turn that keeps the force direction instead,
+//! `α → α + 2β, β → −β` ([`TurnMap::FixedForceDirection`]), keeps the sum
+//! α + β + γ, so the Turn teaches the filter nothing about the angles. The
+//! Turn worked out from the geometry of the paper's Figs. 1–2
+//! ([`TurnMap::Geometry`], `docs/turn-derivation.md`) keeps the force
+//! direction too and also moves the contact point to the peg's other edge,
+//! `z → z − 2rβ` to first order in β.
 #![allow(non_snake_case)]
 
-use crate::model::state::{Covariance, State, ALPHA, BETA, GAMMA, Y};
+use crate::model::measurement::Geometry;
+use crate::model::state::{Covariance, State, ALPHA, BETA, GAMMA, Y, Z};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 use serde::{Deserialize, Serialize};
@@ -90,21 +94,44 @@ pub enum TurnMap {
     #[default]
     #[serde(rename = "paper-eq11")]
     PaperEq11,
-    /// `α → α + 2β, β → −β`: the force keeps its direction, the pattern of
-    /// the paper's eq. 17.
+    /// `α → α + 2β, β → −β`: the force keeps its direction, the rank and
+    /// null vector of the paper's eq. 17.
     #[serde(rename = "fixed-force-direction")]
     FixedForceDirection,
+    /// `α → α + 2β, β → −β, y → −y, z → z − 2rβ`: the Turn from the
+    /// geometry of Figs. 1–2 (the force keeps its direction and the contact
+    /// moves to the peg's other edge), to first order in β
+    /// (`docs/turn-derivation.md`).
+    #[serde(rename = "geometry")]
+    Geometry,
 }
 
 impl TurnMap {
-    pub const ALL: [TurnMap; 2] = [TurnMap::PaperEq11, TurnMap::FixedForceDirection];
+    /// Every map, in the settings' order.
+    pub const ALL: [TurnMap; 3] = [TurnMap::PaperEq11, TurnMap::FixedForceDirection, TurnMap::Geometry];
 
+    /// The name a config gives it: "paper-eq11", "fixed-force-direction", "geometry".
     pub fn name(self) -> &'static str {
         match self {
             TurnMap::PaperEq11 => "paper-eq11",
             TurnMap::FixedForceDirection => "fixed-force-direction",
+            TurnMap::Geometry => "geometry",
         }
     }
+}
+
+/// The exact Turn of the geometry (`docs/turn-derivation.md`): the state
+/// after turning the peg 180° about the gripper axis, as eq. 16 reads it,
+/// for a peg of radius `r`. [`TurnMap::Geometry`] is its linearisation at
+/// β = 0; the two differ by `2r(1 − cos β)` in y and `2r(β − sin β)` in z.
+pub fn geometric_turn(x: &State, r: f64) -> State {
+    let (sin, cos) = libm::sincos(x[BETA]);
+    let mut t = *x;
+    t[ALPHA] = x[ALPHA] + 2.0 * x[BETA];
+    t[BETA] = -x[BETA];
+    t[Y] = 2.0 * r * (1.0 - cos) - x[Y];
+    t[Z] = x[Z] - 2.0 * r * sin;
+    t
 }
 
 /// The affine map `x' = T x + b` of a contact change; the turn sign is
@@ -136,9 +163,10 @@ impl ContactChange {
         ContactChange(vec![m])
     }
 
-    /// The product of the moves' maps, a Turn carrying α as `turn` says.
+    /// The product of the moves' maps, a Turn carrying the state as `turn`
+    /// says (the geometric Turn moves z by the peg radius `geometry.r`).
     #[inline(never)]
-    pub fn map(&self, turn: TurnMap) -> ChangeMap {
+    pub fn map(&self, turn: TurnMap, geometry: &Geometry) -> ChangeMap {
         let mut T = Covariance::identity();
         let mut b = State::zeros();
         let mut sign_factor = 1.0;
@@ -151,8 +179,11 @@ impl ContactChange {
                     sign_factor = -sign_factor;
                     M[(BETA, BETA)] = -1.0;
                     M[(Y, Y)] = -1.0;
-                    if turn == TurnMap::FixedForceDirection {
+                    if turn != TurnMap::PaperEq11 {
                         M[(ALPHA, BETA)] = 2.0;
+                    }
+                    if turn == TurnMap::Geometry {
+                        M[(Z, BETA)] = -2.0 * geometry.r;
                     }
                 }
                 Move::Tilt { delta_deg } => c[ALPHA] = delta_deg.to_radians(),
@@ -290,20 +321,22 @@ impl<'de> Deserialize<'de> for ContactChange {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::state::{F, Z};
+    use crate::model::state::F;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    const G: Geometry = Geometry { r: 0.0125, l: crate::model::measurement::PAPER_L };
 
     #[test]
     fn maps_follow_the_table() {
         let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
-        let turn = ContactChange::single(Move::Turn).map(TurnMap::PaperEq11);
+        let turn = ContactChange::single(Move::Turn).map(TurnMap::PaperEq11, &G);
         assert_eq!(turn.state(&x), State::from([5.0, 0.6, -0.1, 0.05, -0.009, 0.007]));
         assert_eq!(turn.sign_factor, -1.0);
-        let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map(TurnMap::PaperEq11);
+        let tilt = ContactChange::single(Move::Tilt { delta_deg: 26.0 }).map(TurnMap::PaperEq11, &G);
         assert!((tilt.state(&x)[ALPHA] - (0.6 + 26f64.to_radians())).abs() < 1e-15);
         assert_eq!(tilt.sign_factor, 1.0);
-        let reverse = ContactChange::single(Move::Reverse).map(TurnMap::PaperEq11);
+        let reverse = ContactChange::single(Move::Reverse).map(TurnMap::PaperEq11, &G);
         assert_eq!(reverse.state(&x), State::from([5.0, 0.6, 0.1, -0.05, 0.009, 0.007]));
     }
 
@@ -313,7 +346,7 @@ mod tests {
         P[(F, Z)] = 0.3;
         P[(Z, F)] = 0.3;
         let change = ContactChange(vec![Move::Turn, Move::Reverse]);
-        let m = change.map(TurnMap::PaperEq11);
+        let m = change.map(TurnMap::PaperEq11, &G);
         let mapped = m.covariance(&P);
         let sign = |i: usize| {
             if i == BETA || i == Y || i == GAMMA {
@@ -328,7 +361,7 @@ mod tests {
             }
         }
         // Two turns undo each other.
-        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::PaperEq11);
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::PaperEq11, &G);
         assert_eq!(twice.covariance(&P), P);
         assert_eq!(twice.sign_factor, 1.0);
     }
@@ -339,9 +372,9 @@ mod tests {
         let moves = [Move::Turn, Move::Tilt { delta_deg: -35.0 }, Move::Reverse];
         let mut stepwise = x;
         for m in moves {
-            stepwise = ContactChange::single(m).map(TurnMap::PaperEq11).state(&stepwise);
+            stepwise = ContactChange::single(m).map(TurnMap::PaperEq11, &G).state(&stepwise);
         }
-        let combined = ContactChange(moves.to_vec()).map(TurnMap::PaperEq11);
+        let combined = ContactChange(moves.to_vec()).map(TurnMap::PaperEq11, &G);
         assert!((combined.state(&x) - stepwise).norm() < 1e-15);
         assert_eq!(combined.sign_factor, -1.0);
     }
@@ -349,16 +382,79 @@ mod tests {
     #[test]
     fn a_turn_that_keeps_the_force_direction_keeps_the_angle_sum() {
         let x = State::from([5.0, 0.6, 0.1, 0.05, 0.009, 0.007]);
-        let turn = ContactChange::single(Move::Turn).map(TurnMap::FixedForceDirection);
+        let turn = ContactChange::single(Move::Turn).map(TurnMap::FixedForceDirection, &G);
         let turned = turn.state(&x);
         assert!((turned - State::from([5.0, 0.8, -0.1, 0.05, -0.009, 0.007])).norm() < 1e-15);
         let sum = |x: &State| x[ALPHA] + x[BETA] + x[GAMMA];
         assert!((sum(&turned) - sum(&x)).abs() < 1e-15);
-        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::FixedForceDirection);
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::FixedForceDirection, &G);
         assert_eq!(twice.T, Covariance::identity());
         // After a tilt, the turn's α gains twice the β the tilt left alone.
-        let after = ContactChange(vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn]).map(TurnMap::FixedForceDirection);
+        let after = ContactChange(vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn]).map(TurnMap::FixedForceDirection, &G);
         assert!((after.state(&x)[ALPHA] - (0.6 + 26f64.to_radians() + 0.2)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_geometric_turn_is_the_linearisation_of_the_exact_one_at_zero_beta() {
+        let turn = ContactChange::single(Move::Turn).map(TurnMap::Geometry, &G);
+        // T against central differences of the exact map at β = 0.
+        let x0 = State::from([5.0, 0.6, 0.0, 0.05, 0.009, 0.007]);
+        let h = 1e-6;
+        for j in 0..6 {
+            let mut up = x0;
+            let mut down = x0;
+            up[j] += h;
+            down[j] -= h;
+            let column = (geometric_turn(&up, G.r) - geometric_turn(&down, G.r)) / (2.0 * h);
+            for i in 0..6 {
+                assert!((turn.T[(i, j)] - column[i]).abs() < 1e-8, "T[{i},{j}] {} vs {}", turn.T[(i, j)], column[i]);
+            }
+        }
+        assert_eq!(turn.T[(Z, BETA)], -2.0 * G.r);
+        assert_eq!(turn.T[(ALPHA, BETA)], 2.0);
+        assert_eq!(turn.sign_factor, -1.0);
+        // Away from β = 0 they differ by the second-order remainder only.
+        let x = State::from([5.0, 0.6, 0.12, 0.05, 0.009, 0.007]);
+        let (exact, linear) = (geometric_turn(&x, G.r), turn.state(&x));
+        let beta = x[BETA];
+        assert!((exact[Y] - linear[Y] - 2.0 * G.r * (1.0 - beta.cos())).abs() < 1e-15);
+        assert!((exact[Z] - linear[Z] - 2.0 * G.r * (beta - beta.sin())).abs() < 1e-15);
+        for i in [F, ALPHA, BETA, GAMMA] {
+            assert_eq!(exact[i], linear[i]);
+        }
+        // It keeps the angle sum, and two turns undo each other, exactly
+        // and linearised.
+        let sum = |x: &State| x[ALPHA] + x[BETA] + x[GAMMA];
+        assert!((sum(&linear) - sum(&x)).abs() < 1e-15);
+        assert!((geometric_turn(&exact, G.r) - x).norm() < 1e-15);
+        let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::Geometry, &G);
+        assert_eq!(twice.T, Covariance::identity());
+        // The z shift scales with the radius; the other maps have none.
+        let wide = ContactChange::single(Move::Turn).map(TurnMap::Geometry, &Geometry { r: 0.025, ..G });
+        assert_eq!(wide.T[(Z, BETA)], -0.05);
+        for other in [TurnMap::PaperEq11, TurnMap::FixedForceDirection] {
+            assert_eq!(ContactChange::single(Move::Turn).map(other, &G).T[(Z, BETA)], 0.0);
+        }
+    }
+
+    #[test]
+    fn the_geometric_turn_carries_p_into_the_angle_offset_blocks() {
+        // After one contact the angles are linked and uncorrelated with z;
+        // the geometric Turn correlates them through z' = z − 2rβ.
+        let s2 = 0.1f64.powi(2);
+        let mut P = Covariance::identity() * 1e-4;
+        for i in ALPHA..=GAMMA {
+            for j in ALPHA..=GAMMA {
+                P[(i, j)] = s2 * (if i == j { 1.0 } else { 0.0 } - 1.0 / 3.0);
+            }
+        }
+        let mapped = ContactChange::single(Move::Turn).map(TurnMap::Geometry, &G).covariance(&P);
+        let r = G.r;
+        assert!((mapped[(ALPHA, Z)] - -2.0 * r * s2).abs() < 1e-15);
+        assert!((mapped[(BETA, Z)] - 2.0 * r * s2 * 2.0 / 3.0).abs() < 1e-15);
+        assert!((mapped[(GAMMA, Z)] - 2.0 * r * s2 / 3.0).abs() < 1e-15);
+        assert!((mapped[(Z, Z)] - (1e-4 + 4.0 * r * r * s2 * 2.0 / 3.0)).abs() < 1e-15);
+        assert_eq!(mapped[(Y, ALPHA)], 0.0);
     }
 
     #[test]

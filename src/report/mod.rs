@@ -5,6 +5,7 @@
 
 pub mod describe;
 pub mod explain;
+pub mod paper;
 pub mod print;
 pub mod reproduction;
 pub mod uncertainty;

@@ -112,7 +112,7 @@ fn carried(
 ) -> (State, Covariance) {
     let turn = session.turn_map();
     changes[from..to].iter().flatten().fold((x, P), |(x, P), change| {
-        let map = change.map(turn);
+        let map = change.map(turn, session.geometry());
         (map.state(&x), map.covariance(&P))
     })
 }

@@ -457,7 +457,7 @@ impl Session {
             Data::Recorded { .. } => None,
         };
         if let Some(change) = &change {
-            let map = change.map(self.turn_map);
+            let map = change.map(self.turn_map, &self.geometry);
             estimate.x = map.state(&estimate.x);
             estimate.P = map.covariance(&estimate.P);
             turn_sign *= map.sign_factor;
@@ -545,14 +545,14 @@ impl Session {
             let mut seen: Vec<BatchContact> = Vec::with_capacity(self.contacts.len() + 1);
             for c in &self.contacts {
                 let mut next = match (seen.last(), &c.change) {
-                    (Some(last), Some(change)) => last.then(&change.map(self.turn_map), &c.r),
+                    (Some(last), Some(change)) => last.then(&change.map(self.turn_map, &self.geometry), &c.r),
                     _ => BatchContact::first(c.turn_sign, &c.r),
                 };
                 c.readings.iter().for_each(|z| next.add(z));
                 seen.push(next);
             }
             seen.push(match (seen.last(), change) {
-                (Some(last), Some(change)) => last.then(&change.map(self.turn_map), r),
+                (Some(last), Some(change)) => last.then(&change.map(self.turn_map, &self.geometry), r),
                 _ => BatchContact::first(s, r),
             });
             (first, seen)

@@ -131,7 +131,7 @@ pub fn predicted_gains(ctx: &Context) -> Vec<(ContactChange, f64)> {
     candidate_changes(ctx.candidates)
         .into_iter()
         .filter_map(|change| {
-            let map = change.map(ctx.turn_map);
+            let map = change.map(ctx.turn_map, ctx.geometry);
             let prior = Estimate { x: map.state(ctx.x), P: map.covariance(ctx.P), form: ctx.form };
             let after = predicted_covariance(&prior, ctx.r, ctx.samples, ctx.turn_sign * map.sign_factor, ctx.geometry)
                 .and_then(|P| log_det(&P, &open))?;
@@ -152,7 +152,7 @@ pub fn eigen_alignment(ctx: &Context) -> (Vec<(ContactChange, f64)>, State) {
     let scores = candidate_changes(ctx.candidates)
         .into_iter()
         .map(|change| {
-            let map = change.map(ctx.turn_map);
+            let map = change.map(ctx.turn_map, ctx.geometry);
             let (_, H) = measure_with_jacobian(&map.state(ctx.x), ctx.turn_sign * map.sign_factor, ctx.geometry);
             let u = H * map.T * direction;
             (change, (0..M).map(|k| u[k] * u[k] / ctx.r[k]).sum::<f64>())

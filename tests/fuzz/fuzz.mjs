@@ -756,7 +756,7 @@ function validScenario(r, { forMC = false } = {}) {
   if (r.chance(0.15)) { c.geometry = {}; if (r.chance(0.7)) c.geometry.r = r.range(0.005, 0.03); if (r.chance(0.7)) c.geometry.l = r.range(0.05, 0.3); }
   if (r.chance(0.6)) c.seed = r.chance(0.8) ? r.int(0, 1000) : r.int(0, 2 ** 53 - 1);
   if (r.chance(0.2)) c.covariance_update = r.pick(['joseph', 'standard']);
-  if (r.chance(0.2)) c.turn_map = r.pick(['paper-eq11', 'fixed-force-direction']);
+  if (r.chance(0.2)) c.turn_map = r.pick(['paper-eq11', 'fixed-force-direction', 'geometry']);
   if (r.chance(0.25)) c.filter = r.pick(FILTERS);
   if (r.chance(0.05)) c.ukf = { alpha: r.range(0.05, 2), beta: r.range(0, 3), kappa: r.range(-5, 5) };
   if (r.chance(0.5)) c.strategy = r.pick(STRATEGIES);
@@ -1056,7 +1056,7 @@ const SETTING_VALID = {
   initial_gamma_deg: (r) => String(+r.range(-8, 8).toFixed(2)),
   strategy: (r) => r.pick(STRATEGIES),
   covariance_update: (r) => r.pick(['joseph', 'standard']),
-  turn_map: (r) => r.pick(['paper-eq11', 'fixed-force-direction']),
+  turn_map: (r) => r.pick(['paper-eq11', 'fixed-force-direction', 'geometry']),
   filter: (r) => r.pick(FILTERS),
 };
 const SETTING_NAMES = Object.keys(SETTING_VALID);
