@@ -390,7 +390,8 @@ mod tests {
         let twice = ContactChange(vec![Move::Turn, Move::Turn]).map(TurnMap::FixedForceDirection, &G);
         assert_eq!(twice.T, Covariance::identity());
         // After a tilt, the turn's α gains twice the β the tilt left alone.
-        let after = ContactChange(vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn]).map(TurnMap::FixedForceDirection, &G);
+        let after =
+            ContactChange(vec![Move::Tilt { delta_deg: 26.0 }, Move::Turn]).map(TurnMap::FixedForceDirection, &G);
         assert!((after.state(&x)[ALPHA] - (0.6 + 26f64.to_radians() + 0.2)).abs() < 1e-15);
     }
 

@@ -5,6 +5,7 @@
 
 pub mod describe;
 pub mod explain;
+pub mod fit;
 pub mod paper;
 pub mod print;
 pub mod reproduction;

@@ -51,4 +51,3 @@ pub const PAPER_FIRST_ANGLES: [f64; 3] = [37.0, 6.02, 4.02];
 /// The paper's truth at the experiment's last contact (section 8), in user units.
 pub const PAPER_EXPERIMENT_LAST_TRUTH: PerState<f64> =
     PerState { force: 5.0, alpha_deg: 43.0, beta_deg: 5.0, gamma_deg: 12.0, y: -0.0075, z: 0.0055 };
-
