@@ -728,7 +728,8 @@ fn parameter_text(i: usize, v: f64) -> String {
     };
     let (low, high) = crate::report::fit::BOUNDS[i];
     let edge = (v - low).abs() <= 1e-3 * (high - low) || (high - v).abs() <= 1e-3 * (high - low);
-    minus(format!("{v:.digits$} {unit}{}", if edge { " (at the search's bound)" } else { "" }))
+    let space = if unit == "°" { "" } else { " " };
+    minus(format!("{v:.digits$}{space}{unit}{}", if edge { " (at the search's bound)" } else { "" }))
 }
 
 /// The fit of the unstated parameters, under each Turn map beside the

@@ -145,9 +145,25 @@ test('Paper vs this implementation opens from the header and the notes, lists ev
   await button(page, 'vs paper').click();
   const dialog = page.locator('#paper');
   assert.equal(await dialog.isVisible(), true);
-  const topics = await dialog.locator('tbody th').allTextContents();
-  assert.equal(topics.length, 16);
-  assert.ok(topics.includes('Eq. 15: F entry') && topics.includes('Sequence 2: contacts needed'), topics.join(' | '));
+  const topics = await dialog.locator('#paper-table tbody th').allTextContents();
+  assert.equal(topics.length, 17);
+  assert.ok(topics.includes('Eqs. 15–19 together: one model?'), topics.join(' | '));
+  // The fit of the unstated parameters: one column a Turn map, one row a parameter or an equation.
+  const fit = dialog.locator('#fit-table');
+  await fit.scrollIntoViewIfNeeded();
+  assert.equal(await fit.isVisible(), true);
+  assert.deepEqual(await fit.locator('thead th').allTextContents(),
+    ['what', 'presets (paper-eq11)', 'paper-eq11 fit', 'fixed-force-direction fit', 'geometry fit']);
+  const fitRows = await fit.locator('tbody th').allTextContents();
+  assert.ok(fitRows.includes('r, peg radius') && fitRows.includes('eq. 19: entries printed as the paper\'s (largest residual)'), fitRows.join(' | '));
+  const eq17 = await fit.locator('tr', { has: page.locator('th', { hasText: /^eq\. 17: entries/ }) }).locator('td').allTextContents();
+  assert.equal(eq17.length, 4);
+  assert.ok(eq17.every((c) => /^\d+ of 36 \(\d+\.\d\)$/.test(c)), eq17.join(' | '));
+  // The maps side by side, the residuals, and the Turn's derivation.
+  assert.equal(await dialog.locator('#maps-table tbody tr').count() > 5, true);
+  assert.equal(await dialog.locator('#residual-table tbody tr').count(), 4);
+  assert.match(await dialog.locator('#turn-derivation').textContent(), /z′ = z − 2r sin β/);
+  assert.ok(topics.includes('Eq. 15: F entry, and the F entries of eqs. 17–19') && topics.includes('Sequence 2: contacts needed'), topics.join(' | '));
   const seq2 = await dialog.locator('tr', { has: page.locator('th', { hasText: 'Sequence 2: contacts needed' }) }).locator('td').allTextContents();
   assert.deepEqual(seq2.slice(0, 2), ['4', 'identified after contact 3']);
   // Keys stay with the dialog: N makes no contact while it is open (the
@@ -165,8 +181,8 @@ test('Paper vs this implementation opens from the header and the notes, lists ev
   await button(page, 'Paper vs this implementation: every printed number').click();
   assert.equal(await dialog.isVisible(), true);
   await page.setViewportSize({ width: 390, height: 844 });
-  const width = await dialog.locator('.table-box').evaluate((d) => d.scrollWidth <= d.clientWidth + 1);
-  assert.ok(width, 'on a phone the rows stack and nothing runs off the side');
+  const widths = await dialog.locator('.table-box').evaluateAll((boxes) => boxes.map((d) => d.scrollWidth <= d.clientWidth + 1));
+  assert.deepEqual(widths, [true, true, true, true], 'on a phone the rows of every table stack and nothing runs off the side');
   await page.screenshot({ path: join(output, 'paper-dialog-phone.png') });
   await page.keyboard.press('Escape');
   assert.deepEqual(problems, []);
