@@ -754,8 +754,20 @@ pub fn fit_table(fits: &Fits) -> Result<Table> {
     let per = |label: String, cell: &dyn Fn(&MapFit) -> String| -> Vec<String> {
         std::iter::once(label).chain(columns.iter().map(|f| cell(f))).collect()
     };
+    // What each preset value was chosen to match, before this fit.
+    let chosen = [
+        "it prints eq. 15's F entry",
+        "a round value: under eq. 11 no printed number sees it",
+        "it gives eq. 15's angle block",
+        "a round value: eq. 15's y, z print 0.0000",
+        "the experiment's 5 N",
+        "a plausible peg: under eq. 11 no printed number sees it",
+        "the first contact's α − β, β − γ",
+    ];
     for (i, (name, _)) in PARAMETERS.iter().enumerate() {
-        rows.push(per(name.to_string(), &|f| parameter_text(i, f.best.to_array()[i])));
+        let mut row = per(name.to_string(), &|f| parameter_text(i, f.best.to_array()[i]));
+        row[1] = format!("{} (chosen: {})", row[1], chosen[i]);
+        rows.push(row);
     }
     let root = (DEFAULT_SAMPLES as f64).sqrt();
     rows.push(per("σ_F/√n, σ_M/√n (n = 200)".to_string(), &|f| {
