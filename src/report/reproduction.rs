@@ -757,11 +757,11 @@ pub fn fit_table(fits: &Fits) -> Result<Table> {
     // What each preset value was chosen to match, before this fit.
     let chosen = [
         "it prints eq. 15's F entry",
-        "a round value: under eq. 11 no printed number sees it",
+        "a round value, which no printed number sees under eq. 11",
         "it gives eq. 15's angle block",
-        "a round value: eq. 15's y, z print 0.0000",
+        "a round value, with which eq. 15's y, z print 0.0000",
         "the experiment's 5 N",
-        "a plausible peg: under eq. 11 no printed number sees it",
+        "a plausible peg, which no printed number sees under eq. 11",
         "the first contact's α − β, β − γ",
     ];
     for (i, (name, _)) in PARAMETERS.iter().enumerate() {
