@@ -43,7 +43,7 @@ function retrace(s) {
 
 /** Back to the page as it opens: settings, strategy, seed, view, speed. */
 function resetAll(s) {
-  if (!attempt(s, () => s.app.reset_all()).ok) return;
+  if (!attempt(s, () => s.app.resetAll()).ok) return;
   showView(s, s.names.views[0].name);
   $('speed').value = $('speed').defaultValue;
   setSpeed(s, Number($('speed').value));
@@ -75,10 +75,10 @@ export function actions(s) {
     play: () => togglePlay(s),
     step: () => step(s),
     back: () => takeBack(s, 'sample'),
-    seq1: () => anew(() => s.app.load_preset('paper-seq1')),
-    seq2: () => anew(() => s.app.load_preset('paper-seq2')),
-    experiment: () => anew(() => s.app.load_preset('experiment')),
-    randomise: () => anew(() => s.app.randomise_truth()),
+    seq1: () => anew(() => s.app.loadPreset('paper-seq1')),
+    seq2: () => anew(() => s.app.loadPreset('paper-seq2')),
+    experiment: () => anew(() => s.app.loadPreset('experiment')),
+    randomise: () => anew(() => s.app.randomiseTruth()),
     reset: () => anew(() => s.app.reset()),
     resetAll: () => resetAll(s),
     help: () => ($('help').open ? $('help').close() : $('help').showModal()),

@@ -40,7 +40,7 @@ function timed(s, part, f) {
 }
 
 /** The traces of the whole run, or of the contact shown per contact. */
-export const drawTraces = (s, canvas, lk) => attempt(s, () => s.app.draw_traces(canvas, lk, s.figure.per ? shownFigure(s) : null));
+export const drawTraces = (s, canvas, lk) => attempt(s, () => s.app.drawTraces(canvas, lk, s.figure.per ? shownFigure(s) : null));
 
 /** Draw what is dirty; whether anything was. */
 export function draw(s, now) {

@@ -19,10 +19,10 @@ function animationMs(s) {
 export function makeContact(s, kind) {
   const from = { truth: truthPose(s), ghost: ghostPose(s) };
   const outcome = attempt(s, () => {
-    if (kind === 'next') return s.app.next_contact();
+    if (kind === 'next') return s.app.nextContact();
     const option = kind === 'combined' ? s.snap.combined.find((c) => c.key === $('combined').value) : s.snap.moves.find((m) => m.key === kind);
     if (!option || option.change === null) return false;
-    s.app.apply_move(option.change);
+    s.app.applyMove(option.change);
     return true;
   });
   refresh(s);
@@ -83,7 +83,7 @@ export function takeBack(s, what) {
   player.anim = null;
   player.waitUntil = 0;
   player.auto = false;
-  if (attempt(s, () => (what === 'sample' ? s.app.step_back() : s.app.undo_contact())).ok) refresh(s);
+  if (attempt(s, () => (what === 'sample' ? s.app.stepBack() : s.app.undoContact())).ok) refresh(s);
 }
 
 /** One frame: the samples due since the last, or the next contact of a

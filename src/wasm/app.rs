@@ -31,6 +31,7 @@ impl App {
     }
 
     /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
+    #[wasm_bindgen(js_name = loadPreset)]
     pub fn load_preset(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Preset")] name: JsValue,
@@ -43,25 +44,30 @@ impl App {
     }
 
     /// Every setting, the strategy and the seed back to their defaults.
+    #[wasm_bindgen(js_name = resetAll)]
     pub fn reset_all(&mut self) -> Result<(), JsValue> {
         self.0.reset_all().map_err(js_error)
     }
 
     /// Take back the last contact, rebuilt from the seed and the moves.
+    #[wasm_bindgen(js_name = undoContact)]
     pub fn undo_contact(&mut self) -> Result<(), JsValue> {
         self.0.undo_contact().map_err(js_error)
     }
 
     /// Take back the last sample filtered.
+    #[wasm_bindgen(js_name = stepBack)]
     pub fn step_back(&mut self) -> Result<(), JsValue> {
         self.0.step_back().map_err(js_error)
     }
 
+    #[wasm_bindgen(js_name = randomiseTruth)]
     pub fn randomise_truth(&mut self) -> Result<(), JsValue> {
         self.0.randomise_truth().map_err(js_error)
     }
 
     /// Change one setting from the text of its input (names in `catalogue().settings`).
+    #[wasm_bindgen(js_name = setSetting)]
     pub fn set_setting(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
@@ -74,6 +80,7 @@ impl App {
     /// Race these filters (an array of `"ekf"`, `"iekf"`, `"ukf"`,
     /// `"batch"`) against the run's own on its contacts and samples; an
     /// empty array ends the race.
+    #[wasm_bindgen(js_name = setRace)]
     pub fn set_race(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "FilterKind[]")] filters: JsValue,
@@ -95,18 +102,21 @@ impl App {
         self.0.step(n).map(|k| k as f64).map_err(js_error)
     }
 
+    #[wasm_bindgen(js_name = finishContact)]
     pub fn finish_contact(&mut self) -> Result<(), JsValue> {
         self.0.finish_contact().map_err(js_error)
     }
 
     /// Let the strategy choose the next contact and make it; `false` when it
     /// has nothing left to do.
+    #[wasm_bindgen(js_name = nextContact)]
     pub fn next_contact(&mut self) -> Result<bool, JsValue> {
         self.0.next_contact().map_err(js_error)
     }
 
     /// Make the next contact with a change chosen by hand, as the API writes
     /// moves: `"turn"`, `{ tilt_deg: 26 }`, `["turn", "reverse"]`.
+    #[wasm_bindgen(js_name = applyMove)]
     pub fn apply_move(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "ContactChange")] change: JsValue,
@@ -121,11 +131,13 @@ impl App {
     }
 
     /// The scenario as `runScenario` would take it, without its truth.
+    #[wasm_bindgen(js_name = scenarioConfig)]
     pub fn scenario_config(&self) -> Result<Ts<crate::run::config::ScenarioConfig>, JsValue> {
         to_ts(&self.0.scenario_config())
     }
 
     /// Run recorded wrench data: `{ measurements, moves }` as `runScenario` takes them.
+    #[wasm_bindgen(js_name = loadRecorded)]
     pub fn load_recorded(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "ScenarioConfig")] recorded: JsValue,
@@ -142,19 +154,23 @@ impl App {
         to_ts(&self.0.result())
     }
 
+    #[wasm_bindgen(js_name = readingsCsv)]
     pub fn readings_csv(&self) -> String {
         self.0.readings_csv()
     }
 
+    #[wasm_bindgen(js_name = tracesCsv)]
     pub fn traces_csv(&self) -> String {
         self.0.traces_csv()
     }
 
+    #[wasm_bindgen(js_name = covarianceCsv)]
     pub fn covariance_csv(&self) -> String {
         self.0.covariance_csv()
     }
 
     /// What a shareable link holds: `{ config, moves, recorded }`.
+    #[wasm_bindgen(js_name = linkState)]
     pub fn link_state(&self) -> Result<Ts<Link>, JsValue> {
         to_ts(&self.0.link_state())
     }
@@ -176,6 +192,7 @@ impl App {
     }
 
     /// The samples each contact has so far, for the *Inside one sample* slider.
+    #[wasm_bindgen(js_name = samplesMade)]
     pub fn samples_made(&self) -> Vec<f64> {
         self.0.samples_made().into_iter().map(|n| n as f64).collect()
     }
@@ -217,6 +234,7 @@ impl App {
     /// page); `look` is the device-pixel ratio or `{ scale, text, line, contrast }`;
     /// `contact` (1-based) draws that contact alone, as a figure of the
     /// paper, and `null` or nothing the whole run.
+    #[wasm_bindgen(js_name = drawTraces)]
     pub fn draw_traces(
         &self,
         #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
@@ -234,6 +252,7 @@ impl App {
     }
 
     /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.
+    #[wasm_bindgen(js_name = drawHeatmap)]
     pub fn draw_heatmap(
         &self,
         #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,

@@ -1106,13 +1106,13 @@ function validLinkish(r) {
 
 // name → { w: weight, ok: r → args, bad: r → args, heavy: r → args, check }
 const APP_METHODS = {
-  load_preset: { w: 4, ok: (r) => [r.pick(PRESETS)], bad: (r) => [r.chance(0.5) ? weirdString(r) : nonString(r)] },
+  loadPreset: { w: 4, ok: (r) => [r.pick(PRESETS)], bad: (r) => [r.chance(0.5) ? weirdString(r) : nonString(r)] },
   reset: { w: 2, ok: () => [] },
-  reset_all: { w: 1, ok: () => [] },
-  undo_contact: { w: 3, ok: () => [] },
-  step_back: { w: 3, ok: () => [] },
-  randomise_truth: { w: 2, ok: () => [] },
-  set_setting: {
+  resetAll: { w: 1, ok: () => [] },
+  undoContact: { w: 3, ok: () => [] },
+  stepBack: { w: 3, ok: () => [] },
+  randomiseTruth: { w: 2, ok: () => [] },
+  setSetting: {
     w: 7,
     ok: (r) => { const n = r.pick(SETTING_NAMES); return [n, SETTING_VALID[n](r)]; },
     bad: (r) => r.weighted([
@@ -1126,12 +1126,12 @@ const APP_METHODS = {
   },
   settings: { w: 2, ok: () => [] },
   step: { w: 8, ok: (r) => [r.int(1, 250)], bad: (r) => [r.pick([0, -1, -0, NaN, 2 ** 32 + 200, 2 ** 32, 1e308, -1e308, Infinity, '5', null, undefined, {}, 5n, 2 ** 31, 0.5])] },
-  finish_contact: { w: 5, ok: () => [] },
-  next_contact: { w: 6, ok: () => [] },
-  apply_move: { w: 6, ok: (r) => [r.pick(MOVE_NAMES)], bad: (r) => [r.chance(0.6) ? r.pick(BAD_MOVES) : nonString(r)] },
+  finishContact: { w: 5, ok: () => [] },
+  nextContact: { w: 6, ok: () => [] },
+  applyMove: { w: 6, ok: (r) => [r.pick(MOVE_NAMES)], bad: (r) => [r.chance(0.6) ? r.pick(BAD_MOVES) : nonString(r)] },
   state: { w: 4, ok: () => [] },
-  scenario_config: { w: 1, ok: () => [] },
-  load_recorded: {
+  scenarioConfig: { w: 1, ok: () => [] },
+  loadRecorded: {
     w: 2,
     ok: (r) => [recordedData(r, r.int(1, 3), r.int(2, 80))],
     bad: (r) => {
@@ -1140,10 +1140,10 @@ const APP_METHODS = {
     },
   },
   result: { w: 2, ok: () => [] },
-  readings_csv: { w: 1, ok: () => [] },
-  traces_csv: { w: 1, ok: () => [] },
-  covariance_csv: { w: 1, ok: () => [] },
-  link_state: { w: 1, ok: () => [] },
+  readingsCsv: { w: 1, ok: () => [] },
+  tracesCsv: { w: 1, ok: () => [] },
+  covarianceCsv: { w: 1, ok: () => [] },
+  linkState: { w: 1, ok: () => [] },
   replay: {
     w: 3,
     ok: (r) => validLinkish(r),
@@ -1155,18 +1155,18 @@ const APP_METHODS = {
   },
   replay_own_link: { w: 2, special: true },
   log: { w: 2, ok: () => [] },
-  set_race: {
+  setRace: {
     w: 2,
     ok: (r) => [r.sample(FILTERS, r.int(0, 4))],
     bad: (r) => [r.pick([['ekf', 'kalman'], 'ekf', [1], null, undefined, {}, [['ekf']], 5n])],
   },
-  draw_traces: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick([1, 2, 0, -1, NaN, 1e308]), r.pick([undefined, null, 1, 2, 0, -1, 1e9, NaN, '1', {}])] },
+  drawTraces: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick([1, 2, 0, -1, NaN, 1e308]), r.pick([undefined, null, 1, 2, 0, -1, 1e9, NaN, '1', {}])] },
   uncertainty: {
     w: 2,
     ok: (r) => { const a = r.int(0, 5); return [a, (a + r.int(1, 5)) % 6]; },
     bad: (r) => [r.pick([0, 3, 6, -1, NaN, 1.5, 2 ** 53, Infinity, '1', null, undefined, {}, 5n]), r.pick([0, 5, 6, -0, NaN, 'z', null])],
   },
-  draw_heatmap: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick(['raw', 'correlation', 'relative', 'bogus', 5]), r.pick([1, 2, 0, NaN])] },
+  drawHeatmap: { w: 0.3, ok: (r) => [fakeCanvas(r), r.pick(['raw', 'correlation', 'relative', 'bogus', 5]), r.pick([1, 2, 0, NaN])] },
   free: { w: 0.15, ok: () => [] },
 };
 
@@ -1331,8 +1331,8 @@ function genApp(r, heavy) {
   let heavyAt = heavy ? r.int(0, n - 1) : -1;
   for (let i = 0; i < n; i++) {
     if (i === heavyAt) {
-      steps.push({ label: 'set_setting', kind: 'method', name: 'set_setting', args: APP_METHODS.set_setting.heavy(r), check: 'any' });
-      for (const m of r.sample(['finish_contact', 'next_contact', 'result', 'traces_csv', 'readings_csv', 'next_contact', 'finish_contact', 'log'], 5)) steps.push({ label: m, kind: 'method', name: m, args: [], check: 'any' });
+      steps.push({ label: 'setSetting', kind: 'method', name: 'setSetting', args: APP_METHODS.setSetting.heavy(r), check: 'any' });
+      for (const m of r.sample(['finishContact', 'nextContact', 'result', 'tracesCsv', 'readingsCsv', 'nextContact', 'finishContact', 'log'], 5)) steps.push({ label: m, kind: 'method', name: m, args: [], check: 'any' });
       continue;
     }
     const name = r.weighted(weights);
@@ -1383,7 +1383,7 @@ function describeStep(s) {
     case 'method': return `.${s.name}(${args})`;
     case 'repeat': return `${s.times} × ${s.name}(${args}), then the stack probe`;
     case 'special':
-      if (s.name === 'replay_own_link') return '.replay(<.link_state().config>, <.link_state().moves>)';
+      if (s.name === 'replay_own_link') return '.replay(<.linkState().config>, <.linkState().moves>)';
       return `${s.name}(${args})`;
     default: return `${s.name}(${args})`;
   }
@@ -1499,8 +1499,8 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
         args = args.map((a) => (typeof a === 'string' && a.startsWith('<outcomes:') ? tamperedOutcomes(lastOutcomes, a.slice(10, -1)) : a));
         fn = () => obj[s.name](...args);
       } else if (s.name === 'replay_own_link') {
-        if (!obj || typeof obj.replay !== 'function' || typeof obj.link_state !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
-        fn = () => { const ls = obj.link_state(); return obj.replay(ls.config, ls.moves, ...(ls.by_hand !== undefined ? [ls.by_hand] : [])); };
+        if (!obj || typeof obj.replay !== 'function' || typeof obj.linkState !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
+        fn = () => { const ls = obj.linkState(); return obj.replay(ls.config, ls.moves, ...(ls.by_hand !== undefined ? [ls.by_hand] : [])); };
       } else if (s.name === 'drawMonteCarlo') {
         if (!has('drawMonteCarlo')) { rec.cls = 'skipped'; calls.push(rec); continue; }
         args = args.map((a) => (a === '<this.result()>' ? lastResult : a));

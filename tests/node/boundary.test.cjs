@@ -38,9 +38,9 @@ test('1. throwing getters and Proxy traps are errors, and never poison the insta
   ok();
   const app = new m.App();
   for (let i = 0; i < 50; i++) {
-    refuses(() => app.load_recorded(hostile[0]), /reading it threw boom/);
+    refuses(() => app.loadRecorded(hostile[0]), /reading it threw boom/);
     refuses(() => app.replay(hostile[1], []), /threw/);
-    refuses(() => app.apply_move(hostile[2]), /threw|could not/);
+    refuses(() => app.applyMove(hostile[2]), /threw|could not/);
   }
   assert.match(app.state().status.main, /^Contact 1/);
   assert.strictEqual(app.step(1), 1);
@@ -60,10 +60,10 @@ test('3. arguments of the wrong type are TypeErrors naming the argument', () => 
   refuses(() => m.parseWrenchCsv(123), /^text must be a string, got a number$/, TypeError);
   refuses(() => m.parseWrenchCsv({ length: -1 }), /^text must be a string, got an object$/, TypeError);
   const app = new m.App();
-  refuses(() => app.set_setting('seed', 5), /^text must be a string, got a number$/, TypeError);
-  refuses(() => app.load_preset(123), /^name must be a string, got a number$/, TypeError);
+  refuses(() => app.setSetting('seed', 5), /^text must be a string, got a number$/, TypeError);
+  refuses(() => app.loadPreset(123), /^name must be a string, got a number$/, TypeError);
   refuses(() => app.step('3'), /^n must be a number, got a string$/, TypeError);
-  refuses(() => app.draw_traces({}, 1), /^canvas must be an HTMLCanvasElement, got an object$/, TypeError);
+  refuses(() => app.drawTraces({}, 1), /^canvas must be an HTMLCanvasElement, got an object$/, TypeError);
   const big = { length: 2 ** 28 };
   refuses(() => m.filterContact(big, big, big, 1, 0.0125, 0.1285, true), /^prior must be a Float64Array or an array of numbers/, TypeError);
   refuses(() => m.filterContact(new Float64Array(42), new Float64Array(6), [], '1', 0.0125, 0.1285, true), /turn_sign must be a number/, TypeError);
@@ -98,7 +98,7 @@ test('6. counts past 32 bits neither wrap nor half-run', () => {
   assert.strictEqual(app.step(2 ** 32), 200);
   assert.match(app.state().status.main, /^Contact 1 done/);
   refuses(() => app.step(-1), /^n must be a whole number ≥ 0, got -1$/);
-  refuses(() => app.set_setting('samples', '4294967496'), /^Samples per contact must be a whole number from 2 to 2000, got "4294967496"$/);
+  refuses(() => app.setSetting('samples', '4294967496'), /^Samples per contact must be a whole number from 2 to 2000, got "4294967496"$/);
   const batch = new m.MonteCarlo({ runs: 3 });
   assert.strictEqual(batch.step(2 ** 32), 3);
 });
@@ -116,7 +116,7 @@ test('7. results hold finite numbers only; extreme values are refused by name', 
     assert.ok(finite(r), strategy);
   }
   const app = new m.App();
-  app.finish_contact();
+  app.finishContact();
   assert.ok(app.state().moves.every((b) => /^(\+\d+\.\d)?$/.test(b.gain)));
 });
 
@@ -149,7 +149,7 @@ test('9. a run that cannot go on says so, and a failed step keeps nothing', () =
   const e = refuses(() => app.step(10), /^contact 1, sample 6: the innovation variance of channel Mx is -1\.7\d*e-2, not positive/);
   assert.strictEqual(e.kind, 'numerical');
   assert.deepStrictEqual(app.state(), before, 'the failed step kept none of the samples before the failure');
-  refuses(() => app.next_contact(), /^contact 1, sample 6: /);
+  refuses(() => app.nextContact(), /^contact 1, sample 6: /);
   assert.deepStrictEqual(app.state(), before);
   // A batch in which every run fails throws, with the first failure.
   refuses(() => m.runMonteCarlo({ runs: 4, strategies: ['scripted'], moves: [{ tilt_deg: 60 }], truth_ranges: { alpha_deg: [40, 50] } }),
@@ -169,14 +169,14 @@ test('11. CSV exports hold no NaN, links keep recorded data recorded, traces sta
   const rows = Array.from({ length: 50 }, (_, k) => [0, -3.3 + (k % 5) * 1e-2, -3.7 - (k % 3) * 1e-2, 0.34 + (k % 4) * 1e-3, 0, 0]);
   const app = new m.App();
   app.replay({ measurements: [rows], moves: [] }, []);
-  assert.strictEqual(app.link_state().recorded, true);
+  assert.strictEqual(app.linkState().recorded, true);
   assert.strictEqual(app.state().mode, 'recorded');
   // The largest run the page may keep traces of (from a link: its inputs
   // offer fewer samples) still exports.
   const big = new m.App();
   big.replay({ samples_per_contact: 20000 }, []);
-  while (big.next_contact()) big.finish_contact();
-  assert.ok(big.traces_csv().length > 0);
+  while (big.nextContact()) big.finishContact();
+  assert.ok(big.tracesCsv().length > 0);
   assert.ok(big.result().contacts.length >= 1);
 });
 

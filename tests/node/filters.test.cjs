@@ -71,28 +71,28 @@ test('a bad UKF scaling is refused by name, and nothing runs', () => {
 
 test('the App races the other filters on its own contacts, level after every step, undo and reset', () => {
   const app = new App();
-  app.load_preset('paper-seq1');
-  app.set_race(FILTERS);
+  app.loadPreset('paper-seq1');
+  app.setRace(FILTERS);
   app.step(150);
   let race = app.state().race;
   assert.deepStrictEqual(race.map((r) => r.filter), FILTERS);
   assert.strictEqual(race[0].dash, null);
   assert.strictEqual(new Set(race.slice(1).map((r) => JSON.stringify(r.dash))).size, 3);
-  app.finish_contact();
-  app.next_contact();
-  app.finish_contact();
+  app.finishContact();
+  app.nextContact();
+  app.finishContact();
   race = app.state().race;
   for (const r of race) {
     assert.strictEqual(r.stopped, null);
     assert.ok(r.nis && r.nees, `${r.filter}: NIS and NEES after two contacts`);
   }
   // The races follow the run back, and a new filter for the run leaves the race as it was.
-  app.undo_contact();
-  app.set_setting('filter', 'batch');
+  app.undoContact();
+  app.setSetting('filter', 'batch');
   race = app.state().race;
   assert.deepStrictEqual(race.map((r) => r.filter), ['batch', 'ekf', 'iekf', 'ukf']);
-  app.set_race([]);
+  app.setRace([]);
   assert.deepStrictEqual(app.state().race, []);
-  assert.throws(() => app.set_race(['ekf', 'nope']), /filters\[1\]: unknown variant `nope`/);
+  assert.throws(() => app.setRace(['ekf', 'nope']), /filters\[1\]: unknown variant `nope`/);
   app.free();
 });

@@ -109,13 +109,13 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
 
   // The app the page drives.
   const app = new App();
-  app.load_preset('paper-seq2');
-  app.set_setting('samples_per_contact', '300');
-  app.set_race(['ekf', 'ukf']);
+  app.loadPreset('paper-seq2');
+  app.setSetting('samples_per_contact', '300');
+  app.setRace(['ekf', 'ukf']);
   const filtered: number = app.step(50);
-  app.apply_move({ tilt_deg: -26 });
-  app.apply_move(['turn', 'reverse']);
-  const more: boolean = app.next_contact();
+  app.applyMove({ tilt_deg: -26 });
+  app.applyMove(['turn', 'reverse']);
+  const more: boolean = app.nextContact();
   const snapshot: Snapshot = app.state();
   const settings = app.settings();
   const seed: string | null = settings['seed'];
@@ -123,16 +123,16 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
   const log: LogEntry[] = app.log();
   const label: string | null = log[0]?.move_label ?? null;
   console.log(filtered, more, snapshot.caption, state.standing, `${state.estimate} ± ${state.sigma} ${state.unit}`, label, seed);
-  const back: ScenarioConfig = app.scenario_config();
-  const link = app.link_state();
+  const back: ScenarioConfig = app.scenarioConfig();
+  const link = app.linkState();
   app.replay(link.config, link.moves, link.by_hand);
   app.replay(back, []);
   const ellipses: Uncertainty = app.uncertainty(1, 2);
   console.log(ellipses.stages[0].axes, app.explain(null, null).x_post, app.log()[0]?.result.index);
-  app.draw_traces(canvas, { text: 1.25 }, 2);
-  app.draw_traces(canvas, 1);
-  app.draw_heatmap(canvas, 'correlation', 1);
-  console.log(app.samples_made(), app.readings_csv(), app.result().contacts_used);
+  app.drawTraces(canvas, { text: 1.25 }, 2);
+  app.drawTraces(canvas, 1);
+  app.drawHeatmap(canvas, 'correlation', 1);
+  console.log(app.samplesMade(), app.readingsCsv(), app.result().contacts_used);
   app.free();
 
   // Errors carry what is wrong.

@@ -12,9 +12,9 @@ import { drawHeat } from './heat.js';
 /** Each export button's id, its file, the file's type and how it is made. */
 export const FILES = [
   ['export-json', 'contact-ekf-result.json', 'application/json', (s) => JSON.stringify(s.app.result(), null, 2)],
-  ['export-samples', 'contact-ekf-samples.csv', 'text/csv', (s) => s.app.readings_csv()],
-  ['export-traces', 'contact-ekf-traces.csv', 'text/csv', (s) => s.app.traces_csv()],
-  ['export-p', 'contact-ekf-covariance.csv', 'text/csv', (s) => s.app.covariance_csv()],
+  ['export-samples', 'contact-ekf-samples.csv', 'text/csv', (s) => s.app.readingsCsv()],
+  ['export-traces', 'contact-ekf-traces.csv', 'text/csv', (s) => s.app.tracesCsv()],
+  ['export-p', 'contact-ekf-covariance.csv', 'text/csv', (s) => s.app.covarianceCsv()],
 ];
 
 /** Save the file `name` of `type` that `make(s)` makes. */
@@ -44,5 +44,5 @@ export function savePngs(s) {
 export function saveFigurePng(s) {
   const k = shownFigure(s);
   const name = figureName(s, k).toLowerCase().replace(/[ .]+/g, '-');
-  savePng(s, `contact-ekf-${name}.png`, 2.2, (c, lk) => attempt(s, () => s.app.draw_traces(c, lk, k)).ok);
+  savePng(s, `contact-ekf-${name}.png`, 2.2, (c, lk) => attempt(s, () => s.app.drawTraces(c, lk, k)).ok);
 }

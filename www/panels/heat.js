@@ -18,7 +18,7 @@ export const drawnHere = (name) => Boolean(SHAPES[name]);
 /** The heat panel's view drawn on `canvas` with the look `lk`. */
 export function drawHeat(s, canvas, lk) {
   const shape = SHAPES[s.view.heat];
-  if (!shape) return attempt(s, () => s.app.draw_heatmap(canvas, s.view.heat, lk));
+  if (!shape) return attempt(s, () => s.app.drawHeatmap(canvas, s.view.heat, lk));
   const r = attempt(s, () => s.app.uncertainty(s.view.pair[0], s.view.pair[1]));
   if (!r.ok) return r;
   shape(canvas.getContext('2d'), lk, r.result, s);

@@ -61,7 +61,7 @@ export function runImported(s) {
   });
   const measurements = s.imported.contacts.map((c) => c.rows);
   try {
-    s.app.load_recorded({ measurements, moves });
+    s.app.loadRecorded({ measurements, moves });
     $('import-error').textContent = '';
     startScenario(s);
   } catch (err) {

@@ -6,7 +6,7 @@ import { num } from '../format.js';
 
 /** The samples made so far in each contact, and their sum: the slider's range. */
 function scrubRange(s) {
-  const made = s.app.samples_made();
+  const made = s.app.samplesMade();
   return { made, total: made.reduce((a, b) => a + b, 0) };
 }
 

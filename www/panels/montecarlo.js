@@ -166,7 +166,7 @@ export function runMonteCarlo(s) {
   const workers = runs === null ? null : wholeIn(s, $('mc-workers'), 'Workers', MAX_WORKERS);
   if (workers === null) return;
   stopMonteCarlo(s, 'Starting…');
-  const config = { ...s.app.scenario_config(), runs, strategies, filters };
+  const config = { ...s.app.scenarioConfig(), runs, strategies, filters };
   // The page's own batch checks the config and records what the workers make.
   try {
     mc.batch = new MonteCarlo(config);

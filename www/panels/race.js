@@ -9,7 +9,7 @@ export const filterChoices = (s) => s.names.settings.find((x) => x.name === 'fil
 /** Race the filters, or stop. */
 export function toggleRace(s) {
   s.race.on = !s.race.on;
-  s.app.set_race(s.race.on ? filterChoices(s).map((c) => c.name) : []);
+  s.app.setRace(s.race.on ? filterChoices(s).map((c) => c.name) : []);
 }
 
 /** A χ² check as the legend prints it: "3.01 ✓". */
@@ -36,7 +36,7 @@ export function updateRace(s) {
   // The run's own NIS and NEES are the legend's first line while it races.
   $('consistency').hidden = s.race.on;
   if (!s.race.on) return;
-  if (race.length === 0) { s.app.set_race(filterChoices(s).map((c) => c.name)); return; }
+  if (race.length === 0) { s.app.setRace(filterChoices(s).map((c) => c.name)); return; }
   const rows = race.map((r) => {
     const facts = r.stopped ? ['stopped'] : [r.nis ? check(r.nis) : '–', r.nees ? check(r.nees) : null];
     return el('li', { title: `${r.label}: ${r.stopped ?? `α ${r.alpha} ± ${r.alpha_sigma} ${s.names.states[1].display_unit}`}`, dataset: { filter: r.filter, consistent: String(!r.stopped && (!r.nis || r.nis.within) && (!r.nees || r.nees.within)) } },

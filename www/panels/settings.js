@@ -42,7 +42,7 @@ export function applySetting(s, input) {
   const error = input.parentElement.querySelector('.error');
   if (s.broken) return false;
   try {
-    s.app.set_setting(input.name, input.value);
+    s.app.setSetting(input.name, input.value);
     error.textContent = '';
     input.removeAttribute('aria-invalid');
     return true;

@@ -15,7 +15,7 @@ function linkFor(state) {
 
 /** The link to this run, in the address, the box and, where allowed, the clipboard. */
 export async function share(s) {
-  const state = s.app.link_state();
+  const state = s.app.linkState();
   const link = linkFor(state);
   history.replaceState(null, '', link);
   $('share-link').value = link;
