@@ -1,24 +1,31 @@
-//! Reading what JavaScript hands over, without ever running its code inside
-//! a WebAssembly frame.
+//! Reading what JavaScript hands over, without ever letting its exceptions
+//! run through a WebAssembly frame.
 //!
 //! A getter that throws, a Proxy trap, a revoked Proxy: any JS exception
-//! raised while Rust code is on the stack would unwind through WebAssembly
-//! without cleanup, leaving the instance poisoned. So a value is first
-//! copied into a flat tape by a small JavaScript function (below), called
-//! through a binding that catches: it reads every getter and trap, refuses
-//! what is too deep or too large before copying it, and hands back plain
-//! data only: a `Float64Array` of codes, a `Float64Array` of the numbers of
-//! every array of numbers (a typed array is copied in with one `set`), and
-//! one string of keys (see [`tape`]). Three copies cross the
-//! boundary, however many numbers the value holds.
+//! raised while Rust code is on the stack and not caught by the binding
+//! would unwind through WebAssembly without cleanup, leaving the instance
+//! poisoned. So every step that can run the caller's code (a property read,
+//! `Array.isArray` on a revoked Proxy, `Object.keys` through an `ownKeys`
+//! trap, a conversion to a string) is a call of a JavaScript built-in
+//! through an import marked `catch`, which turns the exception into an
+//! `Err`. The walk refuses what is too deep or too large before copying it.
 //!
-//! The JavaScript function is compiled once, with `Function`; a page whose
-//! Content-Security-Policy forbids that cannot use the package.
+//! An array of numbers is read in bulk: `Array.prototype.every` with
+//! `Number.isFinite` checks its items without converting any, then
+//! `Float64Array.prototype.set` copies them (a typed array in one copy).
+//! Only an array with something else in it (a string, `NaN`, a hole) is
+//! read item by item.
+//!
+//! No JavaScript is compiled at run time (no `eval`, no `Function`) and
+//! the module brings no JavaScript of its own, so the package runs under a
+//! Content-Security-Policy of `script-src 'self' 'wasm-unsafe-eval'`, and
+//! the same `.wasm` binds for every wasm-bindgen target, `no-modules` too.
 
 use crate::error::{Error, Kind};
 use crate::run::plain::{Plain, MAX_DEPTH};
-use js_sys::{Array, Float64Array, Function, Reflect};
-use wasm_bindgen::{JsCast, JsValue};
+use js_sys::{Array, BigInt64Array, BigUint64Array, DataView, Float64Array, Function, JsString};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 /// The most values (numbers, strings, items, keys) one argument may hold:
 /// room for the largest recorded run, 2,000,000 samples of six numbers.
@@ -27,285 +34,270 @@ pub const MAX_VALUES: usize = 15_000_000;
 pub const MAX_STRING: usize = 10_000;
 /// The most characters all the strings and keys of one argument may hold
 /// together: a script of a thousand moves takes a few thousand. Counted
-/// before anything is copied into the module, so that a refused value
+/// before a string is copied into the module, so that a refused value
 /// costs no memory.
 pub const MAX_TEXT: usize = 1_000_000;
 
-const COPY: &str = r#"
-const codes = [];
-const strings = [];
-// The packed numbers in order: typed arrays, and between them one plain
-// array that collects the numbers of plain arrays.
-const parts = [];
-let loose = [];
-let packed = 0;
-const stack = [];
-let count = 0;
-let textTotal = 0;
-// The path is kept as keys and indices, and spelt out only for an error.
-const where = () => stack.map((p, i) => (typeof p === 'number' ? `[${p}]` : i ? `.${p}` : p)).join('');
-const fail = (message) => ({ walker: true, message, path: where() });
-const take = (n) => {
-  count += n;
-  if (count > maxValues) throw fail(`holds more than ${maxValues} values in all`);
-};
-const text = (s) => {
-  if (s.length > maxString) throw fail(`a string of ${s.length} characters, more than the ${maxString} it can take`);
-  textTotal += s.length;
-  if (textTotal > maxText) throw fail(`holds more than ${maxText} characters of strings and keys in all`);
-  if (s.indexOf('\u0000') >= 0) throw fail('a string holds a NUL character');
-  strings.push(s);
-};
-// Each item of an array is read once. Numbers go straight to the packed
-// numbers (and `null` comes back); at the first item that is not one, the
-// items read so far and the rest come back, to be read as a list.
-const read = (v) => {
-  const n = v.length;
-  take(n);
-  const start = loose.length;
-  for (let i = 0; i < n; i++) {
-    const x = v[i];
-    if (typeof x !== 'number') {
-      const items = loose.splice(start);
-      items.push(x);
-      for (let k = i + 1; k < n; k++) items.push(v[k]);
-      return items;
-    }
-    loose.push(x);
-  }
-  codes.push(7, n);
-  packed += n;
-  return null;
-};
-// A list's items; rows of numbers (recorded measurements) without a call of walk each.
-const list = (items, depth) => {
-  codes.push(5, items.length);
-  for (let j = 0; j < items.length; j++) {
-    const x = items[j];
-    stack.push(j);
-    if (Array.isArray(x) && depth + 1 < maxDepth) {
-      const rest = read(x);
-      if (rest !== null) list(rest, depth + 1);
-    } else {
-      walk(x, depth + 1);
-    }
-    stack.pop();
-  }
-};
-const walk = (v, depth) => {
-  if (v === null || v === undefined) { codes.push(0); return; }
-  const t = typeof v;
-  if (t === 'boolean') { codes.push(v ? 2 : 1); return; }
-  if (t === 'number') { codes.push(3, v); take(1); return; }
-  if (t === 'string') { codes.push(4); text(v); take(1); return; }
-  if (t !== 'object') {
-    throw fail(`${t === 'bigint' ? 'a BigInt' : 'a ' + t} cannot be read; expected a number, a string, a boolean, an array or an object`);
-  }
-  if (depth >= maxDepth) throw fail(`nested deeper than ${maxDepth} levels`);
-  // A real typed array (a Proxy of one is not a view): its numbers in one copy.
-  if (ArrayBuffer.isView(v)) {
-    if (v instanceof DataView || v instanceof BigInt64Array || v instanceof BigUint64Array) {
-      throw fail('this kind of typed array cannot be read; give a Float64Array or an array of numbers');
-    }
-    const n = v.length;
-    take(n);
-    codes.push(7, n);
-    if (loose.length) {
-      parts.push(loose);
-      loose = [];
-    }
-    parts.push(v);
-    packed += n;
-    return;
-  }
-  if (Array.isArray(v)) {
-    const rest = read(v);
-    if (rest !== null) list(rest, depth);
-    return;
-  }
-  const keys = Object.keys(v);
-  take(keys.length);
-  codes.push(6, keys.length);
-  for (const k of keys) {
-    stack.push(k);
-    text(k);
-    walk(v[k], depth + 1);
-    stack.pop();
-  }
-};
-try {
-  walk(value, 0);
-} catch (e) {
-  let walker = false;
-  let message = 'an exception';
-  try {
-    walker = e !== null && typeof e === 'object' && e.walker === true;
-    message = walker ? e.message : `reading it threw ${String(e && e.message !== undefined ? e.message : e)}`;
-  } catch (_) {
-    message = 'reading it threw an exception';
-  }
-  return { message, path: walker ? e.path : where() };
-}
-if (loose.length) parts.push(loose);
-const numbers = new Float64Array(packed);
-let at = 0;
-for (const p of parts) {
-  numbers.set(p, at);
-  at += p.length;
-}
-return [new Float64Array(codes), numbers, strings.join('\u0000')];
-"#;
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
+    fn is_array(value: &JsValue) -> Result<bool, JsValue>;
+    #[wasm_bindgen(catch, js_namespace = ArrayBuffer, js_name = isView)]
+    fn is_view(value: &JsValue) -> Result<bool, JsValue>;
+    #[wasm_bindgen(catch, js_namespace = Object, js_name = keys)]
+    fn keys(value: &JsValue) -> Result<Array, JsValue>;
+    #[wasm_bindgen(catch, js_namespace = Reflect, js_name = get)]
+    fn get(target: &JsValue, key: &JsValue) -> Result<JsValue, JsValue>;
+    #[wasm_bindgen(catch, js_namespace = Reflect, js_name = get)]
+    fn get_index(target: &JsValue, index: u32) -> Result<JsValue, JsValue>;
+    /// `Reflect.apply` of a built-in that returns a boolean (`every`).
+    #[wasm_bindgen(catch, js_namespace = Reflect, js_name = apply)]
+    fn apply_bool(f: &Function, this: &JsValue, args: &Array) -> Result<bool, JsValue>;
+    /// `String(value)`, which may run the value's own `toString`.
+    #[wasm_bindgen(catch, js_name = String)]
+    fn string_of(value: &JsValue) -> Result<JsValue, JsValue>;
+    /// A `Float64Array` the reader fills.
+    #[wasm_bindgen(js_name = Float64Array)]
+    type Copy;
+    /// `copy.set(source)`: the items of an array-like (or a typed array)
+    /// converted to numbers, read by index and never through an iterator.
+    #[wasm_bindgen(catch, method, js_class = Float64Array, js_name = set)]
+    fn set_from(this: &Copy, source: &JsValue) -> Result<(), JsValue>;
 
-thread_local! {
-    static COPIER: Function = Function::new_with_args("value, maxDepth, maxValues, maxString, maxText", COPY);
+    #[wasm_bindgen(thread_local_v2, js_namespace = Number, js_name = isFinite)]
+    static IS_FINITE: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Array", "prototype"], js_name = every)]
+    static EVERY: Function;
+}
+
+/// Why a value could not be read, and where.
+struct Fail {
+    message: String,
+    path: String,
+}
+
+/// One step of the path to the value being read.
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+struct Walk {
+    stack: Vec<Step>,
+    count: usize,
+    text_total: usize,
+    /// `[Number.isFinite]`, the argument list of `every`.
+    finite: Array,
+}
+
+impl Walk {
+    /// The path as the error names it: `moves[2].tilt_deg`.
+    fn path(&self) -> String {
+        let mut out = String::new();
+        for (i, step) in self.stack.iter().enumerate() {
+            match step {
+                Step::Index(k) => out.push_str(&format!("[{k}]")),
+                Step::Key(k) if i > 0 => {
+                    out.push('.');
+                    out.push_str(k);
+                }
+                Step::Key(k) => out.push_str(k),
+            }
+        }
+        out
+    }
+
+    fn fail(&self, message: impl Into<String>) -> Fail {
+        Fail { message: message.into(), path: self.path() }
+    }
+
+    /// What a caught exception says: `reading it threw <its message>`.
+    fn threw(&self, e: JsValue) -> Fail {
+        let said = if e.is_object() || e.is_function() {
+            match get(&e, &"message".into()) {
+                Ok(m) if !m.is_undefined() => Ok(m),
+                Ok(_) => Ok(e),
+                Err(_) => Err(()),
+            }
+        } else {
+            Ok(e)
+        };
+        let text = said.and_then(|v| string_of(&v).ok().and_then(|s| s.as_string()).ok_or(()));
+        self.fail(match text {
+            Ok(text) => format!("reading it threw {text}"),
+            Err(()) => "reading it threw an exception".to_string(),
+        })
+    }
+
+    fn take(&mut self, n: usize) -> Result<(), Fail> {
+        self.count = self.count.saturating_add(n);
+        if self.count > MAX_VALUES {
+            return Err(self.fail(format!("holds more than {MAX_VALUES} values in all")));
+        }
+        Ok(())
+    }
+
+    /// A JS string, its length checked before it is copied.
+    fn text(&mut self, s: &JsValue) -> Result<String, Fail> {
+        let n = s.unchecked_ref::<JsString>().length() as usize;
+        if n > MAX_STRING {
+            return Err(self.fail(format!("a string of {n} characters, more than the {MAX_STRING} it can take")));
+        }
+        self.text_total += n;
+        if self.text_total > MAX_TEXT {
+            return Err(self.fail(format!("holds more than {MAX_TEXT} characters of strings and keys in all")));
+        }
+        let s = s.as_string().unwrap_or_default();
+        if s.contains('\0') {
+            return Err(self.fail("a string holds a NUL character"));
+        }
+        Ok(s)
+    }
+
+    /// An array's length, as a count of values.
+    fn length(&mut self, v: &JsValue) -> Result<usize, Fail> {
+        let n = get(v, &"length".into()).map_err(|e| self.threw(e))?.as_f64().unwrap_or(0.0);
+        let n = if n.is_nan() || n < 0.0 { 0.0 } else { n.floor() };
+        if n > MAX_VALUES as f64 {
+            return Err(self.fail(format!("holds more than {MAX_VALUES} values in all")));
+        }
+        let n = n as usize;
+        self.take(n)?;
+        Ok(n)
+    }
+
+    /// The numbers of an array-like (or typed array) of `n` items, in one
+    /// copy, written by `set` straight into the vector through a view of
+    /// the module's memory.
+    fn bulk(&self, v: &JsValue, n: usize) -> Result<Vec<f64>, JsValue> {
+        let mut out: Vec<f64> = vec![0.0; n];
+        // SAFETY: the view covers `out`'s n elements, which stay allocated and
+        // in place while `set` writes them, and it is dropped before `out` is
+        // used again. Should the caller's code, run by `set`, grow the memory,
+        // the view is detached and `set` throws (caught) instead of writing.
+        let view: Copy = unsafe { Float64Array::view_mut_raw(out.as_mut_ptr(), n) }.unchecked_into();
+        view.set_from(v)?;
+        drop(view);
+        Ok(out)
+    }
+
+    /// An array: its numbers in bulk when they are all finite numbers, else
+    /// item by item, as `Numbers` while they are numbers and as a `List`
+    /// from the first that is not.
+    fn array(&mut self, v: &JsValue, depth: usize) -> Result<Plain, Fail> {
+        let n = self.length(v)?;
+        if EVERY.with(|every| apply_bool(every, v, &self.finite)).map_err(|e| self.threw(e))? {
+            // A hole passes `every` and reads as NaN: then item by item.
+            if let Ok(numbers) = self.bulk(v, n) {
+                if numbers.iter().all(|x| x.is_finite()) {
+                    return Ok(Plain::Numbers(numbers));
+                }
+            }
+        }
+        let mut numbers = Vec::with_capacity(n.min(1 << 16));
+        for i in 0..n {
+            let x = get_index(v, i as u32).map_err(|e| self.threw(e))?;
+            if let Some(x) = x.as_f64() {
+                numbers.push(x);
+                continue;
+            }
+            let mut items: Vec<Plain> = numbers.into_iter().map(Plain::Number).collect();
+            items.reserve(n - i);
+            // The numbers read so far count again as items, as every other item does.
+            self.take(items.len())?;
+            self.stack.push(Step::Index(i));
+            items.push(self.item(&x, depth)?);
+            self.stack.pop();
+            for j in i + 1..n {
+                self.stack.push(Step::Index(j));
+                let x = get_index(v, j as u32).map_err(|e| self.threw(e))?;
+                items.push(self.item(&x, depth)?);
+                self.stack.pop();
+            }
+            return Ok(Plain::List(items));
+        }
+        Ok(Plain::Numbers(numbers))
+    }
+
+    /// An item of a list: an array in it (a row of recorded numbers) read
+    /// without the checks a value at the top needs.
+    fn item(&mut self, x: &JsValue, depth: usize) -> Result<Plain, Fail> {
+        if depth + 1 < MAX_DEPTH && is_array(x).map_err(|e| self.threw(e))? {
+            return self.array(x, depth + 1);
+        }
+        self.value(x, depth + 1)
+    }
+
+    fn value(&mut self, v: &JsValue, depth: usize) -> Result<Plain, Fail> {
+        if v.is_null() || v.is_undefined() {
+            return Ok(Plain::Null);
+        }
+        if let Some(b) = v.as_bool() {
+            return Ok(Plain::Bool(b));
+        }
+        if let Some(x) = v.as_f64() {
+            self.take(1)?;
+            return Ok(Plain::Number(x));
+        }
+        if v.is_string() {
+            let s = self.text(v)?;
+            self.take(1)?;
+            return Ok(Plain::Text(s));
+        }
+        if !v.is_object() {
+            let what = if v.is_bigint() {
+                "a BigInt"
+            } else if v.is_symbol() {
+                "a symbol"
+            } else if v.is_function() {
+                "a function"
+            } else {
+                "this value"
+            };
+            return Err(self.fail(format!(
+                "{what} cannot be read; expected a number, a string, a boolean, an array or an object"
+            )));
+        }
+        if depth >= MAX_DEPTH {
+            return Err(self.fail(format!("nested deeper than {MAX_DEPTH} levels")));
+        }
+        // A real typed array (a Proxy of one is not a view): its numbers in one copy.
+        if is_view(v).map_err(|e| self.threw(e))? {
+            if v.is_instance_of::<DataView>() || v.is_instance_of::<BigInt64Array>() || v.is_instance_of::<BigUint64Array>() {
+                return Err(self.fail(
+                    "this kind of typed array cannot be read; give a Float64Array or an array of numbers",
+                ));
+            }
+            let n = self.length(v)?;
+            return self.bulk(v, n).map(Plain::Numbers).map_err(|e| self.threw(e));
+        }
+        if is_array(v).map_err(|e| self.threw(e))? {
+            return self.array(v, depth);
+        }
+        let keys = keys(v).map_err(|e| self.threw(e))?;
+        let n = keys.length() as usize;
+        self.take(n)?;
+        let mut entries = Vec::with_capacity(n);
+        for i in 0..n {
+            let key = keys.get(i as u32);
+            let name = self.text(&key)?;
+            self.stack.push(Step::Key(name.clone()));
+            let x = get(v, &key).map_err(|e| self.threw(e))?;
+            let x = self.value(&x, depth + 1)?;
+            self.stack.pop();
+            entries.push((name, x));
+        }
+        Ok(Plain::Object(entries))
+    }
 }
 
 /// `value` as a plain value, or an error naming where (under `what`) it
 /// could not be read. Never lets a JS exception through.
 pub fn plain(value: &JsValue, what: &str) -> Result<Plain, Error> {
-    let limits = [MAX_DEPTH, MAX_VALUES, MAX_STRING, MAX_TEXT].map(|n| JsValue::from(n as f64));
-    let args = Array::of5(value, &limits[0], &limits[1], &limits[2], &limits[3]);
-    let copied = COPIER
-        .with(|f| f.apply(&JsValue::NULL, &args))
-        .map_err(|_| Error::new(Kind::Type, what, "could not be read: it threw an exception"))?;
-    if !Array::is_array(&copied) {
-        // Our own plain object: { message, path }.
-        let field = |key: &str| Reflect::get(&copied, &key.into()).ok().and_then(|v| v.as_string()).unwrap_or_default();
-        let path = field("path");
+    let finite = IS_FINITE.with(|f| Array::of1(f));
+    let mut walk = Walk { stack: Vec::new(), count: 0, text_total: 0, finite };
+    walk.value(value, 0).map_err(|Fail { message, path }| {
         let path = if path.is_empty() { what.to_string() } else { path };
-        return Err(Error::new(Kind::Type, path, field("message")));
-    }
-    let copied: Array = copied.unchecked_into();
-    let codes: Float64Array = copied.get(0).unchecked_into();
-    let numbers: Float64Array = copied.get(1).unchecked_into();
-    let strings = copied.get(2).as_string().unwrap_or_default();
-    from_tape(&codes.to_vec(), &numbers.to_vec(), strings.split('\u{0}'))
-}
-
-/// The codes of a value's tape: the flat form in which the WebAssembly
-/// layer hands over a JavaScript value (see `wasm::read`), one number per
-/// code, then its payload.
-pub mod tape {
-    pub const NULL: f64 = 0.0;
-    pub const FALSE: f64 = 1.0;
-    pub const TRUE: f64 = 2.0;
-    /// Then the number.
-    pub const NUMBER: f64 = 3.0;
-    /// The next string of the string list.
-    pub const TEXT: f64 = 4.0;
-    /// Then the count, then that many values.
-    pub const LIST: f64 = 5.0;
-    /// Then the count, then that many (key from the string list, value).
-    pub const OBJECT: f64 = 6.0;
-    /// Then the count: that many numbers, taken in turn from the numbers
-    /// that come with the tape.
-    pub const NUMBERS: f64 = 7.0;
-}
-
-/// The value a tape describes: `codes` as [`tape`] lays them out,
-/// `numbers` the numbers of its packed arrays in order, and `strings`
-/// the keys and strings in the order the tape uses them.
-pub fn from_tape<'a>(
-    codes: &[f64],
-    numbers: &[f64],
-    strings: impl IntoIterator<Item = &'a str>,
-) -> Result<Plain, Error> {
-    struct Reader<'c, S> {
-        codes: &'c [f64],
-        at: usize,
-        numbers: &'c [f64],
-        taken: usize,
-        strings: S,
-    }
-    let broken = || Error::new(Kind::Type, "", "the value could not be read (a malformed tape)");
-    impl<'a, S: Iterator<Item = &'a str>> Reader<'_, S> {
-        fn next(&mut self) -> Option<f64> {
-            let v = self.codes.get(self.at).copied();
-            self.at += 1;
-            v
-        }
-        fn count(&mut self) -> Option<usize> {
-            let n = self.next()?;
-            // A count is whole and no larger than what is left of the tape.
-            (n >= 0.0 && n.fract() == 0.0 && n <= (self.codes.len() - self.at.min(self.codes.len())) as f64)
-                .then_some(n as usize)
-        }
-        fn text(&mut self) -> Option<String> {
-            self.strings.next().map(str::to_string)
-        }
-        fn value(&mut self, depth: usize) -> Option<Plain> {
-            if depth > MAX_DEPTH {
-                return None;
-            }
-            let code = self.next()?;
-            Some(match code {
-                tape::NULL => Plain::Null,
-                tape::FALSE => Plain::Bool(false),
-                tape::TRUE => Plain::Bool(true),
-                tape::NUMBER => Plain::Number(self.next()?),
-                tape::TEXT => Plain::Text(self.text()?),
-                tape::LIST => {
-                    let n = self.count()?;
-                    let mut items = Vec::with_capacity(n);
-                    for _ in 0..n {
-                        items.push(self.value(depth + 1)?);
-                    }
-                    Plain::List(items)
-                }
-                tape::OBJECT => {
-                    let n = self.count()?;
-                    let mut entries = Vec::with_capacity(n);
-                    for _ in 0..n {
-                        let key = self.text()?;
-                        entries.push((key, self.value(depth + 1)?));
-                    }
-                    Plain::Object(entries)
-                }
-                tape::NUMBERS => {
-                    let n = self.next()?;
-                    let left = self.numbers.len() - self.taken;
-                    if !(n >= 0.0 && n.fract() == 0.0 && n <= left as f64) {
-                        return None;
-                    }
-                    let n = n as usize;
-                    let values = self.numbers[self.taken..self.taken + n].to_vec();
-                    self.taken += n;
-                    Plain::Numbers(values)
-                }
-                _ => return None,
-            })
-        }
-    }
-    let mut reader = Reader { codes, at: 0, numbers, taken: 0, strings: strings.into_iter() };
-    let value = reader.value(0).ok_or_else(broken)?;
-    if reader.at != codes.len() || reader.taken != numbers.len() {
-        return Err(broken());
-    }
-    Ok(value)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[wasm_bindgen_test::wasm_bindgen_test]
-    fn a_tape_reads_back_as_the_value() {
-        use tape::*;
-        let codes = [OBJECT, 2.0, NUMBER, 7.0, OBJECT, 1.0, NUMBERS, 3.0];
-        let v = from_tape(&codes, &[1.0, 2.5, f64::NAN], ["seed", "x", "a"]).unwrap();
-        let Plain::Object(entries) = v else { panic!("not an object") };
-        assert_eq!(entries[0], ("seed".to_string(), Plain::Number(7.0)));
-        let Plain::Object(inner) = &entries[1].1 else { panic!("not an object") };
-        let Plain::Numbers(n) = &inner[0].1 else { panic!("not numbers") };
-        assert_eq!(&n[..2], &[1.0, 2.5]);
-        assert!(n[2].is_nan());
-        // Counts past the end, unknown codes and leftovers are refused.
-        assert!(from_tape(&[LIST, 5.0, NULL], &[], []).is_err());
-        assert!(from_tape(&[9.0], &[], []).is_err());
-        assert!(from_tape(&[NULL, NULL], &[], []).is_err());
-        assert!(from_tape(&[NUMBERS, 2.0], &[1.0], []).is_err(), "more numbers than given");
-        assert!(from_tape(&[NUMBERS, 1.0], &[1.0, 2.0], []).is_err(), "numbers left over");
-        let deep: Vec<f64> = (0..=MAX_DEPTH).flat_map(|_| [LIST, 1.0]).chain([NULL]).collect();
-        assert!(from_tape(&deep, &[], []).is_err());
-    }
+        Error::new(Kind::Type, path, message)
+    })
 }
