@@ -30,10 +30,14 @@ pkg-node:
 test: setup
 	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz test-types
 
-# rustfmt, clippy natively and for the browser, and the API docs, warnings as errors.
+# rustfmt, clippy natively and for the browser, and the API docs, warnings as
+# errors; the estimation core without plotters (no default features) builds
+# and passes its unit tests.
 lint:
 	cargo fmt --check
 	cargo clippy --release --all-targets --features cli -- -D warnings
+	cargo clippy --release --lib --no-default-features -- -D warnings
+	cargo test --release --lib --no-default-features --quiet
 	cargo clippy --release --all-targets --target wasm32-unknown-unknown -- -D warnings
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 

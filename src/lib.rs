@@ -31,6 +31,15 @@
 //! 8. `wasm` (WebAssembly only): the thin layer that speaks to JavaScript.
 //!
 //! Everything below `wasm` is plain Rust and never touches JavaScript.
+//!
+//! # Features
+//!
+//! - `draw` (default): the charts ([`draw`], with plotters), the app's
+//!   controller ([`app`]) and the WebAssembly binding. Without it
+//!   (`default-features = false`) the crate is the estimation core, layers
+//!   0 to 5, with no plotters.
+//! - `cli`: the native command-line tool `contact-ekf` (rayon, clap,
+//!   serde_json).
 
 pub mod error;
 
@@ -44,9 +53,11 @@ pub mod run;
 
 pub mod report;
 
+#[cfg(feature = "draw")]
 pub mod draw;
 
+#[cfg(feature = "draw")]
 pub mod app;
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "draw"))]
 pub mod wasm;

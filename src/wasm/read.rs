@@ -263,10 +263,13 @@ impl Walk {
         }
         // A real typed array (a Proxy of one is not a view): its numbers in one copy.
         if is_view(v).map_err(|e| self.threw(e))? {
-            if v.is_instance_of::<DataView>() || v.is_instance_of::<BigInt64Array>() || v.is_instance_of::<BigUint64Array>() {
-                return Err(self.fail(
-                    "this kind of typed array cannot be read; give a Float64Array or an array of numbers",
-                ));
+            if v.is_instance_of::<DataView>()
+                || v.is_instance_of::<BigInt64Array>()
+                || v.is_instance_of::<BigUint64Array>()
+            {
+                return Err(
+                    self.fail("this kind of typed array cannot be read; give a Float64Array or an array of numbers")
+                );
             }
             let n = self.length(v)?;
             return self.bulk(v, n).map(Plain::Numbers).map_err(|e| self.threw(e));
