@@ -4,7 +4,7 @@
 PORT ?= 8080
 CARGO_TEST = cargo test --release --features cli
 
-.PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz test-types fuzz bench setup pkg pkg-node dist clean
+.PHONY: run test lint test-native test-wasm test-node test-browser test-fuzz test-types test-package fuzz bench setup pkg pkg-node package dist clean
 
 run: pkg
 	node scripts/serve.mjs $(PORT)
@@ -28,7 +28,7 @@ pkg-node:
 	$(WASM_OPT) pkg-node/contact_ekf_bg.wasm -o pkg-node/contact_ekf_bg.wasm
 
 test: setup
-	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz test-types
+	$(MAKE) lint test-native test-wasm test-node test-browser test-fuzz test-types test-package
 
 # rustfmt, clippy natively and for the browser, and the API docs, warnings as
 # errors; the estimation core without plotters (no default features) builds
@@ -49,6 +49,19 @@ test-native:
 # Monte Carlo and property tests, the release one seconds.
 test-wasm:
 	wasm-pack test --node --release
+
+# The npm package (dist/contact-ekf-<version>.tgz): the web target for the
+# browser and bundlers, the nodejs one for Node (require and import), with the
+# package's own package.json written by scripts/package.mjs.
+package: pkg pkg-node
+	node scripts/package.mjs
+
+# The tarball installed offline into an empty project and used from Node
+# (ESM and CommonJS) and in Chromium (the web files and an esbuild bundle)
+# under a strict Content-Security-Policy.
+test-package: package
+	scripts/setup.sh browser
+	node --test --test-concurrency=1 tests/package/
 
 test-node: pkg-node
 	node --test tests/node/

@@ -19,18 +19,19 @@ const TYPES = {
   '.png': 'image/png',
 };
 
-/** Serve the repository root on `port` of 127.0.0.1 (0: a free one). */
-export async function serve(port = 0) {
+/** Serve the repository root (or `dir`) on `port` of 127.0.0.1 (0: a free
+ *  one), adding `headers` to every response (a Content-Security-Policy, say). */
+export async function serve(port = 0, { dir = root, headers = {} } = {}) {
   const server = createServer(async (req, res) => {
     const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname));
-    const file = join(root, path.endsWith('/') ? `${path}index.html` : path);
-    if (!file.startsWith(root)) {
+    const file = join(dir, path.endsWith('/') ? `${path}index.html` : path);
+    if (!file.startsWith(dir)) {
       res.writeHead(403).end();
       return;
     }
     try {
       const body = await readFile(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' });
+      res.writeHead(200, { ...headers, 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' });
       res.end(body);
     } catch {
       res.writeHead(404).end();
