@@ -1,7 +1,7 @@
 // One sample of the paper's first sequence through eqs. (1)–(5), headless:
 // sample 37 of contact 2, just after the Turn.
-//   make pkg-node && node examples/explain-sample.cjs
-const { explainSample } = require('../pkg-node/contact_ekf.js');
+//   npm install contact-ekf-0.1.0.tgz && node explain-sample.cjs   (the tarball: make package)
+const { explainSample } = require('contact-ekf');
 
 const e = explainSample({ preset: 'paper-seq1' }, 2, 37);
 const states = ['F', 'α', 'β', 'γ', 'y', 'z'];

@@ -1,6 +1,6 @@
 // The README's Node example: the paper's first contact sequence, headless.
-//   make pkg-node && node examples/paper-seq1.cjs
-const { runScenario } = require('../pkg-node/contact_ekf.js');
+//   npm install contact-ekf-0.1.0.tgz && node paper-seq1.cjs   (the tarball: make package)
+const { runScenario } = require('contact-ekf');
 
 const result = runScenario({ preset: 'paper-seq1', seed: 0 });
 for (const c of result.contacts) {

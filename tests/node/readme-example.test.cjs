@@ -1,13 +1,22 @@
 // The README's Node example runs and prints the paper-seq1 result; its code
-// in the README is the file itself.
+// in the README is the file itself. The examples require('contact-ekf') as
+// a user's script does: here it resolves to pkg-node/ (through NODE_PATH);
+// tests/package runs them against the installed tarball.
 const test = require('node:test');
 const assert = require('node:assert');
-const { execFileSync } = require('node:child_process');
+const { execFileSync: run } = require('node:child_process');
 const fs = require('node:fs');
+const os = require('node:os');
 const path = require('node:path');
 
 const root = path.join(__dirname, '..', '..');
 const example = path.join(root, 'examples', 'paper-seq1.cjs');
+
+const modules = fs.mkdtempSync(path.join(os.tmpdir(), 'contact-ekf-modules-'));
+fs.mkdirSync(path.join(modules, 'contact-ekf'));
+fs.writeFileSync(path.join(modules, 'contact-ekf', 'index.js'), `module.exports = require(${JSON.stringify(path.join(root, 'pkg-node', 'contact_ekf.js'))});\n`);
+test.after(() => fs.rmSync(modules, { recursive: true, force: true }));
+const execFileSync = (file, args, options) => run(file, args, { ...options, env: { ...process.env, NODE_PATH: modules } });
 
 test('the Node example prints the paper-seq1 result', () => {
   const out = execFileSync(process.execPath, [example], { encoding: 'utf8' });

@@ -135,3 +135,12 @@ test('the browser, under a strict CSP: init() then runScenario, from the web fil
     await server.close();
   }
 });
+
+test("the README's Node examples run against the installed package and print what the README shows", () => {
+  const readme = readFileSync(join(root, 'README.md'), 'utf8');
+  for (const name of ['paper-seq1.cjs', 'explain-sample.cjs']) {
+    writeFileSync(join(project, name), readFileSync(join(root, 'examples', name)));
+    const out = execFileSync('node', [name], { cwd: project, encoding: 'utf8' });
+    assert.ok(readme.includes('It prints:\n\n```text\n' + out + '```'), `${name} printed what the README does not show:\n${out}`);
+  }
+});
