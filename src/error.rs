@@ -35,6 +35,7 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// The kind's name: "type", "range", "budget", "format", "numerical" or "state".
     pub fn name(self) -> &'static str {
         match self {
             Kind::Type => "type",
@@ -48,7 +49,9 @@ impl Kind {
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// An error with the field it concerns, its kind, and what was expected and found.
 pub struct Error {
+    /// What kind of error it is.
     pub kind: Kind,
     /// Where: a field path (`noise_sigma[2]`), `line 4, column 2 (Fy)`,
     /// `contact 3, sample 17`; empty when the whole input is at fault.
@@ -149,6 +152,7 @@ impl serde::de::Error for Error {
     }
 }
 
+/// A result with this crate's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// A number as an error message shows what was given: as typed for

@@ -41,6 +41,8 @@
 //! - `cli`: the native command-line tool `contact-ekf` (rayon, clap,
 //!   serde_json).
 
+#![warn(missing_docs)]
+
 pub mod error;
 
 pub mod model;

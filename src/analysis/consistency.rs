@@ -19,11 +19,15 @@ pub const CONFIDENCE: f64 = 0.95;
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Check {
+    /// The statistic itself (NEES or NIS, dimensionless).
     pub value: f64,
+    /// The lower 95% χ² bound for it.
     pub low: f64,
+    /// The upper 95% χ² bound for it.
     pub high: f64,
     /// Degrees of freedom of the χ² behind the bounds.
     pub dof: usize,
+    /// Whether the value lies within the bounds (for the NEES: below `high`).
     pub within: bool,
 }
 
@@ -77,7 +81,9 @@ fn bounds(dof: usize) -> (f64, f64) {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RunConsistency {
+    /// NEES of the last contact against the truth; `None` without a truth.
     pub nees: Option<Check>,
+    /// NIS pooled over every sample of the run.
     pub nis: Check,
     /// Both within their bounds: nothing suggests the model is wrong.
     pub consistent: bool,

@@ -37,24 +37,31 @@ pub const ALPHA_BAND_DEG: (f64, f64) = (5.0, 85.0);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Standing {
+    /// Its standard deviation is at or below its tolerance.
     Determined,
     /// Undetermined and linked to another undetermined state.
     Dependent,
+    /// Undetermined and linked to no other state.
     Undetermined,
 }
 
 /// Two undetermined states whose errors are correlated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dependency {
+    /// The first state's index in the state order F, α, β, γ, y, z.
     pub a: usize,
+    /// The second state's index, after `a`.
     pub b: usize,
+    /// Their correlation coefficient, in [−1, 1].
     pub rho: f64,
 }
 
 /// The reading of one P matrix.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Classification {
+    /// Per state (state order), whether its σ is within its tolerance.
     pub determined: [bool; N],
+    /// The pairs of undetermined states linked by a combination the data fixed.
     pub dependencies: Vec<Dependency>,
 }
 

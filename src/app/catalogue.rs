@@ -20,8 +20,11 @@ use serde::Serialize;
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The names, units, moves, settings, limits and colours the page lists, from one source.
 pub struct Catalogue {
+    /// The six states in state order.
     pub states: Vec<StateEntry>,
+    /// The sensor channels in order: Fx, Fy, Fz (N), Mx, My, Mz (N·m).
     pub channels: [&'static str; 6],
     /// The unit of each channel: N or N·m.
     pub channel_units: [&'static str; 6],
@@ -29,10 +32,15 @@ pub struct Catalogue {
     pub moves: Vec<MoveEntry>,
     /// The combined moves the page offers, in the order of its list.
     pub combined: Vec<CombinedEntry>,
+    /// The presets, as `runScenario`'s `preset` names them.
     pub presets: Vec<Named>,
+    /// The strategies that choose moves (random, greedy, eigen).
     pub strategies: Vec<Named>,
+    /// The views of the P heatmap.
     pub views: Vec<Named>,
+    /// Every setting with its screen label, unit and range.
     pub settings: Vec<SettingEntry>,
+    /// The limits on input and work, as the README's table lists them.
     pub limits: Limits,
     /// The scene's colours: `normal`, and `contrast` for projector mode.
     pub palettes: Palettes,
@@ -40,21 +48,29 @@ pub struct Catalogue {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The scene's colours in the normal look and in projector mode.
 pub struct Palettes {
+    /// The normal look.
     pub normal: SceneColours,
+    /// Projector mode: darker colours on white.
     pub contrast: SceneColours,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One state as the page lists it.
 pub struct StateEntry {
     /// The API key: `force`, `alpha_deg`, …
     pub key: &'static str,
+    /// Its symbol: F, α, β, γ, y, z.
     pub symbol: &'static str,
+    /// What it is, in words ("contact angle").
     pub meaning: &'static str,
     /// The unit of the API key, the unit on screen, and the SI unit of P.
     pub unit: &'static str,
+    /// The unit the page shows it in (N, °, mm).
     pub display_unit: &'static str,
+    /// The unit of P and `filterContact` (N, rad, m).
     pub si_unit: &'static str,
     /// Factor from SI to the unit on screen.
     pub to_display: f64,
@@ -62,40 +78,57 @@ pub struct StateEntry {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One move as the page's buttons show it.
 pub struct MoveEntry {
     /// `turn`, `tilt`, `reverse`: the name of the button and of its key.
     pub key: &'static str,
+    /// The button's text ("Turn 180°").
     pub label: &'static str,
     /// The symbol of the state the move excites.
     pub excites: &'static str,
     /// The keyboard shortcut.
     pub shortcut: &'static str,
+    /// What the robot does, in words.
     pub action: &'static str,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// A combined move (several moves in one change of contact).
 pub struct CombinedEntry {
     /// `tilt+turn`: the keys of its moves in state order.
     pub key: String,
+    /// Its label ("Turn + Reverse").
     pub label: String,
+    /// The keys of the moves it makes, in order.
     pub moves: Vec<&'static str>,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The limits on input and work (counts, and bytes where named so).
 pub struct Limits {
+    /// The largest CSV file read, in bytes.
     pub max_file_bytes: usize,
+    /// The most data rows of a CSV file.
     pub max_rows: usize,
+    /// The most samples per contact the API takes.
     pub max_samples: usize,
     /// The most samples per contact the page offers.
     pub page_samples: usize,
+    /// The most samples of one run (samples per contact × contacts).
     pub max_run_samples: usize,
+    /// The most samples of one run that records traces.
     pub max_trace_samples: usize,
+    /// The largest `max_contacts`.
     pub max_contacts: usize,
+    /// The most Monte Carlo runs of one batch.
     pub max_runs: usize,
+    /// The most strategies (and filters) of one batch.
     pub max_strategies: usize,
+    /// A batch's budget of runs × rows × samples × contacts, cost-weighted.
     pub max_batch_samples: usize,
+    /// The largest σ, bias or reading, in N or N·m.
     pub max_wrench: f64,
 }
 
@@ -146,6 +179,7 @@ fn move_label(key: &str) -> &'static str {
 }
 
 impl Preset {
+    /// The preset's button label ("Paper sequence 1").
     pub fn label(self) -> &'static str {
         match self {
             Preset::PaperSeq1 => "Paper sequence 1",
@@ -154,6 +188,7 @@ impl Preset {
         }
     }
 
+    /// What the preset plays, in one sentence.
     pub fn description(self) -> &'static str {
         match self {
             Preset::PaperSeq1 => "Turn, Tilt +26°, Reverse (paper Figs. 5–8)",
@@ -164,6 +199,7 @@ impl Preset {
 }
 
 impl StrategyKind {
+    /// The strategy's label in the page's selector.
     pub fn label(self) -> &'static str {
         match self {
             StrategyKind::Random => "random (paper)",
@@ -185,6 +221,7 @@ impl StrategyKind {
 }
 
 impl CovarianceUpdate {
+    /// The update's name in configs: "joseph" or "standard".
     pub fn name(self) -> &'static str {
         match self {
             CovarianceUpdate::Joseph => "joseph",
@@ -193,6 +230,7 @@ impl CovarianceUpdate {
     }
 }
 
+/// The catalogue the page builds its lists from.
 pub fn catalogue() -> Catalogue {
     Catalogue {
         states: (0..N)

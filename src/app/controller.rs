@@ -27,6 +27,7 @@ use crate::run::strategy::StrategyKind;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// The app's controller: the session, its settings, moves, undo, links and the race; every decision the page shows.
 pub struct App {
     config: ScenarioConfig,
     mode: Mode,
@@ -41,7 +42,9 @@ pub struct App {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Link {
+    /// The scenario, as `runScenario` takes it, without its truth.
     pub config: ScenarioConfig,
+    /// The moves made after the first contact, in order.
     pub moves: Vec<ContactChange>,
     /// For each move, whether it was made by hand (else the strategy chose it).
     pub by_hand: Vec<bool>,
@@ -57,10 +60,12 @@ impl App {
         Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: Race::default() })
     }
 
+    /// The running session.
     pub fn session(&self) -> &Session {
         &self.session
     }
 
+    /// What the app is running: a preset, the default set-up or recorded data.
     pub fn mode(&self) -> Mode {
         self.mode
     }
@@ -379,14 +384,17 @@ impl App {
         ScenarioResult::of(&self.session, true)
     }
 
+    /// The samples of every contact as a CSV file (N and N·m).
     pub fn readings_csv(&self) -> String {
         csv::readings_csv(&self.session)
     }
 
+    /// The per-sample estimates and σ as a CSV file, in user units.
     pub fn traces_csv(&self) -> String {
         csv::traces_csv(&self.session)
     }
 
+    /// Each contact's P as a CSV file, in SI units.
     pub fn covariance_csv(&self) -> String {
         csv::covariance_csv(&self.session)
     }

@@ -20,10 +20,12 @@ pub struct LogEntry {
     pub title: String,
     /// The move that led to it ("Turn 180°"), `None` for the first contact.
     pub move_label: Option<String>,
+    /// Why the move was made, in words.
     pub reason: String,
     /// The table: a header row, then estimate, σ, truth, status (and the
     /// paper's final estimates after the experiment's last contact).
     pub header: Vec<String>,
+    /// Its rows, as printed.
     pub rows: Vec<Vec<String>>,
     /// P as the paper prints it, as a text block.
     pub p_text: String,
@@ -31,6 +33,7 @@ pub struct LogEntry {
     pub notes: String,
     /// "Consistency (95% bounds): NEES …, NIS …."
     pub checks: String,
+    /// The contact as `runScenario` reports it.
     pub result: ContactResult,
 }
 

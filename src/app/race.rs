@@ -16,6 +16,7 @@ use serde::Serialize;
 /// One filter of the race: its run, level with the app's, or why it stopped.
 #[derive(Clone, Debug)]
 pub struct Racer {
+    /// The filter it runs.
     pub filter: FilterKind,
     /// The app's config its run comes from (with this filter in its place).
     config: ScenarioConfig,
@@ -25,6 +26,7 @@ pub struct Racer {
 }
 
 impl Racer {
+    /// Its session, or `None` once it stopped on an error.
     pub fn session(&self) -> Option<&Session> {
         self.session.as_ref()
     }
@@ -35,20 +37,27 @@ impl Racer {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RaceRow {
+    /// The filter's name in configs ("ukf").
     pub filter: &'static str,
+    /// Its label in the legend ("unscented").
     pub label: &'static str,
+    /// Its short label on the traces.
     pub short: &'static str,
     /// The dash and gap in CSS px; none: solid (the run's own filter, drawn
     /// with its band).
     pub dash: Option<(f64, f64)>,
     /// Its colour in the standard and the projector look, as `#rrggbb`.
     pub colour: [String; 2],
+    /// Its NIS so far against the 95% band.
     pub nis: Option<Check>,
+    /// Its NEES against the truth; `None` without one.
     pub nees: Option<Check>,
     /// The estimate of α now and its σ, in degrees, as the states panel
     /// prints them; `None` for a filter that stopped.
     pub alpha: Option<String>,
+    /// α's σ as printed, in degrees.
     pub alpha_sigma: Option<String>,
+    /// Why the filter stopped, if it did.
     pub stopped: Option<String>,
 }
 

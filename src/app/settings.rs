@@ -20,8 +20,11 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum InputKind {
+    /// A real number.
     Number,
+    /// A whole number.
     Whole,
+    /// One of named choices.
     Choice,
 }
 
@@ -36,11 +39,15 @@ pub struct SettingEntry {
     pub label: &'static str,
     /// The label printed beside the input, where space is short.
     pub short: &'static str,
+    /// The unit its input is typed in (°, mm, N; empty when none).
     pub unit: &'static str,
+    /// What kind of input it is.
     pub kind: InputKind,
     /// Bounds, in the setting's unit; `min_open`: the bound itself is refused.
     pub min: f64,
+    /// Whether `min` itself is refused.
     pub min_open: bool,
+    /// The largest value taken, in the setting's unit.
     pub max: f64,
     /// For a choice: its names and labels.
     pub choices: Vec<Named>,
@@ -55,8 +62,11 @@ pub struct SettingEntry {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Named {
+    /// The name in configs and links.
     pub name: &'static str,
+    /// The label on screen.
     pub label: &'static str,
+    /// What it means, in one sentence.
     pub description: &'static str,
 }
 
@@ -69,7 +79,9 @@ pub const PAGE_SAMPLES: usize = 2_000;
 /// of its choices by name.
 #[derive(Clone, Copy, Debug)]
 pub enum Given<'a> {
+    /// A number, in the setting's unit.
     Number(f64),
+    /// A choice, by name.
     Choice(&'a str),
 }
 
@@ -96,6 +108,7 @@ type Write = fn(&mut ScenarioConfig, &Setup, Given);
 
 /// One setting: what the catalogue lists, how it is read and written.
 pub struct Setting {
+    /// What the catalogue lists of it.
     pub entry: SettingEntry,
     read: Read,
     write: Write,
@@ -190,6 +203,7 @@ pub fn settings() -> Vec<SettingEntry> {
     table().into_iter().map(|s| s.entry).collect()
 }
 
+/// A named choice with its label and description.
 pub fn named(name: &'static str, label: &'static str, description: &'static str) -> Named {
     Named { name, label, description }
 }

@@ -24,6 +24,7 @@ use serde::Serialize;
 pub enum Mode {
     /// The paper's set-up, contacts chosen by a strategy.
     Default,
+    /// One of the paper's presets.
     Preset(Preset),
     /// A drawn truth, contacts chosen by a strategy.
     RandomTruth,
@@ -32,6 +33,7 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// The mode's name: "default", "recorded" or the preset's.
     pub fn name(self) -> &'static str {
         match self {
             Mode::Default => "default",
@@ -46,6 +48,7 @@ impl Mode {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Snapshot {
+    /// The mode's name (see [`Mode::name`]).
     pub mode: &'static str,
     /// The scenario in words: "Paper sequence 1", "random truth, greedy strategy".
     pub scenario: String,
@@ -53,32 +56,49 @@ pub struct Snapshot {
     pub auto_play: bool,
     /// The contact being filtered, or the last one.
     pub contact: usize,
+    /// Whether the current contact still has samples to filter.
     pub filtering: bool,
+    /// Samples of the current contact filtered so far.
     pub sample: usize,
+    /// Samples the current contact has.
     pub samples: usize,
     /// The change that led to this contact, as the API writes it.
     pub change: Option<ContactChange>,
     /// What the robot does while that change animates.
     pub doing: Option<&'static str>,
+    /// The status line.
     pub status: Status,
     /// The caption over the scene.
     pub caption: String,
+    /// +1 before any Turn, −1 after an odd number.
     pub turn_sign: i32,
     /// User units (degrees, metres), for drawing the scene.
     pub truth: Option<PerState<f64>>,
+    /// The current estimate (N, °, m).
     pub estimate: PerState<f64>,
+    /// Each state's row of the states strip.
     pub states: Vec<StateRow>,
     /// The marked moves and what the numbers on the buttons mean.
     pub candidates: String,
+    /// The move buttons.
     pub moves: Vec<MoveButton>,
+    /// The combined moves offered.
     pub combined: Vec<CombinedOption>,
+    /// Whether a next contact can be made.
     pub can_next: bool,
+    /// Whether a sample is left to step to.
     pub can_step: bool,
+    /// Whether every state is determined.
     pub identified: bool,
+    /// Contacts finished.
     pub contacts_done: usize,
+    /// The peg radius r, in m.
     pub r: f64,
+    /// The sensor-to-contact distance L, in m.
     pub l: f64,
+    /// The strategy's name.
     pub strategy: &'static str,
+    /// NEES and NIS in words; `None` before a contact is finished.
     pub consistency: Option<ConsistencyLine>,
     /// Undo can take back a contact (there is one after the first).
     pub can_undo: bool,
@@ -92,6 +112,7 @@ pub struct Snapshot {
     /// `1..=figures_numbered` are the paper's Figs. `first_figure`, … (the
     /// per-contact view's captions).
     pub first_figure: usize,
+    /// How many contacts carry the paper's figure numbers.
     pub figures_numbered: usize,
     /// The race's legend, empty when no filter is raced.
     pub race: Vec<RaceRow>,
@@ -99,8 +120,11 @@ pub struct Snapshot {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The status line, in two parts.
 pub struct Status {
+    /// What the filter knows, in words.
     pub main: String,
+    /// Which move was made and why.
     pub detail: String,
 }
 
@@ -108,7 +132,9 @@ pub struct Status {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StateRow {
+    /// The state's key ("alpha_deg").
     pub key: &'static str,
+    /// Its symbol ("α").
     pub symbol: &'static str,
     /// The estimate as shown ("5.000"), in `unit`.
     pub estimate: String,
@@ -116,6 +142,7 @@ pub struct StateRow {
     pub sigma: String,
     /// The unit on screen: "N", "°" or "mm".
     pub unit: &'static str,
+    /// Determined, dependent or undetermined.
     pub standing: crate::analysis::observability::Standing,
     /// "determined", "linked to β, γ", "open".
     pub label: String,
@@ -123,7 +150,9 @@ pub struct StateRow {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One move button.
 pub struct MoveButton {
+    /// The move's key ("turn").
     pub key: &'static str,
     /// What pressing it makes, as `apply_move` takes it; `None` when the move
     /// cannot be made now.
@@ -138,20 +167,25 @@ pub struct MoveButton {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One combined move the page offers.
 pub struct CombinedOption {
+    /// Its key ("turn+reverse").
     pub key: String,
     /// "Tilt + Turn (+21.4)".
     pub label: String,
+    /// The change it makes; `None` when it cannot be made now.
     pub change: Option<ContactChange>,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The consistency line under the states.
 pub struct ConsistencyLine {
     /// "NEES 5.8 ✓ · NIS 1.01 ✓ (95% bounds)".
     pub text: String,
     /// The bounds, "NEES 5.83 ∈ [1.24, 14.45], NIS 1.01 ∈ [0.96, 1.04]".
     pub detail: String,
+    /// Whether NEES and NIS are within their bands.
     pub consistent: bool,
 }
 

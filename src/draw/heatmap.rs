@@ -25,12 +25,15 @@ pub enum View {
 }
 
 impl View {
+    /// Every view, in the page's order.
     pub const ALL: [View; 3] = [View::Raw, View::Correlation, View::Relative];
 
+    /// The view of this name, if one has it.
     pub fn parse(name: &str) -> Option<View> {
         View::ALL.into_iter().find(|v| v.name() == name)
     }
 
+    /// The view's name: "raw", "correlation" or "relative".
     pub fn name(self) -> &'static str {
         match self {
             View::Raw => "raw",
@@ -48,6 +51,7 @@ impl View {
         }
     }
 
+    /// What the view shows, in words.
     pub fn description(self) -> &'static str {
         match self {
             View::Raw => "P in SI units (N, rad, m), printed as the paper prints it",
@@ -117,6 +121,7 @@ fn reads_zero(text: &str) -> bool {
     text.parse::<f64>() == Ok(0.0)
 }
 
+/// Draw P in `view` on `area`.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     P: &Covariance,

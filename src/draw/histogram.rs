@@ -40,18 +40,26 @@ fn step(needed: f64, groups: usize) -> usize {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct Bars {
+    /// The most contacts a run could take (the histogram's width).
     pub max_contacts: usize,
+    /// One row of bars per strategy and filter.
     pub strategies: Vec<BarRow>,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Deserialize)]
+/// The bars of one strategy and filter.
 pub struct BarRow {
+    /// The strategy.
     pub strategy: StrategyKind,
     #[serde(default)]
+    /// The filter.
     pub filter: FilterKind,
+    /// Runs made.
     pub runs: usize,
+    /// Runs identified.
     pub identified: usize,
+    /// Runs identified after k contacts, at index k − 1.
     pub histogram: Vec<usize>,
 }
 
@@ -83,6 +91,7 @@ fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
     out
 }
 
+/// Draw the histogram of contacts needed on `area`.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     result: &Bars,

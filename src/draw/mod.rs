@@ -16,6 +16,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 
+/// The charts' font family (a family, not a name, keeps Unicode's case tables out of the .wasm).
 pub const FONT: plotters::style::FontFamily<'static> = plotters::style::FontFamily::SansSerif;
 
 /// The smallest text any chart draws, in CSS px at text size 1.
@@ -72,6 +73,7 @@ impl Look {
         Ok(look)
     }
 
+    /// The palette of this look.
     pub fn palette(&self) -> &'static Palette {
         if self.contrast {
             &Palette::PROJECTOR
@@ -96,10 +98,12 @@ impl Look {
         size.max(MIN_TEXT) * self.text * self.scale
     }
 
+    /// A text style of `size` CSS pixels, scaled for this look.
     pub fn font(&self, size: f64, colour: RGBColor) -> TextStyle<'static> {
         (FONT, self.text_px(size)).into_font().color(&colour)
     }
 
+    /// The same, bold.
     pub fn bold(&self, size: f64, colour: RGBColor) -> TextStyle<'static> {
         (FONT, self.text_px(size)).into_font().style(FontStyle::Bold).color(&colour)
     }
@@ -113,6 +117,7 @@ impl Look {
 /// Every colour the charts use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Palette {
+    /// The background.
     pub paper: RGBColor,
     /// Titles and tick labels.
     pub ink: RGBColor,
@@ -123,7 +128,9 @@ pub struct Palette {
     pub muted: RGBColor,
     /// The lines between contacts.
     pub separator: RGBColor,
+    /// Axes and ticks.
     pub axis: RGBColor,
+    /// Grid lines.
     pub grid: RGBColor,
     /// The estimate and its ±2σ band, and the greedy strategy.
     pub estimate: RGBColor,
@@ -131,7 +138,9 @@ pub struct Palette {
     pub truth: RGBColor,
     /// Opacity of the ±2σ band.
     pub band: f64,
+    /// The eigen strategy's colour.
     pub eigen: RGBColor,
+    /// The scripted strategy's colour.
     pub scripted: RGBColor,
     /// The heatmap's diverging scale from −1 through 0 to +1.
     pub heat: [(f64, RGBColor); 7],
@@ -145,7 +154,9 @@ pub struct Palette {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SceneColours {
+    /// Text and outlines.
     pub ink: &'static str,
+    /// Secondary text.
     pub muted: &'static str,
     /// The estimate, the force and the sensor.
     pub blue: &'static str,
@@ -153,12 +164,17 @@ pub struct SceneColours {
     pub vermillion: &'static str,
     /// The surface normal and the observed direction.
     pub green: &'static str,
+    /// The scene's orange (CSS colour).
     pub orange: &'static str,
     /// The robot's metal.
     pub steel: &'static str,
+    /// The robot's body.
     pub body: &'static str,
+    /// The gripper's fingers.
     pub finger: &'static str,
+    /// The peg.
     pub peg: &'static str,
+    /// The background.
     pub paper: &'static str,
     /// The uncertainty views' grid lines.
     pub grid: &'static str,

@@ -24,8 +24,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// sequence: contacts `1..=numbered` are Figs. `first`, `first + 1`, ….
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Figures {
+    /// The contact drawn alone (1-based); `None` for the whole run.
     pub contact: Option<usize>,
+    /// The number of the paper's figure of the first contact.
     pub first: usize,
+    /// How many contacts carry a figure number.
     pub numbered: usize,
 }
 

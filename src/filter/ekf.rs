@@ -42,7 +42,9 @@ use nalgebra::SMatrix;
 pub struct Step {
     /// `h(x̂⁻)`, the wrench the prior predicts.
     pub h: Wrench,
+    /// `H`, the Jacobian of h at the prior, eq. (14)/(16).
     pub H: Jacobian,
+    /// `R`, the measurement noise covariance (N², N·m²).
     pub R: SMatrix<f64, M, M>,
     /// `S = H P⁻ Hᵀ + R`.
     pub S: SMatrix<f64, M, M>,
@@ -50,7 +52,9 @@ pub struct Step {
     pub K: SMatrix<f64, N, M>,
     /// `ν = z − h(x̂⁻)`.
     pub innovation: Wrench,
+    /// `x̂⁺`, the estimate after the sample (SI units).
     pub x: State,
+    /// `P⁺`, its covariance (SI units).
     pub P: Covariance,
     /// `νᵀ S⁻¹ ν`.
     pub nis: f64,

@@ -26,7 +26,12 @@ pub enum CovarianceUpdate {
 #[derive(Clone, Debug, PartialEq)]
 pub enum FilterError {
     /// `S` (or one channel's innovation variance) is not positive definite.
-    NotPositiveDefinite { channel: Option<usize>, value: f64 },
+    NotPositiveDefinite {
+        /// The channel (0-based, Fx … Mz) whose variance failed; `None` for S as a whole.
+        channel: Option<usize>,
+        /// The offending variance or pivot.
+        value: f64,
+    },
     /// The update produced a NaN or an infinity.
     NotFinite,
     /// The covariance of the reduced state `(F, θ, y, z)` is singular, so the
@@ -75,8 +80,11 @@ impl From<FilterError> for Error {
 /// Estimate and covariance, with the covariance update form.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
+    /// The estimate x̂, in SI units (N, rad, m).
     pub x: State,
+    /// Its error covariance P, in SI units.
     pub P: Covariance,
+    /// How P is updated: Joseph form or the paper's eq. (5).
     pub form: CovarianceUpdate,
 }
 

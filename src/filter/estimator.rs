@@ -37,8 +37,10 @@ pub enum FilterKind {
 }
 
 impl FilterKind {
+    /// Every filter, in the page's order.
     pub const ALL: [FilterKind; 4] = [FilterKind::Ekf, FilterKind::Iekf, FilterKind::Ukf, FilterKind::Batch];
 
+    /// The filter's name in configs: "ekf", "iekf", "ukf" or "batch".
     pub fn name(self) -> &'static str {
         match self {
             FilterKind::Ekf => "ekf",
@@ -68,6 +70,7 @@ impl FilterKind {
         }
     }
 
+    /// What the filter does, in one sentence.
     pub fn description(self) -> &'static str {
         match self {
             FilterKind::Ekf => "The paper's EKF: one linearisation per sample",
@@ -82,9 +85,13 @@ impl FilterKind {
 #[derive(Clone, Debug, PartialEq)]
 #[allow(clippy::large_enum_variant)] // one per contact
 pub enum Estimator {
+    /// The paper's EKF, eqs. (1)–(5).
     Ekf(ContactFilter),
+    /// The iterated EKF (Gauss–Newton re-linearisation per sample).
     Iekf(ContactFilter),
+    /// The unscented filter.
     Ukf(Ukf),
+    /// The batch MAP estimate over every sample so far.
     Batch(Batch),
 }
 
@@ -110,6 +117,7 @@ impl Estimator {
         })
     }
 
+    /// Which of the four filters this is.
     pub fn kind(&self) -> FilterKind {
         match self {
             Estimator::Ekf(_) => FilterKind::Ekf,
@@ -130,6 +138,7 @@ impl Estimator {
         }
     }
 
+    /// The current estimate, in SI units.
     pub fn x(&self) -> State {
         match self {
             Estimator::Ekf(f) | Estimator::Iekf(f) => f.x(),
@@ -138,6 +147,7 @@ impl Estimator {
         }
     }
 
+    /// The current standard deviations, √diag P, in SI units.
     pub fn sd(&self) -> State {
         match self {
             Estimator::Ekf(f) | Estimator::Iekf(f) => f.sd(),

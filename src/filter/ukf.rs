@@ -14,8 +14,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct UkfParams {
+    /// α, the spread of the sigma points (0 < α ≤ 10).
     pub alpha: f64,
+    /// β, the prior knowledge of the distribution (2 for a Gaussian).
     pub beta: f64,
+    /// κ, the secondary scaling (κ > −6).
     pub kappa: f64,
 }
 
@@ -54,8 +57,11 @@ type Sigmas = [State; 2 * N + 1];
 /// There is no process noise: the state does not change within a contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ukf {
+    /// The estimate, in SI units.
     pub x: State,
+    /// Its covariance, in SI units.
     pub P: Covariance,
+    /// The sigma points' scaling.
     pub params: UkfParams,
     /// Kept for the contacts after (the UKF updates P as `P − K S Kᵀ`).
     pub form: CovarianceUpdate,

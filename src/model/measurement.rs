@@ -38,7 +38,9 @@ pub type Jacobian = SMatrix<f64, M, N>;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Geometry {
+    /// The peg radius r, in m.
     pub r: f64,
+    /// The distance L from the sensor to the contact, in m.
     pub l: f64,
 }
 

@@ -34,7 +34,10 @@ pub enum Move {
     /// Rotate the peg 180° about the gripper axis (excites β).
     Turn,
     /// Rotate the end effector by a known angle, in degrees (excites α).
-    Tilt { delta_deg: f64 },
+    Tilt {
+        /// The tilt Δ, in degrees.
+        delta_deg: f64,
+    },
     /// Reverse the sliding direction (excites γ).
     Reverse,
 }
@@ -97,8 +100,10 @@ pub enum TurnMap {
 }
 
 impl TurnMap {
+    /// Both Turn maps.
     pub const ALL: [TurnMap; 2] = [TurnMap::PaperEq11, TurnMap::FixedForceDirection];
 
+    /// The map's name in configs: "paper-eq11" or "fixed-force-direction".
     pub fn name(self) -> &'static str {
         match self {
             TurnMap::PaperEq11 => "paper-eq11",
@@ -111,8 +116,11 @@ impl TurnMap {
 /// multiplied by `sign_factor`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChangeMap {
+    /// `T`, the linear part of the map.
     pub T: Covariance,
+    /// `b`, the offset (SI units).
     pub b: State,
+    /// The factor (+1 or −1) the turn sign is multiplied by.
     pub sign_factor: f64,
 }
 
@@ -120,6 +128,7 @@ pub struct ChangeMap {
 // copy of each (the .wasm budget).
 impl ChangeMap {
     #[inline(never)]
+    /// `T x + b`.
     pub fn state(&self, x: &State) -> State {
         self.T * x + self.b
     }
@@ -132,6 +141,7 @@ impl ChangeMap {
 }
 
 impl ContactChange {
+    /// A change of one move.
     pub fn single(m: Move) -> Self {
         ContactChange(vec![m])
     }
@@ -164,6 +174,7 @@ impl ContactChange {
         ChangeMap { T, b, sign_factor }
     }
 
+    /// The change as the page labels it ("Turn + Reverse").
     pub fn label(&self) -> String {
         self.0.iter().map(Move::label).collect::<Vec<_>>().join(" + ")
     }

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The paper's set-ups.
 pub enum Preset {
     /// First contact, Turn, Tilt(+26°), Reverse (paper Figs. 5–8).
     #[serde(rename = "paper-seq1")]
@@ -26,12 +27,19 @@ pub enum Preset {
 /// Everything a preset sets. Offsets in metres, angles in degrees.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PresetValues {
+    /// The true state (N, °, m).
     pub truth: PerState<f64>,
+    /// The filter's first guess (N, °, m).
     pub initial: PerState<f64>,
+    /// The prior standard deviations (N, °, m).
     pub prior_sigma: PerState<f64>,
+    /// σ of the simulated noise on Fx, Fy, Fz (N) and Mx, My, Mz (N·m).
     pub noise_sigma: [f64; 6],
+    /// The time between samples, in s.
     pub sample_period_s: f64,
+    /// The moves the paper makes after the first contact.
     pub moves: Vec<ContactChange>,
+    /// What the filter's model leaves out of the simulated readings.
     pub mismatch: Mismatch,
 }
 
@@ -56,8 +64,10 @@ pub const PAPER_EXPERIMENT_FINAL: PerState<f64> =
     PerState { force: 5.137, alpha_deg: 42.57, beta_deg: -5.87, gamma_deg: 12.42, y: -0.0061, z: 0.0038 };
 
 impl Preset {
+    /// Every preset, in the page's order.
     pub const ALL: [Preset; 3] = [Preset::PaperSeq1, Preset::PaperSeq2, Preset::Experiment];
 
+    /// The preset's set-up.
     pub fn values(self) -> PresetValues {
         let tilt = |delta_deg| ContactChange::single(Move::Tilt { delta_deg });
         let turn = ContactChange::single(Move::Turn);
@@ -96,6 +106,7 @@ impl Preset {
         }
     }
 
+    /// The preset's name in configs: "paper-seq1", "paper-seq2" or "experiment".
     pub fn name(self) -> &'static str {
         match self {
             Preset::PaperSeq1 => "paper-seq1",
@@ -157,6 +168,7 @@ impl Default for TruthRanges {
 }
 
 impl TruthRanges {
+    /// A truth drawn uniformly within the ranges (N, °, m).
     pub fn draw(&self, rng: &mut Rng) -> PerState<f64> {
         PerState::from_array(self.0.to_array().map(|[low, high]| rng.uniform_in(low, high)))
     }

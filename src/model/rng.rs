@@ -9,6 +9,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 #[derive(Clone, Debug, PartialEq)]
+/// The seeded generator (xoshiro256++): the same seed gives the same numbers on every platform.
 pub struct Rng(Xoshiro256PlusPlus);
 
 impl Rng {
@@ -18,6 +19,7 @@ impl Rng {
         Rng(Xoshiro256PlusPlus::seed_from_u64(seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03)))
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0.next_u64()
     }

@@ -24,11 +24,15 @@ pub struct Mismatch {
 /// Generates the samples of each contact from the truth.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulator {
+    /// The peg radius and the sensor-to-contact distance.
     pub geometry: Geometry,
     /// Standard deviation of the sensor noise per channel.
     pub noise_sigma: Wrench,
+    /// Samples of each contact.
     pub samples_per_contact: usize,
+    /// The model mismatch added to the readings.
     pub mismatch: Mismatch,
+    /// The generator of the noise.
     pub rng: Rng,
 }
 

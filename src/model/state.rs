@@ -13,11 +13,17 @@ pub const N: usize = 6;
 /// Number of wrench channels `Fx, Fy, Fz, Mx, My, Mz`.
 pub const M: usize = 6;
 
+/// Index of F, the contact force.
 pub const F: usize = 0;
+/// Index of α, the contact angle.
 pub const ALPHA: usize = 1;
+/// Index of β, the grasp angle error.
 pub const BETA: usize = 2;
+/// Index of γ, the friction angle.
 pub const GAMMA: usize = 3;
+/// Index of y, the lateral offset of the grasp.
 pub const Y: usize = 4;
+/// Index of z, the axial offset of the grasp.
 pub const Z: usize = 5;
 
 /// State vector in SI units.
@@ -63,15 +69,22 @@ pub const MEANINGS: [&str; N] = [
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PerState<T> {
+    /// F, the contact force, in N.
     pub force: T,
+    /// α, the contact angle, in degrees.
     pub alpha_deg: T,
+    /// β, the grasp angle error, in degrees.
     pub beta_deg: T,
+    /// γ, the friction angle, in degrees.
     pub gamma_deg: T,
+    /// y, the lateral offset, in m.
     pub y: T,
+    /// z, the axial offset, in m.
     pub z: T,
 }
 
 impl<T> PerState<T> {
+    /// From the six values in state order.
     pub fn from_array(a: [T; N]) -> Self {
         let [force, alpha_deg, beta_deg, gamma_deg, y, z] = a;
         PerState { force, alpha_deg, beta_deg, gamma_deg, y, z }
@@ -79,6 +92,7 @@ impl<T> PerState<T> {
 }
 
 impl<T: Copy> PerState<T> {
+    /// The six values in state order.
     pub fn to_array(&self) -> [T; N] {
         [self.force, self.alpha_deg, self.beta_deg, self.gamma_deg, self.y, self.z]
     }
@@ -103,16 +117,22 @@ impl PerState<f64> {
 #[serde(deny_unknown_fields)]
 pub struct PartialState {
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// F, in N.
     pub force: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// α, in degrees.
     pub alpha_deg: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// β, in degrees.
     pub beta_deg: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// γ, in degrees.
     pub gamma_deg: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// y, in m.
     pub y: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// z, in m.
     pub z: Option<f64>,
 }
 

@@ -13,9 +13,13 @@ use serde::Serialize;
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// The canvases in words, for screen readers.
 pub struct Descriptions {
+    /// The scene: the pose and the force.
     pub scene: String,
+    /// The traces: each state's estimate ± σ and what this contact did to it.
     pub traces: String,
+    /// The heatmap: each state's σ, the strongly correlated pairs and what P says.
     pub heatmap: String,
 }
 
@@ -29,6 +33,7 @@ fn pose(x: &State) -> String {
     (1..N).map(|i| format!("{} {}", SYMBOLS[i], with_unit(i, x[i]))).collect::<Vec<_>>().join(", ")
 }
 
+/// The three descriptions of the session as it stands.
 pub fn describe(session: &Session, c: &Classification) -> Descriptions {
     let estimate = session.filter();
     let sd = standard_deviations(&estimate.P);

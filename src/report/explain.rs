@@ -17,6 +17,7 @@ use serde::Serialize;
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One sample through the literal eqs. (1)–(5), in SI units (N, rad, m; N·m for moments), states F, α, β, γ, y, z and channels Fx … Mz.
 pub struct SampleExplanation {
     /// 1-based.
     pub contact: usize,
@@ -24,17 +25,29 @@ pub struct SampleExplanation {
     pub sample: usize,
     /// −1 after an odd number of Turns (the sensor frame mirrored).
     pub turn_sign: f64,
+    /// x̂⁻, the estimate before the sample.
     pub x_prior: [f64; N],
+    /// P⁻, its covariance.
     pub P_prior: [[f64; N]; N],
+    /// z, the measured wrench (N, N·m).
     pub z: [f64; M],
+    /// h(x̂⁻), the wrench the prior predicts (N, N·m).
     pub h: [f64; M],
+    /// H, the Jacobian of h at x̂⁻, row by row.
     pub H: [[f64; N]; M],
+    /// R, the measurement noise covariance (N², N²·m²).
     pub R: [[f64; M]; M],
+    /// S = H P⁻ Hᵀ + R.
     pub S: [[f64; M]; M],
+    /// K = P⁻ Hᵀ S⁻¹, the gain.
     pub K: [[f64; M]; N],
+    /// ν = z − h(x̂⁻), the innovation (N, N·m).
     pub innovation: [f64; M],
+    /// x̂⁺, the estimate after the sample.
     pub x_post: [f64; N],
+    /// P⁺, its covariance.
     pub P_post: [[f64; N]; N],
+    /// The sample's NIS, νᵀ S⁻¹ ν (dimensionless).
     pub nis: f64,
     /// The covariance update this sample went through, written out.
     pub update: &'static str,

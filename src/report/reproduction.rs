@@ -17,9 +17,13 @@ use crate::run::session::{ContactReport, Session};
 /// One printed number (or claim) of the paper, ours, and why they differ.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Row {
+    /// What is compared ("Eq. 15: F entry").
     pub topic: String,
+    /// What the paper prints.
     pub paper: String,
+    /// What this implementation gives.
     pub here: String,
+    /// Why they differ, or that they agree.
     pub why: String,
 }
 

@@ -30,9 +30,11 @@ pub struct Stage {
     /// The pair's 2σ ellipse: centre, then the two semi-axes as vectors,
     /// the longer first.
     pub center: Vec<f64>,
+    /// The ellipse's two semi-axes at 2σ, in display units (N, °, mm).
     pub axes: Vec<Vec<f64>>,
     /// The angles' 2σ ellipsoid: centre (α, β, γ) and three semi-axes.
     pub angle_center: Vec<f64>,
+    /// The ellipsoid's three semi-axes at 2σ, in degrees.
     pub angle_axes: Vec<Vec<f64>>,
     /// The plane of the angles' remaining dependency (Figs. 3–4), when
     /// there is one.
@@ -44,7 +46,9 @@ pub struct Stage {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Plane {
+    /// Two directions spanning the plane, in degrees of α, β, γ.
     pub spans: [Vec<f64>; 2],
+    /// The relation the plane stands for ("α + β + γ = C").
     pub relation: String,
 }
 
@@ -52,11 +56,13 @@ pub struct Plane {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Uncertainty {
+    /// The two states drawn, 0-based in state order.
     pub pair: [usize; 2],
     /// The stages in order; the last is the current one.
     pub stages: Vec<Stage>,
     /// The truth in the current frame, when simulated.
     pub truth: Option<Vec<f64>>,
+    /// The true α, β, γ in degrees; `None` without a truth.
     pub angle_truth: Option<Vec<f64>>,
 }
 

@@ -43,14 +43,19 @@ pub const DEFAULT_TOLERANCE: PerState<f64> =
 #[serde(deny_unknown_fields)]
 pub struct ScenarioConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// One of the paper's set-ups; explicit fields override it.
     pub preset: Option<Preset>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The true state (N, °, m); a partial object overrides only its keys.
     pub truth: Option<PartialState>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The filter's first guess (N, °, m).
     pub initial: Option<PartialState>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The prior standard deviations (N, °, m).
     pub prior_sigma: Option<PartialState>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The σ at or below which a state counts as determined (N, °, m).
     pub tolerance: Option<PartialState>,
     /// Simulated sensor noise, σ per channel `Fx … Mz`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -59,14 +64,19 @@ pub struct ScenarioConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub measurement_sigma: Option<[f64; M]>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Samples of each contact (default 200).
     pub samples_per_contact: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The time between samples, in s.
     pub sample_period_s: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The peg radius r and the sensor-to-contact distance L, in m.
     pub geometry: Option<Geometry>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The seed: the same seed gives the same run bit for bit.
     pub seed: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// "joseph" (default) or "standard", the paper's eq. (5).
     pub covariance_update: Option<CovarianceUpdate>,
     /// The estimator: "ekf" (default), "iekf", "ukf" or "batch".
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -79,10 +89,13 @@ pub struct ScenarioConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub turn_map: Option<TurnMap>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// How the next move is chosen.
     pub strategy: Option<StrategyKind>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The moves of the scripted strategy, or those between recorded contacts.
     pub moves: Option<Vec<ContactChange>>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The most contacts of a run (default 10).
     pub max_contacts: Option<usize>,
     /// Magnitude of the random strategy's tilt in degrees (default 26).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -94,6 +107,7 @@ pub struct ScenarioConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub measurements: Option<Vec<RecordedContact>>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Whether the result holds per-sample traces.
     pub record_trace: Option<bool>,
 }
 
@@ -145,14 +159,17 @@ impl<'de> Deserialize<'de> for WrenchRow {
 pub struct RecordedContact(pub Vec<WrenchRow>);
 
 impl RecordedContact {
+    /// Samples of the contact.
     pub fn len(&self) -> usize {
         self.0.len()
     }
 
+    /// Whether the contact has no samples.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
 
+    /// The samples in order.
     pub fn iter(&self) -> std::slice::Iter<'_, WrenchRow> {
         self.0.iter()
     }

@@ -18,6 +18,7 @@ const SI_NAMES: [&str; N] = ["force", "alpha", "beta", "gamma", "y", "z"];
 
 /// The largest file read, in bytes, and the most data rows.
 pub const MAX_BYTES: usize = 50 * 1024 * 1024;
+/// The most data rows a CSV file may have.
 pub const MAX_ROWS: usize = 1_000_000;
 
 /// The contacts of a wrench file, in contact order, each a list of

@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 /// Default and largest number of runs per strategy.
 pub const DEFAULT_RUNS: usize = 2_000;
+/// The most runs of one batch.
 pub const MAX_RUNS: usize = 100_000;
 /// The most strategies one batch compares (each may appear once).
 pub const MAX_STRATEGIES: usize = 4;
@@ -38,6 +39,7 @@ pub const MAX_BATCH_SAMPLES: usize = 200_000_000;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MonteCarloConfig {
     #[cfg_attr(target_arch = "wasm32", serde(flatten))]
+    /// The scenario each run starts from (its truth drawn from `truth_ranges`).
     pub scenario: ScenarioConfig,
     /// Runs per strategy (default 2,000, at most 100,000).
     #[cfg_attr(target_arch = "wasm32", tsify(optional))]
@@ -89,15 +91,21 @@ impl MonteCarloConfig {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StrategyStats {
+    /// The strategy.
     pub strategy: StrategyKind,
+    /// The filter.
     pub filter: FilterKind,
+    /// Runs made.
     pub runs: usize,
+    /// Runs identified within `max_contacts`.
     pub identified: usize,
     /// Share of runs not identified within `max_contacts`.
     pub not_identified: f64,
     /// Over identified runs: contacts until every state was determined.
     pub mean_contacts: Option<f64>,
+    /// The median contacts of the identified runs.
     pub median_contacts: usize,
+    /// The most contacts an identified run needed.
     pub max_contacts_needed: usize,
     /// `histogram[k]`: identified runs that needed k contacts (index 0 unused).
     pub histogram: Vec<usize>,
@@ -111,15 +119,21 @@ pub struct StrategyStats {
     pub seconds_per_run: f64,
     /// Runs that stopped on an error (a tilt that leaves (0°, 90°), say).
     pub errors: usize,
+    /// The message of the first run that failed, if one did.
     pub first_error: Option<String>,
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// A Monte Carlo batch's result: one row per strategy and filter.
 pub struct MonteCarloResult {
+    /// Runs per row.
     pub runs: usize,
+    /// The most contacts a run could take.
     pub max_contacts: usize,
+    /// The ranges the truths were drawn from (N, °, m).
     pub truth_ranges: TruthRanges,
+    /// One row per strategy and filter.
     pub strategies: Vec<StrategyStats>,
     /// Hash of the bits of every statistic: equal fingerprints mean the
     /// same batch, natively and in WebAssembly.
@@ -146,13 +160,17 @@ struct Tally {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TableRow {
+    /// The strategy's name.
     pub strategy: &'static str,
     /// The filter's label, when the batch compares filters.
     pub filter: Option<&'static str>,
     /// Over the runs that were identified; `None` when none was.
     pub mean_contacts: Option<f64>,
+    /// The median contacts of the identified runs.
     pub median_contacts: usize,
+    /// The most contacts an identified run needed.
     pub max_contacts: usize,
+    /// The share of runs not identified, in per cent.
     pub not_identified_percent: f64,
     /// The ANEES with its 95% band and whether it lies within (print 2 decimals).
     pub nees: Check,
@@ -160,6 +178,7 @@ pub struct TableRow {
     pub nis: Check,
     /// The largest of the six final errors in σ.
     pub worst_error_sigma: f64,
+    /// The time a run, in ms.
     pub ms_per_run: f64,
 }
 
@@ -171,7 +190,14 @@ pub enum Outcome {
     /// The contact at which every state was determined, if one was; the
     /// final squared errors in units of the final σ and the final NEES; the
     /// NIS summed over every sample, and the samples.
-    Done { identified_at: Option<usize>, last: Option<([f64; N], Option<f64>)>, nis: (f64, usize) },
+    Done {
+        /// The contact (1-based) after which every state was determined.
+        identified_at: Option<usize>,
+        /// The final squared errors in units of σ², per state, and the final NEES.
+        last: Option<([f64; N], Option<f64>)>,
+        /// The NIS summed over every sample, and the number of samples.
+        nis: (f64, usize),
+    },
 }
 
 /// The largest NIS sum, squared error or NEES a recorded run may hold: far
@@ -344,6 +370,7 @@ impl MonteCarlo {
         self.runs * self.rows.len()
     }
 
+    /// Runs done so far.
     pub fn done(&self) -> usize {
         self.next
     }

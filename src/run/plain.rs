@@ -14,15 +14,22 @@ use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, IntoDeserializ
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
+/// A JavaScript or JSON value read whole.
 pub enum Plain {
+    /// `null` or `undefined`.
     Null,
+    /// A boolean.
     Bool(bool),
+    /// A number (NaN and infinities kept).
     Number(f64),
+    /// A string.
     Text(String),
+    /// An array with something other than numbers in it.
     List(Vec<Plain>),
     /// An array of numbers only (a typed array, or a plain array whose
     /// items are all numbers), read in bulk.
     Numbers(Vec<f64>),
+    /// An object's entries, in order.
     Object(Vec<(String, Plain)>),
 }
 

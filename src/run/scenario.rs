@@ -22,11 +22,13 @@ use serde::Serialize;
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioResult {
+    /// Each contact made, in order.
     pub contacts: Vec<ContactResult>,
     /// Every state determined after the last contact.
     pub identified: bool,
     /// The first contact after which every state was determined.
     pub identified_at: Option<usize>,
+    /// Contacts made.
     pub contacts_used: usize,
     /// The estimator the samples went through.
     pub filter: FilterKind,
@@ -40,23 +42,35 @@ pub struct ScenarioResult {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// One contact of a run.
 pub struct ContactResult {
+    /// Its number, from 1.
     pub index: usize,
     #[serde(rename = "move")]
+    /// The move that led to it; `None` for the first contact.
     pub change: Option<ContactChange>,
+    /// Why the move was made, in words.
     pub reason: String,
+    /// +1 before any Turn, −1 after an odd number.
     pub turn_sign: i32,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The true state at this contact (N, °, m); `None` for recorded data.
     pub truth: Option<PerState<f64>>,
+    /// The estimate after the contact (N, °, m).
     pub estimate: PerState<f64>,
+    /// Its standard deviations (N, °, m).
     pub std: PerState<f64>,
     /// 6×6, SI units, state order F, α, β, γ, y, z.
     pub covariance: [[f64; N]; N],
+    /// Per state, whether its σ is within its tolerance.
     pub determined: PerState<bool>,
+    /// The linked pairs of undetermined states.
     pub dependencies: Vec<DependencyResult>,
+    /// The moves the strategy could choose next.
     pub candidates: Vec<Move>,
     /// √R used for this contact, per channel.
     pub measurement_sigma: [f64; M],
+    /// Samples filtered.
     pub samples: usize,
     /// Mean NIS per sample, with its 95% bounds.
     pub nis: Check,
@@ -66,6 +80,7 @@ pub struct ContactResult {
     /// What the contact taught, for the information ledger.
     pub information: Information,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Per-sample estimates and σ, with `record_trace`.
     pub trace: Option<TraceResult>,
 }
 
@@ -77,7 +92,9 @@ pub struct ContactResult {
 pub struct Information {
     /// log det P carried in − log det P after; `None` when either is singular.
     pub nats: Option<f64>,
+    /// Each state's σ before the contact (N, °, m).
     pub std_before: PerState<f64>,
+    /// Each state's σ after it (N, °, m).
     pub std_after: PerState<f64>,
     /// The 1-based sample of this contact after which the state's σ was
     /// first within its tolerance (`None`: not in this contact; with no
@@ -86,6 +103,7 @@ pub struct Information {
 }
 
 impl Information {
+    /// The ledger line of a contact.
     pub fn of(c: &ContactReport, tolerance: &State) -> Self {
         let all: Vec<usize> = (0..N).collect();
         let log_det = |m: &crate::model::state::Covariance| crate::run::strategy::log_det(m, &all);
@@ -107,9 +125,13 @@ impl Information {
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+/// Two linked undetermined states.
 pub struct DependencyResult {
+    /// The first state's key.
     pub a: &'static str,
+    /// The second state's key.
     pub b: &'static str,
+    /// Their correlation coefficient, in [−1, 1].
     pub rho: f64,
 }
 
@@ -117,7 +139,9 @@ pub struct DependencyResult {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TraceResult {
+    /// The estimate after each sample, per state (N, °, m).
     pub estimate: PerState<Vec<f64>>,
+    /// The standard deviation after each sample, per state (N, °, m).
     pub std: PerState<Vec<f64>>,
 }
 
@@ -150,6 +174,7 @@ pub fn run_scenario(config: &ScenarioConfig) -> Result<ScenarioResult> {
 }
 
 impl ScenarioResult {
+    /// The result of a session so far.
     pub fn of(session: &Session, with_trace: bool) -> Self {
         let contacts: Vec<ContactResult> =
             session.contacts().iter().map(|c| ContactResult::of(c, session.tolerance(), with_trace)).collect();
@@ -184,6 +209,7 @@ fn per_state_columns(rows: &[State]) -> PerState<Vec<f64>> {
 }
 
 impl ContactResult {
+    /// A contact's result.
     pub fn of(c: &ContactReport, tolerance: &State, with_trace: bool) -> Self {
         ContactResult {
             index: c.index,

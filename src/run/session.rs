@@ -26,31 +26,49 @@ use crate::run::strategy::{predicted_gains, Choice, Context, Strategy};
 #[allow(clippy::large_enum_variant)] // one per session
 pub enum Data {
     /// Simulated from a truth that the moves carry along.
-    Simulated { sim: Simulator, truth: State },
+    Simulated {
+        /// The simulator of the readings.
+        sim: Simulator,
+        /// The true state of the current contact, in SI units.
+        truth: State,
+    },
     /// Recorded wrenches, one list per contact; there is no truth.
-    Recorded { contacts: Vec<Vec<Wrench>> },
+    Recorded {
+        /// Each contact's readings (N, N·m).
+        contacts: Vec<Vec<Wrench>>,
+    },
 }
 
 /// A validated configuration, in SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setup {
+    /// The peg radius and the sensor-to-contact distance.
     pub geometry: Geometry,
+    /// The first guess, in SI units.
     pub initial: State,
+    /// The prior standard deviations, in SI units.
     pub prior_sigma: State,
     /// Standard deviations at or below which a state is determined.
     pub tolerance: State,
     /// `R = diag(σ²)` when given; otherwise R comes from each contact's data.
     pub measurement_sigma: Option<Wrench>,
+    /// How P is updated.
     pub form: CovarianceUpdate,
     /// The estimator the samples go through.
     pub filter: FilterKind,
+    /// The UKF's scaling.
     pub ukf: UkfParams,
+    /// How a Turn carries α.
     pub turn_map: TurnMap,
+    /// How the next move is chosen.
     pub strategy: Strategy,
+    /// The most contacts of the run.
     pub max_contacts: usize,
     /// Magnitude of the random strategy's tilt, in degrees.
     pub tilt_deg: f64,
+    /// The time between samples, in s.
     pub sample_period_s: f64,
+    /// Where the readings come from.
     pub data: Data,
     /// Keep the estimate and σ after every sample.
     pub record_trace: bool,
@@ -59,7 +77,9 @@ pub struct Setup {
 /// Estimate and standard deviation after every sample of one contact.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace {
+    /// The estimate after each sample, in SI units.
     pub x: Vec<State>,
+    /// The standard deviation after each sample, in SI units.
     pub sd: Vec<State>,
 }
 
@@ -116,13 +136,19 @@ pub struct ContactReport {
     pub reason: String,
     /// The change was chosen by hand, not by the strategy.
     pub by_hand: bool,
+    /// +1 before any Turn, −1 after an odd number.
     pub turn_sign: f64,
+    /// The true state, in SI units; `None` for recorded data.
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact (`T x + b`, `T P Tᵀ`).
     pub prior_x: State,
+    /// P at the start of the contact.
     pub prior_P: Covariance,
+    /// The estimate after the contact, in SI units.
     pub x: State,
+    /// Its covariance, in SI units.
     pub P: Covariance,
+    /// What P says after the contact.
     pub classification: Classification,
     /// The moves that would excite a state this contact left undetermined.
     pub candidates: Vec<Move>,
@@ -150,22 +176,30 @@ impl ContactReport {
 pub struct Active {
     /// 1-based.
     pub index: usize,
+    /// The change that led to the contact; `None` for the first.
     pub change: Option<ContactChange>,
+    /// Why it was made, in words.
     pub reason: String,
+    /// Whether a person chose it rather than the strategy.
     pub by_hand: bool,
+    /// The true state at the contact, in SI units; `None` for recorded data.
     pub truth: Option<State>,
     /// Estimate and covariance carried into the contact.
     pub prior: Estimate,
     filter: Estimator,
+    /// The readings (N, N·m).
     pub samples: Vec<Wrench>,
+    /// The measurement variances of the channels (N², N²·m²).
     pub r: Wrench,
     /// Samples filtered so far.
     pub next: usize,
     nis_sum: f64,
+    /// The estimates and σ after each sample.
     pub trace: Trace,
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// A run of the method, contact by contact and sample by sample.
 pub struct Session {
     geometry: Geometry,
     tolerance: State,
@@ -213,14 +247,17 @@ impl Session {
         Ok(session)
     }
 
+    /// The peg radius and the sensor-to-contact distance.
     pub fn geometry(&self) -> &Geometry {
         &self.geometry
     }
 
+    /// The time between samples, in s.
     pub fn sample_period_s(&self) -> f64 {
         self.sample_period_s
     }
 
+    /// The tolerances, in SI units.
     pub fn tolerance(&self) -> &State {
         &self.tolerance
     }
@@ -230,6 +267,7 @@ impl Session {
         &self.prior_sigma
     }
 
+    /// The most contacts of the run.
     pub fn max_contacts(&self) -> usize {
         self.max_contacts
     }
@@ -269,6 +307,7 @@ impl Session {
         self.turn_map
     }
 
+    /// +1 before any Turn, −1 after an odd number.
     pub fn turn_sign(&self) -> f64 {
         self.turn_sign
     }
@@ -389,6 +428,7 @@ impl Session {
         }
     }
 
+    /// How the next move is chosen.
     pub fn strategy(&self) -> &Strategy {
         &self.strategy
     }

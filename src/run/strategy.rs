@@ -32,16 +32,23 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+/// Which strategy chooses the moves.
 pub enum StrategyKind {
+    /// The paper's: uniformly among the moves that excite an undetermined state.
     Random,
+    /// The moves given, in order.
     Scripted,
+    /// The move of the largest predicted information gain.
     Greedy,
+    /// The move that excites P's least determined eigen-direction.
     Eigen,
 }
 
 impl StrategyKind {
+    /// The strategies that choose for themselves.
     pub const CHOOSING: [StrategyKind; 3] = [StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen];
 
+    /// The name in configs: "random", "scripted", "greedy" or "eigen".
     pub fn name(self) -> &'static str {
         match self {
             StrategyKind::Random => "random",
@@ -56,32 +63,56 @@ impl StrategyKind {
 pub const STRATEGY_STREAM: u64 = 2;
 
 #[derive(Clone, Debug, PartialEq)]
+/// A strategy with its state.
 pub enum Strategy {
-    Random { rng: Rng },
-    Scripted { moves: Vec<ContactChange>, next: usize },
+    /// See [`StrategyKind::Random`].
+    Random {
+        /// The generator of its choices.
+        rng: Rng,
+    },
+    /// See [`StrategyKind::Scripted`].
+    Scripted {
+        /// The moves, in order.
+        moves: Vec<ContactChange>,
+        /// The index of the next move to make.
+        next: usize,
+    },
+    /// See [`StrategyKind::Greedy`].
     Greedy,
+    /// See [`StrategyKind::Eigen`].
     Eigen,
 }
 
 /// A change of contact and why it was made.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Choice {
+    /// The change to make.
     pub change: ContactChange,
+    /// Why, in words.
     pub reason: String,
 }
 
 /// What a strategy sees after a contact.
 pub struct Context<'a> {
+    /// The estimate, in SI units.
     pub x: &'a State,
+    /// Its covariance.
     pub P: &'a Covariance,
+    /// How P is updated.
     pub form: CovarianceUpdate,
+    /// How a Turn carries α.
     pub turn_map: TurnMap,
     /// The last contact's measurement variances and sample count.
     pub r: &'a Wrench,
+    /// Samples of a contact.
     pub samples: usize,
+    /// The current turn sign.
     pub turn_sign: f64,
+    /// The peg radius and the sensor-to-contact distance.
     pub geometry: &'a Geometry,
+    /// The prior standard deviations, in SI units.
     pub prior_sigma: &'a State,
+    /// What P says now.
     pub classification: &'a Classification,
     /// The single moves that excite an undetermined state.
     pub candidates: &'a [Move],
@@ -178,6 +209,7 @@ fn list(scores: &[(ContactChange, f64)], unit: &str) -> String {
 }
 
 impl Strategy {
+    /// The strategy of this kind, seeded, with the scripted moves.
     pub fn new(kind: StrategyKind, seed: u64, moves: Vec<ContactChange>) -> Self {
         match kind {
             StrategyKind::Random => Strategy::Random { rng: Rng::new(seed, STRATEGY_STREAM) },
@@ -187,6 +219,7 @@ impl Strategy {
         }
     }
 
+    /// Which strategy this is.
     pub fn kind(&self) -> StrategyKind {
         match self {
             Strategy::Random { .. } => StrategyKind::Random,

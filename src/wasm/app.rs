@@ -15,6 +15,7 @@ use wasm_bindgen::prelude::*;
 /// Names and setting texts are short.
 const MAX_NAME: usize = 1000;
 
+/// The app's controller as the page holds it: settings, moves, undo, links, the race and what the page shows.
 #[wasm_bindgen]
 pub struct App(crate::app::controller::App);
 
@@ -39,6 +40,7 @@ impl App {
         self.0.load_preset(&text_arg(&name, "name", MAX_NAME)?).map_err(js_error)
     }
 
+    /// Start the current scenario again from its first contact.
     pub fn reset(&mut self) -> Result<(), JsValue> {
         self.0.reset().map_err(js_error)
     }
@@ -61,6 +63,7 @@ impl App {
         self.0.step_back().map_err(js_error)
     }
 
+    /// Draw a new true state at random and start again.
     #[wasm_bindgen(js_name = randomiseTruth)]
     pub fn randomise_truth(&mut self) -> Result<(), JsValue> {
         self.0.randomise_truth().map_err(js_error)
@@ -102,6 +105,7 @@ impl App {
         self.0.step(n).map(|k| k as f64).map_err(js_error)
     }
 
+    /// Filter the rest of the current contact's samples.
     #[wasm_bindgen(js_name = finishContact)]
     pub fn finish_contact(&mut self) -> Result<(), JsValue> {
         self.0.finish_contact().map_err(js_error)
@@ -154,16 +158,19 @@ impl App {
         to_ts(&self.0.result())
     }
 
+    /// The samples of every contact as a CSV file (N and N·m).
     #[wasm_bindgen(js_name = readingsCsv)]
     pub fn readings_csv(&self) -> String {
         self.0.readings_csv()
     }
 
+    /// The per-sample estimates and σ as a CSV file, in user units (N, °, mm).
     #[wasm_bindgen(js_name = tracesCsv)]
     pub fn traces_csv(&self) -> String {
         self.0.traces_csv()
     }
 
+    /// Each contact's P as a CSV file, in SI units (N, rad, m).
     #[wasm_bindgen(js_name = covarianceCsv)]
     pub fn covariance_csv(&self) -> String {
         self.0.covariance_csv()

@@ -41,6 +41,7 @@ use wasm_bindgen::JsCast;
 
 static PANIC: OnceLock<String> = OnceLock::new();
 
+/// Runs when the module is instantiated: installs the panic hook that records a panic for `hasPanicked()`.
 #[wasm_bindgen(start)]
 pub fn start() {
     std::panic::set_hook(Box::new(|info| {

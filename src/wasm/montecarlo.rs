@@ -127,6 +127,7 @@ pub struct MonteCarloBatch(MonteCarlo);
 
 #[wasm_bindgen(js_class = MonteCarlo)]
 impl MonteCarloBatch {
+    /// A batch of runs, made a few at a time with `step(n)`: the config as `runMonteCarlo` takes it.
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_optional_param_type = "MonteCarloConfig | null")] config: JsValue,
