@@ -50,6 +50,8 @@ extern "C" {
     fn get(target: &JsValue, key: &JsValue) -> Result<JsValue, JsValue>;
     #[wasm_bindgen(catch, js_namespace = Reflect, js_name = get)]
     fn get_index(target: &JsValue, index: u32) -> Result<JsValue, JsValue>;
+    #[wasm_bindgen(catch, js_namespace = Reflect, js_name = apply)]
+    fn apply(f: &Function, this: &JsValue, args: &Array) -> Result<JsValue, JsValue>;
     /// `Reflect.apply` of a built-in that returns a boolean (`every`).
     #[wasm_bindgen(catch, js_namespace = Reflect, js_name = apply)]
     fn apply_bool(f: &Function, this: &JsValue, args: &Array) -> Result<bool, JsValue>;
@@ -68,6 +70,59 @@ extern "C" {
     static IS_FINITE: Function;
     #[wasm_bindgen(thread_local_v2, js_namespace = ["Array", "prototype"], js_name = every)]
     static EVERY: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Array", "prototype"], js_name = slice)]
+    static SLICE: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Array", "prototype"], js_name = concat)]
+    static CONCAT: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Array", "prototype"], js_name = map)]
+    static MAP: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = Array, js_name = isArray)]
+    static IS_ARRAY: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Function", "prototype"], js_name = apply)]
+    static FN_APPLY: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Function", "prototype"], js_name = call)]
+    static FN_CALL: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = Float64Array, js_name = of)]
+    static F64_OF: Function;
+    #[wasm_bindgen(thread_local_v2, js_name = Float64Array)]
+    static F64: JsValue;
+    #[wasm_bindgen(thread_local_v2, js_namespace = ["Function", "prototype"], js_name = bind)]
+    static FN_BIND: Function;
+    #[wasm_bindgen(thread_local_v2, js_namespace = Float64Array, js_name = prototype)]
+    static F64_PROTO: js_sys::Object;
+}
+
+/// The argument lists of the built-ins the rows of a list are read with,
+/// made once: `[Array.isArray]`; `[row => Float64Array.of(...row)]` as
+/// `Function.prototype.apply` bound to `Float64Array.of`; and
+/// `[typed => typed.length]` as `Function.prototype.call` bound to the
+/// typed arrays' `length` getter. All three are built-ins, none compiled.
+struct RowTools {
+    is_array: Array,
+    of_row: Array,
+    length_of: Array,
+}
+
+thread_local! {
+    static ROW_TOOLS: Option<RowTools> = (|| {
+        let bind = |f: &Function, args: Array| FN_BIND.with(|bind| apply(bind, f, &args)).ok();
+        let is_array = IS_ARRAY.with(|f| Array::of1(f));
+        let of_row = F64_OF.with(|of| F64.with(|f64| FN_APPLY.with(|a| bind(a, Array::of2(of, f64)))))?;
+        let typed = F64_PROTO.with(|p| js_sys::Object::get_prototype_of(p));
+        let descriptor = js_sys::Object::get_own_property_descriptor(&typed, &"length".into());
+        let getter = js_sys::Reflect::get(&descriptor, &"get".into()).ok()?;
+        let length_of = FN_CALL.with(|call| bind(call, Array::of1(&getter)))?;
+        Some(RowTools { is_array, of_row: Array::of1(&of_row), length_of: Array::of1(&length_of) })
+    })();
+}
+
+/// Rows of a list read together, this many at a time: a chunk's copies stay
+/// small whatever the rows hold, and the count of values is checked after
+/// each.
+const ROWS_AT_ONCE: u32 = 64;
+
+#[wasm_bindgen]
+extern "C" {
 }
 
 /// Why a value could not be read, and where.
@@ -194,6 +249,13 @@ impl Walk {
                 }
             }
         }
+        if depth + 1 < MAX_DEPTH {
+            let count = self.count;
+            match self.rows(v, n) {
+                Some(rows) => return Ok(Plain::List(rows)),
+                None => self.count = count,
+            }
+        }
         let mut numbers = Vec::with_capacity(n.min(1 << 16));
         for i in 0..n {
             let x = get_index(v, i as u32).map_err(|e| self.threw(e))?;
@@ -217,6 +279,61 @@ impl Walk {
             return Ok(Plain::List(items));
         }
         Ok(Plain::Numbers(numbers))
+    }
+
+    /// A list of `n` rows of finite numbers (recorded measurements), read
+    /// [`ROWS_AT_ONCE`] rows at a time with a dozen calls: the rows checked to
+    /// be arrays, concatenated and checked to hold finite numbers only, their
+    /// lengths taken from typed copies. `None` for anything else (a hole, a
+    /// string, an exception, a length that changed), which the caller then
+    /// reads item by item and reports.
+    fn rows(&mut self, v: &JsValue, n: usize) -> Option<Vec<Plain>> {
+        let mut items = Vec::with_capacity(n);
+        ROW_TOOLS.with(|tools| {
+            let tools = tools.as_ref()?;
+            let mut start = 0;
+            while start < n {
+                let end = (start + ROWS_AT_ONCE as usize).min(n);
+                let bounds = Array::of2(&(start as f64).into(), &(end as f64).into());
+                let chunk = SLICE.with(|slice| apply(slice, v, &bounds)).ok()?;
+                if !EVERY.with(|every| apply_bool(every, &chunk, &tools.is_array)).ok()? {
+                    return None;
+                }
+                // `[].concat(...rows)`: the rows' items in one array (30 times
+                // faster than `flat` in V8), holes kept as holes.
+                let flat = CONCAT.with(|concat| apply(concat, &Array::new(), chunk.unchecked_ref())).ok()?;
+                if !EVERY.with(|every| apply_bool(every, &flat, &self.finite)).ok()? {
+                    return None;
+                }
+                let typed = MAP.with(|map| apply(map, &chunk, &tools.of_row)).ok()?;
+                let lengths = MAP.with(|map| apply(map, &typed, &tools.length_of)).ok()?;
+                let lengths = self.bulk(&lengths, end - start).ok()?;
+                let mut total = 0usize;
+                for &len in &lengths {
+                    if !(len >= 0.0 && len.fract() == 0.0 && len <= MAX_VALUES as f64) {
+                        return None;
+                    }
+                    total += len as usize;
+                }
+                self.take(total).ok()?;
+                if get(&flat, &"length".into()).ok()?.as_f64() != Some(total as f64) {
+                    return None;
+                }
+                // A hole passes `every` and reads as NaN.
+                let numbers = self.bulk(&flat, total).ok()?;
+                if !numbers.iter().all(|x| x.is_finite()) {
+                    return None;
+                }
+                let mut at = 0;
+                for &len in &lengths {
+                    let len = len as usize;
+                    items.push(Plain::Numbers(numbers[at..at + len].to_vec()));
+                    at += len;
+                }
+                start = end;
+            }
+            Some(items)
+        })
     }
 
     /// An item of a list: an array in it (a row of recorded numbers) read
