@@ -121,10 +121,6 @@ thread_local! {
 /// each.
 const ROWS_AT_ONCE: u32 = 64;
 
-#[wasm_bindgen]
-extern "C" {
-}
-
 /// Why a value could not be read, and where.
 struct Fail {
     message: String,
