@@ -29,6 +29,7 @@ pub enum Status {
 }
 
 impl Status {
+    /// The status as the API writes it.
     pub fn name(self) -> &'static str {
         match self {
             Status::Identified => "identified",
@@ -42,7 +43,9 @@ impl Status {
 /// The status and a sentence on why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
+    /// How the run ended.
     pub status: Status,
+    /// Why, in a sentence that starts with a capital and has no full stop.
     pub reason: String,
 }
 

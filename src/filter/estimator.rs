@@ -37,8 +37,10 @@ pub enum FilterKind {
 }
 
 impl FilterKind {
+    /// Every filter, in the page's order.
     pub const ALL: [FilterKind; 4] = [FilterKind::Ekf, FilterKind::Iekf, FilterKind::Ukf, FilterKind::Batch];
 
+    /// The filter's name in configs: "ekf", "iekf", "ukf" or "batch".
     pub fn name(self) -> &'static str {
         match self {
             FilterKind::Ekf => "ekf",
@@ -94,6 +96,7 @@ impl FilterKind {
     pub const WORK_NOTE: &'static str = "a sample costs 1 with the EKF, 5 with the iterated EKF or the UKF, and \
          10 × the contacts so far with the batch estimate, which solves again over all of them";
 
+    /// What the filter does, in one sentence.
     pub fn description(self) -> &'static str {
         match self {
             FilterKind::Ekf => "The paper's EKF: one linearisation per sample",
@@ -108,9 +111,13 @@ impl FilterKind {
 #[derive(Clone, Debug, PartialEq)]
 #[allow(clippy::large_enum_variant)] // one per contact
 pub enum Estimator {
+    /// The paper's EKF, eqs. (1)–(5).
     Ekf(ContactFilter),
+    /// The iterated EKF (Gauss–Newton re-linearisation per sample).
     Iekf(ContactFilter),
+    /// The unscented filter.
     Ukf(Ukf),
+    /// The batch MAP estimate over every sample so far.
     Batch(Batch),
 }
 
@@ -136,6 +143,7 @@ impl Estimator {
         })
     }
 
+    /// Which of the four filters this is.
     pub fn kind(&self) -> FilterKind {
         match self {
             Estimator::Ekf(_) => FilterKind::Ekf,
@@ -156,6 +164,7 @@ impl Estimator {
         }
     }
 
+    /// The current estimate, in SI units.
     pub fn x(&self) -> State {
         match self {
             Estimator::Ekf(f) | Estimator::Iekf(f) => f.x(),
@@ -164,6 +173,7 @@ impl Estimator {
         }
     }
 
+    /// The current standard deviations, √diag P, in SI units.
     pub fn sd(&self) -> State {
         match self {
             Estimator::Ekf(f) | Estimator::Iekf(f) => f.sd(),

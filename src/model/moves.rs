@@ -38,7 +38,10 @@ pub enum Move {
     /// Rotate the peg 180° about the gripper axis (excites β).
     Turn,
     /// Rotate the end effector by a known angle, in degrees (excites α).
-    Tilt { delta_deg: f64 },
+    Tilt {
+        /// The tilt Δ, in degrees.
+        delta_deg: f64,
+    },
     /// Reverse the sliding direction (excites γ).
     Reverse,
 }
@@ -138,8 +141,11 @@ pub fn geometric_turn(x: &State, r: f64) -> State {
 /// multiplied by `sign_factor`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChangeMap {
+    /// `T`, the linear part of the map.
     pub T: Covariance,
+    /// `b`, the offset (SI units).
     pub b: State,
+    /// The factor (+1 or −1) the turn sign is multiplied by.
     pub sign_factor: f64,
 }
 
@@ -147,6 +153,7 @@ pub struct ChangeMap {
 // copy of each (the .wasm budget).
 impl ChangeMap {
     #[inline(never)]
+    /// `T x + b`.
     pub fn state(&self, x: &State) -> State {
         self.T * x + self.b
     }
@@ -159,6 +166,7 @@ impl ChangeMap {
 }
 
 impl ContactChange {
+    /// A change of one move.
     pub fn single(m: Move) -> Self {
         ContactChange(vec![m])
     }
@@ -195,6 +203,7 @@ impl ContactChange {
         ChangeMap { T, b, sign_factor }
     }
 
+    /// The change as the page labels it ("Turn + Reverse").
     pub fn label(&self) -> String {
         self.0.iter().map(Move::label).collect::<Vec<_>>().join(" + ")
     }

@@ -19,6 +19,7 @@ const SI_NAMES: [&str; N] = ["force", "alpha", "beta", "gamma", "y", "z"];
 
 /// The largest file read, in bytes, and the most data rows.
 pub const MAX_BYTES: usize = 50 * 1024 * 1024;
+/// The most data rows a CSV file may have.
 pub const MAX_ROWS: usize = 1_000_000;
 
 /// The contacts of a wrench file, in contact order, each a list of
@@ -169,21 +170,28 @@ pub struct ImportOptions {
 #[serde(deny_unknown_fields)]
 #[allow(non_snake_case)]
 pub struct ColumnMap {
+    /// The column of the force along x (N unless its header gives a unit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub Fx: Option<String>,
+    /// The column of the force along y.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub Fy: Option<String>,
+    /// The column of the force along z.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub Fz: Option<String>,
+    /// The column of the moment about x (N·m unless its header gives a unit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub Mx: Option<String>,
+    /// The column of the moment about y.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub My: Option<String>,
+    /// The column of the moment about z.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub Mz: Option<String>,
     /// The time column (s unless its header gives a unit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t: Option<String>,
+    /// The contact number's column (1, 2, …).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact: Option<String>,
 }
@@ -320,7 +328,9 @@ fn delimiter_of(line: &str) -> char {
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CsvHeader {
+    /// The header's line, 1-based.
     pub line: usize,
+    /// Its column names, in order.
     pub names: Vec<String>,
     /// The channels (`Fx … Mz`) no column names or maps: a page asks the
     /// user to map them.

@@ -152,7 +152,7 @@ export function runImported(s) {
   if ($('import-gate').checked) given.gate = 0.999;
   if (s.imported.samplePeriod !== null) given.sample_period_s = s.imported.samplePeriod;
   try {
-    s.app.load_recorded(given);
+    s.app.loadRecorded(given);
     $('import-error').textContent = '';
     startScenario(s);
   } catch (err) {
