@@ -519,7 +519,7 @@ fn a_diverged_run_says_so_and_stops() {
     assert!(done
         .status
         .detail
-        .starts_with("The estimate has left every physical range: α = 2.44e5° lies outside −90…90°"));
+        .starts_with("The estimate has left every physical range: α = 2.44e5° lies outside −180…180°"));
     assert!(done.status.detail.ends_with("The run stops here."), "{}", done.status.detail);
     assert!(!done.identified);
     assert!(!done.can_next);

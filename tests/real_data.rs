@@ -23,7 +23,7 @@ fn nonsense_is_never_counted_as_identified() {
     })))
     .unwrap();
     assert_eq!((r.identified, r.status, r.identified_at), (false, Status::Diverged, None));
-    assert!(r.status_note.contains("α = 2.44e5° lies outside −90…90°"), "{}", r.status_note);
+    assert!(r.status_note.contains("α = 2.44e5° lies outside −180…180°"), "{}", r.status_note);
     // The run stops where it diverged, instead of choosing moves on nonsense.
     assert_eq!(r.contacts_used, 1);
     // A 100 N bias: F comes out negative.

@@ -60,12 +60,14 @@ pub const INCONSISTENT_FACTOR: f64 = 100.0;
 /// leaves a healthy run's near −1e-12 even at correlations of −0.9999.
 pub const OWN_PSD_TOLERANCE: f64 = 1e-6;
 
-/// Where a state can physically lie: a contact force in (0, 1e6] N; a
-/// contact angle, a grasp-angle error and a friction angle within a
-/// quarter turn; grasp offsets within 10 m (the longest peg the geometry
-/// takes). Beyond them the estimate describes no grasp and no contact.
+/// Where a state can physically lie: a contact force in (0, 1e6] N; the
+/// angles within a half turn (past it an angle has wrapped round and says
+/// nothing; a scripted Tilt may well take a true α to 88°, so a quarter
+/// turn would be too tight for an honest estimate near it); grasp offsets
+/// within 10 m (the longest peg the geometry takes). Beyond them the
+/// estimate describes no grasp and no contact.
 pub const PHYSICAL: [(f64, f64); N] =
-    [(0.0, 1e6), (-90.0, 90.0), (-90.0, 90.0), (-90.0, 90.0), (-10.0, 10.0), (-10.0, 10.0)];
+    [(0.0, 1e6), (-180.0, 180.0), (-180.0, 180.0), (-180.0, 180.0), (-10.0, 10.0), (-10.0, 10.0)];
 
 /// The verdict on an estimate `x` with covariance `P` (SI units), whose
 /// states P determines or not (`determined`), after samples whose mean NIS
@@ -171,7 +173,7 @@ mod tests {
         x[1] = 4256.6; // α 243,885°
         let v = verdict(&x, &P, true, 3.0, 3);
         assert_eq!(v.status, Status::Diverged);
-        assert!(v.reason.contains("α = 2.44e5° lies outside −90…90°"), "{}", v.reason);
+        assert!(v.reason.contains("α = 2.44e5° lies outside −180…180°"), "{}", v.reason);
         let (mut x, _) = healthy();
         x[0] = -2.7;
         assert!(verdict(&x, &P, true, 3.0, 3).reason.contains("F = −2.7 N lies outside 0…1.00e6 N"));

@@ -26,7 +26,7 @@ const USAGE = `usage: node tests/fuzz/fuzz.mjs [options]
   --seed S         seed, an integer (default 1)
   --case K         run only case K, verbosely (repeatable: --case 5 --case 9)
   --pkg DIR        the package directory (default: pkg-node at the repo root)
-  --only LIST      comma-separated targets: ${'runScenario,runMonteCarlo,MonteCarlo,filterContact,parseWrenchCsv,App'}
+  --only LIST      comma-separated targets: ${'runScenario,runMonteCarlo,MonteCarlo,filterContact,parseWrenchCsv,importWrenchCsv,App,explainSample'}
   --light          no slow generators (huge arrays, huge strings, big-but-valid work)
   --heavy-rate P   share of cases drawn from the slow generators (default 1/8000)
   --timeout SEC    a case running longer is a hang (default 20)
@@ -368,13 +368,51 @@ function resultProblem(value) {
   return problems[0] ?? null;
 }
 
+const STATUSES = ['identified', 'undetermined', 'inconsistent', 'diverged'];
+/** A run called identified must be sound: its status says so, its last
+ *  estimate lies in the physical ranges, and its NIS is not orders of
+ *  magnitude past its band (issue class N4). */
+function identifiedProblem(v) {
+  if (!STATUSES.includes(v.status)) return `runScenario: status ${describe(v.status)}`;
+  if (v.identified !== (v.status === 'identified')) return `runScenario: identified ${v.identified} with status ${v.status}`;
+  if (!v.identified) return null;
+  const e = v.contacts[v.contacts.length - 1].estimate;
+  if (!(e.force > 0) || [e.alpha_deg, e.beta_deg, e.gamma_deg].some((a) => !(Math.abs(a) <= 180)) || [e.y, e.z].some((o) => !(Math.abs(o) <= 10))) {
+    return `runScenario: identified with an estimate outside the physical ranges (${describe(e).slice(0, 120)})`;
+  }
+  const nis = v.consistency?.nis?.value;
+  if (!(nis <= 300)) return `runScenario: identified with a mean NIS of ${nis}`;
+  return null;
+}
+
 const CHECKS = {
   any: (v) => resultProblem(v),
   scenario: (v) => {
     if (typeof v !== 'object' || v === null || !Array.isArray(v.contacts)) return 'runScenario result has no contacts array';
     if (v.contacts.length === 0) return 'runScenario result has no contacts';
     for (const c of v.contacts) if (!Array.isArray(c?.covariance)) return 'a contact has no covariance';
-    return resultProblem(v);
+    return resultProblem(v) ?? identifiedProblem(v);
+  },
+  // importWrenchCsv: the readings in SI, as the generated log holds them
+  // in its own units (to rounding), and a sample period that is a number.
+  import: (v, step) => {
+    if (typeof v !== 'object' || v === null || !Array.isArray(v.measurements) || !Array.isArray(v.columns)) return 'importWrenchCsv returned no measurements and columns';
+    const why = CHECKS.csv(v.measurements, {});
+    if (why) return why.replaceAll('parseWrenchCsv', 'importWrenchCsv');
+    if (v.sample_period_s !== null && !(v.sample_period_s > 0)) return `importWrenchCsv: sample_period_s ${v.sample_period_s}`;
+    const e = step.expected;
+    if (!e) return null;
+    if (e.length !== v.measurements.length) return `importWrenchCsv: ${v.measurements.length} contacts, the log holds ${e.length}`;
+    for (let i = 0; i < e.length; i++) {
+      if (e[i].length !== v.measurements[i].length) return `importWrenchCsv: contact ${i + 1} has ${v.measurements[i].length} rows, the log holds ${e[i].length}`;
+      for (let j = 0; j < e[i].length; j++) {
+        for (let c = 0; c < 6; c++) {
+          const [a, b] = [v.measurements[i][j][c], e[i][j][c]];
+          if (Math.abs(a - b) > 1e-9 * Math.max(1, Math.abs(b)) + (step.quantum ?? 0)) return `importWrenchCsv: contact ${i + 1} row ${j + 1} column ${c}: ${a} N or N·m, the log holds ${b}`;
+        }
+      }
+    }
+    return null;
   },
   filter: (v, step) => {
     if (!(v instanceof Float64Array) && !Array.isArray(v)) return `filterContact returned ${describe(v).slice(0, 40)}, expected a Float64Array`;
@@ -1178,7 +1216,26 @@ function call(name, args, check, extra = {}) { return { label: name, kind: 'call
 
 function genRunScenario(r, heavy) {
   if (heavy) return { mode: 'heavy', steps: [call('runScenario', [heavyScenario(r)], 'scenario')] };
-  const mode = r.weighted([[30, 'valid'], [40, 'mutated'], [12, 'hostile'], [8, 'weird'], [8, 'edge'], [1, 'repeat']]);
+  const mode = r.weighted([[30, 'valid'], [40, 'mutated'], [12, 'hostile'], [8, 'weird'], [8, 'edge'], [1, 'repeat'], [3, 'work'], [3, 'bias'], [2, 'recorded']]);
+  // N1: work that grows with the square of the contacts must be refused at
+  // once, not run (a hang otherwise).
+  if (mode === 'work') {
+    const cfg = { filter: r.pick(['batch', 'batch', 'ukf', 'iekf']), samples_per_contact: r.pick([40, 200, 2000, 20000]), max_contacts: r.pick([100, 500, 1000]), tolerance: { force: 1e-150 } };
+    if (r.chance(0.3)) { cfg.strategy = 'scripted'; cfg.moves = new Array(cfg.max_contacts - 1).fill(r.pick(['turn', 'reverse'])); }
+    return { mode, expectValid: false, steps: [call('runScenario', [cfg], 'scenario')] };
+  }
+  // N4: a sensor bias far past the model: never identified with nonsense.
+  if (mode === 'bias') {
+    const bias = [0, 0, 0, 0, 0, 0].map(() => (r.chance(0.4) ? r.pick([1, 10, 100, 1e3, 1e5, -1e5, 1e6]) : 0));
+    const cfg = { preset: r.pick(PRESETS), mismatch: { sensor_bias: bias }, samples_per_contact: r.pick([20, 200]) };
+    return { mode, expectValid: false, steps: [call('runScenario', [cfg], 'scenario')] };
+  }
+  // Recorded data with a tare and a gate, hostile or not.
+  if (mode === 'recorded') {
+    const { measurements, moves } = recordedData(r, r.int(1, 4), r.int(3, 60));
+    const cfg = { measurements, moves, tare: r.pick([{ samples: r.int(0, 5) }, { readings: modelSamples(r, r.int(0, 4)) }, {}, weirdValue(r)]), gate: r.pick([0.999, 0.5, 0.99999999, 1, 0, NaN, -1, '0.9']) };
+    return { mode, expectValid: false, steps: [call('runScenario', [r.chance(0.3) ? mutate(r, cfg) : cfg], 'scenario')] };
+  }
   if (mode === 'repeat') {
     const times = 300;
     const cfg = r.chance(0.8) ? hostile(r, validScenario(r), { allowSlow: false, cheap: true }) : mutate(r, validScenario(r), { valid: validScenario });
@@ -1323,6 +1380,59 @@ function genParseCsv(r, heavy) {
   }
 }
 
+// Real loggers' formats of a generated contact: each writes the readings
+// in its own names and units; `expected` holds them in SI, and `quantum`
+// the rounding a format adds (counts are whole numbers).
+const UNIT_FACTORS = {
+  force: [['N', 1], ['kN', 1000], ['lbf', 4.4482216152605]],
+  torque: [['N·m', 1], ['N·mm', 1e-3], ['N-cm', 1e-2], ['lbf·in', 0.1129848290276167], ['ft-lbf', 1.3558179483314004]],
+};
+function validLog(r) {
+  const n = r.int(2, 80);
+  const samples = modelSamples(r, n, { x: randomTruthX(r), s: r.chance(0.5) ? 1 : -1 });
+  const format = r.pick(['ati', 'ros', 'units']);
+  const lines = [];
+  let options = {};
+  let quantum = 0;
+  if (format === 'ati') {
+    const cpf = r.pick([1e6, 1e3, 2.5e5]);
+    const cpt = r.pick([1e6, 1e4, 1e9]);
+    lines.push('Net F/T Data Log', `Counts per Force:,${cpf}`, `Counts per Torque:,${cpt}`, 'Force Units:,N', 'Torque Units:,N-m', '');
+    lines.push('Status (hex),RDT Sequence,F/T Sequence,Fx,Fy,Fz,Tx,Ty,Tz,Time');
+    samples.forEach((z, k) => lines.push(`0x00000000,${k},${k},${z.map((v, c) => Math.round(v * (c < 3 ? cpf : cpt))).join(',')},10:15:00.${String(k).padStart(3, '0')} AM`));
+    options = { force_unit: 'counts', torque_unit: 'counts', counts_per_force: cpf, counts_per_torque: cpt };
+    quantum = 1 / Math.min(cpf, cpt);
+  } else if (format === 'ros') {
+    lines.push('%time,field.header.seq,field.header.stamp,field.header.frame_id,field.wrench.force.x,field.wrench.force.y,field.wrench.force.z,field.wrench.torque.x,field.wrench.torque.y,field.wrench.torque.z');
+    samples.forEach((z, k) => { const t = 1700000000000000000n + BigInt(k) * 1000000n; lines.push(`${t + 350000n},${k},${t},ft_sensor,${z.join(',')}`); });
+  } else {
+    const [fu, ff] = r.pick(UNIT_FACTORS.force);
+    const [tu, tf] = r.pick(UNIT_FACTORS.torque);
+    const names = CHANNELS.map((c, i) => `${r.pick([c, c.replace('M', 'T')])} ${r.chance(0.5) ? '(' : '['}${i < 3 ? fu : tu}${r.chance(0.5) ? ')' : ']'}`);
+    if (r.chance(0.3)) lines.push('# a lab logger');
+    lines.push(['t (ms)', ...names].join(','));
+    samples.forEach((z, k) => lines.push([k * 2, ...z.map((v, c) => v / (c < 3 ? ff : tf))].join(',')));
+  }
+  return { text: `${lines.join('\n')}\n`, options, quantum, expected: [samples] };
+}
+
+function genImportCsv(r, heavy) {
+  if (heavy) return genParseCsv(r, heavy);
+  const mode = r.weighted([[35, 'valid'], [30, 'mutated'], [15, 'bad-options'], [10, 'header'], [10, 'weird']]);
+  const v = validLog(r);
+  switch (mode) {
+    case 'valid': return { mode, expectValid: true, steps: [call('importWrenchCsv', [v.text, v.options], 'import', { expected: v.expected, quantum: v.quantum })] };
+    case 'mutated': {
+      let t = v.text;
+      for (let m = r.int(1, 3); m > 0; m--) t = mutateCsv(r, t, ',');
+      return { mode, steps: [call('importWrenchCsv', [t, r.chance(0.7) ? v.options : mutate(r, { ...v.options, columns: { Fx: 'Fx' } })], 'import')] };
+    }
+    case 'bad-options': return { mode, steps: [call('importWrenchCsv', [v.text, r.chance(0.5) ? hostile(r, v.options, { allowSlow: false }) : weirdValue(r)], 'import')] };
+    case 'header': return { mode, steps: [call('wrenchCsvHeader', [r.chance(0.8) ? v.text : weirdCsvText(r), r.chance(0.8) ? v.options : weirdValue(r)], 'any')] };
+    default: return { mode, steps: [call('importWrenchCsv', [weirdCsvText(r), r.chance(0.5) ? undefined : weirdValue(r)], 'import')] };
+  }
+}
+
 function genApp(r, heavy) {
   const steps = [{ label: 'new App', kind: 'new', name: 'App', args: [], check: 'any' }];
   const names = Object.keys(APP_METHODS);
@@ -1350,7 +1460,8 @@ const TARGETS = {
   runMonteCarlo: { w: 6, gen: genRunMonteCarlo },
   MonteCarlo: { w: 7, gen: genMonteCarloClass },
   filterContact: { w: 18, gen: genFilterContact },
-  parseWrenchCsv: { w: 21, gen: genParseCsv },
+  parseWrenchCsv: { w: 15, gen: genParseCsv },
+  importWrenchCsv: { w: 12, gen: genImportCsv },
   App: { w: 22, gen: genApp },
   explainSample: { w: 6, gen: genExplainSample },
 };
