@@ -7,7 +7,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use contact_ekf::analysis::verdict::Status;
+use contact_ekf::analysis::verdict::RunStatus;
 use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::scenario::run_scenario;
 
@@ -22,7 +22,7 @@ fn nonsense_is_never_counted_as_identified() {
         "preset": "paper-seq1", "mismatch": { "sensor_bias": [0, 1e5, 0, 0, 0, 0] }, "samples_per_contact": 20
     })))
     .unwrap();
-    assert_eq!((r.identified, r.status, r.identified_at), (false, Status::Diverged, None));
+    assert_eq!((r.identified, r.status, r.identified_at), (false, RunStatus::Diverged, None));
     assert!(r.status_note.contains("α = 2.44e5° lies outside −180…180°"), "{}", r.status_note);
     // The run stops where it diverged, instead of choosing moves on nonsense.
     assert_eq!(r.contacts_used, 1);
@@ -31,12 +31,12 @@ fn nonsense_is_never_counted_as_identified() {
         "preset": "paper-seq1", "mismatch": { "sensor_bias": [0, 100, 0, 0, 0, 0] }
     })))
     .unwrap();
-    assert_eq!((r.identified, r.status), (false, Status::Diverged));
+    assert_eq!((r.identified, r.status), (false, RunStatus::Diverged));
     assert!(r.status_note.contains("F = −51.3 N lies outside 0…1.00e6 N"), "{}", r.status_note);
     // The presets, and a small bias, stay identified.
     for preset in ["paper-seq1", "paper-seq2", "experiment"] {
         let r = run_scenario(&config(serde_json::json!({ "preset": preset }))).unwrap();
-        assert_eq!((r.identified, r.status), (true, Status::Identified), "{preset}");
+        assert_eq!((r.identified, r.status), (true, RunStatus::Identified), "{preset}");
         assert_eq!(r.status_note, "P determines every state");
     }
 }
@@ -50,7 +50,7 @@ fn readings_far_from_the_model_are_inconsistent_not_identified() {
     .unwrap();
     let nis = sim.consistency.unwrap().nis.value;
     assert!(nis > 300.0, "{nis}");
-    assert_eq!((sim.identified, sim.status, sim.identified_at), (false, Status::Inconsistent, None));
+    assert_eq!((sim.identified, sim.status, sim.identified_at), (false, RunStatus::Inconsistent, None));
     assert!(
         sim.status_note.starts_with("The readings disagree with the model: the mean NIS is"),
         "{}",
@@ -123,7 +123,7 @@ fn a_tare_segment_and_a_gate_recover_the_truth_from_a_biased_log_with_spikes() {
     // The first 100 samples as the tare: the bias is subtracted and R comes
     // from the unloaded readings; the gate keeps the two spikes out.
     let fixed = run_log(&contacts, &moves, serde_json::json!({ "tare": { "samples": 100 }, "gate": 0.999 }));
-    assert_eq!(fixed.status, Status::Identified, "{}", fixed.status_note);
+    assert_eq!(fixed.status, RunStatus::Identified, "{}", fixed.status_note);
     let e = err(&fixed);
     let sd = fixed.contacts.last().unwrap().std.to_array();
     for i in 0..6 {
@@ -162,6 +162,9 @@ fn a_bad_tare_or_gate_is_refused_by_name() {
     assert!(refused(serde_json::json!({ "tare": {} })).starts_with("tare: give exactly one of samples"));
     assert!(refused(serde_json::json!({ "tare": { "readings": [[0, 0, 0, 0, 0, 0]] } }))
         .starts_with("tare.readings must hold from 2"));
+    let stuck = vec![[0.0, 0.1, 0.2, 0.3, 0.0, 0.0]; 5];
+    let e = refused(serde_json::json!({ "tare": { "readings": stuck } }));
+    assert!(e.starts_with("tare: the unloaded readings of Fy never vary, so R cannot come from them"), "{e}");
     let sim = run_scenario(&config(serde_json::json!({ "tare": { "samples": 10 } }))).unwrap_err().to_string();
     assert!(sim.starts_with("tare: only recorded measurements take it"), "{sim}");
 }
@@ -304,6 +307,10 @@ fn columns_a_log_names_its_own_way_are_mapped_by_hand() {
     assert!((read.sample_period_s.unwrap() - 0.002).abs() < 1e-12);
     let e = import_wrench_csv(&text, &options(serde_json::json!({ "columns": { "Fx": "force_9" } }))).unwrap_err();
     assert!(e.to_string().starts_with("columns.Fx: the header (line 1) has no column \"force_9\""), "{e}");
+    // One column mapped twice is refused by name.
+    let twice = options(serde_json::json!({ "columns": { "Fx": "force_1", "Fy": "force_1" } }));
+    let e = import_wrench_csv(&text, &twice).unwrap_err();
+    assert_eq!(e.to_string(), "columns.Fy: \"force_1\" is mapped to Fx already; each column holds one quantity");
     // A key that is no column is refused as the API reads options.
     let plain: contact_ekf::run::plain::Plain =
         serde_json::from_value(serde_json::json!({ "columns": { "Fw": "force_1" } })).unwrap();
@@ -328,7 +335,7 @@ fn torques_in_newton_millimetres_are_no_longer_taken_as_newton_metres() {
         .map(|c| import_wrench_csv(&text(c), &ImportOptions::default()).unwrap().measurements.remove(0))
         .collect();
     let right = run_log(&imported, &moves, serde_json::json!({}));
-    assert_eq!(right.status, Status::Identified);
+    assert_eq!(right.status, RunStatus::Identified);
     let y = right.contacts.last().unwrap().estimate.y;
     assert!((y - truth[4]).abs() < 0.0005, "y {y} against {}", truth[4]);
     // The same numbers taken as N·m, as the importer once did: y and z come

@@ -38,9 +38,10 @@ export function createState() {
     /** The Monte Carlo batch running or last done. */
     mc: { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null },
     /** The files chosen last, the recorded contacts imported from them
-     *  ({ rows, file } each), how each file was read, and the sample period
-     *  of the first with a time column. */
-    imported: { files: [], contacts: [], summary: [], samplePeriod: null },
+     *  ({ rows, file } each), how each file was read, the headers whose
+     *  kept column maps it used, and the sample period of the first file
+     *  with a time column. */
+    imported: { files: [], contacts: [], summary: [], remembered: [], samplePeriod: null },
     /** Whether the focus came with Tab, not with a pointer. */
     keyboardFocus: false,
     /** Read by `make bench` and the tests (window.contactEkf): the time each

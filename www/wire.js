@@ -8,7 +8,7 @@ import { showError } from './errors.js';
 import { shortcutFor, shortcutsChanged } from './keys.js';
 import { FILES, exportFile, savePngs } from './panels/exports.js';
 import { choosePair, dragEnd, dragMove, dragStart, orbitKey } from './panels/heat.js';
-import { importFiles, runImported } from './panels/import.js';
+import { importFiles, remapColumns, runImported } from './panels/import.js';
 import { follow, scrubTo, updateInside } from './panels/inside.js';
 import { cancelMonteCarlo, drawHistogram, exportMonteCarlo, runMonteCarlo } from './panels/montecarlo.js';
 import { applySetting, isSetting } from './panels/settings.js';
@@ -110,6 +110,7 @@ export function wire(s) {
     importFiles(s, [...event.dataTransfer.files]);
   });
   $('import-run').addEventListener('click', () => runImported(s));
+  $('import-remap').addEventListener('click', () => remapColumns(s));
 
   for (const [id, name, type, make] of FILES) {
     $(id).addEventListener('click', () => { showError(''); exportFile(s, name, type, make); });

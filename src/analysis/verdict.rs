@@ -14,7 +14,7 @@ use serde::Serialize;
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Status {
+pub enum RunStatus {
     /// P determines every state, and nothing below argues against it.
     Identified,
     /// Some state is still undetermined.
@@ -28,14 +28,14 @@ pub enum Status {
     Diverged,
 }
 
-impl Status {
+impl RunStatus {
     /// The status as the API writes it.
     pub fn name(self) -> &'static str {
         match self {
-            Status::Identified => "identified",
-            Status::Undetermined => "undetermined",
-            Status::Inconsistent => "inconsistent",
-            Status::Diverged => "diverged",
+            RunStatus::Identified => "identified",
+            RunStatus::Undetermined => "undetermined",
+            RunStatus::Inconsistent => "inconsistent",
+            RunStatus::Diverged => "diverged",
         }
     }
 }
@@ -44,7 +44,7 @@ impl Status {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Verdict {
     /// How the run ended.
-    pub status: Status,
+    pub status: RunStatus,
     /// Why, in a sentence that starts with a capital and has no full stop.
     pub reason: String,
 }
@@ -87,7 +87,7 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
     if let Some(i) = (0..N).find(|&i| !inside(i)) {
         let (lo, hi) = PHYSICAL[i];
         return Verdict {
-            status: Status::Diverged,
+            status: RunStatus::Diverged,
             reason: format!(
                 "The estimate has left every physical range: {} = {}{} lies outside {}…{}{}, so the filter has \
                  diverged (check the units, a sensor bias, R)",
@@ -103,7 +103,7 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
     let sd = State::from_fn(|i, _| P[(i, i)].max(f64::MIN_POSITIVE).sqrt());
     if let Err(smallest) = positive_semi_definite(P, &sd, OWN_PSD_TOLERANCE) {
         return Verdict {
-            status: Status::Diverged,
+            status: RunStatus::Diverged,
             reason: format!(
                 "P is no longer a covariance: scaled by its own diagonal, its smallest eigenvalue is {} \
                  (rounding has eaten the information), so the filter has diverged",
@@ -114,7 +114,7 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
     let expected = dof as f64;
     if nis_mean.is_nan() || nis_mean > INCONSISTENT_FACTOR * expected {
         return Verdict {
-            status: Status::Inconsistent,
+            status: RunStatus::Inconsistent,
             reason: format!(
                 "The readings disagree with the model: the mean NIS is {} where {expected} is expected, more than \
                  {INCONSISTENT_FACTOR} times, so P's verdict cannot be trusted (check the units, a sensor bias, R)",
@@ -123,9 +123,9 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
         };
     }
     if determined {
-        Verdict { status: Status::Identified, reason: "P determines every state".to_string() }
+        Verdict { status: RunStatus::Identified, reason: "P determines every state".to_string() }
     } else {
-        Verdict { status: Status::Undetermined, reason: "P leaves some state undetermined".to_string() }
+        Verdict { status: RunStatus::Undetermined, reason: "P leaves some state undetermined".to_string() }
     }
 }
 
@@ -161,10 +161,10 @@ mod tests {
     #[test]
     fn a_sound_run_is_identified_or_undetermined() {
         let (x, P) = healthy();
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, Status::Identified);
-        assert_eq!(verdict(&x, &P, false, 3.0, 3).status, Status::Undetermined);
+        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Identified);
+        assert_eq!(verdict(&x, &P, false, 3.0, 3).status, RunStatus::Undetermined);
         // A compliance or a small bias raises NIS a little: still trusted.
-        assert_eq!(verdict(&x, &P, true, 30.0, 3).status, Status::Identified);
+        assert_eq!(verdict(&x, &P, true, 30.0, 3).status, RunStatus::Identified);
     }
 
     #[test]
@@ -172,7 +172,7 @@ mod tests {
         let (mut x, P) = healthy();
         x[1] = 4256.6; // α 243,885°
         let v = verdict(&x, &P, true, 3.0, 3);
-        assert_eq!(v.status, Status::Diverged);
+        assert_eq!(v.status, RunStatus::Diverged);
         assert!(v.reason.contains("α = 2.44e5° lies outside −180…180°"), "{}", v.reason);
         let (mut x, _) = healthy();
         x[0] = -2.7;
@@ -182,7 +182,7 @@ mod tests {
         assert!(verdict(&x, &P, true, 3.0, 3).reason.contains("y = 4040 m lies outside −10…10 m"));
         let (mut x, _) = healthy();
         x[5] = f64::NAN;
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, Status::Diverged);
+        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Diverged);
     }
 
     #[test]
@@ -190,13 +190,13 @@ mod tests {
         let (x, mut P) = healthy();
         // Tiny variances, perfectly healthy at their own scale…
         P *= 1e-20;
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, Status::Identified);
+        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Identified);
         // …and a correlation past −1 between α and β, which the prior's
         // scale (σ₀² ≫ these entries) would hide.
         P[(1, 2)] = -1.002e-26;
         P[(2, 1)] = -1.002e-26;
         let v = verdict(&x, &P, true, 3.0, 3);
-        assert_eq!(v.status, Status::Diverged);
+        assert_eq!(v.status, RunStatus::Diverged);
         assert!(v.reason.contains("smallest eigenvalue is −2.0e-3"), "{}", v.reason);
     }
 
@@ -204,8 +204,8 @@ mod tests {
     fn readings_far_from_the_model_are_inconsistent() {
         let (x, P) = healthy();
         let v = verdict(&x, &P, true, 2100.0, 3);
-        assert_eq!(v.status, Status::Inconsistent);
+        assert_eq!(v.status, RunStatus::Inconsistent);
         assert!(v.reason.contains("the mean NIS is 2100 where 3 is expected"), "{}", v.reason);
-        assert_eq!(verdict(&x, &P, true, f64::NAN, 3).status, Status::Inconsistent);
+        assert_eq!(verdict(&x, &P, true, f64::NAN, 3).status, RunStatus::Inconsistent);
     }
 }

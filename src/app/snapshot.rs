@@ -5,7 +5,7 @@
 
 use crate::analysis::consistency::{Check, RunConsistency};
 use crate::analysis::observability::Classification;
-use crate::analysis::verdict::Status as VerdictStatus;
+use crate::analysis::verdict::RunStatus;
 use crate::app::catalogue;
 use crate::app::log::{check_text, labels};
 use crate::app::race::RaceRow;
@@ -373,13 +373,13 @@ fn status(s: &Session, mode: Mode, at: &Position, c: &Classification) -> Status 
     }
     let verdict = s.verdict();
     match verdict.status {
-        VerdictStatus::Diverged => {
+        RunStatus::Diverged => {
             return Status {
                 main: format!("Diverged at contact {contact}: not identified"),
                 detail: format!("{}. The run stops here.", verdict.reason),
             }
         }
-        VerdictStatus::Inconsistent if s.contacts().last().is_some_and(|r| r.classification.identified()) => {
+        RunStatus::Inconsistent if s.contacts().last().is_some_and(|r| r.classification.identified()) => {
             return Status {
                 main: format!(
                     "Inconsistent after contact {contact}: P says all six are determined, but not identified"

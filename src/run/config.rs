@@ -184,6 +184,20 @@ fn tare_of(tare: &Tare, first: &mut Vec<Wrench>) -> Result<(Wrench, Wrench)> {
         }
     };
     let variance = variance_from_samples(&unloaded).map_err(|e| e.context("tare"))?;
+    // Readings that never vary (a channel stuck, or copied) give no R: the
+    // floor would stand in for it and every sample would be far off.
+    let first = unloaded[0];
+    if let Some(&c) = INFORMATIVE.iter().find(|&&c| unloaded.iter().all(|z| z[c] == first[c])) {
+        return Err(Error::new(
+            Kind::Range,
+            "tare",
+            format!(
+                "the unloaded readings of {} never vary, so R cannot come from them; give measurement_sigma, or a \
+                 longer unloaded segment",
+                CHANNELS[c]
+            ),
+        ));
+    }
     let mean = unloaded.iter().fold(Wrench::zeros(), |a, z| a + z) / unloaded.len() as f64;
     Ok((mean, variance))
 }

@@ -232,6 +232,7 @@ pub struct ImportedColumn {
 pub struct WrenchImport {
     /// One array of `[Fx, Fy, Fz, Mx, My, Mz]` rows (N, N·m) per contact:
     /// what `runScenario` takes as `measurements`.
+    #[cfg_attr(target_arch = "wasm32", tsify(type = "WrenchRow[][]"))]
     pub measurements: Measurements,
     /// The median step of the time column within a contact, in s; `None`
     /// without one.
@@ -398,6 +399,18 @@ pub fn wrench_csv_header(text: &str, options: &ImportOptions) -> Result<CsvHeade
 fn roles(line: usize, names: &[String], options: &ImportOptions) -> Result<Vec<Column>> {
     let mut mapped: Vec<(Column, &str)> = Vec::new();
     for (key, column, name) in options.columns.iter().flat_map(ColumnMap::mapped) {
+        if let Some((other, _)) = mapped.iter().find(|(_, n)| *n == name) {
+            let other = match other {
+                Column::Channel(c) => CHANNELS[*c],
+                Column::Time => "t",
+                _ => "contact",
+            };
+            return Err(Error::new(
+                Kind::Range,
+                format!("columns.{key}"),
+                format!("\"{name}\" is mapped to {other} already; each column holds one quantity"),
+            ));
+        }
         if !names.iter().any(|n| n == name) {
             return Err(Error::new(
                 Kind::Range,

@@ -7,7 +7,7 @@
 //! writes them; `covariance` is in SI units (N, rad, m).
 
 use crate::analysis::consistency::{Check, RunConsistency};
-use crate::analysis::verdict::Status;
+use crate::analysis::verdict::RunStatus;
 use crate::error::Result;
 use crate::filter::estimate::standard_deviations;
 use crate::filter::estimator::FilterKind;
@@ -37,7 +37,7 @@ pub struct ScenarioResult {
     /// its expected value: wrong units, a bias, R far too small) or
     /// `"diverged"` (the estimate left every physical range, or P is no
     /// covariance by its own scale; the run stops there).
-    pub status: Status,
+    pub status: RunStatus,
     /// Why, in a sentence.
     pub status_note: String,
     /// Contacts made.
@@ -193,7 +193,7 @@ impl ScenarioResult {
         let contacts: Vec<ContactResult> =
             session.contacts().iter().map(|c| ContactResult::of(c, session.tolerance(), with_trace)).collect();
         let verdict = session.verdict();
-        let identified = verdict.status == Status::Identified;
+        let identified = verdict.status == RunStatus::Identified;
         let identified_at =
             session.contacts().iter().find(|c| identified && c.classification.identified()).map(|c| c.index);
         ScenarioResult {

@@ -8,7 +8,7 @@
 
 use crate::analysis::consistency::{nees, Check, RunConsistency};
 use crate::analysis::observability::Classification;
-use crate::analysis::verdict::{verdict, Status, Verdict};
+use crate::analysis::verdict::{verdict, RunStatus, Verdict};
 use crate::error::{Error, Kind, Result};
 use crate::filter::batch::BatchContact;
 use crate::filter::estimate::{variance_from_samples, CovarianceUpdate, Estimate};
@@ -362,7 +362,7 @@ impl Session {
     /// estimate that has not diverged, on readings that agree with the
     /// model ([`Session::verdict`]).
     pub fn identified(&self) -> bool {
-        self.verdict().status == Status::Identified
+        self.verdict().status == RunStatus::Identified
     }
 
     /// What the run amounts to after its last finished contact.
@@ -371,7 +371,7 @@ impl Session {
             (Some(last), Some(c)) => {
                 verdict(&last.x, &last.P, last.classification.identified(), c.nis.value, INFORMATIVE.len())
             }
-            _ => Verdict { status: Status::Undetermined, reason: "No contact is finished yet".to_string() },
+            _ => Verdict { status: RunStatus::Undetermined, reason: "No contact is finished yet".to_string() },
         }
     }
 
@@ -445,7 +445,7 @@ impl Session {
             return Ok(None);
         }
         // A diverged filter would choose its moves on nonsense: the run stops.
-        if self.verdict().status == Status::Diverged {
+        if self.verdict().status == RunStatus::Diverged {
             return Ok(None);
         }
         let Some(last) = self.contacts.last() else { return Ok(None) };

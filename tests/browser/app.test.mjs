@@ -462,6 +462,21 @@ test('a log with its own column names is mapped by hand once, and a logger\'s co
   await page.setInputFiles('#csv-files', file);
   await page.locator('#import-table tbody tr').nth(3).waitFor();
   assert.equal(await dialog.isVisible(), false);
+  // A unit changed reads the files again, and keeps the moves chosen.
+  await page.getByRole('combobox', { name: 'Move before contact 3' }).selectOption('tilt');
+  await page.getByRole('textbox', { name: 'Tilt before contact 3 (degrees)' }).fill('-20');
+  await page.selectOption('#import-torque-unit', 'N·mm');
+  await page.waitForFunction(() => document.getElementById('import-summary').textContent.includes('in N·mm (assumed)'));
+  assert.equal(await page.getByRole('combobox', { name: 'Move before contact 3' }).inputValue(), 'tilt');
+  assert.equal(await page.getByRole('textbox', { name: 'Tilt before contact 3 (degrees)' }).inputValue(), '-20');
+  await page.selectOption('#import-torque-unit', '');
+  // A wrong map can be undone: the dialog asks again.
+  await button(page, 'Map the columns again').click();
+  await dialog.waitFor();
+  assert.equal(await dialog.locator('select[data-role="Fy"]').inputValue(), 'force_2');
+  await dialog.locator('select[data-role="Fx"]').selectOption('force_1');
+  await button(page, 'Use these columns').click();
+  await page.waitForFunction(() => document.getElementById('import-summary').textContent.includes('in N·m (assumed)'));
   await importAndRun(page, file, ['turn', 'tilt:26', 'reverse']);
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 20000 });
 

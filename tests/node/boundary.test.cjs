@@ -139,8 +139,14 @@ test('8. a covariance that is not one never counts as information', () => {
 });
 
 test('9. a run that cannot go on says so, and a failed step keeps nothing', () => {
-  refuses(() => m.runScenario({ strategy: 'greedy', noise_sigma: [0.2, 0.2, 1e5, 0.01, 0.01, 0.01], measurement_sigma: [0.2, 0.2, 0.2, 0.01, 0.01, 0.01] }),
-    /the greedy strategy cannot rank any candidate move/);
+  // Readings 500,000 times noisier than R says: the filter diverges at the
+  // first contact, and the run stops there, saying so, before the greedy
+  // strategy would rank moves on nonsense.
+  const wild = m.runScenario({ strategy: 'greedy', noise_sigma: [0.2, 0.2, 1e5, 0.01, 0.01, 0.01], measurement_sigma: [0.2, 0.2, 0.2, 0.01, 0.01, 0.01] });
+  assert.strictEqual(wild.status, 'diverged');
+  assert.strictEqual(wild.identified, false);
+  assert.strictEqual(wild.contacts_used, 1);
+  assert.match(wild.status_note, /^The estimate has left every physical range: /);
   // A sensor bias of 1 MN breaks the filter at sample 6 of the first contact.
   const app = new m.App();
   app.replay({ seed: 0, mismatch: { compliance_deg_per_newton: 0, sensor_bias: [0, 1e6, 0, 0, 0, 0] } }, []);
@@ -226,5 +232,14 @@ test('14. the batch filter\'s work, which grows with the square of the contacts,
   // The EKF's work on the same run is linear, and it runs.
   const ekf = m.runScenario({ ...batch, filter: 'ekf', max_contacts: 50 });
   assert.strictEqual(ekf.contacts.length, 50);
+  ok();
+});
+
+test('15. nonsense is never identified: a run whose estimate leaves every physical range has diverged, and stops', () => {
+  const r = m.runScenario({ preset: 'paper-seq1', mismatch: { sensor_bias: [0, 1e5, 0, 0, 0, 0] }, samples_per_contact: 20 });
+  assert.deepStrictEqual([r.identified, r.status, r.identified_at, r.contacts_used], [false, 'diverged', null, 1]);
+  assert.match(r.status_note, /α = 2\.44e5° lies outside −180…180°/);
+  const mc = m.runMonteCarlo({ runs: 5, preset: 'paper-seq1', mismatch: { sensor_bias: [0, 1e5, 0, 0, 0, 0] }, samples_per_contact: 20 });
+  assert.ok(mc.strategies.every((s) => s.identified === 0), JSON.stringify(mc.strategies.map((s) => s.identified)));
   ok();
 });

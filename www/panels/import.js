@@ -36,16 +36,17 @@ function importOptions(names) {
 
 /** Ask which of `header`'s columns is which; resolves with the map, or
  *  null when the user cancels. */
-function askColumns(s, file, header) {
+function askColumns(s, file, header, kept = {}) {
   const dialog = $('column-map');
   const roles = [...s.names.channels, 't', 'contact'];
   const label = (role) => (role === 't' ? 'time (optional)' : role === 'contact' ? 'contact (optional)' : role);
-  $('column-map-why').textContent = `${file}: the header on line ${header.line} does not name ${header.unmatched.join(', ')}. `
-    + 'Choose the column that holds each.';
+  $('column-map-why').textContent = header.unmatched.length > 0
+    ? `${file}: the header on line ${header.line} does not name ${header.unmatched.join(', ')}. Choose the column that holds each.`
+    : `${file}: the header on line ${header.line}. Choose the column that holds each.`;
   $('column-map-fields').replaceChildren(...roles.map((role) => el('label', {},
     label(role), ' ',
     el('select', { dataset: { role } }, el('option', { value: '' }, '—'),
-      ...header.names.map((n) => el('option', { value: n, selected: n === role }, n))))));
+      ...header.names.map((n) => el('option', { value: n, selected: (kept[role] ?? role) === n }, n))))));
   return new Promise((resolve) => {
     dialog.addEventListener('close', () => {
       if (dialog.returnValue !== 'use') return resolve(null);
@@ -82,29 +83,58 @@ function moveSelect(s, index) {
   ];
 }
 
+/** The moves and tilts chosen in the table, by contact. */
+function chosenMoves() {
+  const chosen = new Map();
+  for (const select of document.querySelectorAll('#import-table select[data-contact]')) {
+    const i = select.dataset.contact;
+    chosen.set(i, { key: select.value, tilt: document.querySelector(`input[data-tilt="${i}"]`).value });
+  }
+  return chosen;
+}
+
 function showImport(s) {
-  const { contacts, summary } = s.imported;
+  const { contacts, summary, remembered } = s.imported;
   const table = $('import-table');
+  // The same files read again (a unit changed): the moves chosen stay.
+  const chosen = chosenMoves();
   table.hidden = contacts.length === 0;
   $('import-run').hidden = contacts.length === 0;
   $('import-clean').hidden = contacts.length === 0;
+  $('import-remap').hidden = remembered.length === 0;
   $('import-summary').textContent = summary.join(' ');
   table.tBodies[0].replaceChildren(...contacts.map((c, i) => el('tr', {},
     el('td', {}, String(i + 1)), el('td', {}, String(c.rows.length)), el('td', {}, c.file),
     el('td', {}, ...(i === 0 ? ['first contact'] : moveSelect(s, i))))));
+  for (const [i, { key, tilt }] of chosen) {
+    const select = document.querySelector(`#import-table select[data-contact="${i}"]`);
+    if (!select) continue;
+    select.value = key;
+    document.querySelector(`input[data-tilt="${i}"]`).value = tilt;
+  }
+}
+
+/** Read the last import's files again, asking for each file's columns,
+ *  the map kept for it chosen to start with. */
+export function remapColumns(s) {
+  importFiles(s, s.imported.files, { ask: true });
 }
 
 /** Read the chosen files (an array of File) in name order; one bad file
  *  refuses them all. They are kept, to be read again when a unit changes. */
-export async function importFiles(s, files) {
+export async function importFiles(s, files, { ask = false } = {}) {
   $('import-error').textContent = '';
-  s.imported = { files, contacts: [], summary: [], samplePeriod: null };
-  showImport(s);
   const sorted = [...files].sort((a, b) => a.name.localeCompare(b.name, 'en', { numeric: true }));
   const contacts = [];
   const summary = [];
+  const remembered = [];
   let samplePeriod = null;
-  const refuse = (message) => { $('import-error').textContent = message; };
+  // A refused file leaves nothing imported (the run on screen stays).
+  const refuse = (message) => {
+    s.imported = { files, contacts: [], summary: [], remembered: [], samplePeriod: null };
+    showImport(s);
+    $('import-error').textContent = message;
+  };
   for (const file of sorted) {
     const limit = s.names.limits.max_file_bytes;
     if (file.size > limit) {
@@ -115,11 +145,13 @@ export async function importFiles(s, files) {
       let options = importOptions(null);
       let header = wrenchCsvHeader(text, options);
       options = importOptions(header.names);
+      if (options.columns) remembered.push(header.names);
       header = wrenchCsvHeader(text, options);
-      if (header.unmatched.length > 0) {
-        const columns = await askColumns(s, file.name, header);
+      if (header.unmatched.length > 0 || (ask && options.columns)) {
+        const columns = await askColumns(s, file.name, header, options.columns);
         if (columns === null) return refuse(`${file.name}: its columns were not mapped, so it was not read`);
         options = { ...options, columns };
+        remembered.push(header.names);
       }
       const read = importWrenchCsv(text, options);
       for (const rows of read.measurements) contacts.push({ rows, file: file.name });
@@ -130,7 +162,7 @@ export async function importFiles(s, files) {
       return;
     }
   }
-  s.imported = { files, contacts, summary, samplePeriod };
+  s.imported = { files, contacts, summary, remembered, samplePeriod };
   showImport(s);
 }
 
@@ -156,6 +188,8 @@ export function runImported(s) {
     $('import-error').textContent = '';
     startScenario(s);
   } catch (err) {
-    if (!checkBroken(s, err)) $('import-error').textContent = err.message;
+    if (checkBroken(s, err)) return;
+    $('import-error').textContent = err.message;
+    $('import-error').scrollIntoView({ block: 'nearest' });
   }
 }
