@@ -347,3 +347,32 @@ fn torques_in_newton_millimetres_are_no_longer_taken_as_newton_metres() {
     let wrong = run_log(&misread, &moves, serde_json::json!({}));
     assert!(!wrong.identified, "{:?}", wrong.status);
 }
+
+#[test]
+fn a_covariance_indefinite_by_its_own_scale_stops_the_run_and_nees_is_never_infinite() {
+    // R on Fz 1e-7, two million times smaller than the noise: the prior's
+    // scale showed P as a covariance, its own diagonal shows it is not
+    // (the fuzzer's seed 22, case 34482).
+    let e = run_scenario(&config(serde_json::json!({
+        "truth": { "alpha_deg": 29.82393122274132, "beta_deg": 7.898776085612983, "gamma_deg": -6.781682191177307, "y": 0.0021613911545550393 },
+        "initial": { "force": 6.494010069834155 }, "seed": 378, "strategy": "random",
+        "measurement_sigma": [0.2, 0.2, 1e-7, 0.01, 0.01, 0.01]
+    })))
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("P is no longer a covariance (smallest eigenvalue of P scaled by its own diagonal: "),
+        "{e}"
+    );
+    // A prior σ of 1e-154: its NEES overflowed to NaN; now it is absent
+    // (cases 7010 and 16489).
+    for cfg in [
+        serde_json::json!({ "samples_per_contact": 298, "prior_sigma": { "beta_deg": 1e-154 } }),
+        serde_json::json!({ "seed": 580, "covariance_update": "standard", "prior_sigma": { "alpha_deg": 1e-154 } }),
+    ] {
+        if let Ok(r) = run_scenario(&config(cfg)) {
+            for c in &r.contacts {
+                assert!(c.nees.is_none_or(|n| n.value.is_finite()), "{:?}", c.nees);
+            }
+        }
+    }
+}

@@ -93,7 +93,9 @@ pub struct RunConsistency {
 pub fn nees(estimate: &State, truth: &State, P: &Covariance) -> Option<f64> {
     let e = estimate - truth;
     let chol = P.cholesky()?;
-    Some(e.dot(&chol.solve(&e)))
+    // A variance near the smallest double (a prior σ of 1e-154) can make the
+    // solve overflow: no number, rather than an infinite or NaN one.
+    Some(e.dot(&chol.solve(&e))).filter(|v| v.is_finite())
 }
 
 /// The regularised lower incomplete gamma function P(a, x).

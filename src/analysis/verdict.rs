@@ -3,11 +3,9 @@
 //! readily as of one that has converged: P shrinks with every sample
 //! whatever the readings are. So a run counts as identified only when P
 //! determines every state, its estimate lies where a grasp and a contact
-//! can, P is still a covariance, and the readings agree with the model.
-#![allow(non_snake_case)]
+//! can and the readings agree with the model.
 
-use crate::model::eigen::positive_semi_definite;
-use crate::model::state::{Covariance, State, DISPLAY_UNITS, N, SYMBOLS, TO_DISPLAY};
+use crate::model::state::{State, DISPLAY_UNITS, N, SYMBOLS, TO_DISPLAY};
 use serde::Serialize;
 
 /// How a run ended.
@@ -23,8 +21,9 @@ pub enum RunStatus {
     /// mean NIS beyond [`INCONSISTENT_FACTOR`] times its expected value):
     /// wrong units, a sensor bias, or R far too small.
     Inconsistent,
-    /// The estimate has left every physical range, or P is no longer a
-    /// covariance: nothing the filter says can be trusted.
+    /// The estimate has left every physical range: nothing the filter says
+    /// can be trusted. (A P that is no longer a covariance, scaled by its
+    /// own diagonal, stops the run with an error before any verdict.)
     Diverged,
 }
 
@@ -55,11 +54,6 @@ pub struct Verdict {
 /// preset's 3.05 against 3).
 pub const INCONSISTENT_FACTOR: f64 = 100.0;
 
-/// Smallest eigenvalue of P scaled by its own diagonal (a correlation
-/// matrix, whose eigenvalues sum to 6) that still counts as ≥ 0: rounding
-/// leaves a healthy run's near −1e-12 even at correlations of −0.9999.
-pub const OWN_PSD_TOLERANCE: f64 = 1e-6;
-
 /// Where a state can physically lie: a contact force in (0, 1e6] N; the
 /// angles within a half turn (past it an angle has wrapped round and says
 /// nothing; a scripted Tilt may well take a true α to 88°, so a quarter
@@ -69,10 +63,10 @@ pub const OWN_PSD_TOLERANCE: f64 = 1e-6;
 pub const PHYSICAL: [(f64, f64); N] =
     [(0.0, 1e6), (-180.0, 180.0), (-180.0, 180.0), (-180.0, 180.0), (-10.0, 10.0), (-10.0, 10.0)];
 
-/// The verdict on an estimate `x` with covariance `P` (SI units), whose
-/// states P determines or not (`determined`), after samples whose mean NIS
+/// The verdict on an estimate `x` (SI units), whose states P determines or
+/// not (`determined`), after samples whose mean NIS
 /// is `nis_mean` with `dof` degrees of freedom each.
-pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: usize) -> Verdict {
+pub fn verdict(x: &State, determined: bool, nis_mean: f64, dof: usize) -> Verdict {
     let user = |i: usize| x[i] * if i == 0 || i >= 4 { 1.0 } else { TO_DISPLAY[i] };
     let unit = |i: usize| match i {
         0 => " N",
@@ -97,17 +91,6 @@ pub fn verdict(x: &State, P: &Covariance, determined: bool, nis_mean: f64, dof: 
                 shown(lo),
                 shown(hi),
                 unit(i)
-            ),
-        };
-    }
-    let sd = State::from_fn(|i, _| P[(i, i)].max(f64::MIN_POSITIVE).sqrt());
-    if let Err(smallest) = positive_semi_definite(P, &sd, OWN_PSD_TOLERANCE) {
-        return Verdict {
-            status: RunStatus::Diverged,
-            reason: format!(
-                "P is no longer a covariance: scaled by its own diagonal, its smallest eigenvalue is {} \
-                 (rounding has eaten the information), so the filter has diverged",
-                signed(format!("{smallest:.1e}"))
             ),
         };
     }
@@ -153,59 +136,43 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
-    fn healthy() -> (State, Covariance) {
-        let x = State::from_column_slice(&[5.0, 0.66, 0.12, 0.05, 0.009, 0.007]);
-        (x, Covariance::from_diagonal(&State::repeat(1e-6)))
+    fn healthy() -> State {
+        State::from_column_slice(&[5.0, 0.66, 0.12, 0.05, 0.009, 0.007])
     }
 
     #[test]
     fn a_sound_run_is_identified_or_undetermined() {
-        let (x, P) = healthy();
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Identified);
-        assert_eq!(verdict(&x, &P, false, 3.0, 3).status, RunStatus::Undetermined);
+        let x = healthy();
+        assert_eq!(verdict(&x, true, 3.0, 3).status, RunStatus::Identified);
+        assert_eq!(verdict(&x, false, 3.0, 3).status, RunStatus::Undetermined);
         // A compliance or a small bias raises NIS a little: still trusted.
-        assert_eq!(verdict(&x, &P, true, 30.0, 3).status, RunStatus::Identified);
+        assert_eq!(verdict(&x, true, 30.0, 3).status, RunStatus::Identified);
     }
 
     #[test]
     fn an_estimate_out_of_range_has_diverged() {
-        let (mut x, P) = healthy();
+        let mut x = healthy();
         x[1] = 4256.6; // α 243,885°
-        let v = verdict(&x, &P, true, 3.0, 3);
+        let v = verdict(&x, true, 3.0, 3);
         assert_eq!(v.status, RunStatus::Diverged);
         assert!(v.reason.contains("α = 2.44e5° lies outside −180…180°"), "{}", v.reason);
-        let (mut x, _) = healthy();
+        let mut x = healthy();
         x[0] = -2.7;
-        assert!(verdict(&x, &P, true, 3.0, 3).reason.contains("F = −2.7 N lies outside 0…1.00e6 N"));
-        let (mut x, _) = healthy();
+        assert!(verdict(&x, true, 3.0, 3).reason.contains("F = −2.7 N lies outside 0…1.00e6 N"));
+        let mut x = healthy();
         x[4] = 4040.0;
-        assert!(verdict(&x, &P, true, 3.0, 3).reason.contains("y = 4040 m lies outside −10…10 m"));
-        let (mut x, _) = healthy();
+        assert!(verdict(&x, true, 3.0, 3).reason.contains("y = 4040 m lies outside −10…10 m"));
+        let mut x = healthy();
         x[5] = f64::NAN;
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Diverged);
-    }
-
-    #[test]
-    fn a_p_that_is_no_covariance_by_its_own_scale_has_diverged() {
-        let (x, mut P) = healthy();
-        // Tiny variances, perfectly healthy at their own scale…
-        P *= 1e-20;
-        assert_eq!(verdict(&x, &P, true, 3.0, 3).status, RunStatus::Identified);
-        // …and a correlation past −1 between α and β, which the prior's
-        // scale (σ₀² ≫ these entries) would hide.
-        P[(1, 2)] = -1.002e-26;
-        P[(2, 1)] = -1.002e-26;
-        let v = verdict(&x, &P, true, 3.0, 3);
-        assert_eq!(v.status, RunStatus::Diverged);
-        assert!(v.reason.contains("smallest eigenvalue is −2.0e-3"), "{}", v.reason);
+        assert_eq!(verdict(&x, true, 3.0, 3).status, RunStatus::Diverged);
     }
 
     #[test]
     fn readings_far_from_the_model_are_inconsistent() {
-        let (x, P) = healthy();
-        let v = verdict(&x, &P, true, 2100.0, 3);
+        let x = healthy();
+        let v = verdict(&x, true, 2100.0, 3);
         assert_eq!(v.status, RunStatus::Inconsistent);
         assert!(v.reason.contains("the mean NIS is 2100 where 3 is expected"), "{}", v.reason);
-        assert_eq!(verdict(&x, &P, true, f64::NAN, 3).status, RunStatus::Inconsistent);
+        assert_eq!(verdict(&x, true, f64::NAN, 3).status, RunStatus::Inconsistent);
     }
 }

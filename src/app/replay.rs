@@ -10,9 +10,10 @@ use crate::run::config::{thousands, ScenarioConfig};
 use crate::run::session::{Session, Setup};
 
 /// The most work, in EKF samples ([`FilterKind::work`]), that the page
-/// replays at once (a shared link, Undo, Back): about 0.2 s in WebAssembly
-/// here. A link that asks for more is refused with a message, before any
-/// of it runs; `runScenario` and the command-line tool take up to
+/// replays at once (a shared link, Undo, Back): 0.25–0.33 s in WebAssembly
+/// on this 2-core machine for a batch run at the limit (200 samples × 44
+/// contacts). A link that asks for more is refused with a message, before
+/// any of it runs; `runScenario` and the command-line tool take up to
 /// [`MAX_RUN_WORK`](crate::run::config::MAX_RUN_WORK).
 pub const PAGE_REPLAY_WORK: u64 = 2_000_000;
 

@@ -113,22 +113,27 @@ fn busy() -> Error {
     Error::new(Kind::State, "", "finish filtering the current contact first")
 }
 
-/// Smallest eigenvalue of P scaled by the prior (`Pᵢⱼ / σ₀ᵢσ₀ⱼ`) that still
-/// counts as ≥ 0: rounding leaves a well-determined state's scaled variance
-/// near 1e-12, never below −1e-12.
-pub const PSD_TOLERANCE: f64 = 1e-12;
+/// Smallest eigenvalue of P scaled by its own diagonal (`Pᵢⱼ / √(PᵢᵢPⱼⱼ)`,
+/// a correlation matrix) that still counts as ≥ 0: rounding leaves a healthy
+/// run's near −1e-15, even at correlations of −0.9999.
+pub const PSD_TOLERANCE: f64 = 1e-9;
 
 /// P after a contact must be a covariance: every variance positive and the
-/// matrix scaled by the prior positive semi-definite. A P that is not says
-/// that rounding has eaten the information (data far from the model), so the
-/// run stops with an error rather than count it as knowledge.
-pub fn check_covariance(P: &Covariance, prior_sigma: &State) -> Result<()> {
-    let why = match positive_semi_definite(P, prior_sigma, PSD_TOLERANCE) {
-        Ok(()) => match (0..N).find(|&i| P[(i, i)] <= 0.0) {
-            None => return Ok(()),
-            Some(i) => format!("the variance of {} is {:.3e}", SYMBOLS[i], P[(i, i)]),
-        },
-        Err(smallest) => format!("smallest eigenvalue of P scaled by the prior: {smallest:.3e}"),
+/// matrix scaled by its own diagonal positive semi-definite. (Scaled by the
+/// prior instead, a P whose variances have shrunk a millionfold hides an
+/// indefinite block.) A P that is not says that rounding has eaten the
+/// information (data far from the model), so the run stops with an error
+/// rather than count it as knowledge.
+pub fn check_covariance(P: &Covariance) -> Result<()> {
+    let why = match (0..N).find(|&i| !(P[(i, i)] > 0.0)) {
+        Some(i) => format!("the variance of {} is {:.3e}", SYMBOLS[i], P[(i, i)]),
+        None => {
+            let sd = State::from_fn(|i, _| P[(i, i)].sqrt());
+            match positive_semi_definite(P, &sd, PSD_TOLERANCE) {
+                Ok(()) => return Ok(()),
+                Err(smallest) => format!("smallest eigenvalue of P scaled by its own diagonal: {smallest:.3e}"),
+            }
+        }
     };
     Err(Error::new(
         Kind::Numerical,
@@ -368,9 +373,7 @@ impl Session {
     /// What the run amounts to after its last finished contact.
     pub fn verdict(&self) -> Verdict {
         match (self.contacts.last(), self.consistency()) {
-            (Some(last), Some(c)) => {
-                verdict(&last.x, &last.P, last.classification.identified(), c.nis.value, INFORMATIVE.len())
-            }
+            (Some(last), Some(c)) => verdict(&last.x, last.classification.identified(), c.nis.value, INFORMATIVE.len()),
             _ => Verdict { status: RunStatus::Undetermined, reason: "No contact is finished yet".to_string() },
         }
     }
@@ -417,7 +420,7 @@ impl Session {
         }
         if active.next == active.samples.len() {
             let estimate = active.filter.estimate();
-            if let Err(e) = check_covariance(&estimate.P, &self.prior_sigma) {
+            if let Err(e) = check_covariance(&estimate.P) {
                 let e = e.context(&format!("contact {}", active.index));
                 undo(active);
                 return Err(e);
