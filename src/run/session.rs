@@ -125,7 +125,7 @@ pub const PSD_TOLERANCE: f64 = 1e-9;
 /// information (data far from the model), so the run stops with an error
 /// rather than count it as knowledge.
 pub fn check_covariance(P: &Covariance) -> Result<()> {
-    let why = match (0..N).find(|&i| !(P[(i, i)] > 0.0)) {
+    let why = match (0..N).find(|&i| P[(i, i)].is_nan() || P[(i, i)] <= 0.0) {
         Some(i) => format!("the variance of {} is {:.3e}", SYMBOLS[i], P[(i, i)]),
         None => {
             let sd = State::from_fn(|i, _| P[(i, i)].sqrt());
