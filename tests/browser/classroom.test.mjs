@@ -273,7 +273,9 @@ test('the keyboard: Space is Pause / Play after any control, shortcuts after the
   await page.waitForTimeout(200);
   assert.equal(await playing(), was);
   assert.equal(await page.locator('#help').getAttribute('open'), null);
-  assert.match(await statusMain(page), new RegExp(`^${status.slice(0, 10)}`));
+  // No contact was made (the one being filtered may finish meanwhile).
+  const contactOf = (text) => text.match(/^Contact (\d+)/)?.[1];
+  assert.equal(contactOf(await statusMain(page)), contactOf(status));
   assert.equal(await page.locator('#views button[aria-pressed="true"]').textContent(), 'Relative');
   // Kept off across visits, and turned on again.
   await page.reload();
