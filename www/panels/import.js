@@ -145,14 +145,13 @@ export async function importFiles(s, files, { ask = false } = {}) {
       let options = importOptions(null);
       let header = wrenchCsvHeader(text, options);
       options = importOptions(header.names);
-      if (options.columns) remembered.push(header.names);
       header = wrenchCsvHeader(text, options);
       if (header.unmatched.length > 0 || (ask && options.columns)) {
         const columns = await askColumns(s, file.name, header, options.columns);
         if (columns === null) return refuse(`${file.name}: its columns were not mapped, so it was not read`);
         options = { ...options, columns };
-        remembered.push(header.names);
       }
+      if (options.columns) remembered.push(header.names);
       const read = importWrenchCsv(text, options);
       for (const rows of read.measurements) contacts.push({ rows, file: file.name });
       summary.push(readAs(file.name, read));
