@@ -9,7 +9,7 @@
 
 use crate::app::log::{log, LogEntry};
 use crate::app::race::{Race, RaceRow};
-use crate::app::replay::{position, replayed, session_for};
+use crate::app::replay::{played_out, position, replayed, session_for};
 use crate::app::settings::{setting, table};
 use crate::app::snapshot::{snapshot, Mode, Snapshot};
 use crate::draw::traces::Figures;
@@ -19,6 +19,7 @@ use crate::model::moves::ContactChange;
 use crate::model::presets::{Preset, TruthRanges, TRUTH_STREAM};
 use crate::model::rng::Rng;
 use crate::model::state::PartialState;
+use crate::report::lesson::{lesson, Lesson};
 use crate::run::config::ScenarioConfig;
 use crate::run::csv;
 use crate::run::scenario::ScenarioResult;
@@ -36,6 +37,9 @@ pub struct App {
     /// The filters raced against the run's own on its contacts and samples,
     /// each brought level with the run by every change to it.
     race: Race,
+    /// The moves of the run the lesson tells, each with whether it was made
+    /// by hand; `None` before a lesson is asked for.
+    lesson: Option<Vec<(ContactChange, bool)>>,
 }
 
 /// What a shareable link holds.
@@ -57,7 +61,7 @@ impl App {
     pub fn new() -> Result<App> {
         let config = ScenarioConfig { strategy: Some(StrategyKind::Random), ..Default::default() };
         let session = session_for(&config)?;
-        Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: Race::default() })
+        Ok(App { config, mode: Mode::Default, session, truth_draws: 0, race: Race::default(), lesson: None })
     }
 
     /// The running session.
@@ -75,6 +79,7 @@ impl App {
         self.session = session_for(&config)?;
         self.config = config;
         self.mode = mode;
+        self.lesson = None;
         self.advance_race();
         Ok(())
     }
@@ -249,15 +254,7 @@ impl App {
     /// (random when the current one follows a script).
     pub fn randomise_truth(&mut self) -> Result<()> {
         let mut rng = Rng::new(self.config.seed.unwrap_or(0).wrapping_add(self.truth_draws), TRUTH_STREAM);
-        let t = TruthRanges::default().draw(&mut rng);
-        let truth = PartialState {
-            force: Some(t.force),
-            alpha_deg: Some(t.alpha_deg),
-            beta_deg: Some(t.beta_deg),
-            gamma_deg: Some(t.gamma_deg),
-            y: Some(t.y),
-            z: Some(t.z),
-        };
+        let truth = drawn_truth(&mut rng);
         let strategy = match self.session.strategy().kind() {
             StrategyKind::Scripted => StrategyKind::Random,
             other => other,
@@ -435,9 +432,77 @@ impl App {
         Ok(())
     }
 
+    /// The current run told as a lesson, step by step: the scenario from its
+    /// first contact, the moves made so far, and then the strategy's (or the
+    /// script's) to the end. The app's run is not changed; [`App::lesson_at`]
+    /// then puts it at a step.
+    pub fn lesson(&mut self) -> Result<Lesson> {
+        let finished = played_out(&self.config, self.changes())?;
+        let moves: Vec<(ContactChange, bool)> =
+            finished.changes().filter_map(|(change, by_hand)| Some((change?.clone(), by_hand))).collect();
+        let (preset, scripted) = match self.mode {
+            Mode::Preset(p) => (Some(p), moves.iter().take_while(|(_, by_hand)| !by_hand).count()),
+            _ => (None, 0),
+        };
+        self.lesson = Some(moves);
+        Ok(lesson(&finished, preset, scripted))
+    }
+
+    /// The run at a lesson's step: `contacts` contacts filtered (0: the first
+    /// made and none of its samples), the lesson's moves made.
+    pub fn lesson_at(&mut self, contacts: usize) -> Result<()> {
+        let moves = self.lesson.as_ref().ok_or_else(|| Error::new(Kind::State, "", "no lesson has been asked for"))?;
+        if contacts > moves.len() + 1 {
+            return Err(Error::range(Kind::Range, "contacts", format!("lie in 0..={}", moves.len() + 1), contacts));
+        }
+        let mut session = replayed(&self.config, moves.iter().take(contacts.saturating_sub(1)).cloned())?;
+        if contacts > 0 {
+            session.step(usize::MAX)?;
+        }
+        self.session = session;
+        self.advance_race();
+        Ok(())
+    }
+
+    /// Start round `round` of the challenge `seed`: a truth drawn from them
+    /// (as Randomise truth draws one), the noise of `seed`, moves chosen by
+    /// hand. The same seed and round give every student the same run.
+    pub fn start_challenge(&mut self, seed: u64, round: usize) -> Result<()> {
+        let mut rng = Rng::new(seed.wrapping_add(round as u64), TRUTH_STREAM);
+        let config = ScenarioConfig {
+            seed: Some(seed.wrapping_add(round as u64)),
+            truth: Some(drawn_truth(&mut rng)),
+            strategy: Some(StrategyKind::Greedy),
+            ..Default::default()
+        };
+        self.restart(config, Mode::RandomTruth)
+    }
+
+    /// How many contacts the greedy strategy needs to determine every state
+    /// of the current scenario, on the same truth and noise; `None` when it
+    /// does not within the contact limit.
+    pub fn greedy_contacts(&self) -> Result<Option<usize>> {
+        let config = ScenarioConfig { strategy: Some(StrategyKind::Greedy), moves: None, ..self.config.clone() };
+        let finished = played_out(&config, [])?;
+        Ok(finished.identified().then(|| finished.contacts().len()))
+    }
+
     /// Every finished contact, for the contact log.
     pub fn log(&self) -> Vec<LogEntry> {
         log(&self.session, self.mode == Mode::Preset(Preset::Experiment))
+    }
+}
+
+/// A truth drawn within the default ranges.
+fn drawn_truth(rng: &mut Rng) -> PartialState {
+    let t = TruthRanges::default().draw(rng);
+    PartialState {
+        force: Some(t.force),
+        alpha_deg: Some(t.alpha_deg),
+        beta_deg: Some(t.beta_deg),
+        gamma_deg: Some(t.gamma_deg),
+        y: Some(t.y),
+        z: Some(t.z),
     }
 }
 

@@ -32,6 +32,18 @@ pub fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (Contac
     Ok(session)
 }
 
+/// `config` with `moves` made again and then played to its end (every state
+/// determined, the script done or the contact limit reached), within the
+/// page's budget for the whole of it: the run a lesson tells, or the one a
+/// challenge is scored against.
+pub fn played_out(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
+    let setup = page_setup(config)?;
+    within_page(&setup, setup.max_contacts)?;
+    let mut session = replayed(config, moves)?;
+    session.run()?;
+    Ok(session)
+}
+
 /// Refuses a replay of `contacts` contacts of `setup` past [`PAGE_REPLAY_WORK`].
 fn within_page(setup: &Setup, contacts: usize) -> Result<()> {
     let work = setup.work(contacts);

@@ -6,6 +6,7 @@
 pub mod describe;
 pub mod explain;
 pub mod fit;
+pub mod lesson;
 pub mod paper;
 pub mod print;
 pub mod reproduction;

@@ -134,6 +134,40 @@ impl App {
         to_ts(&self.0.snapshot())
     }
 
+    /// The run told as a lesson: the scenario from its first contact, the
+    /// moves made so far, then the strategy's or the script's to the end.
+    pub fn lesson(&mut self) -> Result<Ts<crate::report::lesson::Lesson>, JsValue> {
+        to_ts(&self.0.lesson().map_err(js_error)?)
+    }
+
+    /// Put the run at a lesson's step: `contacts` contacts filtered.
+    #[wasm_bindgen(js_name = lessonAt)]
+    pub fn lesson_at(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] contacts: JsValue,
+    ) -> Result<(), JsValue> {
+        self.0.lesson_at(count_arg(&contacts, "contacts")?).map_err(js_error)
+    }
+
+    /// Start round `round` (0, 1, …) of the challenge `seed`: a drawn truth,
+    /// the moves chosen by hand.
+    #[wasm_bindgen(js_name = startChallenge)]
+    pub fn start_challenge(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] seed: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] round: JsValue,
+    ) -> Result<(), JsValue> {
+        let seed = count_arg(&seed, "seed")? as u64;
+        self.0.start_challenge(seed, count_arg(&round, "round")?).map_err(js_error)
+    }
+
+    /// The contacts the greedy strategy needs on the same truth and noise,
+    /// or `null` when it does not determine every state within the limit.
+    #[wasm_bindgen(js_name = greedyContacts)]
+    pub fn greedy_contacts(&self) -> Result<Option<usize>, JsValue> {
+        self.0.greedy_contacts().map_err(js_error)
+    }
+
     /// The scenario as `runScenario` would take it, without its truth.
     #[wasm_bindgen(js_name = scenarioConfig)]
     pub fn scenario_config(&self) -> Result<Ts<crate::run::config::ScenarioConfig>, JsValue> {
