@@ -254,7 +254,7 @@ fn the_turn_is_told_as_the_paper_tells_it() {
     app.load_preset("paper-seq1").unwrap();
     let lesson = app.lesson().unwrap();
     let turn = lesson.steps.iter().find(|s| s.title == "Contact 2 · after the Turn 180°").unwrap();
-    assert!(turn.text.contains("sees α − β + γ where the contact before saw α + β + γ"), "{}", turn.text);
+    assert!(turn.text.contains("sees α − β + γ where contact 1 saw α + β + γ"), "{}", turn.text);
     assert!(turn.text.contains("β is half their difference"), "{}", turn.text);
     assert_eq!(turn.cite, "Fig. 6 · eqs. 16, 17");
     assert!(turn.states.contains(&"beta_deg"));
@@ -267,7 +267,11 @@ fn the_turn_is_told_as_the_paper_tells_it() {
     let tilt = &lesson.steps[5];
     assert!(tilt.text.contains("adds no angle information"), "{}", tilt.text);
     let reverse = &lesson.steps[7];
-    assert!(reverse.text.contains("γ is half their difference") && reverse.text.contains("α is half their sum"));
+    assert!(
+        reverse.text.contains("γ = ½[(α − β + γ) − (α − β − γ)]") && reverse.text.contains("α = ½["),
+        "{}",
+        reverse.text
+    );
     assert_eq!(lesson.steps.last().unwrap().kind, StepKind::Identified);
 }
 

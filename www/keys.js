@@ -55,6 +55,12 @@ function typing(target) {
   return target.tagName === 'INPUT' && !['checkbox', 'radio', 'range', 'button', 'file'].includes(target.type);
 }
 
+/** Whether a key pressed on `target` is meant for the page itself: the
+ *  focus on no control (the body) or on a canvas. */
+export function onPage(target) {
+  return target === document.body || target === document.documentElement || target.tagName === 'CANVAS';
+}
+
 /** The action a key press asks for, or null. */
 export function shortcutFor(s, event) {
   if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return null;

@@ -16,6 +16,7 @@ import { buildSettings } from './panels/settings.js';
 import { openLink } from './panels/share.js';
 import { buildMoves } from './panels/status.js';
 import { setSpeed, startLoop, startScenario } from './player.js';
+import { firstScreen, showScreen } from './screens.js';
 import { createState } from './state.js';
 import { wire } from './wire.js';
 
@@ -38,6 +39,7 @@ async function start(s) {
   startScenario(s);
   openLink(s);
   wire(s);
+  showScreen(s, firstScreen());
   fitCanvases(s);
   performance.mark('contact-ekf-ready');
   document.body.dataset.ready = 'true';

@@ -26,7 +26,11 @@ export function makeContact(s, kind) {
     return true;
   });
   refresh(s);
-  if (!outcome.ok || !outcome.result) return;
+  if (outcome.ok && outcome.result) animateMove(s, from);
+}
+
+/** The scene swings from the poses `from` to the contact now made. */
+export function animateMove(s, from) {
   const duration = animationMs(s);
   const { player } = s;
   player.anim = duration > 0 ? { from, start: performance.now(), duration, label: s.snap.doing ?? '' } : null;

@@ -1,4 +1,5 @@
 // Every panel brought up to date with the app's state.
+import { updateChallenge } from './panels/challenge.js';
 import { updateFigures } from './panels/figures.js';
 import { updateInside } from './panels/inside.js';
 import { updateLog } from './panels/log.js';
@@ -16,5 +17,6 @@ export function refresh(s) {
   updateFigures(s);
   updateDescriptions(s);
   updateInside(s);
+  updateChallenge(s);
   s.dirty.scene = s.dirty.traces = s.dirty.heat = true;
 }

@@ -42,6 +42,13 @@ export function createState() {
      *  kept column maps it used, and the sample period of the first file
      *  with a time column. */
     imported: { files: [], contacts: [], summary: [], remembered: [], samplePeriod: null },
+    /** The Lesson told (App.lesson()'s steps), the step shown, the class's
+     *  ticks before a contact and their verdicts after it; null until shown. */
+    lesson: null,
+    /** The Lesson's timer while it goes on by itself. */
+    lessonTimer: 0,
+    /** The Challenge: its seed, the round, each round's counts, whether this one is over. */
+    challenge: null,
     /** Whether the focus came with Tab, not with a pointer. */
     keyboardFocus: false,
     /** Read by `make bench` and the tests (window.contactEkf): the time each

@@ -14,6 +14,8 @@ import { cancelMonteCarlo, drawHistogram, exportMonteCarlo, runMonteCarlo } from
 import { applySetting, isSetting } from './panels/settings.js';
 import { openLink, share } from './panels/share.js';
 import { setSpeed, startScenario } from './player.js';
+import { autoChanged, back as lessonBack, lessonKey, next as lessonNext, reveal, startLesson } from './panels/lesson.js';
+import { challengeNew, challengeNext, showScreen } from './screens.js';
 
 /** The buttons that make an action, by id. */
 const BUTTONS = {
@@ -23,6 +25,14 @@ const BUTTONS = {
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
   race: 'race', 'per-contact': 'perContact', 'figure-prev': 'figurePrev', 'figure-next': 'figureNext', 'figure-png': 'figurePng',
 };
+
+/** The shortcuts of the Lesson (which the presenter's keys drive) and of
+ *  the Challenge (the moves chosen by hand); the Lab has them all. */
+const SCREEN_ACTIONS = {
+  lesson: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'view', 'ghost'],
+  challenge: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'view', 'ghost', 'turn', 'tilt', 'reverse', 'undo', 'play', 'faster', 'slower'],
+};
+const screenAllows = (action) => SCREEN_ACTIONS[document.documentElement.dataset.screen]?.includes(action) ?? true;
 
 /** Register every listener on the page for the state `s`. */
 export function wire(s) {
@@ -72,10 +82,24 @@ export function wire(s) {
   });
   $('shortcuts').addEventListener('change', shortcutsChanged);
   document.addEventListener('pointerdown', () => { s.keyboardFocus = false; }, true);
+  for (const name of ['lesson', 'challenge', 'lab']) $(`screen-${name}`).addEventListener('click', () => { showError(''); showScreen(s, name); });
+  $('lesson-next').addEventListener('click', () => { showError(''); lessonNext(s); });
+  $('lesson-prev').addEventListener('click', () => { showError(''); lessonBack(s); });
+  $('lesson-predict').addEventListener('submit', (event) => { event.preventDefault(); showError(''); reveal(s); });
+  $('lesson-source').addEventListener('change', () => { showError(''); startLesson(s); });
+  $('lesson-auto').addEventListener('change', () => autoChanged(s));
+  $('challenge-next').addEventListener('click', () => { showError(''); challengeNext(s); });
+  $('challenge-new').addEventListener('click', () => { showError(''); challengeNew(s); });
+  $('challenge-link').addEventListener('focus', () => $('challenge-link').select());
+
   document.addEventListener('keydown', (event) => {
     if (event.key === 'Tab') s.keyboardFocus = true;
+    if (lessonKey(s, event)) {
+      event.preventDefault();
+      return;
+    }
     const action = shortcutFor(s, event);
-    if (!action) return;
+    if (!action || !screenAllows(action)) return;
     event.preventDefault();
     act(action);
   });

@@ -98,6 +98,9 @@ pub struct LessonStep {
     /// Before a contact: the states still undetermined, each with whether
     /// the contact determines it and why.
     pub predict: Vec<PredictChoice>,
+    /// P at this step as a room reads it: σ on the diagonal (display units),
+    /// ρ off it, by row.
+    pub matrix: Vec<Vec<String>>,
 }
 
 /// A run as a lesson.
@@ -162,6 +165,15 @@ fn cell(P: &Covariance, i: usize, j: usize) -> NamedCell {
     let si = format!("{:.4}", P[(i, j)]);
     let si = if si.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0.0000".to_string() } else { si };
     NamedCell { row: i, col: j, label, value, si: minus(si) }
+}
+
+/// `text` with its first letter a capital when it is a Latin one (a
+/// sentence may start with a state's symbol, which keeps its case).
+fn capitalised(mut text: String) -> String {
+    if let Some(first) = text.get_mut(..1) {
+        first.make_ascii_uppercase();
+    }
+    text
 }
 
 /// Symbols joined: "α, β and γ".
@@ -288,21 +300,20 @@ fn isolate(basis: &[&Seen], target: &[f64; 3]) -> Option<Vec<f64>> {
     ok.then_some(c)
 }
 
-/// "β is half their difference" for two combinations, else the identity
-/// written out: "γ = ((α + β + γ) − (α + β − γ))/2".
+/// "β is half their difference, ½[(α + β + γ) − (α − β + γ)]" when two
+/// combinations are known, else the identity written out.
 fn identity_text(sym: &str, basis: &[&Seen], c: &[f64]) -> String {
     let used: Vec<(usize, f64)> = c.iter().copied().enumerate().filter(|(_, v)| v.abs() > 1e-9).collect();
     if let [(a, ca), (b, cb)] = used[..] {
         if (ca.abs() - 0.5).abs() < 1e-9 && (cb.abs() - 0.5).abs() < 1e-9 {
-            return if ca * cb > 0.0 {
-                format!("{sym} is half their sum")
+            let (p, q) = if ca > 0.0 { (a, b) } else { (b, a) };
+            let (op, what) = if ca * cb > 0.0 { ("+", "sum") } else { ("−", "difference") };
+            let formula = format!("½[({}) {op} ({})]", combination(&basis[p].g), combination(&basis[q].g));
+            // With two combinations named, "their" is plain.
+            return if basis.len() == 2 {
+                format!("{sym} is half their {what}, {formula}")
             } else {
-                let (p, q) = if ca > 0.0 { (a, b) } else { (b, a) };
-                format!(
-                    "{sym} is half their difference, (({}) − ({}))/2",
-                    combination(&basis[p].g),
-                    combination(&basis[q].g)
-                )
+                format!("{sym} = {formula}")
             };
         }
     }
@@ -362,11 +373,7 @@ fn change_effect(change: &ContactChange, turn: TurnMap) -> String {
             Move::Reverse => "reversing the sliding direction turns the friction to the other side: γ → −γ".to_string(),
         })
         .collect();
-    let mut text = parts.join("; ");
-    if let Some(first) = text.get(..1) {
-        text = first.to_uppercase() + &text[1..];
-    }
-    text
+    capitalised(parts.join("; "))
 }
 
 /// The paper's figure of contact `k` (1-based), when the run is a preset
@@ -411,8 +418,9 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
     let prior = session.prior_sigma();
     let P0 = Covariance::from_diagonal(&prior.component_mul(prior));
     let mut steps = Vec::new();
-    let push = |steps: &mut Vec<LessonStep>, mut step: LessonStep| {
+    let push = |steps: &mut Vec<LessonStep>, mut step: LessonStep, P: &Covariance| {
         step.number = steps.len() + 1;
+        step.matrix = (0..N).map(|i| (0..N).map(|j| cell(P, i, j).value).collect()).collect();
         steps.push(step);
     };
 
@@ -446,7 +454,9 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
             cells: all.iter().map(|&i| cell(&P0, i, i)).collect(),
             cite: "eqs. 1–5 (the EKF) · eqs. 6–8 (what P says)".to_string(),
             predict: Vec::new(),
+            matrix: Vec::new(),
         },
+        &P0,
     );
 
     let mut turned = false;
@@ -500,7 +510,10 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
                             reason: analysis.reasons[i].clone(),
                         })
                         .collect(),
+                    matrix: Vec::new(),
                 },
+                // The screen shows the contact before, finished.
+                &reports[k - 1].P,
             );
         }
 
@@ -520,7 +533,9 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
                 cells: analysis.cells,
                 cite: cite(figure(preset, scripted, k + 1), turned, printed_p(preset, scripted, k + 1)),
                 predict: Vec::new(),
+                matrix: Vec::new(),
             },
+            &c.P,
         );
     }
 
@@ -559,7 +574,9 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
                 cells: (0..N).map(|i| cell(P, i, i)).collect(),
                 cite: "eqs. 6–8 (what P says)".to_string(),
                 predict: Vec::new(),
+                matrix: Vec::new(),
             },
+            P,
         );
     }
     Lesson { steps }
@@ -608,12 +625,13 @@ fn analyse(
             this.theta_deg
         )
     } else if new_combination {
-        let others: Vec<String> =
-            earlier.iter().map(|s| format!("{} (contact {})", combination(&s.g), s.contact)).collect();
+        let which: Vec<String> = earlier.iter().map(|s| s.contact.to_string()).collect();
+        let what: Vec<String> = earlier.iter().map(|s| combination(&s.g)).collect();
         format!(
-            "Counting the angles as the peg was held at contact 1, this contact's wrench sees {combo} where {} saw {}",
-            if earlier.len() == 1 { "the contact before" } else { "the contacts before" },
-            others.join(" and ")
+            "With the angles as held at contact 1, this contact's wrench sees {combo} where contact{} {} saw {}",
+            if which.len() == 1 { "" } else { "s" },
+            and_list(&which.iter().map(String::as_str).collect::<Vec<_>>()),
+            and_list(&what.iter().map(String::as_str).collect::<Vec<_>>()),
         )
     } else {
         let same = earlier.iter().find(|s| combination(&s.g) == combo).map(|s| s.contact).unwrap_or(1);
@@ -681,15 +699,22 @@ fn analyse(
         d.min(180.0 - d)
     };
     let spread = seen[..k].iter().map(|s| apart(direction(s), direction(this))).fold(0.0, f64::max);
-    let weighting = format!("Mx weighs y by sin θ and z by cos θ (θ = {:.1}° here)", this.theta_deg);
     for i in [Y, Z] {
         let numbers = from_to(i);
         reasons[i] = if k == 0 {
-            format!("{weighting}: one contact gives one combination of y and z, {numbers}")
+            format!("Mx weighs y by sin θ and z by cos θ: one contact gives one combination of the two, {numbers}")
         } else if now.determined[i] {
-            format!("{weighting}: with the contacts before, two weightings {spread:.0}° apart in the y–z plane separate y from z, {numbers}")
+            format!(
+                "Mx weighs y by sin θ and z by cos θ, and this contact's weighting (θ = {:.1}°) lies {spread:.0}° from \
+                 an earlier one's, so y and z separate: {numbers}",
+                this.theta_deg
+            )
         } else {
-            format!("{weighting}; the weightings so far are at most {spread:.0}° apart: {numbers}")
+            format!(
+                "Mx weighs y by sin θ and z by cos θ, and this contact's weighting (θ = {:.1}°) lies at most \
+                 {spread:.0}° from the earlier ones': {numbers}",
+                this.theta_deg
+            )
         };
     }
     if turn == TurnMap::Geometry && c.change.as_ref().is_some_and(|ch| ch.0.contains(&Move::Turn)) {
@@ -747,7 +772,9 @@ fn analyse(
             cells.push(cell(P, i, i));
             if i == Z && newly.contains(&Y) {
                 // y's reason already says why both separated.
-                parts.push(from_to(Z));
+                if let Some(last) = parts.last_mut() {
+                    last.push_str(&format!(", {}", from_to(Z)));
+                }
             } else {
                 parts.push(reasons[i].clone());
             }
@@ -768,7 +795,7 @@ fn analyse(
             })
             .collect();
         if !gone.is_empty() {
-            parts.push(format!("the link{} {} gone", if gone.len() == 1 { " is" } else { "s are" }, gone.join(", ")));
+            parts.push(format!("link{} gone: {}", if gone.len() == 1 { "" } else { "s" }, gone.join(", ")));
         }
         if parts.is_empty() && now.identified() {
             parts.push(format!(
@@ -787,11 +814,7 @@ fn analyse(
                 open.iter().map(|&i| from_to(i)).collect::<Vec<_>>().join(", ")
             ));
         }
-        let mut s = parts.join("; ");
-        if let Some(first) = s.get(..1) {
-            s = first.to_uppercase() + &s[1..];
-        }
-        s
+        capitalised(parts.join("; "))
     };
 
     // What P concludes now.
@@ -811,8 +834,8 @@ fn analyse(
             cells.push(cell(P, a, b));
         }
     }
-    states.sort_unstable();
-    states.dedup();
+    // In state order, once each (no sort: the .wasm has none).
+    let states: Vec<usize> = (0..N).filter(|i| states.contains(i)).collect();
 
     let preview = if k == 0 {
         String::new()

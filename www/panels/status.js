@@ -21,7 +21,7 @@ export function updateStates(s) {
   const { snap } = s;
   // A narrow strip breaks a value before its "±", never inside it.
   $('states').replaceChildren(...snap.states.map((row) =>
-    el('li', { dataset: { status: row.standing } },
+    el('li', { dataset: { status: row.standing, key: row.key } },
       el('span', { class: 'sym' }, row.symbol), ' ',
       el('span', { class: 'value' }, el('span', {}, row.estimate), ' ', el('span', {}, `± ${row.sigma} ${row.unit}`)), ' ',
       el('span', { class: 'status' }, row.label))));
