@@ -4,6 +4,7 @@ import { applyDisplay, textSize } from './display.js';
 import { $ } from './dom.js';
 import { fitCanvases } from './draw.js';
 import { attempt, showError } from './errors.js';
+import { openGlossary } from './glossary.js';
 import { saveFigurePng } from './panels/exports.js';
 import { moveFigure, togglePerContact, updateFigures } from './panels/figures.js';
 import { drawnHere, nextView, setView } from './panels/heat.js';
@@ -83,6 +84,8 @@ export function actions(s) {
     resetAll: () => resetAll(s),
     help: () => ($('help').open ? $('help').close() : $('help').showModal()),
     paper: () => $('paper').showModal(),
+    glossary: () => openGlossary(),
+    notes: () => $('teacher-notes').showModal(),
     view: () => showView(s, nextView(s)),
     ghost: () => {
       $('ghost').checked = !$('ghost').checked;

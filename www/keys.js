@@ -32,6 +32,7 @@ const SHORTCUTS = [
   [['w'], 'W', 'perContact', 'Traces: the whole run, or each contact on its own axes (the paper\'s figures)'],
   [[','], ', / .', 'figurePrev', 'Per contact: the contact before / after'],
   [['.'], null, 'figureNext', null],
+  [['d'], 'D', 'glossary', 'Glossary: every term the page uses, defined'],
   [['?'], '?', 'help', 'This help'],
 ];
 const KEYS = Object.fromEntries(SHORTCUTS.flatMap(([ks, , action]) => ks.map((k) => [k, action])));

@@ -8,6 +8,7 @@ import { readDisplay } from './display.js';
 import { $ } from './dom.js';
 import { fitCanvases } from './draw.js';
 import { showError } from './errors.js';
+import { buildGlossary } from './glossary.js';
 import { buildHelp } from './keys.js';
 import { buildViews } from './panels/heat.js';
 import { fillImportUnits } from './panels/import.js';
@@ -31,6 +32,7 @@ async function start(s) {
   buildMonteCarlo(s);
   fillImportUnits(s);
   buildHelp();
+  buildGlossary();
   readDisplay(s);
   redisplay(s);
   s.app = new App();

@@ -5,6 +5,7 @@ import { actions, showGhost, showView } from './actions.js';
 import { $ } from './dom.js';
 import { fitCanvases } from './draw.js';
 import { showError } from './errors.js';
+import { wireGlossary } from './glossary.js';
 import { shortcutFor, shortcutsChanged } from './keys.js';
 import { FILES, exportFile, savePngs } from './panels/exports.js';
 import { choosePair, dragEnd, dragMove, dragStart, orbitKey } from './panels/heat.js';
@@ -20,6 +21,7 @@ const BUTTONS = {
   next: 'next', 'move-combined': 'combined', undo: 'undo', play: 'play', step: 'step', back: 'back',
   'preset-seq1': 'seq1', 'preset-seq2': 'seq2', 'preset-experiment': 'experiment', randomise: 'randomise',
   reset: 'reset', 'reset-all': 'resetAll', 'help-open': 'help', 'paper-open': 'paper', 'paper-notes': 'paper', projector: 'projector',
+  'glossary-open': 'glossary', 'notes-open': 'notes',
   'text-smaller': 'smaller', 'text-larger': 'larger', fullscreen: 'fullscreen', 'inside-open': 'inside',
   race: 'race', 'per-contact': 'perContact', 'figure-prev': 'figurePrev', 'figure-next': 'figureNext', 'figure-png': 'figurePng',
 };
@@ -71,6 +73,7 @@ export function wire(s) {
     $('controls').focus();
   });
   $('shortcuts').addEventListener('change', shortcutsChanged);
+  wireGlossary();
   document.addEventListener('pointerdown', () => { s.keyboardFocus = false; }, true);
   document.addEventListener('keydown', (event) => {
     if (event.key === 'Tab') s.keyboardFocus = true;

@@ -6,6 +6,7 @@ import { look } from '../display.js';
 import { $, download, el } from '../dom.js';
 import { attempt, checkBroken } from '../errors.js';
 import { count, fixed } from '../format.js';
+import { tipFor } from '../glossary.js';
 import { filterChoices } from './race.js';
 
 /** One worker a core, the page's thread left to the page. */
@@ -35,22 +36,65 @@ function mcButtons(s, running) {
   $('mc-export').disabled = running || !s.mc.csv;
 }
 
+/** The two consistency checks of the table: their names, the glossary's
+ *  entry, what a consistent filter averages and what it is measured on. */
+const CHECKS = {
+  nees: { name: 'ANEES', term: 'anees', expected: 6, digits: 2, what: 'its final errors are as large as its P says' },
+  nis: { name: 'pooled NIS', term: 'pooled-nis', expected: 3, digits: 3, what: 'its innovations are as large as S predicts' },
+};
+
+/** Why a filter's P comes out too small, by the filter's name. */
+const TOO_SMALL = {
+  ekf: 'its one linearisation per sample makes P a little too small',
+  iekf: 'its linearisation, even iterated, leaves P a little too small',
+  ukf: 'its sigma points only approximate the curved model, leaving P a little too small',
+};
+
+/** What a check's ✓ or ✗ means, in a sentence, from the run's numbers. */
+function verdict(key, c, filter, runs) {
+  const k = CHECKS[key];
+  const band = `${fixed(c.low, k.digits)}–${fixed(c.high, k.digits)}`;
+  const head = `${filter.label}: ${k.name} ${fixed(c.value, k.digits)} ${c.within ? '✓ inside' : `✗ ${c.value > c.high ? 'above' : 'below'}`} its 95% band ${band} around ${k.expected}`;
+  if (c.within) return `${head}: over these ${runs} the ${filter.label} is consistent, ${k.what}.`;
+  const off = `${fixed(Math.abs(c.value / k.expected - 1) * 100, 1)}%`;
+  if (c.value < c.low) return `${head}, ${off} below: the ${filter.label} is under-confident, its P larger than the errors it makes.`;
+  const why = TOO_SMALL[filter.name] ?? 'its P is a little smaller than its errors';
+  return `${head}, ${off} above: the ${filter.label} is slightly over-confident (${why}), which the band, tight over ${runs}, detects.`;
+}
+
 /** The table from the batch's rows, two lines a row: a filter under its
  *  strategy, a band under its value and verdict; an ANEES or a pooled NIS
- *  out of its band is marked. */
-function mcTable(rows) {
-  const band = (c, digits) => el('td', { class: c.within ? null : 'bad' }, `${fixed(c.value, digits)} ${c.within ? '✓' : '✗'}`,
-    el('span', { class: 'band' }, ` (${fixed(c.low, digits)}–${fixed(c.high, digits)})`));
+ *  out of its band is marked, and each mark, a link to its glossary entry,
+ *  says in its tooltip what it means. Under the table, what each filter's
+ *  marks come to, once. */
+function mcTable(s, rows) {
+  const filters = filterChoices(s);
+  const chosen = filters.find((f) => f.name === s.mc.config.filters[0]);
+  const filterOf = (r) => (r.filter ? filters.find((f) => f.label === r.filter) : chosen);
+  const runs = count(s.mc.config.runs, 'run');
+  const band = (key, r) => {
+    const c = r[key];
+    const mark = el('a', { class: 'term verdict', href: `#glossary-${CHECKS[key].term}` }, c.within ? '✓' : '✗');
+    return el('td', { class: c.within ? null : 'bad' }, `${fixed(c.value, CHECKS[key].digits)} `, mark, tipFor(mark, verdict(key, c, filterOf(r), runs)),
+      el('span', { class: 'band' }, ` (${fixed(c.low, CHECKS[key].digits)}–${fixed(c.high, CHECKS[key].digits)})`));
+  };
   $('mc-table').tBodies[0].replaceChildren(...rows.map((r) => el('tr', {},
     el('th', { scope: 'row' }, r.strategy, r.filter ? el('span', { class: 'filter' }, ` · ${r.filter}`) : null),
     el('td', {}, r.mean_contacts === null ? '—' : fixed(r.mean_contacts, 2)),
     el('td', {}, String(r.median_contacts)),
     el('td', {}, String(r.max_contacts)),
     el('td', {}, `${fixed(r.not_identified_percent, 2)}%`),
-    band(r.nees, 2),
-    band(r.nis, 3),
+    band('nees', r),
+    band('nis', r),
     el('td', {}, `≤ ${fixed(r.worst_error_sigma, 2)}`),
     el('td', {}, `${fixed(r.ms_per_run, 2)} ms`))));
+  $('mc-verdicts').replaceChildren(...filters.filter((f) => rows.some((r) => filterOf(r) === f)).map((f) => {
+    const own = rows.filter((r) => filterOf(r) === f);
+    const out = Object.keys(CHECKS).map((key) => [key, own.filter((r) => !r[key].within)]).filter(([, bad]) => bad.length > 0);
+    if (out.length === 0) return el('li', {}, `${f.label}: ANEES and pooled NIS ✓ inside their bands for every strategy: consistent over ${runs}.`);
+    // The first row out of the band stands for the filter's reason.
+    return el('li', {}, ...out.map(([key, bad], i) => `${i > 0 ? ' ' : ''}${CHECKS[key].name} ✗ for ${bad.length} of ${own.length} strategies. ${verdict(key, bad[0][key], f, runs)}`));
+  }));
 }
 
 /** The last batch's histogram, sized to its box. */
@@ -126,7 +170,7 @@ function recordChunks(s) {
   $('mc-shown').textContent = `The last batch done: ${what}.`;
   s.measured.monteCarlo = { seconds, workers, fingerprint: mc.result.fingerprint, config: mc.config };
   $('mc-results').hidden = false;
-  mcTable(table);
+  mcTable(s, table);
   drawHistogram(s);
 }
 

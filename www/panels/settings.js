@@ -2,6 +2,13 @@
 // setting, its error beside it.
 import { $, el } from '../dom.js';
 import { checkBroken } from '../errors.js';
+import { termLink } from '../glossary.js';
+
+/** The glossary's entry for a setting's label, where it has one. */
+const TERM = {
+  strategy: 'strategy', seed: 'seed', tilt_deg: 'tilt', noise_force: 'noise', prior_angle_deg: 'prior',
+  covariance_update: 'joseph', turn_map: 'turn-map', filter: 'ekf', r_mm: 'r-l',
+};
 
 export function buildSettings(s) {
   for (const setting of s.names.settings) {
@@ -12,7 +19,8 @@ export function buildSettings(s) {
     const input = setting.kind === 'choice'
       ? el('select', named, ...setting.choices.map((c) => el('option', { value: c.name, title: c.description }, c.label)))
       : el('input', { ...named, inputmode: setting.kind === 'whole' ? 'numeric' : 'decimal', size: 5 });
-    const field = el('label', {}, `${setting.short}${unit} `, input, error);
+    const name = TERM[setting.name] ? termLink(TERM[setting.name], setting.short) : [setting.short];
+    const field = el('label', {}, ...name, `${unit} `, input, error);
     const home = setting.name === 'strategy' ? $('strategy-setting') : setting.group === 'setup' ? $('setup-settings') : $('settings');
     home.append(field);
   }

@@ -2,6 +2,7 @@
 // and each canvas's description. Every word here comes from the app's
 // snapshot; this only puts it on the page.
 import { $, el } from '../dom.js';
+import { define, tipFor } from '../glossary.js';
 import { figureName, shownFigure } from './figures.js';
 import { drawnHere } from './heat.js';
 
@@ -26,10 +27,14 @@ export function updateStates(s) {
       el('span', { class: 'value' }, el('span', {}, row.estimate), ' ', el('span', {}, `± ${row.sigma} ${row.unit}`)), ' ',
       el('span', { class: 'status' }, row.label))));
   $('candidates').textContent = snap.candidates;
+  // The run's NEES and NIS, a link to their entries in the glossary; its
+  // tooltip gives the bounds.
   const c = snap.consistency;
-  $('consistency').textContent = c ? c.text : '';
-  $('consistency').title = c ? c.detail : '';
-  $('consistency').dataset.consistent = String(c ? c.consistent : true);
+  const line = $('consistency');
+  line.hidden = !c;
+  line.textContent = c ? c.text : '';
+  if (c) tipFor(line, `${c.detail}. ${define('consistency')}`);
+  line.dataset.consistent = String(c ? c.consistent : true);
 }
 
 /** The move buttons built from the catalogue. */
