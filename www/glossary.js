@@ -108,7 +108,7 @@ export function tipFor(term, text) {
 export function buildGlossary() {
   const entries = [...BY_ID.values()].sort((a, b) => a.sort.localeCompare(b.sort, 'en', { sensitivity: 'base' }));
   $('glossary-list').replaceChildren(...entries.flatMap((t) => [
-    el('dt', { id: anchor(t.id), tabindex: -1 }, el('dfn', {}, t.term)),
+    el('dt', { id: anchor(t.id), tabindex: -1, dataset: { sort: t.sort } }, el('dfn', {}, t.term)),
     el('dd', {}, t.definition, ...(t.see.length === 0 ? [] : [' See ', ...t.see.flatMap((id, i) => [
       i === 0 ? '' : i === t.see.length - 1 ? ' and ' : ', ',
       el('a', { href: `#${anchor(id)}` }, BY_ID.get(id).term)]), '.'])),
@@ -195,7 +195,10 @@ export function wireGlossary() {
       event.preventDefault();
     }
   });
-  window.addEventListener('scroll', hide, { passive: true, capture: true });
+  // A scroll that moves the term leaves its tooltip behind: it goes.
+  window.addEventListener('scroll', (event) => {
+    if (shown.term && (event.target === document || event.target.contains?.(shown.term))) hide();
+  }, { passive: true, capture: true });
   // A link to an entry opens the dialog there, without a fragment (the
   // address's fragment holds shared runs).
   document.addEventListener('click', (event) => {

@@ -49,6 +49,7 @@ const TOO_SMALL = {
   iekf: 'its linearisation, even iterated, leaves P a little too small',
   ukf: 'its sigma points only approximate the curved model, leaving P a little too small',
 };
+const tooSmall = (filter) => TOO_SMALL[filter.name] ?? 'its P is a little smaller than its errors';
 
 /** What a check's ✓ or ✗ means, in a sentence, from the run's numbers. */
 function verdict(key, c, filter, runs) {
@@ -58,8 +59,7 @@ function verdict(key, c, filter, runs) {
   if (c.within) return `${head}: over these ${runs} the ${filter.label} is consistent, ${k.what}.`;
   const off = `${fixed(Math.abs(c.value / k.expected - 1) * 100, 1)}%`;
   if (c.value < c.low) return `${head}, ${off} below: the ${filter.label} is under-confident, its P larger than the errors it makes.`;
-  const why = TOO_SMALL[filter.name] ?? 'its P is a little smaller than its errors';
-  return `${head}, ${off} above: the ${filter.label} is slightly over-confident (${why}), which the band, tight over ${runs}, detects.`;
+  return `${head}, ${off} above: the ${filter.label} is slightly over-confident (${tooSmall(filter)}), which the band, tight over ${runs}, detects.`;
 }
 
 /** The table from the batch's rows, two lines a row: a filter under its
@@ -92,8 +92,12 @@ function mcTable(s, rows) {
     const own = rows.filter((r) => filterOf(r) === f);
     const out = Object.keys(CHECKS).map((key) => [key, own.filter((r) => !r[key].within)]).filter(([, bad]) => bad.length > 0);
     if (out.length === 0) return el('li', {}, `${f.label}: ANEES and pooled NIS ✓ inside their bands for every strategy: consistent over ${runs}.`);
-    // The first row out of the band stands for the filter's reason.
-    return el('li', {}, ...out.map(([key, bad], i) => `${i > 0 ? ' ' : ''}${CHECKS[key].name} ✗ for ${bad.length} of ${own.length} strategies. ${verdict(key, bad[0][key], f, runs)}`));
+    const parts = out.map(([key, bad]) => `${CHECKS[key].name} ✗ for ${bad.length} of ${own.length} strategies (${bad.map((r) => fixed(r[key].value, CHECKS[key].digits)).join(', ')} where a consistent filter averages ${CHECKS[key].expected})`);
+    const over = out.some(([key, bad]) => bad.some((r) => r[key].value > r[key].high));
+    const meaning = over
+      ? `slightly over-confident: ${tooSmall(f)}, so its NEES and NIS sit just above their expectations, and the bands, tight over ${runs}, detect it`
+      : 'under-confident: its P is larger than the errors it makes';
+    return el('li', {}, `${f.label}: ${parts.join('; ')}: ${meaning}.`);
   }));
 }
 
