@@ -86,11 +86,8 @@ export function define(id) {
   return `${t.term}: ${t.definition}`;
 }
 
-/** A link to a term's entry, its definition shown on hover and focus. */
-export function termLink(id, text) {
-  const a = el('a', { class: 'term', href: `#${anchor(id)}`, dataset: { term: id } }, text);
-  return [a, tipFor(a, define(id))];
-}
+/** A link to a term's entry; buildGlossary gives it its tooltip. */
+export const termLink = (id, text) => el('a', { class: 'term', href: `#${anchor(id)}`, dataset: { term: id } }, text);
 
 let tips = 0;
 /** The tooltip of `term`, `text` in it, made (after it) or updated. */
@@ -113,9 +110,10 @@ export function buildGlossary() {
       i === 0 ? '' : i === t.see.length - 1 ? ' and ' : ', ',
       el('a', { href: `#${anchor(id)}` }, BY_ID.get(id).term)]), '.'])),
   ]));
+  // Each tooltip follows its term, or the label holding it: a label's text
+  // names its input, without the definition.
   for (const term of document.querySelectorAll('a.term[data-term]')) {
-    if (term.closest('dialog')) continue;
-    term.after(tipFor(term, define(term.dataset.term)));
+    if (!term.closest('dialog')) (term.closest('label') ?? term).after(tipFor(term, define(term.dataset.term)));
   }
 }
 

@@ -60,6 +60,8 @@ test('the Glossary lists every term the brief names, alphabetically, each under 
 
 test('a marked term shows its definition on hover and on focus, in a tooltip its aria-describedby names; the pointer can move onto it; Escape dismisses it', async () => {
   const { page, context, problems } = await open();
+  // Once the first contact is filtered, the key under the traces stays still.
+  await firstContact(page);
   const term = page.locator('.key a.term[data-term="band"]');
   assert.match(await description(term), /^±2σ band: .*95%/);
   await term.hover();

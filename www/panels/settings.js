@@ -19,8 +19,7 @@ export function buildSettings(s) {
     const input = setting.kind === 'choice'
       ? el('select', named, ...setting.choices.map((c) => el('option', { value: c.name, title: c.description }, c.label)))
       : el('input', { ...named, inputmode: setting.kind === 'whole' ? 'numeric' : 'decimal', size: 5 });
-    const name = TERM[setting.name] ? termLink(TERM[setting.name], setting.short) : [setting.short];
-    const field = el('label', {}, ...name, `${unit} `, input, error);
+    const field = el('label', {}, TERM[setting.name] ? termLink(TERM[setting.name], setting.short) : setting.short, `${unit} `, input, error);
     const home = setting.name === 'strategy' ? $('strategy-setting') : setting.group === 'setup' ? $('setup-settings') : $('settings');
     home.append(field);
   }
