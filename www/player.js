@@ -7,6 +7,11 @@ import { fillSettings } from './panels/settings.js';
 import { updateControls } from './panels/status.js';
 import { refresh } from './refresh.js';
 
+/** How long a scripted run rests after a contact before the next, in
+ *  milliseconds: time to read it, with or without motion. (The Lesson does
+ *  not go on by itself at all.) */
+const PAUSE_MS = 1500;
+
 /** How long a move swings over, in milliseconds; none where the reader asked
  *  for less motion, so that moves jump. */
 function animationMs(s) {
@@ -108,7 +113,7 @@ function frame(s, now) {
       refresh(s);
     }
   } else if (player.playing && player.auto && s.snap.can_next) {
-    if (!player.waitUntil) player.waitUntil = now + animationMs(s);
+    if (!player.waitUntil) player.waitUntil = now + PAUSE_MS;
     else if (now >= player.waitUntil) makeContact(s, 'next');
   }
   drawFrame(s, now, t0);

@@ -31,8 +31,8 @@ const BUTTONS = {
 /** The shortcuts of the Lesson (which the presenter's keys drive) and of
  *  the Challenge (the moves chosen by hand); the Lab has them all. */
 const SCREEN_ACTIONS = {
-  lesson: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'view', 'ghost'],
-  challenge: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'view', 'ghost', 'turn', 'tilt', 'reverse', 'undo', 'play', 'faster', 'slower'],
+  lesson: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'glossary', 'view', 'ghost'],
+  challenge: ['projector', 'larger', 'smaller', 'fullscreen', 'help', 'glossary', 'view', 'ghost', 'turn', 'tilt', 'reverse', 'undo', 'play', 'faster', 'slower'],
 };
 const screenAllows = (action) => SCREEN_ACTIONS[document.documentElement.dataset.screen]?.includes(action) ?? true;
 

@@ -18,7 +18,8 @@ const SIZES = [
   { name: 'monitor', width: 2560, height: 1440 },
 ];
 
-async function open(size, query = '', extra = {}) {
+/** The page at `size`, on the Lab unless `screen` says another (null: as a newcomer opens it). */
+async function open(size, query = '', extra = {}, screen = 'lab') {
   const context = await env.browser.newContext({
     viewport: { width: size.width, height: size.height },
     deviceScaleFactor: size.mobile ? 3 : 1,
@@ -26,6 +27,7 @@ async function open(size, query = '', extra = {}) {
     hasTouch: Boolean(size.mobile),
     ...extra,
   });
+  if (screen) await context.addInitScript((name) => localStorage.setItem('contact-ekf-screen', name), screen);
   const page = await context.newPage();
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });

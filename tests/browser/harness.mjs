@@ -27,9 +27,13 @@ export function launch() {
   });
 }
 
-/** A page at 1280×720 that records console errors and failed requests. */
-export async function openApp(browser, url, { scale = 1 } = {}) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: scale });
+/** A page at 1280×720 that records console errors and failed requests.
+ *  It opens on the screen `screen` chosen before (the Lab unless asked:
+ *  the address's `?lesson` or `?challenge` still wins); `screen: null`
+ *  opens it as a newcomer would, with nothing chosen. */
+export async function openApp(browser, url, { scale = 1, screen = 'lab', viewport = { width: 1280, height: 720 } } = {}) {
+  const page = await browser.newPage({ viewport, deviceScaleFactor: scale });
+  if (screen) await page.addInitScript((name) => localStorage.setItem('contact-ekf-screen', name), screen);
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));

@@ -1,0 +1,196 @@
+// The Lesson and the Challenge as a lecturer, a student and a class use
+// them: the newcomer's first screen, a clicker's walk through a lesson, a
+// prediction revealed, a challenge round scored against greedy with the
+// class's link, axe-core on both screens at a projector window and a phone.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { openApp, output, root, useBrowser } from './harness.mjs';
+
+const env = useBrowser();
+
+const step = (page) => page.locator('[data-lesson-step]').getAttribute('data-lesson-step').then(Number);
+const count = (page) => page.locator('#lesson-count').textContent();
+/** The page with the focus on nothing: the presenter's keys go to the lesson. */
+const blur = (page) => page.evaluate(() => document.activeElement?.blur());
+
+test('a newcomer opens the Lesson: the scene, the states, P and its first step; the Lab holds the rest', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url, { screen: null });
+  assert.equal(await page.evaluate(() => document.documentElement.dataset.screen), 'lesson');
+  assert.equal(await step(page), 1);
+  assert.match(await page.locator('#lesson-live').textContent(), /Before the first contact.*no state is determined/s);
+  for (const id of ['#scene', '#states', '#lesson-matrix']) assert.ok(await page.locator(id).isVisible(), id);
+  for (const id of ['#mc-run', '#race', '#inside-open', '#settings', '#preset-seq1', '#next']) assert.ok(!(await page.locator(id).isVisible()), `${id} is the Lab's`);
+  assert.equal(await page.getByRole('button', { name: 'Lesson', exact: true }).getAttribute('aria-pressed'), 'true');
+  await page.getByRole('button', { name: 'Lab', exact: true }).click();
+  for (const id of ['#mc-run', '#race', '#inside-open', '#preset-seq1', '#next']) assert.ok(await page.locator(id).isVisible(), `${id} in the Lab`);
+  assert.ok(!(await page.locator('#lesson').isVisible()));
+  // The choice is kept: the next visit opens the Lab.
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.equal(await page.evaluate(() => document.documentElement.dataset.screen), 'lab');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a clicker walks the lesson with PageDown and PageUp; it waits, and keys pressed on a control stay the control\'s', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson&projector`, { viewport: { width: 1280, height: 590 } });
+  await blur(page);
+  assert.equal(await count(page), 'Step 1 of 9');
+  const seen = [];
+  for (let n = 2; n <= 9; n++) {
+    await page.keyboard.press('PageDown');
+    assert.equal(await step(page), n);
+    seen.push(await page.locator('[data-lesson-step]').textContent());
+    // One element carries the step, inside one live region.
+    assert.equal(await page.locator('[data-lesson-step]').count(), 1);
+  }
+  assert.match(seen[2], /Contact 2 · after the Turn 180°.*sees α − β \+ γ where contact 1 saw α \+ β \+ γ.*β is half their difference/s);
+  assert.match(seen.at(-1), /Identified.*every σ is within its tolerance/s);
+  await page.screenshot({ path: join(output, 'lesson-1280x590-projector-identified.png') });
+  assert.equal(await page.locator('#lesson-next').isDisabled(), true);
+  await page.keyboard.press('PageDown');
+  assert.equal(await step(page), 9, 'no step after the last');
+  for (const n of [8, 7, 6]) {
+    await page.keyboard.press('PageUp');
+    assert.equal(await step(page), n);
+  }
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await step(page), 5);
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await step(page), 6);
+  await page.keyboard.press(' ');
+  assert.equal(await step(page), 7, 'Space on the page goes on');
+  // It waits for the presenter: nothing moves on by itself.
+  await page.waitForTimeout(1500);
+  assert.equal(await step(page), 7);
+  // Space on a focused button presses that button (Back), not the lesson's Next.
+  await page.locator('#lesson-prev').focus();
+  await page.keyboard.press(' ');
+  assert.equal(await step(page), 6);
+  // An arrow in the run's drop-down is the drop-down's: it chooses the next
+  // run, which the lesson tells from its first step.
+  await page.locator('#lesson-source').focus();
+  await page.keyboard.press('ArrowDown');
+  assert.equal(await page.locator('#lesson-source').inputValue(), 'paper-seq2');
+  assert.equal(await step(page), 1);
+  assert.match(await page.locator('#lesson-live').textContent(), /Before the first contact/);
+  // Home and End.
+  await blur(page);
+  await page.keyboard.press('Home');
+  assert.equal(await step(page), 1);
+  await page.keyboard.press('End');
+  assert.equal(await step(page), 9);
+  // The Lab's shortcuts do not run the lesson's run away: N makes no contact.
+  await page.keyboard.press('Home');
+  await page.keyboard.press('n');
+  assert.equal(await step(page), 1);
+  assert.match(await page.locator('#scene').getAttribute('aria-label'), /.+/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the step names its P entries, marked and printed at 18 px or more in projector mode', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson&projector`, { viewport: { width: 1280, height: 590 } });
+  await page.locator('#lesson-next').click();
+  assert.equal(await step(page), 2);
+  const named = await page.locator('#lesson-matrix td.named').allTextContents();
+  assert.ok(named.includes('−0.50') && named.includes('8.17°'), named.join(' '));
+  assert.match(await page.locator('#lesson-cite').textContent(), /Fig\. 5 · eqs\. 14, 15/);
+  const sizes = await page.evaluate(() => [...document.querySelectorAll('#lesson-live p, #lesson-live h3, #lesson-matrix td, #lesson-matrix th, #lesson-cite, .lesson-head button')]
+    .map((e) => parseFloat(getComputedStyle(e).fontSize)));
+  assert.ok(Math.min(...sizes) >= 18, `the smallest lesson text is ${Math.min(...sizes)} px`);
+  // The states it names are marked in the states strip.
+  assert.ok(await page.locator('#states li.named').count() >= 3);
+  // The whole matrix fits its box: no column cut.
+  const fits = await page.evaluate(() => { const b = document.querySelector('.lesson-matrix-box'); return b.scrollWidth <= b.clientWidth + 1; });
+  assert.ok(fits, 'P fits its box at 1280×590');
+  await page.screenshot({ path: join(output, 'lesson-1280x590-projector.png') });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('predict, then reveal: each guess is marked with its reason', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson`);
+  await page.locator('#lesson-next').click();
+  await page.locator('#lesson-next').click();
+  assert.equal(await step(page), 3);
+  assert.ok(await page.locator('#lesson-predict').isVisible());
+  const choices = await page.locator('#lesson-choices label').allTextContents();
+  assert.deepEqual(choices.map((c) => c.trim()), ['α', 'β', 'γ', 'y', 'z']);
+  await page.getByLabel('β', { exact: true }).check();
+  await page.getByRole('button', { name: 'Reveal' }).click();
+  assert.equal(await step(page), 4);
+  const verdicts = await page.locator('#lesson-verdicts li').evaluateAll((lis) => lis.map((li) => [li.querySelector('strong').textContent, li.dataset.right]));
+  // After the Turn: β, y and z determined, α and γ not.
+  assert.deepEqual(verdicts, [['α', 'true'], ['β', 'true'], ['γ', 'true'], ['y', 'false'], ['z', 'false']]);
+  assert.match(await page.locator('#lesson-verdicts').textContent(), /β determined \(you said it would be\): β is half their difference/);
+  assert.equal(await page.locator('#lesson-score').textContent(), '3 of 5 predictions right.');
+  // Back and on again without ticking: no verdicts.
+  await page.locator('#lesson-prev').click();
+  await page.locator('#lesson-next').click();
+  assert.equal(await page.locator('#lesson-verdicts').isVisible(), false);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+/** Make moves by hand, as a student who read the states would, until the
+ *  round is over: a Turn while β is open, a Reverse while γ is, else a Tilt. */
+async function play(page) {
+  await page.evaluate(() => { const s = document.getElementById('speed'); s.value = '100'; s.dispatchEvent(new Event('input')); });
+  for (let i = 0; i < 12 && !(await page.locator('#challenge-next').isEnabled()); i++) {
+    const open = await page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#states li')].map((li) => [li.dataset.key, li.dataset.status !== 'determined'])));
+    const key = open.beta_deg ? 'turn' : open.gamma_deg ? 'reverse' : 'tilt';
+    const before = await page.locator('#announce').textContent();
+    await page.locator(`#move-${key}`).click();
+    // The contact made is filtered to its end: the status is announced anew.
+    await page.waitForFunction((was) => document.querySelector('#announce').textContent !== was, before);
+  }
+}
+
+test('a challenge round is scored against greedy, and the link gives the class the same round', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?challenge=42`);
+  assert.equal(await page.evaluate(() => document.documentElement.dataset.screen), 'challenge');
+  assert.match(await page.locator('#challenge-round').textContent(), /Challenge 42 · round 1/);
+  assert.match(await page.locator('#challenge-link').inputValue(), /\?challenge=42$/);
+  // No hints: the gains and the ● are hidden, the strategy's Next is not offered.
+  assert.equal(await page.locator('#next').isVisible(), false);
+  assert.equal(await page.locator('#move-turn .gain').isVisible(), false);
+  // Two students' first contacts, filtered to their end, read the same.
+  const other = await openApp(env.browser, `${env.server.url}?challenge=42`);
+  const afterFirst = async (p) => {
+    await p.evaluate(() => { const s = document.getElementById('speed'); s.value = '100'; s.dispatchEvent(new Event('input')); });
+    await p.waitForFunction(() => document.querySelector('#announce').textContent !== '');
+    return p.locator('#states').textContent();
+  };
+  assert.equal(await afterFirst(other.page), await afterFirst(page), 'the same first contact for everyone');
+  await other.page.close();
+  await play(page);
+  const result = await page.locator('#challenge-result').textContent();
+  assert.match(result, /Round 1: you identified it in \d+ contacts; the greedy strategy needs \d+\. (You beat it|You matched it|It needs \d+ fewer)\./);
+  assert.match(await page.locator('#challenge-score caption').textContent(), /Score: \d of 1 rounds matched or beaten/);
+  await page.locator('#challenge-next').click();
+  assert.match(await page.locator('#challenge-round').textContent(), /round 2/);
+  assert.equal(await page.locator('#challenge-next').isDisabled(), true);
+  await page.screenshot({ path: join(output, 'challenge-1280x720.png') });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('axe-core finds no serious or critical violation on the Lesson and the Challenge at a projector window and a phone', async () => {
+  for (const [width, height] of [[1280, 590], [390, 844]]) {
+    for (const query of ['?lesson', '?lesson&projector', '?challenge=7', '?challenge=7&projector']) {
+      const { page, problems } = await openApp(env.browser, env.server.url + query, { viewport: { width, height } });
+      if (query.startsWith('?lesson')) for (let i = 0; i < 2; i++) await page.locator('#lesson-next').click();
+      await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
+      const violations = await page.evaluate(async () =>
+        (await window.axe.run(document, { resultTypes: ['violations'] })).violations
+          .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+          .map((v) => `${v.id} (${v.impact}): ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
+      assert.deepEqual(violations, [], `${width}×${height} ${query}`);
+      if (width === 390) await page.screenshot({ path: join(output, `${query.startsWith('?lesson') ? 'lesson' : 'challenge'}-390x844${query.includes('projector') ? '-projector' : ''}.png`), fullPage: false });
+      assert.deepEqual(problems, []);
+      await page.close();
+    }
+  }
+});
