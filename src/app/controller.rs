@@ -113,7 +113,7 @@ impl App {
     /// The changes of contact made so far, the one being filtered included,
     /// each with whether it was made by hand.
     fn changes(&self) -> Vec<(ContactChange, bool)> {
-        self.session.changes().filter_map(|(change, by_hand)| Some((change?.clone(), by_hand))).collect()
+        changes_of(&self.session)
     }
 
     /// Where the run is: contacts made (the one being filtered included) and
@@ -438,8 +438,7 @@ impl App {
     /// then puts it at a step.
     pub fn lesson(&mut self) -> Result<Lesson> {
         let finished = played_out(&self.config, self.changes())?;
-        let moves: Vec<(ContactChange, bool)> =
-            finished.changes().filter_map(|(change, by_hand)| Some((change?.clone(), by_hand))).collect();
+        let moves = changes_of(&finished);
         let (preset, scripted) = match self.mode {
             Mode::Preset(p) => (Some(p), moves.iter().take_while(|(_, by_hand)| !by_hand).count()),
             _ => (None, 0),
@@ -483,7 +482,7 @@ impl App {
     /// does not within the contact limit.
     pub fn greedy_contacts(&self) -> Result<Option<usize>> {
         let config = ScenarioConfig { strategy: Some(StrategyKind::Greedy), moves: None, ..self.config.clone() };
-        let finished = played_out(&config, [])?;
+        let finished = played_out(&config, Vec::new())?;
         Ok(finished.identified().then(|| finished.contacts().len()))
     }
 
@@ -491,6 +490,13 @@ impl App {
     pub fn log(&self) -> Vec<LogEntry> {
         log(&self.session, self.mode == Mode::Preset(Preset::Experiment))
     }
+}
+
+/// The changes of contact `session` has made, the one being filtered
+/// included, each with whether it was made by hand.
+#[inline(never)] // one copy for its several callers: the .wasm budget
+fn changes_of(session: &Session) -> Vec<(ContactChange, bool)> {
+    session.changes().filter_map(|(change, by_hand)| Some((change?.clone(), by_hand))).collect()
 }
 
 /// A truth drawn within the default ranges.

@@ -20,7 +20,12 @@ pub const PAGE_REPLAY_WORK: u64 = 2_000_000;
 /// A session of `config` with `moves` made again, one contact after the
 /// other: by hand, or through the strategy when it would choose the same.
 pub fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
-    let moves: Vec<(ContactChange, bool)> = moves.into_iter().collect();
+    replayed_all(config, moves.into_iter().collect())
+}
+
+/// [`replayed`], one copy for its several callers: the .wasm budget.
+#[inline(never)]
+fn replayed_all(config: &ScenarioConfig, moves: Vec<(ContactChange, bool)>) -> Result<Session> {
     let setup = page_setup(config)?;
     within_page(&setup, moves.len() + 1)?;
     let mut session = Session::new(setup)?;
@@ -36,10 +41,11 @@ pub fn replayed(config: &ScenarioConfig, moves: impl IntoIterator<Item = (Contac
 /// determined, the script done or the contact limit reached), within the
 /// page's budget for the whole of it: the run a lesson tells, or the one a
 /// challenge is scored against.
-pub fn played_out(config: &ScenarioConfig, moves: impl IntoIterator<Item = (ContactChange, bool)>) -> Result<Session> {
+#[inline(never)] // one copy for its several callers: the .wasm budget
+pub fn played_out(config: &ScenarioConfig, moves: Vec<(ContactChange, bool)>) -> Result<Session> {
     let setup = page_setup(config)?;
     within_page(&setup, setup.max_contacts)?;
-    let mut session = replayed(config, moves)?;
+    let mut session = replayed_all(config, moves)?;
     session.run()?;
     Ok(session)
 }

@@ -15,12 +15,11 @@
 use crate::analysis::observability::Classification;
 use crate::model::moves::{ContactChange, Move, TurnMap};
 use crate::model::presets::Preset;
-use crate::model::state::{
-    Covariance, State, ALPHA, BETA, DISPLAY_UNITS, F, GAMMA, KEYS, N, SYMBOLS, TO_DISPLAY, Y, Z,
-};
+use crate::model::state::{Covariance, ALPHA, BETA, DISPLAY_UNITS, F, GAMMA, KEYS, N, SYMBOLS, TO_DISPLAY, Y, Z};
 use crate::report::print::minus;
 use crate::run::session::{ContactReport, Session};
 use serde::Serialize;
+use std::fmt::Write;
 
 /// The angles, in state order.
 const ANGLES: [usize; 3] = [ALPHA, BETA, GAMMA];
@@ -111,6 +110,9 @@ pub struct Lesson {
     pub steps: Vec<LessonStep>,
 }
 
+// The sentences are written into one `String` each, piece by piece, by the
+// few helpers below (each number goes through `fixed`): the .wasm budget.
+
 /// σ of state `i` in its display unit.
 fn sigma(P: &Covariance, i: usize) -> f64 {
     P[(i, i)].max(0.0).sqrt() * TO_DISPLAY[i]
@@ -126,8 +128,27 @@ fn rho(P: &Covariance, i: usize, j: usize) -> f64 {
     }
 }
 
+/// `v` to `digits` decimals, as Rust prints it (a hyphen for a minus).
+#[inline(never)]
+fn fixed(out: &mut String, v: f64, digits: usize) {
+    let _ = write!(out, "{v:.digits$}");
+}
+
+/// `v` to `digits` decimals as people read it: the minus sign, and no sign
+/// on a value that prints as zero.
+#[inline(never)]
+fn number(out: &mut String, v: f64, digits: usize) {
+    let start = out.len();
+    fixed(out, v, digits);
+    if out[start..].starts_with('-') {
+        let zero = out[start + 1..].bytes().all(|c| c == b'0' || c == b'.');
+        out.replace_range(start..start + 1, if zero { "" } else { "\u{2212}" });
+    }
+}
+
 /// A value to three significant digits (no sign on a zero).
-fn sig3(v: f64) -> String {
+#[inline(never)]
+fn sig3(out: &mut String, v: f64) {
     let a = v.abs();
     let digits = if a >= 100.0 || a == 0.0 {
         0
@@ -138,97 +159,144 @@ fn sig3(v: f64) -> String {
     } else {
         (2.0 - a.log10().floor()).min(9.0) as usize
     };
-    let text = format!("{v:.digits$}");
-    let zero = text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
-    minus(if zero { text.trim_start_matches('-').to_string() } else { text })
+    number(out, v, digits);
 }
 
 /// σ of state `i` with its unit: "8.16°", "0.0123 N".
-fn sigma_text(P: &Covariance, i: usize) -> String {
+#[inline(never)]
+fn sigma_text(out: &mut String, P: &Covariance, i: usize) {
+    sig3(out, sigma(P, i));
     let unit = DISPLAY_UNITS[i];
-    let space = if unit == "°" { "" } else { " " };
-    format!("{}{space}{unit}", sig3(sigma(P, i)))
+    if unit != "°" {
+        out.push(' ');
+    }
+    put(out, unit);
 }
 
 /// ρ to two decimals, "−0.50", "0.03".
-fn rho_text(r: f64) -> String {
-    let text = format!("{r:.2}");
-    minus(if text == "-0.00" { "0.00".to_string() } else { text })
+fn rho_text(out: &mut String, r: f64) {
+    number(out, r, 2);
 }
 
-fn cell(P: &Covariance, i: usize, j: usize) -> NamedCell {
-    let (label, value) = if i == j {
-        (format!("σ({})", SYMBOLS[i]), sigma_text(P, i))
+/// P's entry `(i, j)` as a room reads it: σ on the diagonal, ρ off it.
+#[inline(never)]
+fn value(out: &mut String, P: &Covariance, i: usize, j: usize) {
+    if i == j {
+        sigma_text(out, P, i);
     } else {
-        (format!("ρ({}, {})", SYMBOLS[i], SYMBOLS[j]), rho_text(rho(P, i, j)))
-    };
-    let si = format!("{:.4}", P[(i, j)]);
-    let si = if si.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0.0000".to_string() } else { si };
-    NamedCell { row: i, col: j, label, value, si: minus(si) }
+        rho_text(out, rho(P, i, j));
+    }
 }
 
-/// `text` with its first letter a capital when it is a Latin one (a
+/// "σ(β)" or "ρ(α, γ)".
+fn label(out: &mut String, i: usize, j: usize) {
+    put(out, if i == j { "σ(" } else { "ρ(" });
+    put(out, SYMBOLS[i]);
+    if i != j {
+        put(out, ", ");
+        put(out, SYMBOLS[j]);
+    }
+    out.push(')');
+}
+
+/// `s` appended to `out` (one call, not `push_str` inlined at each of the
+/// many pieces: the .wasm budget).
+#[inline(never)]
+fn put(out: &mut String, s: &str) {
+    out.push_str(s);
+}
+
+/// `s` as a `String` (one copy of the allocation: the .wasm budget).
+#[inline(never)]
+fn owned(s: &str) -> String {
+    s.to_string()
+}
+
+/// The text `write` writes.
+fn text(write: impl FnOnce(&mut String)) -> String {
+    let mut out = String::new();
+    write(&mut out);
+    out
+}
+
+#[inline(never)]
+fn cell(P: &Covariance, i: usize, j: usize) -> NamedCell {
+    NamedCell {
+        row: i,
+        col: j,
+        label: text(|o| label(o, i, j)),
+        value: text(|o| value(o, P, i, j)),
+        si: text(|o| number(o, P[(i, j)], 4)),
+    }
+}
+
+/// P's entry `(i, j)` added to the cells a step names.
+#[inline(never)]
+fn add(cells: &mut Vec<NamedCell>, P: &Covariance, i: usize, j: usize) {
+    cells.push(cell(P, i, j));
+}
+
+/// The first letter from `start` on a capital when it is a Latin one (a
 /// sentence may start with a state's symbol, which keeps its case).
-fn capitalised(mut text: String) -> String {
-    if let Some(first) = text.get_mut(..1) {
+fn capitalise(out: &mut str, start: usize) {
+    if let Some(first) = out.get_mut(start..start + 1) {
         first.make_ascii_uppercase();
     }
-    text
 }
 
-/// Symbols joined: "α, β and γ".
-fn and_list(items: &[&str]) -> String {
-    match items {
-        [] => String::new(),
-        [one] => one.to_string(),
-        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+/// `n` items written by `item`, separated by ", " and the last by `last`:
+/// "α, β and γ" with `last` " and ".
+#[inline(never)]
+fn list(out: &mut String, n: usize, last: &str, item: &mut dyn FnMut(&mut String, usize)) {
+    for k in 0..n {
+        if k > 0 {
+            put(out, if k + 1 == n { last } else { ", " });
+        }
+        item(out, k);
     }
+}
+
+/// States' symbols joined: "α, β and γ".
+fn symbols(out: &mut String, states: &[usize]) {
+    list(out, states.len(), " and ", &mut |o, k| put(o, SYMBOLS[states[k]]));
+}
+
+/// "σ(β) 8.16° → 0.41°".
+#[inline(never)]
+fn from_to(out: &mut String, before: &Covariance, P: &Covariance, i: usize) {
+    label(out, i, i);
+    out.push(' ');
+    sigma_text(out, before, i);
+    put(out, " → ");
+    sigma_text(out, P, i);
 }
 
 /// A combination of the angles, "α − β + γ"; integer coefficients print
 /// bare, others to two decimals.
-fn combination(g: &[f64; 3]) -> String {
-    let mut out = String::new();
+#[inline(never)]
+fn combination(out: &mut String, g: &[f64; 3]) {
+    let start = out.len();
     for (k, &c) in g.iter().enumerate() {
         if c.abs() < 1e-9 {
             continue;
         }
-        let sign = if c < 0.0 { "−" } else { "+" };
-        if out.is_empty() {
-            if c < 0.0 {
-                out.push('−');
-            }
-        } else {
-            out.push_str(&format!(" {sign} "));
+        if out.len() > start {
+            put(out, if c < 0.0 { " − " } else { " + " });
+        } else if c < 0.0 {
+            out.push('−');
         }
         let m = c.abs();
         if (m - 1.0).abs() > 1e-9 {
-            if (m - m.round()).abs() < 1e-9 {
-                out.push_str(&format!("{}", m.round()));
-            } else {
-                out.push_str(&format!("{m:.2}"));
-            }
+            let whole = (m - m.round()).abs() < 1e-9;
+            fixed(out, if whole { m.round() } else { m }, if whole { 0 } else { 2 });
         }
-        out.push_str(SYMBOLS[ANGLES[k]]);
+        put(out, SYMBOLS[ANGLES[k]]);
     }
-    out
 }
 
-/// The linear part of the map from contact 1's state to contact `to`'s
-/// (0-based): the moves' maps since, composed.
-fn carried(reports: &[ContactReport], to: usize, turn: TurnMap, session: &Session) -> Covariance {
-    let mut A = Covariance::identity();
-    for c in &reports[1..=to] {
-        if let Some(change) = &c.change {
-            A = change.map(turn, session.geometry()).T * A;
-        }
-    }
-    A
-}
-
-/// What contact `j` saw, counted in the state as it was at contact 1 (the
-/// grasp as first held): θ's gradient over (α, β, γ), θ itself, and the
-/// weights of y and z in Mx.
+/// What contact `contact` (1-based) saw, counted in the state as it was at
+/// contact 1 (the grasp as first held): θ's gradient over (α, β, γ), θ
+/// itself, and the weights of y and z in Mx.
 struct Seen {
     contact: usize,
     g: [f64; 3],
@@ -236,65 +304,88 @@ struct Seen {
     yz: [f64; 2],
 }
 
-fn seen(reports: &[ContactReport], j: usize, turn: TurnMap, session: &Session) -> Seen {
-    // x_j = A x_1 + b, so a function of x_j has gradient Aᵀ ∇ over x_1.
-    let A = carried(reports, j, turn, session);
-    let x = reports[j].x;
+/// What contact `c` saw, `A` the linear part of the map from contact 1's
+/// state to its own (the moves' maps since, composed).
+#[inline(never)]
+fn seen(A: &Covariance, c: &ContactReport) -> Seen {
+    // x_c = A x_1 + b, so a function of x_c has gradient Aᵀ ∇ over x_1:
+    // θ = α + β + γ has ∇ 1 on each angle; Mx = s F (cos θ (L + z) −
+    // sin θ (r − y)) weighs y by sin θ and z by cos θ.
+    let x = c.x;
     let t = x[ALPHA] + x[BETA] + x[GAMMA];
-    let mut e = State::zeros();
-    for a in ANGLES {
-        e[a] = 1.0;
-    }
-    let grad = A.transpose() * e;
-    // Mx = s F (cos θ (L + z) − sin θ (r − y)): y weighs sin θ, z cos θ.
-    let mut w = State::zeros();
-    w[Y] = t.sin();
-    w[Z] = t.cos();
-    let w = A.transpose() * w;
-    Seen { contact: j + 1, g: [grad[ALPHA], grad[BETA], grad[GAMMA]], theta_deg: t.to_degrees(), yz: [w[Y], w[Z]] }
+    let (sin, cos) = libm::sincos(t);
+    let g = |m: usize| A[(ALPHA, m)] + A[(BETA, m)] + A[(GAMMA, m)];
+    let w = |m: usize| A[(Y, m)] * sin + A[(Z, m)] * cos;
+    Seen { contact: c.index, g: [g(ALPHA), g(BETA), g(GAMMA)], theta_deg: t.to_degrees(), yz: [w(Y), w(Z)] }
 }
 
 /// The distinct angle combinations among `seen`, the first contact of each.
+#[inline(never)]
 fn distinct(seen: &[Seen]) -> Vec<&Seen> {
     let mut out: Vec<&Seen> = Vec::new();
     for s in seen {
-        if !out.iter().any(|o| o.g.iter().zip(&s.g).all(|(a, b)| (a - b).abs() < 1e-9)) {
+        if !out.iter().any(|o| (0..3).all(|k| (o.g[k] - s.g[k]).abs() < 1e-9)) {
             out.push(s);
         }
     }
     out
 }
 
+/// The most distinct combinations there are: the moves' maps of the angles
+/// (a Turn, a Reverse, each its own inverse, and the Tilt's shift) make a
+/// group of four.
+const MAX_BASIS: usize = 4;
+
+fn dot3(u: &[f64; 3], v: &[f64; 3]) -> f64 {
+    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+}
+
 /// Coefficients `c` with Σ cᵢ gᵢ = `target`, when the combinations span it.
-fn isolate(basis: &[&Seen], target: &[f64; 3]) -> Option<Vec<f64>> {
+#[inline(never)]
+fn isolate(basis: &[&Seen], target: &[f64; 3]) -> Option<[f64; MAX_BASIS]> {
     let m = basis.len();
+    if m > MAX_BASIS {
+        return None;
+    }
     // Least squares by the normal equations, Gaussian elimination with pivoting.
-    let mut a = vec![vec![0.0; m + 1]; m];
+    let mut a = [[0.0; MAX_BASIS + 1]; MAX_BASIS];
     for r in 0..m {
         for c in 0..m {
-            a[r][c] = (0..3).map(|k| basis[r].g[k] * basis[c].g[k]).sum();
+            a[r][c] = dot3(&basis[r].g, &basis[c].g);
         }
-        a[r][m] = (0..3).map(|k| basis[r].g[k] * target[k]).sum();
+        a[r][m] = dot3(&basis[r].g, target);
     }
     for col in 0..m {
-        let pivot = (col..m).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
+        // The largest pivot, the last of equal ones.
+        let mut pivot = col;
+        for x in col + 1..m {
+            if a[x][col].abs().total_cmp(&a[pivot][col].abs()).is_ge() {
+                pivot = x;
+            }
+        }
         if a[pivot][col].abs() < 1e-9 {
             return None;
         }
         a.swap(col, pivot);
-        let pivot_row = a[col].clone();
-        for (r, row) in a.iter_mut().enumerate() {
+        let p = a[col];
+        for (r, row) in a.iter_mut().enumerate().take(m) {
             if r != col {
-                let f = row[col] / pivot_row[col];
-                for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
-                    *v -= f * p;
+                let f = row[col] / p[col];
+                for j in col..=m {
+                    row[j] -= f * p[j];
                 }
             }
         }
     }
-    let c: Vec<f64> = (0..m).map(|r| a[r][m] / a[r][r]).collect();
+    let mut c = [0.0; MAX_BASIS];
+    for r in 0..m {
+        c[r] = a[r][m] / a[r][r];
+    }
     let ok = (0..3).all(|k| {
-        let v: f64 = (0..m).map(|r| c[r] * basis[r].g[k]).sum();
+        let mut v = 0.0;
+        for r in 0..m {
+            v += c[r] * basis[r].g[k];
+        }
         (v - target[k]).abs() < 1e-6
     });
     ok.then_some(c)
@@ -302,78 +393,108 @@ fn isolate(basis: &[&Seen], target: &[f64; 3]) -> Option<Vec<f64>> {
 
 /// "β is half their difference, ½[(α + β + γ) − (α − β + γ)]" when two
 /// combinations are known, else the identity written out.
-fn identity_text(sym: &str, basis: &[&Seen], c: &[f64]) -> String {
-    let used: Vec<(usize, f64)> = c.iter().copied().enumerate().filter(|(_, v)| v.abs() > 1e-9).collect();
-    if let [(a, ca), (b, cb)] = used[..] {
+#[inline(never)]
+fn identity_text(out: &mut String, name: &str, basis: &[&Seen], c: &[f64; MAX_BASIS]) {
+    let mut used = [(0, 0.0); MAX_BASIS];
+    let mut n = 0;
+    for (i, &v) in c.iter().enumerate() {
+        if v.abs() > 1e-9 {
+            used[n] = (i, v);
+            n += 1;
+        }
+    }
+    let used = &used[..n];
+    put(out, name);
+    if let [(a, ca), (b, cb)] = *used {
         if (ca.abs() - 0.5).abs() < 1e-9 && (cb.abs() - 0.5).abs() < 1e-9 {
             let (p, q) = if ca > 0.0 { (a, b) } else { (b, a) };
-            let (op, what) = if ca * cb > 0.0 { ("+", "sum") } else { ("−", "difference") };
-            let formula = format!("½[({}) {op} ({})]", combination(&basis[p].g), combination(&basis[q].g));
+            let sum = ca * cb > 0.0;
             // With two combinations named, "their" is plain.
-            return if basis.len() == 2 {
-                format!("{sym} is half their {what}, {formula}")
-            } else {
-                format!("{sym} = {formula}")
-            };
+            put(
+                out,
+                match (basis.len() == 2, sum) {
+                    (true, true) => " is half their sum, ½[(",
+                    (true, false) => " is half their difference, ½[(",
+                    _ => " = ½[(",
+                },
+            );
+            combination(out, &basis[p].g);
+            put(out, if sum { ") + (" } else { ") − (" });
+            combination(out, &basis[q].g);
+            put(out, ")]");
+            return;
         }
     }
     let d = [1.0, 2.0, 4.0].into_iter().find(|d| used.iter().all(|(_, v)| ((v * d) - (v * d).round()).abs() < 1e-6));
-    let terms: Vec<String> = used
-        .iter()
-        .enumerate()
-        .map(|(n, &(i, v))| {
-            let k = v * d.unwrap_or(1.0);
-            let sign = if k < 0.0 {
+    let over = d.filter(|&d| d > 1.0);
+    put(out, if over.is_some() { " = (" } else { " = " });
+    for (n, &(i, v)) in used.iter().enumerate() {
+        let k = v * d.unwrap_or(1.0);
+        put(
+            out,
+            if k < 0.0 {
                 "− "
             } else if n > 0 {
                 "+ "
             } else {
                 ""
-            };
-            let m = k.abs();
-            let m = if (m - 1.0).abs() < 1e-6 { String::new() } else { sig3(m) };
-            format!("{sign}{m}({})", combination(&basis[i].g))
-        })
-        .collect();
-    match d {
-        Some(d) if d > 1.0 => format!("{sym} = ({})/{d}", terms.join(" ")),
-        _ => format!("{sym} = {}", terms.join(" ")),
+            },
+        );
+        let m = k.abs();
+        if (m - 1.0).abs() >= 1e-6 {
+            sig3(out, m);
+        }
+        out.push('(');
+        combination(out, &basis[i].g);
+        out.push(')');
+        if n + 1 < used.len() {
+            out.push(' ');
+        }
+    }
+    if let Some(d) = over {
+        put(out, ")/");
+        fixed(out, d, 0);
     }
 }
 
 /// What a change does to the measurement model, in words.
-fn change_effect(change: &ContactChange, turn: TurnMap) -> String {
-    let parts: Vec<String> = change
-        .0
-        .iter()
-        .map(|m| match *m {
-            Move::Turn => match turn {
-                TurnMap::PaperEq11 => {
-                    "turning the peg 180° flips the turn sign s and mirrors the grasp: β → −β, y → −y \
-                                       (eq. 11), so the wrench follows eq. 16"
-                        .to_string()
-                }
-                TurnMap::FixedForceDirection => {
-                    "turning the peg 180° flips s and β while the force keeps its direction: \
-                                                 α → α + 2β, β → −β, y → −y"
-                        .to_string()
-                }
-                TurnMap::Geometry => {
-                    "turning the peg 180° flips s and β and moves the contact to the peg's other edge: \
-                                      α → α + 2β, β → −β, y → −y, z → z − 2rβ"
-                        .to_string()
-                }
-            },
-            Move::Tilt { delta_deg } => format!(
-                "tilting the end effector by {}° adds a known angle to the contact: α → α {} {}° (eq. 9)",
-                minus(format!("{delta_deg:+}")),
-                if delta_deg < 0.0 { "−" } else { "+" },
-                delta_deg.abs()
+#[inline(never)]
+fn change_effect(out: &mut String, change: &ContactChange, turn: TurnMap) {
+    let start = out.len();
+    for (n, m) in change.0.iter().enumerate() {
+        if n > 0 {
+            put(out, "; ");
+        }
+        match *m {
+            Move::Turn => put(
+                out,
+                match turn {
+                    TurnMap::PaperEq11 => {
+                        "turning the peg 180° flips the turn sign s and mirrors the grasp: β → −β, y → −y (eq. 11), so \
+                     the wrench follows eq. 16"
+                    }
+                    TurnMap::FixedForceDirection => {
+                        "turning the peg 180° flips s and β while the force keeps its direction: α → α + 2β, β → −β, \
+                     y → −y"
+                    }
+                    TurnMap::Geometry => {
+                        "turning the peg 180° flips s and β and moves the contact to the peg's other edge: α → α + 2β, \
+                     β → −β, y → −y, z → z − 2rβ"
+                    }
+                },
             ),
-            Move::Reverse => "reversing the sliding direction turns the friction to the other side: γ → −γ".to_string(),
-        })
-        .collect();
-    capitalised(parts.join("; "))
+            Move::Tilt { delta_deg } => {
+                put(out, "tilting the end effector by ");
+                put(out, &minus(format!("{delta_deg:+}")));
+                put(out, "° adds a known angle to the contact: α → α ");
+                put(out, if delta_deg < 0.0 { "− " } else { "+ " });
+                let _ = write!(out, "{}", delta_deg.abs());
+                put(out, "° (eq. 9)");
+            }
+            Move::Reverse => put(out, "reversing the sliding direction turns the friction to the other side: γ → −γ"),
+        }
+    }
+    capitalise(out, start);
 }
 
 /// The paper's figure of contact `k` (1-based), when the run is a preset
@@ -391,20 +512,41 @@ fn printed_p(preset: Option<Preset>, scripted: usize, k: usize) -> Option<usize>
 /// The citation of a contact's step: its figure, the measurement equation
 /// it follows (14 before a Turn, 16 after an odd number), its printed P.
 fn cite(fig: Option<usize>, turned: bool, eq: Option<usize>) -> String {
-    let mut parts = Vec::new();
+    let mut out = String::new();
     if let Some(f) = fig {
-        parts.push(format!("Fig. {f}"));
+        let _ = write!(out, "Fig. {f} · ");
     }
-    let mut eqs = vec![if turned { 16 } else { 14 }];
-    eqs.extend(eq);
-    let eqs: Vec<String> = eqs.iter().map(|e| e.to_string()).collect();
-    parts.push(format!("eq{} {}", if eqs.len() > 1 { "s." } else { "." }, eqs.join(", ")));
-    parts.join(" · ")
+    put(
+        &mut out,
+        match (turned, eq.is_some()) {
+            (false, false) => "eq. 14",
+            (true, false) => "eq. 16",
+            (false, true) => "eqs. 14, ",
+            (true, true) => "eqs. 16, ",
+        },
+    );
+    if let Some(e) = eq {
+        let _ = write!(out, "{e}");
+    }
+    out
 }
 
-/// Pairs linked in `c`, as (a, b, ρ).
-fn links(c: &Classification) -> Vec<(usize, usize, f64)> {
-    c.dependencies.iter().map(|d| (d.a, d.b, d.rho)).collect()
+/// The keys of the states `named`, in state order.
+fn keys(named: [bool; N]) -> Vec<&'static str> {
+    (0..N).filter(|&i| named[i]).map(|i| KEYS[i]).collect()
+}
+
+/// The states for which `f` holds, in state order.
+fn states(f: impl Fn(usize) -> bool) -> Vec<usize> {
+    (0..N).filter(|&i| f(i)).collect()
+}
+
+/// `step` numbered and with P's matrix, as the lesson's next.
+#[inline(never)]
+fn push(steps: &mut Vec<LessonStep>, mut step: LessonStep, P: &Covariance) {
+    step.number = steps.len() + 1;
+    step.matrix = (0..N).map(|i| (0..N).map(|j| text(|o| value(o, P, i, j))).collect()).collect();
+    steps.push(step);
 }
 
 /// The lesson of a finished run: `session` played to its end (identified,
@@ -418,41 +560,53 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
     let prior = session.prior_sigma();
     let P0 = Covariance::from_diagonal(&prior.component_mul(prior));
     let mut steps = Vec::new();
-    let push = |steps: &mut Vec<LessonStep>, mut step: LessonStep, P: &Covariance| {
-        step.number = steps.len() + 1;
-        step.matrix = (0..N).map(|i| (0..N).map(|j| cell(P, i, j).value).collect()).collect();
-        steps.push(step);
-    };
 
     // The set-up.
-    let all: Vec<usize> = (0..N).collect();
-    let prior_list =
-        format!("F {}, α, β, γ {}, y, z {}", sigma_text(&P0, F), sigma_text(&P0, ALPHA), sigma_text(&P0, Y));
+    let mut s = String::from(
+        "The robot holds the peg with an unknown grasp error β and offsets y, z, and will touch the surface at an \
+         unknown contact angle α with friction angle γ; F is the contact force. The filter starts from a guess with \
+         σ ",
+    );
     let same_angles =
         ANGLES.iter().all(|&a| (prior[a] - prior[ALPHA]).abs() < 1e-12) && (prior[Y] - prior[Z]).abs() < 1e-12;
-    let prior_list = if same_angles {
-        prior_list
-    } else {
-        all.iter().map(|&i| format!("{} {}", SYMBOLS[i], sigma_text(&P0, i))).collect::<Vec<_>>().join(", ")
+    let grouped = |s: &mut String, P: &Covariance, with_f: bool| {
+        if with_f {
+            put(s, "F ");
+            sigma_text(s, P, F);
+            put(s, ", ");
+        }
+        put(s, "α, β, γ ");
+        sigma_text(s, P, ALPHA);
+        put(s, ", y, z ");
+        sigma_text(s, P, Y);
     };
+    if same_angles {
+        grouped(&mut s, &P0, true);
+    } else {
+        list(&mut s, N, ", ", &mut |s, i| {
+            put(s, SYMBOLS[i]);
+            s.push(' ');
+            sigma_text(s, &P0, i);
+        });
+    }
+    put(
+        &mut s,
+        ": P is diagonal, so no state is determined and none is linked. A state counts as determined once its σ is \
+         within its tolerance (",
+    );
+    grouped(&mut s, &Covariance::from_diagonal(&tolerance.component_mul(tolerance)), false);
+    put(&mut s, ").");
     push(
         &mut steps,
         LessonStep {
             number: 0,
             kind: StepKind::Setup,
-            title: "Before the first contact".to_string(),
-            text: format!(
-                "The robot holds the peg with an unknown grasp error β and offsets y, z, and will touch the surface at an \
-                 unknown contact angle α with friction angle γ; F is the contact force. The filter starts from a guess \
-                 with σ {prior_list}: P is diagonal, so no state is determined and none is linked. A state counts as \
-                 determined once its σ is within its tolerance (α, β, γ {}, y, z {}).",
-                sigma_text(&Covariance::from_diagonal(&tolerance.component_mul(tolerance)), ALPHA),
-                sigma_text(&Covariance::from_diagonal(&tolerance.component_mul(tolerance)), Y),
-            ),
+            title: owned("Before the first contact"),
+            text: s,
             contacts: 0,
             states: KEYS.to_vec(),
-            cells: all.iter().map(|&i| cell(&P0, i, i)).collect(),
-            cite: "eqs. 1–5 (the EKF) · eqs. 6–8 (what P says)".to_string(),
+            cells: (0..N).map(|i| cell(&P0, i, i)).collect(),
+            cite: owned("eqs. 1–5 (the EKF) · eqs. 6–8 (what P says)"),
             predict: Vec::new(),
             matrix: Vec::new(),
         },
@@ -460,47 +614,53 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
     );
 
     let mut turned = false;
+    // The moves made since contact 1, whose map's linear part carries its
+    // state to the current contact's.
+    let mut since = ContactChange(Vec::new());
+    let mut all_seen: Vec<Seen> = Vec::new();
     for (k, c) in reports.iter().enumerate() {
         let before = if k == 0 { P0 } else { c.prior_P };
         let was = if k == 0 { Classification::of(&P0, tolerance) } else { reports[k - 1].classification.clone() };
         let now = &c.classification;
         if let Some(change) = &c.change {
             turned ^= change.0.iter().filter(|m| **m == Move::Turn).count() % 2 == 1;
+            since.0.extend_from_slice(&change.0);
         }
-        let all_seen: Vec<Seen> = (0..=k).map(|j| seen(reports, j, turn, session)).collect();
-        let A = carried(reports, k, turn, session);
+        let A = since.map(turn, session.geometry()).T;
+        all_seen.push(seen(&A, c));
         let analysis = analyse(&all_seen, &A, k, &before, c, &was, turn, session.geometry().r);
 
         // The move step, before the contact: what the move does; the class
         // predicts.
         if let Some(change) = &c.change {
-            let open: Vec<usize> = (0..N).filter(|&i| !was.determined[i]).collect();
+            let open = states(|i| !was.determined[i]);
+            let mut s = String::new();
+            change_effect(&mut s, change, turn);
+            put(&mut s, ". ");
+            put(&mut s, &analysis.preview);
+            if open.is_empty() {
+                put(&mut s, " Every state is already determined: the script makes this move anyway.");
+            } else {
+                put(&mut s, " Which of ");
+                symbols(&mut s, &open);
+                let _ = write!(s, " will contact {} determine?", k + 1);
+            }
+            let cite = if change.0.contains(&Move::Turn) {
+                "eq. 9 (x′ = T x + b, P′ = T P Tᵀ) · eq. 11"
+            } else {
+                "eq. 9 (x′ = T x + b, P′ = T P Tᵀ)"
+            };
             push(
                 &mut steps,
                 LessonStep {
                     number: 0,
                     kind: StepKind::Move,
                     title: minus(format!("Before contact {}: {}", k + 1, change.label())),
-                    text: if open.is_empty() {
-                        format!(
-                            "{}. {} Every state is already determined: the script makes this move anyway.",
-                            change_effect(change, turn),
-                            analysis.preview
-                        )
-                    } else {
-                        format!(
-                            "{}. {} Which of {} will contact {} determine?",
-                            change_effect(change, turn),
-                            analysis.preview,
-                            and_list(&open.iter().map(|&i| SYMBOLS[i]).collect::<Vec<_>>()),
-                            k + 1
-                        )
-                    },
+                    text: s,
                     contacts: k,
                     states: open.iter().map(|&i| KEYS[i]).collect(),
                     cells: Vec::new(),
-                    cite: "eq. 9 (x′ = T x + b, P′ = T P Tᵀ)".to_string()
-                        + if change.0.contains(&Move::Turn) { " · eq. 11" } else { "" },
+                    cite: owned(cite),
                     predict: open
                         .iter()
                         .map(|&i| PredictChoice {
@@ -518,7 +678,7 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
         }
 
         let title = match &c.change {
-            None => "Contact 1".to_string(),
+            None => owned("Contact 1"),
             Some(change) => minus(format!("Contact {} · after the {}", k + 1, change.label())),
         };
         push(
@@ -529,7 +689,7 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
                 title,
                 text: analysis.text,
                 contacts: k + 1,
-                states: analysis.states.iter().map(|&i| KEYS[i]).collect(),
+                states: keys(analysis.states),
                 cells: analysis.cells,
                 cite: cite(figure(preset, scripted, k + 1), turned, printed_p(preset, scripted, k + 1)),
                 predict: Vec::new(),
@@ -543,36 +703,40 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
     if let Some(last) = reports.last() {
         let P = &last.P;
         let identified = last.classification.identified();
-        let sigmas: Vec<String> = (0..N).map(|i| format!("{} ±{}", SYMBOLS[i], sigma_text(P, i))).collect();
-        let open: Vec<&str> = (0..N).filter(|&i| !last.classification.determined[i]).map(|i| SYMBOLS[i]).collect();
         let n = reports.len();
-        let text = if identified {
-            format!(
-                "After {n} contact{}, every σ is within its tolerance ({}): P says the grasp and the contact are \
-                 identified, and the robot stops.",
-                if n == 1 { "" } else { "s" },
-                sigmas.join(", ")
-            )
+        let mut s = String::new();
+        let _ = write!(s, "After {n} contact{}, ", if n == 1 { "" } else { "s" });
+        let open = states(|i| !last.classification.determined[i]);
+        if identified {
+            put(&mut s, "every σ is within its tolerance (");
         } else {
-            format!(
-                "After {n} contact{}, {} {} still undetermined ({}): the run ended before P could say everything.",
-                if n == 1 { "" } else { "s" },
-                and_list(&open),
-                if open.len() == 1 { "is" } else { "are" },
-                sigmas.join(", ")
-            )
-        };
+            symbols(&mut s, &open);
+            put(&mut s, if open.len() == 1 { " is still undetermined (" } else { " are still undetermined (" });
+        }
+        list(&mut s, N, ", ", &mut |s, i| {
+            put(s, SYMBOLS[i]);
+            put(s, " ±");
+            sigma_text(s, P, i);
+        });
+        put(
+            &mut s,
+            if identified {
+                "): P says the grasp and the contact are identified, and the robot stops."
+            } else {
+                "): the run ended before P could say everything."
+            },
+        );
         push(
             &mut steps,
             LessonStep {
                 number: 0,
                 kind: if identified { StepKind::Identified } else { StepKind::Undetermined },
-                title: if identified { "Identified".to_string() } else { "Not yet identified".to_string() },
-                text,
+                title: owned(if identified { "Identified" } else { "Not yet identified" }),
+                text: s,
                 contacts: n,
                 states: KEYS.to_vec(),
                 cells: (0..N).map(|i| cell(P, i, i)).collect(),
-                cite: "eqs. 6–8 (what P says)".to_string(),
+                cite: owned("eqs. 6–8 (what P says)"),
                 predict: Vec::new(),
                 matrix: Vec::new(),
             },
@@ -590,11 +754,29 @@ struct Analysis {
     text: String,
     /// Each state's reason for being determined by it or not.
     reasons: Vec<String>,
-    states: Vec<usize>,
+    /// The states the narration names.
+    states: [bool; N],
     cells: Vec<NamedCell>,
 }
 
+/// `(a − b).rem_euclid(180)` folded to the angle between two lines, without
+/// `fmod`: |a − b| ≤ 360, and each subtraction of 180 is exact.
+fn apart(a: f64, b: f64) -> f64 {
+    let mut d = a - b;
+    while d >= 180.0 {
+        d -= 180.0;
+    }
+    while d <= -180.0 {
+        d = -(-d - 180.0);
+    }
+    if d < 0.0 {
+        d += 180.0;
+    }
+    d.min(180.0 - d)
+}
+
 #[allow(clippy::too_many_arguments)]
+#[inline(never)]
 fn analyse(
     seen: &[Seen],
     A: &Covariance,
@@ -611,231 +793,264 @@ fn analyse(
     let earlier = distinct(&seen[..k]);
     let basis = distinct(seen);
     let new_combination = basis.len() > earlier.len();
-    let newly: Vec<usize> = (0..N).filter(|&i| now.determined[i] && !was.determined[i]).collect();
-    let mut states = newly.clone();
+    let newly = states(|i| now.determined[i] && !was.determined[i]);
+    let mut named = [false; N];
+    for &i in &newly {
+        named[i] = true;
+    }
     let mut cells = Vec::new();
-    let from_to = |i: usize| format!("σ({}) {} → {}", SYMBOLS[i], sigma_text(before, i), sigma_text(P, i));
-
-    // The model sentence: what this contact's wrench sees.
-    let combo = combination(&this.g);
-    let model = if k == 0 {
-        format!(
-            "One contact's wrench sees the three angles only through θ = {combo} (eq. 14: Fy = −F cos θ, Fz = −F sin θ), \
-             so the filter learns F and θ = {:.1}° but not how θ splits into α, β and γ",
-            this.theta_deg
-        )
-    } else if new_combination {
-        let which: Vec<String> = earlier.iter().map(|s| s.contact.to_string()).collect();
-        let what: Vec<String> = earlier.iter().map(|s| combination(&s.g)).collect();
-        format!(
-            "With the angles as held at contact 1, this contact's wrench sees {combo} where contact{} {} saw {}",
-            if which.len() == 1 { "" } else { "s" },
-            and_list(&which.iter().map(String::as_str).collect::<Vec<_>>()),
-            and_list(&what.iter().map(String::as_str).collect::<Vec<_>>()),
-        )
-    } else {
-        let same = earlier.iter().find(|s| combination(&s.g) == combo).map(|s| s.contact).unwrap_or(1);
-        format!(
-            "This contact sees {combo} again, as contact {same} did, only shifted by a known angle: it adds no angle \
-             information, but the force now meets the peg at θ = {:.1}°",
-            this.theta_deg
-        )
-    };
+    let combo = text(|o| combination(o, &this.g));
 
     // Each state's reason.
     let mut reasons = vec![String::new(); N];
-    // Today's angle i as a combination of the angles at contact 1: a row
-    // of A (±1 on its own angle while no Turn mixes α with β).
-    let target = |a: usize| -> ([f64; 3], String) {
-        let i = ANGLES[a];
+    for (a, &i) in ANGLES.iter().enumerate() {
+        // Today's angle i as a combination of the angles at contact 1: a row
+        // of A (±1 on its own angle while no Turn mixes α with β).
         let row = [A[(i, ALPHA)], A[(i, BETA)], A[(i, GAMMA)]];
         let own = (0..3).all(|b| if b == a { row[b].abs() == 1.0 } else { row[b] == 0.0 });
+        let mut t = [0.0; 3];
+        let mut name = String::new();
         if own {
-            let mut e = [0.0; 3];
-            e[a] = 1.0;
-            (e, SYMBOLS[i].to_string())
+            t[a] = 1.0;
+            put(&mut name, SYMBOLS[i]);
         } else {
-            (row, format!("{} (today's {})", combination(&row), SYMBOLS[i]))
+            t = row;
+            combination(&mut name, &row);
+            let _ = write!(name, " (today's {})", SYMBOLS[i]);
         }
-    };
-    let angle_text = |a: usize| -> String {
-        let i = ANGLES[a];
-        let (t, name) = target(a);
-        match isolate(&basis, &t) {
-            Some(coeffs) if basis.len() > 1 => identity_text(&name, &basis, &coeffs),
-            _ => {
-                let linked: Vec<String> = links(now)
-                    .iter()
-                    .filter(|(p, q, _)| *p == i || *q == i)
-                    .map(|&(p, q, rh)| format!("{} (ρ {})", SYMBOLS[if p == i { q } else { p }], rho_text(rh)))
-                    .collect();
-                if linked.is_empty() {
-                    format!("no combination seen so far isolates {name}")
-                } else {
-                    format!("no combination seen so far isolates {name}: it stays linked to {}", linked.join(", "))
+        let coeffs = isolate(&basis, &t).filter(|_| basis.len() > 1);
+        let determined = now.determined[i];
+        let s = &mut reasons[i];
+        if determined && coeffs.is_none() {
+            from_to(s, before, P, i);
+            put(s, ", within its tolerance");
+            continue;
+        }
+        match &coeffs {
+            Some(coeffs) => identity_text(s, &name, &basis, coeffs),
+            None => {
+                put(s, "no combination seen so far isolates ");
+                put(s, &name);
+                let mut linked = now.dependencies.iter().filter(|d| d.a == i || d.b == i).peekable();
+                if linked.peek().is_some() {
+                    put(s, ": it stays linked to ");
+                }
+                for (n, d) in linked.enumerate() {
+                    if n > 0 {
+                        put(s, ", ");
+                    }
+                    put(s, SYMBOLS[if d.a == i { d.b } else { d.a }]);
+                    put(s, " (ρ ");
+                    rho_text(s, d.rho);
+                    s.push(')');
                 }
             }
         }
-    };
-    for (a, &i) in ANGLES.iter().enumerate() {
-        let structural = basis.len() > 1 && isolate(&basis, &target(a).0).is_some();
-        let numbers = from_to(i);
-        reasons[i] = if now.determined[i] && structural {
-            format!("{}: {numbers}", angle_text(a))
-        } else if now.determined[i] {
-            format!("{numbers}, within its tolerance")
-        } else if structural {
-            format!("{}, but {numbers} is still above its tolerance", angle_text(a))
-        } else {
-            format!("{}: {numbers}", angle_text(a))
-        };
+        let still = coeffs.is_some() && !determined;
+        put(s, if still { ", but " } else { ": " });
+        from_to(s, before, P, i);
+        if still {
+            put(s, " is still above its tolerance");
+        }
     }
-    reasons[F] = format!("the force's length √(Fy² + Fz²) measures F: {}", from_to(F));
+    put(&mut reasons[F], "the force's length √(Fy² + Fz²) measures F: ");
+    from_to(&mut reasons[F], before, P, F);
     // y and z: the weightings (sin θ, cos θ) of the contacts seen, as
     // directions in the y–z plane.
-    let direction = |s: &Seen| s.yz[0].atan2(s.yz[1]).to_degrees();
-    let apart = |a: f64, b: f64| {
-        let d = (a - b).rem_euclid(180.0);
-        d.min(180.0 - d)
-    };
+    let direction = |s: &Seen| libm::atan2(s.yz[0], s.yz[1]).to_degrees();
     let spread = seen[..k].iter().map(|s| apart(direction(s), direction(this))).fold(0.0, f64::max);
     for i in [Y, Z] {
-        let numbers = from_to(i);
-        reasons[i] = if k == 0 {
-            format!("Mx weighs y by sin θ and z by cos θ: one contact gives one combination of the two, {numbers}")
-        } else if now.determined[i] {
-            format!(
-                "Mx weighs y by sin θ and z by cos θ, and this contact's weighting (θ = {:.1}°) lies {spread:.0}° from \
-                 an earlier one's, so y and z separate: {numbers}",
-                this.theta_deg
-            )
+        let s = &mut reasons[i];
+        put(s, "Mx weighs y by sin θ and z by cos θ");
+        if k == 0 {
+            put(s, ": one contact gives one combination of the two, ");
         } else {
-            format!(
-                "Mx weighs y by sin θ and z by cos θ, and this contact's weighting (θ = {:.1}°) lies at most \
-                 {spread:.0}° from the earlier ones': {numbers}",
-                this.theta_deg
-            )
-        };
+            put(s, ", and this contact's weighting (θ = ");
+            fixed(s, this.theta_deg, 1);
+            put(s, if now.determined[i] { "°) lies " } else { "°) lies at most " });
+            fixed(s, spread, 0);
+            put(
+                s,
+                if now.determined[i] {
+                    "° from an earlier one's, so y and z separate: "
+                } else {
+                    "° from the earlier ones': "
+                },
+            );
+        }
+        from_to(s, before, P, i);
     }
     if turn == TurnMap::Geometry && c.change.as_ref().is_some_and(|ch| ch.0.contains(&Move::Turn)) {
-        reasons[Z].push_str(&format!(" (the Turn also moves z by 2rβ, r = {:.1} mm)", r * 1000.0));
+        put(&mut reasons[Z], " (the Turn also moves z by 2rβ, r = ");
+        fixed(&mut reasons[Z], r * 1000.0, 1);
+        put(&mut reasons[Z], " mm)");
     }
 
+    // The model sentence: what this contact's wrench sees.
+    let mut s = String::new();
+    if k == 0 {
+        let _ = write!(
+            s,
+            "One contact's wrench sees the three angles only through θ = {combo} (eq. 14: Fy = −F cos θ, Fz = −F sin \
+             θ), so the filter learns F and θ = "
+        );
+        fixed(&mut s, this.theta_deg, 1);
+        put(&mut s, "° but not how θ splits into α, β and γ");
+    } else if new_combination {
+        let _ = write!(s, "With the angles as held at contact 1, this contact's wrench sees {combo} where contact");
+        put(&mut s, if earlier.len() == 1 { " " } else { "s " });
+        list(&mut s, earlier.len(), " and ", &mut |o, n| {
+            let _ = write!(o, "{}", earlier[n].contact);
+        });
+        put(&mut s, " saw ");
+        list(&mut s, earlier.len(), " and ", &mut |o, n| combination(o, &earlier[n].g));
+    } else {
+        let same = earlier.iter().find(|e| text(|o| combination(o, &e.g)) == combo).map_or(1, |e| e.contact);
+        let _ = write!(
+            s,
+            "This contact sees {combo} again, as contact {same} did, only shifted by a known angle: it adds no angle \
+             information, but the force now meets the peg at θ = "
+        );
+        fixed(&mut s, this.theta_deg, 1);
+        s.push('°');
+    }
+    put(&mut s, ". ");
+
     // The why sentence: the states this contact determined, with the reason.
-    let why = if k == 0 {
-        let angles: Vec<String> = ANGLES.iter().map(|&a| sigma_text(before, a)).collect();
-        let sum = {
-            let mut e = State::zeros();
-            for a in ANGLES {
-                e[a] = 1.0;
+    if k == 0 {
+        let mut sum = 0.0;
+        for a in ANGLES {
+            let mut column = 0.0;
+            for b in ANGLES {
+                column += P[(b, a)];
             }
-            ((e.transpose() * P * e)[(0, 0)].max(0.0).sqrt()).to_degrees()
-        };
-        let pairs = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
-        let rhos: Vec<String> = pairs.iter().map(|&(a, b)| rho_text(rho(P, a, b))).collect();
-        for &(a, b) in &pairs {
-            cells.push(cell(P, a, b));
+            sum += column;
+        }
+        let sum = sum.max(0.0).sqrt().to_degrees();
+        const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
+        for (a, b) in PAIRS {
+            add(&mut cells, P, a, b);
         }
         for a in ANGLES {
-            cells.push(cell(P, a, a));
+            add(&mut cells, P, a, a);
+            named[a] = true;
         }
-        states.extend(ANGLES);
-        let after: Vec<String> = ANGLES.iter().map(|&a| sigma_text(P, a)).collect();
-        let once = |v: &[String]| if v.iter().all(|t| *t == v[0]) { v[0].clone() } else { v.join(", ") };
-        let rhos = if rhos.iter().all(|t| *t == rhos[0]) {
-            format!("ρ = {} between each pair", rhos[0])
-        } else {
-            format!("ρ {} between them", and_list(&rhos.iter().map(String::as_str).collect::<Vec<_>>()))
+        // Three values, written once when they print the same.
+        let once = |s: &mut String, v: [String; 3]| {
+            if v[1] == v[0] && v[2] == v[0] {
+                put(s, &v[0]);
+            } else {
+                list(s, 3, ", ", &mut |s, n| put(s, &v[n]));
+            }
         };
-        let mut s = format!(
-            "σ(F) fell from {} to {} and σ of the sum α + β + γ to {}°, but α, β and γ each only from {} to {}, with \
-             {rhos}",
-            sigma_text(before, F),
-            sigma_text(P, F),
-            sig3(sum),
-            once(&angles),
-            once(&after),
-        );
-        if !now.determined[Y] && !now.determined[Z] {
-            s.push_str(&format!(
-                "; y and z enter only through the moment arm cos θ·(L + z) − sin θ·(r − y), one combination of the two: \
-                 ρ(y, z) = {}",
-                rho_text(rho(P, Y, Z))
-            ));
-            cells.push(cell(P, Y, Z));
-            states.extend([Y, Z]);
+        put(&mut s, "σ(F) fell from ");
+        sigma_text(&mut s, before, F);
+        put(&mut s, " to ");
+        sigma_text(&mut s, P, F);
+        put(&mut s, " and σ of the sum α + β + γ to ");
+        sig3(&mut s, sum);
+        put(&mut s, "°, but α, β and γ each only from ");
+        once(&mut s, ANGLES.map(|a| text(|o| sigma_text(o, before, a))));
+        put(&mut s, " to ");
+        once(&mut s, ANGLES.map(|a| text(|o| sigma_text(o, P, a))));
+        put(&mut s, ", with ");
+        let rhos = PAIRS.map(|(a, b)| text(|o| rho_text(o, rho(P, a, b))));
+        if rhos[1] == rhos[0] && rhos[2] == rhos[0] {
+            let _ = write!(s, "ρ = {} between each pair", rhos[0]);
+        } else {
+            put(&mut s, "ρ ");
+            list(&mut s, 3, " and ", &mut |s, n| put(s, &rhos[n]));
+            put(&mut s, " between them");
         }
-        s
+        if !now.determined[Y] && !now.determined[Z] {
+            put(
+                &mut s,
+                "; y and z enter only through the moment arm cos θ·(L + z) − sin θ·(r − y), one combination of the \
+                 two: ρ(y, z) = ",
+            );
+            rho_text(&mut s, rho(P, Y, Z));
+            add(&mut cells, P, Y, Z);
+            named[Y] = true;
+            named[Z] = true;
+        }
     } else {
-        let mut parts: Vec<String> = Vec::new();
+        let start = s.len();
+        let part = |s: &mut String| {
+            if s.len() > start {
+                put(s, "; ");
+            }
+        };
         for &i in &newly {
-            cells.push(cell(P, i, i));
+            add(&mut cells, P, i, i);
             if i == Z && newly.contains(&Y) {
                 // y's reason already says why both separated.
-                if let Some(last) = parts.last_mut() {
-                    last.push_str(&format!(", {}", from_to(Z)));
-                }
+                put(&mut s, ", ");
+                from_to(&mut s, before, P, Z);
             } else {
-                parts.push(reasons[i].clone());
+                part(&mut s);
+                put(&mut s, &reasons[i]);
             }
         }
         // Links that vanished.
-        let gone: Vec<String> = links(was)
-            .iter()
-            .filter(|&&(a, b, _)| rho(P, a, b).abs() < UNLINKED)
-            .map(|&(a, b, _)| {
-                cells.push(cell(P, a, b));
-                format!(
-                    "ρ({}, {}) {} → {}",
-                    SYMBOLS[a],
-                    SYMBOLS[b],
-                    rho_text(rho(before, a, b)),
-                    rho_text(rho(P, a, b))
-                )
-            })
-            .collect();
-        if !gone.is_empty() {
-            parts.push(format!("link{} gone: {}", if gone.len() == 1 { "" } else { "s" }, gone.join(", ")));
+        let mut gone = was.dependencies.iter().filter(|d| rho(P, d.a, d.b).abs() < UNLINKED).peekable();
+        if gone.peek().is_some() {
+            part(&mut s);
+            let plural = was.dependencies.iter().filter(|d| rho(P, d.a, d.b).abs() < UNLINKED).count() > 1;
+            put(&mut s, if plural { "links gone: " } else { "link gone: " });
         }
-        if parts.is_empty() && now.identified() {
-            parts.push(format!(
-                "P already said everything before this contact; it only tightens each σ: {}",
-                (1..N).map(from_to).collect::<Vec<_>>().join(", ")
-            ));
-            states.extend(1..N);
-        } else if parts.is_empty() {
-            let open: Vec<usize> = (0..N).filter(|&i| !now.determined[i]).collect();
-            for &i in &open {
-                cells.push(cell(P, i, i));
+        for (n, d) in gone.enumerate() {
+            add(&mut cells, P, d.a, d.b);
+            if n > 0 {
+                put(&mut s, ", ");
             }
-            states.extend(&open);
-            parts.push(format!(
-                "no state crossed its tolerance: {}",
-                open.iter().map(|&i| from_to(i)).collect::<Vec<_>>().join(", ")
-            ));
+            label(&mut s, d.a, d.b);
+            s.push(' ');
+            rho_text(&mut s, rho(before, d.a, d.b));
+            put(&mut s, " → ");
+            rho_text(&mut s, rho(P, d.a, d.b));
         }
-        capitalised(parts.join("; "))
-    };
+        if s.len() == start {
+            let open = if now.identified() {
+                put(&mut s, "P already said everything before this contact; it only tightens each σ: ");
+                states(|i| i > 0)
+            } else {
+                let open = states(|i| !now.determined[i]);
+                for &i in &open {
+                    add(&mut cells, P, i, i);
+                }
+                put(&mut s, "no state crossed its tolerance: ");
+                open
+            };
+            for &i in &open {
+                named[i] = true;
+            }
+            list(&mut s, open.len(), ", ", &mut |s, n| from_to(s, before, P, open[n]));
+        }
+        capitalise(&mut s, start);
+    }
+    put(&mut s, ". ");
 
     // What P concludes now.
-    let known: Vec<&str> = (0..N).filter(|&i| now.determined[i]).map(|i| SYMBOLS[i]).collect();
-    let linked: Vec<String> =
-        links(now).iter().map(|&(a, b, rh)| format!("{}–{} (ρ {})", SYMBOLS[a], SYMBOLS[b], rho_text(rh))).collect();
-    let mut verdict = if known.is_empty() {
-        "No state is determined yet".to_string()
+    let known = states(|i| now.determined[i]);
+    if known.is_empty() {
+        put(&mut s, "No state is determined yet");
     } else {
-        format!("Determined now: {}", and_list(&known))
-    };
-    if !linked.is_empty() {
-        verdict.push_str(&format!("; still linked: {}", linked.join(", ")));
+        put(&mut s, "Determined now: ");
+        symbols(&mut s, &known);
     }
-    for (a, b, _) in links(now) {
-        if !cells.iter().any(|x| (x.row, x.col) == (a, b)) {
-            cells.push(cell(P, a, b));
+    for (n, d) in now.dependencies.iter().enumerate() {
+        put(&mut s, if n == 0 { "; still linked: " } else { ", " });
+        put(&mut s, SYMBOLS[d.a]);
+        s.push('–');
+        put(&mut s, SYMBOLS[d.b]);
+        put(&mut s, " (ρ ");
+        rho_text(&mut s, d.rho);
+        s.push(')');
+        if !cells.iter().any(|x| (x.row, x.col) == (d.a, d.b)) {
+            add(&mut cells, P, d.a, d.b);
         }
     }
-    // In state order, once each (no sort: the .wasm has none).
-    let states: Vec<usize> = (0..N).filter(|i| states.contains(i)).collect();
+    s.push('.');
 
     let preview = if k == 0 {
         String::new()
@@ -844,7 +1059,7 @@ fn analyse(
     } else {
         format!("The wrench will see the angles as {combo} again, shifted by a known angle.")
     };
-    Analysis { preview, text: format!("{model}. {why}. {verdict}."), reasons, states, cells }
+    Analysis { preview, text: s, reasons, states: named, cells }
 }
 
 #[cfg(test)]
@@ -853,13 +1068,16 @@ mod tests {
 
     #[test]
     fn combinations_print_as_people_write_them() {
-        assert_eq!(combination(&[1.0, 1.0, 1.0]), "α + β + γ");
-        assert_eq!(combination(&[1.0, -1.0, 1.0]), "α − β + γ");
-        assert_eq!(combination(&[-1.0, 2.0, 0.0]), "−α + 2β");
+        let combination = |g: [f64; 3]| text(|o| combination(o, &g));
+        assert_eq!(combination([1.0, 1.0, 1.0]), "α + β + γ");
+        assert_eq!(combination([1.0, -1.0, 1.0]), "α − β + γ");
+        assert_eq!(combination([-1.0, 2.0, 0.0]), "−α + 2β");
     }
 
     #[test]
     fn numbers_keep_three_significant_digits_and_no_signed_zero() {
+        let sig3 = |v: f64| text(|o| sig3(o, v));
+        let rho_text = |v: f64| text(|o| rho_text(o, v));
         assert_eq!(sig3(8.16497), "8.16");
         assert_eq!(sig3(0.0123456), "0.0123");
         assert_eq!(sig3(-0.0), "0");
