@@ -11,7 +11,7 @@ const SHORTCUTS = [
   [['r'], 'R', 'reverse', 'Reverse sliding'],
   [['c'], 'C', 'combined', 'Make the combined move chosen'],
   [['u'], 'U', 'undo', 'Undo the last contact'],
-  [[' '], 'Space', 'play', 'Pause / Play'],
+  [[' '], 'Space', 'play', 'Pause / Play (when no control has the focus)'],
   [['s'], 'S', 'step', 'Step one sample'],
   [['b'], 'B', 'back', 'Back one sample'],
   [['+', '='], '+ / −', 'faster', 'Faster / slower'],
@@ -49,22 +49,30 @@ export function shortcutsChanged() {
   $('keys').dataset.off = String(!$('shortcuts').checked);
 }
 
-/** Where a key is text being typed: text inputs and text areas keep every key. */
+/** Where a key belongs to the control that has the focus: text inputs,
+ *  text areas and drop-downs keep every key (type-ahead, arrows, Space). */
 function typing(target) {
-  if (target.tagName === 'TEXTAREA' || target.isContentEditable) return true;
+  if (target.tagName === 'TEXTAREA' || target.tagName === 'SELECT' || target.isContentEditable) return true;
   return target.tagName === 'INPUT' && !['checkbox', 'radio', 'range', 'button', 'file'].includes(target.type);
 }
 
+/** Whether a key pressed on `target` is the page's, not a control's: the
+ *  focus is on the page body (no control has it) or on a canvas. Keys that
+ *  controls also use (Space, the arrows, Page Up and Down) are shortcuts
+ *  only there, as the platform has it. */
+export function onPage(target) {
+  return !target || target === document.body || target === document.documentElement || target.tagName === 'CANVAS';
+}
+
 /** The action a key press asks for, or null. */
-export function shortcutFor(s, event) {
+export function shortcutFor(event) {
   if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return null;
   if (!$('shortcuts').checked) return null;
   // In a dialog, only ? (to close the help) is a shortcut.
   if (document.querySelector('dialog[open]') && !($('help').open && event.key === '?')) return null;
   const action = KEYS[event.key.toLowerCase()];
   if (!action) return null;
-  // Space is Pause / Play whatever has the focus (Enter presses a focused
-  // button); only a checkbox reached with Tab keeps it, to tick.
-  if (event.key === ' ' && event.target.type === 'checkbox' && s.keyboardFocus) return null;
+  // Space presses the focused button, ticks the box, opens the summary.
+  if (event.key === ' ' && !onPage(event.target)) return null;
   return action;
 }

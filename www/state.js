@@ -35,14 +35,14 @@ export function createState() {
     race: { on: false },
     /** The inside-one-sample panel, and the (contact, sample) it shows; null follows the run. */
     inside: { open: false, at: null },
-    /** The Monte Carlo batch running or last done. */
-    mc: { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null },
+    /** The Monte Carlo batch running or last done; the quarter of it last announced. */
+    mc: { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, quarter: -1, started: 0, config: null, csv: '', result: null },
     /** The files chosen last, the recorded contacts imported from them
      *  ({ rows, file } each), how each file was read, the headers whose
      *  kept column maps it used, and the sample period of the first file
      *  with a time column. */
     imported: { files: [], contacts: [], summary: [], remembered: [], samplePeriod: null },
-    /** Whether the focus came with Tab, not with a pointer. */
+    /** Whether the last input was a key, not a pointer. */
     keyboardFocus: false,
     /** Read by `make bench` and the tests (window.contactEkf): the time each
      *  drawn frame took and each canvas's share of it, in milliseconds, and

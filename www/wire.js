@@ -73,14 +73,14 @@ export function wire(s) {
   $('shortcuts').addEventListener('change', shortcutsChanged);
   document.addEventListener('pointerdown', () => { s.keyboardFocus = false; }, true);
   document.addEventListener('keydown', (event) => {
-    if (event.key === 'Tab') s.keyboardFocus = true;
-    const action = shortcutFor(s, event);
+    s.keyboardFocus = true;
+    const action = shortcutFor(event);
     if (!action) return;
     event.preventDefault();
     act(action);
   });
   // A list changed with the mouse lets the focus go, so that arrow keys do not
-  // change it again by accident.
+  // change it again by accident; one changed with keys keeps it, for more.
   document.addEventListener('change', (event) => {
     if (event.target.tagName === 'SELECT' && !s.keyboardFocus) event.target.blur();
   });

@@ -203,26 +203,26 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
   const heard = await page.evaluate(() => window.announced);
   assert.deepEqual(heard, [await page.locator('#announce').textContent()], 'one announcement for the first contact');
   assert.match(heard[0], /^Contact 1 done\. Known: F; only the sum α \+ β \+ γ/);
-  // After a mouse click on a button, Space is Pause / Play, not that button again.
+  // After a mouse click on a button, the letter keys act (Space would press that button again).
   await button(page, 'Paper sequence 1').click();
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 1: first contact'));
-  await page.keyboard.press(' ');
+  await page.keyboard.press('s');
   await button(page, 'Play').waitFor();
   assert.match(await statusMain(page), /^Contact 1: first contact — filtering sample \d+ of 200/, 'the sequence did not restart');
   // After a click on the estimate checkbox or the speed slider, keys still act.
   await page.locator('#ghost').click();
-  await page.keyboard.press(' ');
-  await button(page, 'Pause').waitFor();
+  await page.keyboard.press('g');
+  assert.equal(await page.locator('#ghost').isChecked(), true);
   await page.locator('#speed').click();
-  await page.keyboard.press('s');
-  await button(page, 'Play').waitFor();
+  await page.keyboard.press('g');
+  assert.equal(await page.locator('#ghost').isChecked(), false);
   // "Determined" is dark enough to read: 5.9:1 on white.
   await fastest(page);
-  await page.keyboard.press(' ');
+  await button(page, 'Play').click();
   await contactsDone(page, 1);
   const colour = await page.locator('#states li[data-status="determined"] .status').first().evaluate((td) => getComputedStyle(td).color);
   assert.equal(colour, 'rgb(0, 115, 79)');
-  // From the keyboard, Enter presses the button that has the focus; Space stays Pause / Play.
+  // From the keyboard, Enter presses the button that has the focus.
   await page.locator('#preset-seq1').focus();
   await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'preset-seq2');

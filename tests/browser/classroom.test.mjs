@@ -221,7 +221,7 @@ test('under forced colours the selected view, the ±2σ swatch and each state\'s
   await context.close();
 });
 
-test('the keyboard: Space is Pause / Play after any control, shortcuts after the slider and the lists, and they can be turned off', async () => {
+test('the keyboard: Space presses the focused control and is Pause / Play on the page, shortcuts after the slider and the lists, and they can be turned off', async () => {
   const { page, context, problems } = await open({ width: 1280, height: 720 });
   await contactsDone(page, 1);
   const playing = async () => (await page.locator('#play').textContent()) === 'Pause';
@@ -231,25 +231,35 @@ test('the keyboard: Space is Pause / Play after any control, shortcuts after the
     await page.waitForFunction((was) => (document.getElementById('play').textContent === 'Pause') !== was, was);
     assert.notEqual(await playing(), was, `Space after ${what}`);
   };
-  // A button: Space does not press it again.
+  // A button: Space presses it again, as the platform does.
   await button(page, 'Turn 180°').click();
-  await spaceToggles('a move button');
-  assert.equal(await page.locator('#log > li').count(), 1, 'Space made a second Turn');
-  await button(page, 'Paper sequence 1').click();
-  await spaceToggles('a preset button');
-  assert.match(await statusMain(page), /^Contact 1: first contact/);
+  await page.keyboard.press(' ');
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 3'));
+  // A click on the page lets the focus go: Space is Pause / Play.
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await spaceToggles('a click on the page');
   await page.locator('#views button').nth(1).click();
-  await spaceToggles('a view button');
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await spaceToggles('a view button and a click on the page');
+  // The estimate checkbox: Space ticks it, the run plays on as it was.
   await page.locator('#ghost').click();
-  await spaceToggles('the estimate checkbox');
-  await page.locator('#speed').click();
-  await spaceToggles('the speed slider');
-  await page.getByRole('combobox', { name: 'Combined move' }).selectOption('tilt+reverse');
+  const before = await playing();
+  await page.keyboard.press(' ');
+  assert.equal(await page.locator('#ghost').isChecked(), true, 'Space did not tick the box');
+  assert.equal(await playing(), before);
+  // A list chosen with the mouse (a pointer down on it, the focus, then the choice) lets the focus go.
+  const combined = page.getByRole('combobox', { name: 'Combined move' });
+  await combined.dispatchEvent('pointerdown');
+  await combined.focus();
+  await combined.selectOption('tilt+reverse');
+  assert.equal(await page.evaluate(() => document.activeElement === document.body), true);
   await spaceToggles('the combined-move list');
   // After the slider and a list, the letter keys still act.
   await page.locator('#speed').click();
   await page.keyboard.press('v');
   assert.equal(await page.locator('#views button[aria-pressed="true"]').textContent(), 'Relative');
+  await page.getByRole('combobox', { name: 'Strategy' }).dispatchEvent('pointerdown');
+  await page.getByRole('combobox', { name: 'Strategy' }).focus();
   await page.getByRole('combobox', { name: 'Strategy' }).selectOption('greedy');
   await contactsDone(page, 1);
   await page.keyboard.press('n');

@@ -64,9 +64,9 @@ export function drawHistogram(s) {
   attempt(s, () => drawMonteCarlo(c, s.mc.result, look(s, dpr)));
 }
 
-/** Stop every worker and forget the batch; `message` goes in the status
- *  line, an error when `field` (the input at fault, or the button) is given.
- *  The results shown stay, as the last batch done. */
+/** Stop every worker and forget the batch; `message` (unless null) goes in
+ *  the status line, an error when `field` (the input at fault, or the button)
+ *  is given. The results shown stay, as the last batch done. */
 function stopMonteCarlo(s, message, field = null) {
   const { mc } = s;
   for (const w of mc.workers) w.terminate();
@@ -74,7 +74,7 @@ function stopMonteCarlo(s, message, field = null) {
   mc.pending.clear();
   mc.batch?.free();
   mc.batch = null;
-  $('mc-status').textContent = message;
+  if (message !== null) $('mc-status').textContent = message;
   $('mc-status').dataset.error = String(field !== null);
   for (const id of ['mc-runs', 'mc-workers']) $(id).toggleAttribute('aria-invalid', field?.id === id);
   $('mc-results').dataset.stale = 'false';
@@ -89,9 +89,16 @@ function runsDone(mc) {
   return `${Math.floor(mc.batch.done() / rows).toLocaleString('en')} of ${count(mc.config.runs, 'run')}`;
 }
 
+/** The progress bar, chunk by chunk; the live region in words at the start
+ *  and as each quarter of the batch is passed (the end says Done), so that a
+ *  screen reader is not read every chunk. */
 function mcProgress(mc) {
-  $('mc-progress').max = mc.batch.total();
+  const total = mc.batch.total();
+  $('mc-progress').max = total;
   $('mc-progress').value = mc.batch.done();
+  const quarter = Math.min(3, Math.floor((4 * mc.batch.done()) / total));
+  if (quarter === mc.quarter) return;
+  mc.quarter = quarter;
   $('mc-status').textContent = `${runsDone(mc)} on ${onWorkers(mc.workers.length)}`;
 }
 
@@ -165,7 +172,7 @@ export function runMonteCarlo(s) {
   const runs = wholeIn(s, $('mc-runs'), 'Runs', s.names.limits.max_runs);
   const workers = runs === null ? null : wholeIn(s, $('mc-workers'), 'Workers', MAX_WORKERS);
   if (workers === null) return;
-  stopMonteCarlo(s, 'Starting…');
+  stopMonteCarlo(s, null);
   const config = { ...s.app.scenarioConfig(), runs, strategies, filters };
   // The page's own batch checks the config and records what the workers make.
   try {
@@ -177,6 +184,7 @@ export function runMonteCarlo(s) {
   const total = mc.batch.total();
   mc.chunk = Math.max(10, Math.min(200, Math.ceil(total / 200)));
   mc.handed = 0;
+  mc.quarter = -1;
   mc.started = performance.now();
   mc.config = config;
   $('mc-results').dataset.stale = 'true';

@@ -1,0 +1,126 @@
+// Keys, live regions and the per-contact screen as a person at the keyboard
+// or with a screen reader meets them, in headless Chromium.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openApp, useBrowser } from './harness.mjs';
+
+const env = useBrowser();
+
+const button = (page, name) => page.getByRole('button', { name, exact: true });
+const statusMain = (page) => page.locator('#status-main').textContent();
+
+/** Wait until `n` contacts are in the log and none is being filtered. */
+async function contactsDone(page, n) {
+  await page.waitForFunction(
+    (n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'),
+    n,
+    { timeout: 30000 },
+  );
+}
+
+/** Every text the element `id` shows from now on, in `window.heard[id]`. */
+async function listen(page, id) {
+  await page.evaluate((id) => {
+    window.heard ??= {};
+    const list = (window.heard[id] = []);
+    const node = document.getElementById(id);
+    new MutationObserver((records) => { for (const _ of records) list.push(node.textContent); }).observe(node, { childList: true, characterData: true, subtree: true });
+  }, id);
+}
+
+test('a focused drop-down keeps its keys: letters choose an option, no shortcut fires', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await contactsDone(page, 1);
+  const strategy = page.locator('select[name="strategy"]');
+  await strategy.focus();
+  const labels = await strategy.evaluate((s) => Object.fromEntries([...s.options].map((o) => [o.value, o.textContent])));
+  // G would hide the estimate; in the list it picks the option it starts.
+  await page.keyboard.press('g');
+  assert.equal(await page.locator('#ghost').isChecked(), true, 'G hid the estimated pose');
+  assert.match(labels[await strategy.inputValue()], /^g/i, 'G did not choose in the list');
+  // E would load the Experiment (its scripted strategy), the run lost.
+  // (Type-ahead may read "ge", which names no option: the choice stays.)
+  await page.keyboard.press('e');
+  assert.notEqual(await strategy.inputValue(), 'scripted', 'E loaded the Experiment');
+  assert.equal(await page.evaluate(() => document.activeElement.name), 'strategy');
+  // I would open Inside one sample; in the filter list it picks the Iterated EKF.
+  const filter = page.locator('select[name="filter"]');
+  await filter.focus();
+  await page.keyboard.press('i');
+  assert.equal(await page.locator('#inside').isHidden(), true, 'I opened Inside one sample');
+  assert.equal(await filter.inputValue(), 'iekf');
+  // Space is the list's, not Pause / Play.
+  const playing = await page.locator('#play').textContent();
+  await page.keyboard.press(' ');
+  assert.equal(await page.locator('#play').textContent(), playing, 'Space in a list paused or played the run');
+  await page.keyboard.press('Escape');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('Space presses a focused button or summary; on the page body and on a canvas it plays or pauses', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await contactsDone(page, 1);
+  // On the body: Pause.
+  await page.evaluate(() => document.activeElement?.blur());
+  await page.keyboard.press(' ');
+  await button(page, 'Play').waitFor();
+  // On a focused button: that button, and the run stays paused.
+  await page.locator('#help-open').focus();
+  await page.keyboard.press(' ');
+  await page.locator('#help').waitFor({ state: 'visible' });
+  await page.keyboard.press('Escape');
+  await page.locator('#help').waitFor({ state: 'hidden' });
+  assert.equal(await button(page, 'Play').count(), 1, 'Space on a button played the run');
+  // Space on the Step button steps, one sample a press.
+  await button(page, 'Next contact').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.includes('filtering sample 0 of 200'));
+  await page.locator('#step').focus();
+  await page.keyboard.press(' ');
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.includes('filtering sample 1 of 200'));
+  assert.equal(await button(page, 'Play').count(), 1);
+  // A summary opens its details.
+  await page.locator('#inside-open').click();
+  const summary = page.locator('#inside summary');
+  await summary.focus();
+  await page.keyboard.press(' ');
+  assert.equal(await page.locator('#inside details').evaluate((d) => d.open), true, 'Space did not open the details');
+  assert.equal(await button(page, 'Play').count(), 1);
+  await page.locator('#inside-open').click();
+  // A checkbox ticks, reached by mouse or by Tab.
+  await page.locator('#ghost').click();
+  await page.keyboard.press(' ');
+  assert.equal(await page.locator('#ghost').isChecked(), true, 'Space did not tick the box');
+  assert.equal(await button(page, 'Play').count(), 1);
+  // On the scene's canvas: Play again.
+  await page.locator('#scene').evaluate((c) => { c.tabIndex = -1; c.focus(); });
+  await page.keyboard.press(' ');
+  await button(page, 'Pause').waitFor();
+  // The Keys dialog says so.
+  assert.match(await page.locator('#help').textContent(), /Space plays or pauses when no control has the focus/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a Monte Carlo batch announces its start, each quarter and its end, not every chunk', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await contactsDone(page, 1);
+  await listen(page, 'mc-status');
+  await page.evaluate(() => {
+    window.bar = 0;
+    new MutationObserver(() => window.bar++).observe(document.getElementById('mc-progress'), { attributes: true, attributeFilter: ['value'] });
+  });
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('3000');
+  await page.getByRole('textbox', { name: 'Workers', exact: true }).fill('2');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+  const heard = await page.evaluate(() => window.heard['mc-status']);
+  // Start, 25 %, 50 %, 75 %, the end: five at most, whatever the speed.
+  assert.ok(heard.length <= 5, `${heard.length} announcements: ${JSON.stringify(heard)}`);
+  assert.match(heard[0], /^0 of 3,000 runs on 2 workers$/);
+  assert.match(heard.at(-1), /^Done: 3,000 runs/);
+  // The progress bar still moves chunk by chunk.
+  assert.ok((await page.evaluate(() => window.bar)) > 10, 'the progress bar moved too seldom');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
