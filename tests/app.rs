@@ -229,7 +229,7 @@ fn every_move_and_every_combined_move_makes_its_change() {
         assert_eq!((s.contact, s.filtering), (2, true));
         assert_eq!(s.change, Some(ContactChange(change.clone())));
         let turns = change.iter().filter(|m| **m == Move::Turn).count();
-        assert_eq!(s.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
+        assert_eq!(s.at.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
         assert!(s.doing.is_some());
     }
     // Gains are shown once a contact is done, and name the unit.
@@ -317,8 +317,8 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     assert_eq!(settings["samples"], None);
     assert_eq!(app.set_setting("samples", "100").unwrap_err().kind, Kind::State);
     let s = finished(&mut app);
-    assert!(s.truth.is_none());
-    assert!(s.caption.ends_with("recorded data: the pose shown is the estimate"));
+    assert!(s.at.truth.is_none());
+    assert!(s.at.caption.ends_with("recorded data: the pose shown is the estimate"));
     // The recording decides the moves: none by hand.
     assert!(s.moves.iter().all(|m| m.change.is_none()) && s.combined.iter().all(|c| c.change.is_none()));
     assert_eq!(app.apply_move(ContactChange::single(Move::Turn)).unwrap_err().kind, Kind::State);
@@ -329,7 +329,7 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     assert_eq!(s.contacts_done, 4);
     assert!(s.identified);
     assert!(app.link_state().recorded);
-    assert!(s.consistency.unwrap().text.starts_with("NIS "));
+    assert!(s.at.consistency.unwrap().text.starts_with("NIS "));
     // A link made from recorded data replays as recorded data when the data come with it.
     let config =
         ScenarioConfig { measurements: Some(recorded(include_str!("data/paper-seq1.csv"))), ..app.link_state().config };
@@ -436,12 +436,23 @@ fn reset_all_restores_the_defaults_and_a_preset_brings_its_own_settings() {
     assert_eq!(app.settings().unwrap(), fresh.settings().unwrap());
 }
 
+/// Paper sequence 1 played through: the snapshot right after each contact.
+fn after_each_contact(preset: &str) -> (App, Vec<Snapshot>) {
+    let mut app = App::new().unwrap();
+    app.load_preset(preset).unwrap();
+    let mut out = Vec::new();
+    loop {
+        out.push(finished(&mut app));
+        if !app.next_contact().unwrap() {
+            return (app, out);
+        }
+    }
+}
+
 #[test]
 fn the_canvases_are_described_in_words_that_follow_the_run() {
-    let mut app = App::new().unwrap();
-    app.load_preset("paper-seq1").unwrap();
-    app.finish_contact().unwrap();
-    let d = app.snapshot().descriptions;
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let d = &snaps[0].at.descriptions;
     assert!(
         d.scene.starts_with("Contact 1. The peg touches the surface at a contact angle α of 38.00°"),
         "{}",
@@ -451,14 +462,137 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
     assert!(d.traces.starts_with("Estimates ± σ at contact 1, sample 200 of 200"), "{}", d.traces);
     assert!(d.traces.contains("F 4.998 ± 0.009 N, up 0.498 N, σ down from 1.000 N"), "{}", d.traces);
     // One contact links the three angles: ρ = −0.50 between each pair.
-    assert!(d.heatmap.contains("α–β −0.50"), "{}", d.heatmap);
-    assert!(d.heatmap.contains("only the sum α + β + γ"), "{}", d.heatmap);
-    app.next_contact().unwrap();
-    app.finish_contact().unwrap();
-    let d = app.snapshot().descriptions;
-    assert!(d.scene.starts_with("Contact 2, the peg turned 180°."), "{}", d.scene);
+    assert!(d.heatmap.raw.contains("α–β −0.50"), "{}", d.heatmap.raw);
+    assert!(d.heatmap.raw.contains("only the sum α + β + γ"), "{}", d.heatmap.raw);
+    let d = &snaps[1].at.descriptions;
+    assert!(d.scene.starts_with("Contact 2, after Turn 180°, peg turned 180°."), "{}", d.scene);
     assert!(d.traces.contains("β ") && d.traces.contains("σ down from"), "{}", d.traces);
-    assert!(!d.heatmap.contains("α–β"), "the Turn separates β: {}", d.heatmap);
+    assert!(!d.heatmap.raw.contains("α–β"), "the Turn separates β: {}", d.heatmap.raw);
+}
+
+#[test]
+fn the_scene_names_the_sliding_direction_and_a_reverse_swaps_it() {
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let scene = |k: usize| snaps[k - 1].at.descriptions.scene.clone();
+    for k in 1..=3 {
+        assert!(scene(k).contains("It slides to the left along the surface, against the force’s lean."), "{}", scene(k));
+    }
+    // Contact 4 follows the Reverse: γ changes sign, and the sliding its side.
+    assert!(scene(4).contains("leans γ −"), "{}", scene(4));
+    assert!(
+        scene(4).contains("It slides to the right along the surface, against the force’s lean, reversed by this move."),
+        "{}",
+        scene(4)
+    );
+}
+
+#[test]
+fn each_view_of_p_is_described_as_it_shows_p() {
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let h = &snaps[0].at.descriptions.heatmap;
+    assert!(h.raw.starts_with("The error covariance P at contact 1"), "{}", h.raw);
+    // Correlation: ρ, the strong pairs with their values, and what ±1 means.
+    assert!(h.correlation.starts_with("The correlations ρ of P, each from −1 to +1, at contact 1"), "{}", h.correlation);
+    assert!(h.correlation.contains("α–β −0.50, α–γ −0.50, β–γ −0.50"), "{}", h.correlation);
+    assert!(!h.correlation.contains("Standard deviations"), "{}", h.correlation);
+    // Relative: each σ over its prior σ; F's shrinks most (0.009 N of 1 N).
+    assert!(h.relative.starts_with("P relative to the prior: each σ as a share of its prior σ, 1 where nothing is learnt, at contact 1"), "{}", h.relative);
+    assert!(h.relative.contains("F 0.009"), "{}", h.relative);
+    let last = &snaps[3].at.descriptions.heatmap;
+    assert!(last.correlation.contains("the states are apart") || last.correlation.contains("|ρ| of 0.3"), "{}", last.correlation);
+    assert_ne!(last.raw, last.relative);
+}
+
+#[test]
+fn after_the_tilt_the_traces_describe_the_jump_at_the_contact_change_apart_from_the_trend() {
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let traces = &snaps[2].at.descriptions.traces;
+    let alpha = traces.split("; ").find(|row| row.starts_with("α ")).expect(traces);
+    // The Tilt turns α by +26° as contact 3 starts; the data then hardly move it.
+    assert!(alpha.contains("up 26.00° at the contact change, then steady"), "{alpha}");
+    // A state the move does not carry has no jump.
+    let force = traces.split(": ").nth(1).expect(traces).split("; ").next().unwrap();
+    assert!(!force.contains("contact change"), "{force}");
+}
+
+#[test]
+fn the_caption_and_the_announcement_name_the_move_that_led_to_each_contact() {
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let captions: Vec<&str> = snaps.iter().map(|s| s.at.caption.as_str()).collect();
+    assert_eq!(
+        captions,
+        [
+            "Contact 1",
+            "Contact 2 · after Turn 180° · peg turned 180°",
+            "Contact 3 · after Tilt +26° · peg turned 180°",
+            "Contact 4 · after Reverse sliding · peg turned 180°",
+        ]
+    );
+    // The scene's description repeats it.
+    for s in &snaps {
+        let said = s.at.caption.replace(" · ", ", ");
+        assert!(s.at.descriptions.scene.starts_with(&format!("{said}. ")), "{}", s.at.descriptions.scene);
+    }
+    let heard: Vec<String> = snaps.iter().map(|s| s.announcement.clone().unwrap()).collect();
+    assert_eq!(
+        heard[1],
+        "Contact 2 done. Known: F, β, y, z; only α + γ. The Turn 180° determined β, y, z. The next move of the sequence follows."
+    );
+    assert_eq!(
+        heard[2],
+        "Contact 3 done. Known: F, β, y, z; only α + γ. The Tilt +26° determined nothing new. The next move of the sequence follows."
+    );
+    assert!(heard[0].contains("The first contact determined F."), "{}", heard[0]);
+    assert!(heard[3].starts_with("Identified") && heard[3].contains("The Reverse sliding determined α, γ."), "{}", heard[3]);
+    assert_eq!(heard.iter().collect::<std::collections::BTreeSet<_>>().len(), heard.len(), "{heard:?}");
+    // Nothing is announced while a contact is being filtered.
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    app.step(3).unwrap();
+    assert_eq!(app.snapshot().announcement, None);
+}
+
+#[test]
+fn per_contact_shows_the_run_as_it_stood_right_after_that_contact() {
+    use contact_ekf::model::state::{ALPHA, BETA, Y, Z};
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    let mut live = Vec::new();
+    loop {
+        app.finish_contact().unwrap();
+        let pairs = [[Y, Z], [ALPHA, BETA]].map(|pair| app.uncertainty(pair, None).unwrap());
+        live.push((app.snapshot().at, app.covariance(None).unwrap(), pairs));
+        if !app.next_contact().unwrap() {
+            break;
+        }
+    }
+    assert_eq!(live.len(), 4);
+    for (i, (view, p, pairs)) in live.iter().enumerate() {
+        let k = i + 1;
+        assert_eq!(&app.contact_view(k).unwrap(), view, "contact {k}");
+        assert_eq!(&app.covariance(Some(k)).unwrap(), p, "contact {k}");
+        let at = [[Y, Z], [ALPHA, BETA]].map(|pair| app.uncertainty(pair, Some(k)).unwrap());
+        assert_eq!(&at, pairs, "contact {k}");
+    }
+    // Mid-contact too: the views of the finished contacts stay as they were.
+    app.reset().unwrap();
+    app.finish_contact().unwrap();
+    app.next_contact().unwrap();
+    app.step(50).unwrap();
+    assert_eq!(app.contact_view(1).unwrap(), live[0].0);
+    assert_ne!(app.snapshot().at, live[0].0);
+    for k in [0, 2, 5] {
+        assert_eq!(app.contact_view(k).unwrap_err().kind, Kind::Range, "contact {k}");
+        assert_eq!(app.covariance(Some(k)).unwrap_err().kind, Kind::Range, "contact {k}");
+        assert_eq!(app.uncertainty([Y, Z], Some(k)).unwrap_err().kind, Kind::Range, "contact {k}");
+    }
+}
+
+#[test]
+fn the_consistency_line_says_its_nis_is_over_the_three_informative_channels() {
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let line = snaps[3].at.consistency.as_ref().unwrap();
+    assert!(line.text.contains("NIS over the 3 informative channels, mean 3"), "{}", line.text);
 }
 
 #[test]

@@ -106,3 +106,30 @@ fn a_contact_or_sample_the_run_does_not_have_is_refused_by_name() {
         assert_eq!((e.kind, e.path.as_str(), e.to_string().as_str()), (Kind::Range, path, text));
     }
 }
+
+#[test]
+fn the_nis_of_one_sample_counts_six_channels_and_the_runs_the_three_informative_ones() {
+    use contact_ekf::app::controller::App;
+    use contact_ekf::model::measurement::INFORMATIVE;
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    app.finish_contact().unwrap();
+    let samples = 200;
+    let (mut all, mut informative) = (0.0, 0.0);
+    for j in 1..=samples {
+        let e = app.explain(Some((1, j))).unwrap();
+        // S is R on the channels H does not inform: they add ν²/R, their noise alone.
+        let zero: f64 = (0..M).filter(|c| !INFORMATIVE.contains(c)).map(|c| e.innovation[c].powi(2) / e.R[c][c]).sum();
+        assert!((e.nis - (e.nis_informative + zero)).abs() <= 1e-9 * e.nis, "sample {j}: {} vs {} + {zero}", e.nis, e.nis_informative);
+        all += e.nis;
+        informative += e.nis_informative;
+    }
+    let (all, informative) = (all / samples as f64, informative / samples as f64);
+    // The run's own NIS of the contact is the informative part's mean.
+    let run = app.result().contacts[0].nis;
+    assert!((informative - run.value).abs() <= 1e-9 * run.value, "{informative} vs the run's {}", run.value);
+    assert_eq!(run.dof, 3 * samples);
+    assert!(run.within, "{run:?}");
+    // Six channels: mean 6, within the 95% bounds of χ²(1200)/200.
+    assert!((5.53..=6.49).contains(&all), "mean NIS over six channels {all}");
+}

@@ -28,7 +28,7 @@ fn seq1() -> App {
 #[test]
 fn one_contact_shrinks_the_offsets_to_a_line_along_the_moment_arm() {
     let app = seq1();
-    let u = app.uncertainty([Y, Z]).unwrap();
+    let u = app.uncertainty([Y, Z], None).unwrap();
     let [prior, after] = [&u.stages[0], &u.stages[1]];
     assert_eq!((prior.contact, prior.label.as_str()), (0, "prior"));
     // The prior: a circle of 2σ = 16 mm.
@@ -45,7 +45,7 @@ fn one_contact_shrinks_the_offsets_to_a_line_along_the_moment_arm() {
 #[test]
 fn the_turn_collapses_the_angle_ellipse_and_earlier_ones_are_carried_over() {
     let mut app = seq1();
-    let u = app.uncertainty([ALPHA, BETA]).unwrap();
+    let u = app.uncertainty([ALPHA, BETA], None).unwrap();
     let after = &u.stages[1];
     // Only the sum is known: a diagonal ellipse across α + β (its long axis along (1, −1)), √3 : 1.
     assert!((ratio(after) - 1.0 / 3f64.sqrt()).abs() < 0.01, "{}", ratio(after));
@@ -61,7 +61,7 @@ fn the_turn_collapses_the_angle_ellipse_and_earlier_ones_are_carried_over() {
 
     app.next_contact().unwrap(); // the Turn
     app.finish_contact().unwrap();
-    let u = app.uncertainty([ALPHA, BETA]).unwrap();
+    let u = app.uncertainty([ALPHA, BETA], None).unwrap();
     assert_eq!(u.stages.len(), 3);
     let [_, carried, now] = [&u.stages[0], &u.stages[1], &u.stages[2]];
     assert_eq!(now.label, "after contact 2 (Turn)");
@@ -81,12 +81,12 @@ fn the_live_stage_follows_the_samples_and_bad_pairs_are_refused() {
     let mut app = App::new().unwrap();
     app.load_preset("paper-seq1").unwrap();
     app.step(40).unwrap();
-    let u = app.uncertainty([Y, Z]).unwrap();
+    let u = app.uncertainty([Y, Z], None).unwrap();
     let live = u.stages.last().unwrap();
     assert!(live.live);
     assert_eq!(live.label, "contact 1, sample 40 of 200");
     for pair in [[1, 1], [6, 0], [0, usize::MAX]] {
-        let e = app.uncertainty(pair).unwrap_err();
+        let e = app.uncertainty(pair, None).unwrap_err();
         assert_eq!((e.kind, e.path.as_str()), (Kind::Range, "pair"));
     }
 }

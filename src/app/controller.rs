@@ -11,7 +11,7 @@ use crate::app::log::{log, LogEntry};
 use crate::app::race::{Race, RaceRow};
 use crate::app::replay::{position, replayed, session_for};
 use crate::app::settings::{setting, table};
-use crate::app::snapshot::{snapshot, Mode, Snapshot};
+use crate::app::snapshot::{contact_view, snapshot, ContactView, Mode, Snapshot};
 use crate::draw::traces::Figures;
 use crate::error::{Error, Kind, Result};
 use crate::filter::estimator::FilterKind;
@@ -19,6 +19,7 @@ use crate::model::moves::ContactChange;
 use crate::model::presets::{Preset, TruthRanges, TRUTH_STREAM};
 use crate::model::rng::Rng;
 use crate::model::state::PartialState;
+use crate::report::describe::Point;
 use crate::run::config::ScenarioConfig;
 use crate::run::csv;
 use crate::run::scenario::ScenarioResult;
@@ -216,9 +217,10 @@ impl App {
     }
 
     /// The 2σ ellipses of the states `pair` and the α, β, γ ellipsoids, for
-    /// the prior and after every contact, in the current contact's frame.
-    pub fn uncertainty(&self, pair: [usize; 2]) -> Result<crate::report::uncertainty::Uncertainty> {
-        crate::report::uncertainty::uncertainty(&self.session, pair)
+    /// the prior and after every contact, in the current contact's frame; or,
+    /// `at` a finished contact, as they stood right after it.
+    pub fn uncertainty(&self, pair: [usize; 2], at: Option<usize>) -> Result<crate::report::uncertainty::Uncertainty> {
+        crate::report::uncertainty::uncertainty(&self.session, pair, at)
     }
 
     /// Take back the last contact: the run as it stood when the one before
@@ -353,6 +355,25 @@ impl App {
         snapshot(&self.session, self.mode, self.figures(None).unwrap_or_default(), self.race_rows())
     }
 
+    /// The run right after its finished contact `k` (1-based).
+    fn after(&self, k: usize) -> Result<Point<'_>> {
+        Point::after(&self.session, k).ok_or_else(|| {
+            let done = self.session.contacts().len();
+            Error::range(Kind::Range, "contact", format!("lie in 1..={done} (the contacts finished)"), k)
+        })
+    }
+
+    /// What the page shows of the run right after its finished contact `k`
+    /// (1-based), for *Per contact*: the snapshot's view as it was then.
+    pub fn contact_view(&self, k: usize) -> Result<ContactView> {
+        Ok(contact_view(&self.session, &self.after(k)?))
+    }
+
+    /// P right after the finished contact `k` (1-based), or now (`None`).
+    pub fn covariance(&self, k: Option<usize>) -> Result<crate::model::state::Covariance> {
+        k.map_or(Ok(self.session.filter().P), |k| Ok(self.after(k)?.P))
+    }
+
     /// The scenario as `runScenario` would take it, without its truth: the
     /// base of a Monte Carlo batch.
     pub fn scenario_config(&self) -> ScenarioConfig {
@@ -454,7 +475,7 @@ mod tests {
         let s = app.snapshot();
         assert!(s.filtering);
         assert_eq!((s.contact, s.sample, s.samples), (1, 0, 200));
-        assert_eq!(s.states[F].symbol, "F");
+        assert_eq!(s.at.states[F].symbol, "F");
         assert!(s.status.main.starts_with("Contact 1: first contact — filtering sample 0 of 200"));
     }
 }

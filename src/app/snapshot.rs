@@ -14,7 +14,8 @@ use crate::filter::estimate::standard_deviations;
 use crate::model::moves::{ContactChange, Move};
 use crate::model::presets::Preset;
 use crate::model::state::{PerState, DISPLAY_UNITS, KEYS, N, SYMBOLS};
-use crate::report::describe::{describe, Descriptions};
+use crate::model::measurement::INFORMATIVE;
+use crate::report::describe::{describe, Descriptions, Point};
 use crate::report::print::{minus, shown};
 use crate::run::session::Session;
 use crate::run::strategy::StrategyKind;
@@ -69,16 +70,14 @@ pub struct Snapshot {
     pub doing: Option<&'static str>,
     /// The status line.
     pub status: Status,
-    /// The caption over the scene.
-    pub caption: String,
-    /// +1 before any Turn, −1 after an odd number.
-    pub turn_sign: i32,
-    /// User units (degrees, metres), for drawing the scene.
-    pub truth: Option<PerState<f64>>,
-    /// The current estimate (N, °, m).
-    pub estimate: PerState<f64>,
-    /// Each state's row of the states strip.
-    pub states: Vec<StateRow>,
+    /// What the live region says once a contact is done: which contact,
+    /// the move that led to it, what it determined, and what comes next;
+    /// `None` while a contact is being filtered.
+    pub announcement: Option<String>,
+    /// The scene, the states strip, the consistency line and the canvases'
+    /// descriptions of the run as it stands.
+    #[serde(flatten)]
+    pub at: ContactView,
     /// The marked moves and what the numbers on the buttons mean.
     pub candidates: String,
     /// The move buttons.
@@ -99,16 +98,12 @@ pub struct Snapshot {
     pub l: f64,
     /// The strategy's name.
     pub strategy: &'static str,
-    /// NEES and NIS in words; `None` before a contact is finished.
-    pub consistency: Option<ConsistencyLine>,
     /// Undo can take back a contact (there is one after the first).
     pub can_undo: bool,
     /// A sample has been filtered that Back can take back.
     pub can_step_back: bool,
     /// Why the move buttons are off, when they are.
     pub moves_note: Option<&'static str>,
-    /// The canvases in words, for screen readers.
-    pub descriptions: Descriptions,
     /// While a preset plays the paper's sequence, contacts
     /// `1..=figures_numbered` are the paper's Figs. `first_figure`, … (the
     /// per-contact view's captions).
@@ -117,6 +112,60 @@ pub struct Snapshot {
     pub figures_numbered: usize,
     /// The race's legend, empty when no filter is raced.
     pub race: Vec<RaceRow>,
+}
+
+/// What the page shows of the run at one point, as it stands or right after
+/// a finished contact (*Per contact*): the scene, the states strip, P's
+/// consistency line and the canvases' descriptions.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactView {
+    /// The caption over the scene: the contact, the move that led to it, the pose.
+    pub caption: String,
+    /// +1 before any Turn, −1 after an odd number.
+    pub turn_sign: i32,
+    /// User units (degrees, metres), for drawing the scene.
+    pub truth: Option<PerState<f64>>,
+    /// The estimate (N, °, m).
+    pub estimate: PerState<f64>,
+    /// Each state's row of the states strip.
+    pub states: Vec<StateRow>,
+    /// NEES and NIS in words; `None` before a contact is finished.
+    pub consistency: Option<ConsistencyLine>,
+    /// The canvases in words, for screen readers.
+    pub descriptions: Descriptions,
+}
+
+/// The page's view of `session` at `at`.
+pub fn contact_view(s: &Session, at: &Point) -> ContactView {
+    let sd = standard_deviations(&at.P);
+    let states = (0..N)
+        .map(|i| {
+            let (standing, label) = at.classification.standing(i);
+            StateRow {
+                key: KEYS[i],
+                symbol: SYMBOLS[i],
+                estimate: shown(i, at.x[i]),
+                sigma: shown(i, sd[i]),
+                unit: DISPLAY_UNITS[i],
+                standing,
+                label,
+            }
+        })
+        .collect();
+    let mut caption = at.caption();
+    if at.truth.is_none() {
+        caption.push_str(" · recorded data: the pose shown is the estimate");
+    }
+    ContactView {
+        caption,
+        turn_sign: at.turn_sign as i32,
+        truth: at.truth.as_ref().map(PerState::from_si),
+        estimate: PerState::from_si(&at.x),
+        states,
+        consistency: at.consistency.as_ref().map(consistency_line),
+        descriptions: describe(at, s.tolerance(), s.prior_sigma()),
+    }
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
@@ -196,7 +245,14 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
     };
     let parts: Vec<String> = c.nees.iter().map(|k| mark("NEES", k, 1)).chain([mark("NIS", &c.nis, 2)]).collect();
     let parts = parts.join(" · ");
-    let text = if c.consistent { format!("{parts} (95% bounds)") } else { format!("{parts}: the model does not fit") };
+    // The NIS counts the channels H informs; Inside one sample's counts all six.
+    let n = INFORMATIVE.len();
+    let nis = format!("NIS over the {n} informative channels, mean {n}");
+    let text = if c.consistent {
+        format!("{parts} (95% bounds; {nis})")
+    } else {
+        format!("{parts}: the model does not fit ({nis})")
+    };
     let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
     ConsistencyLine { text, detail: detail.join(", "), consistent: c.consistent }
 }
@@ -208,28 +264,13 @@ fn plural(n: usize, word: &str) -> String {
 /// What the page shows of `session`, run in `mode`, its traces numbered as
 /// `figures` and `race` its race's legend.
 pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -> Snapshot {
-    let estimate = s.filter();
     let (c, candidates) = s.classification();
     let (contact, filtering, sample, samples, change, reason) = match (s.active(), s.contacts().last()) {
         (Some(a), _) => (a.index, true, a.next, a.samples.len(), a.change.clone(), a.reason.clone()),
         (None, Some(r)) => (r.index, false, r.samples(), r.samples(), r.change.clone(), r.reason.clone()),
         (None, None) => (0, false, 0, 0, None, String::new()),
     };
-    let sd = standard_deviations(&estimate.P);
-    let states = (0..N)
-        .map(|i| {
-            let (standing, label) = c.standing(i);
-            StateRow {
-                key: KEYS[i],
-                symbol: SYMBOLS[i],
-                estimate: shown(i, estimate.x[i]),
-                sigma: shown(i, sd[i]),
-                unit: DISPLAY_UNITS[i],
-                standing,
-                label,
-            }
-        })
-        .collect();
+    let at = Point::live(s, c);
     let room = s.contacts().len() + usize::from(filtering) < s.max_contacts() && mode != Mode::Recorded;
     let gains: Vec<(String, f64)> =
         s.predicted_gains().into_iter().map(|(change, nats)| (change.key(), nats)).collect();
@@ -290,11 +331,13 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         }
         t
     };
-    let mut caption = format!("Contact {contact}{}", if s.turn_sign() < 0.0 { " · peg turned 180°" } else { "" });
-    if s.truth().is_none() {
-        caption.push_str(" · recorded data: the pose shown is the estimate");
-    }
     let geometry = s.geometry();
+    let status = status(
+        s,
+        mode,
+        &Position { filtering, contact, sample, samples, change: change.as_ref(), reason: &reason },
+        &at.classification,
+    );
     Snapshot {
         mode: mode.name(),
         scenario: scenario_words(s, mode),
@@ -305,17 +348,9 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         samples,
         doing: change.as_ref().map(ContactChange::doing),
         change: change.clone(),
-        status: status(
-            s,
-            mode,
-            &Position { filtering, contact, sample, samples, change: change.as_ref(), reason: &reason },
-            &c,
-        ),
-        caption,
-        turn_sign: s.turn_sign() as i32,
-        truth: s.truth().map(PerState::from_si),
-        estimate: PerState::from_si(&estimate.x),
-        states,
+        announcement: (!filtering && contact > 0).then(|| announcement(s, &status)),
+        status,
+        at: contact_view(s, &at),
         candidates: candidates_text,
         moves,
         combined,
@@ -326,16 +361,32 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         r: geometry.r,
         l: geometry.l,
         strategy: s.strategy().kind().name(),
-        consistency: s.consistency().as_ref().map(consistency_line),
         can_undo: contact > 1,
         can_step_back: contact > 1 || sample > 0,
         moves_note: (mode == Mode::Recorded)
             .then_some("The recording fixed the moves: Next contact plays the next recorded contact."),
-        descriptions: describe(s, &c),
         race,
         first_figure: figures.first,
         figures_numbered: figures.numbered,
     }
+}
+
+/// What the live region says when the last contact is done: the status line
+/// with, between its parts, the move that led to the contact and what it
+/// determined ("Tilt +26° determined nothing new"), so that two contacts
+/// that leave P saying the same still read apart.
+fn announcement(s: &Session, status: &Status) -> String {
+    let done = s.contacts();
+    let Some(last) = done.last() else { return format!("{}. {}", status.main, status.detail) };
+    let before = match done.len().checked_sub(2) {
+        Some(i) => done[i].classification.determined,
+        None => [false; N],
+    };
+    let new: Vec<&str> =
+        (0..N).filter(|&i| last.classification.determined[i] && !before[i]).map(|i| SYMBOLS[i]).collect();
+    let what = last.change.as_ref().map_or("The first contact".to_string(), |c| format!("The {}", minus(c.label())));
+    let learned = if new.is_empty() { "nothing new".to_string() } else { new.join(", ") };
+    format!("{}. {what} determined {learned}. {}", status.main, status.detail)
 }
 
 /// The scenario in words, for the status line.

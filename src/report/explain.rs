@@ -9,6 +9,7 @@
 use crate::error::{Error, Kind, Result};
 use crate::filter::ekf::Step;
 use crate::filter::estimate::CovarianceUpdate;
+use crate::model::measurement::INFORMATIVE;
 use crate::model::state::{M, N};
 use crate::run::config::ScenarioConfig;
 use crate::run::session::Session;
@@ -47,10 +48,22 @@ pub struct SampleExplanation {
     pub x_post: [f64; N],
     /// P⁺, its covariance.
     pub P_post: [[f64; N]; N],
-    /// The sample's NIS, νᵀ S⁻¹ ν (dimensionless).
+    /// The sample's NIS over all six channels, νᵀ S⁻¹ ν (dimensionless):
+    /// χ²(6), mean 6, when the filter is consistent.
     pub nis: f64,
+    /// Its part on the informative channels Fy, Fz, Mx, the NIS the run's
+    /// consistency check averages: χ²(3), mean 3. The other three have zero
+    /// rows of H, so S is R there and they add their noise only, χ²(3).
+    pub nis_informative: f64,
     /// The covariance update this sample went through, written out.
     pub update: &'static str,
+}
+
+/// `νᵀ S⁻¹ ν` over the [`INFORMATIVE`] channels alone.
+fn informative_nis(innovation: &SVector<f64, M>, S: &SMatrix<f64, M, M>) -> f64 {
+    let n = SVector::<f64, 3>::from_fn(|i, _| innovation[INFORMATIVE[i]]);
+    let block = SMatrix::<f64, 3, 3>::from_fn(|i, j| S[(INFORMATIVE[i], INFORMATIVE[j])]);
+    block.cholesky().map_or(f64::NAN, |c| n.dot(&c.solve(&n)))
 }
 
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> [[f64; C]; R] {
@@ -88,6 +101,7 @@ impl Session {
                 x_post: items(&x),
                 P_post: rows(&P),
                 nis,
+                nis_informative: informative_nis(&innovation, &S),
                 update: match prior.form {
                     CovarianceUpdate::Standard => "P⁺ = (I − K H) P⁻ (the paper’s eq. 5)",
                     CovarianceUpdate::Joseph => "P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)",

@@ -123,8 +123,9 @@ fn carried(
     })
 }
 
-/// The ellipses of `pair` and the angle ellipsoids of the run so far.
-pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
+/// The ellipses of `pair` and the angle ellipsoids of the run so far, or
+/// `at` its finished contact k as they stood right after it.
+pub fn uncertainty(session: &Session, pair: [usize; 2], at: Option<usize>) -> Result<Uncertainty> {
     let [a, b] = pair;
     if a >= N || b >= N || a == b {
         return Err(Error::range(
@@ -134,9 +135,18 @@ pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
             format!("{a}, {b}"),
         ));
     }
+    let done = session.contacts();
+    if let Some(k) = at.filter(|k| !(1..=done.len()).contains(k)) {
+        return Err(Error::range(Kind::Range, "contact", format!("lie in 1..={} (the contacts finished)", done.len()), k));
+    }
     // changes[k]: the change that led to contact k + 1 (1-based contacts).
-    let changes: Vec<Option<&ContactChange>> = session.changes().map(|(change, _)| change).collect();
+    let mut changes: Vec<Option<&ContactChange>> = session.changes().map(|(change, _)| change).collect();
+    changes.truncate(at.unwrap_or(changes.len()));
     let current = changes.len();
+    let (done, active) = match at {
+        Some(k) => (&done[..k], None),
+        None => (done, session.active()),
+    };
     let tolerance = session.tolerance();
     // A stage in the frame of its contact (the prior: of contact 1), carried into the current one.
     let stage = |contact: usize, label: String, live: bool, x: State, P: Covariance, c: &Classification| {
@@ -154,15 +164,15 @@ pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
         }
     };
     let mut stages = Vec::new();
-    let first_prior = session.contacts().first().map(|c| (c.prior_x, c.prior_P));
-    if let Some((x, P)) = first_prior.or(session.active().map(|a| (a.prior.x, a.prior.P))) {
+    let first_prior = done.first().map(|c| (c.prior_x, c.prior_P));
+    if let Some((x, P)) = first_prior.or(active.map(|a| (a.prior.x, a.prior.P))) {
         stages.push(stage(0, "prior".to_string(), false, x, P, &Classification::of(&P, tolerance)));
     }
-    for c in session.contacts() {
+    for c in done {
         let moved = c.change.as_ref().map_or(String::new(), |m| format!(" ({})", m.short()));
         stages.push(stage(c.index, format!("after contact {}{moved}", c.index), false, c.x, c.P, &c.classification));
     }
-    if let Some(active) = session.active() {
+    if let Some(active) = active {
         let estimate = session.filter();
         let label = format!("contact {}, sample {} of {}", active.index, active.next, active.samples.len());
         stages.push(stage(
@@ -174,7 +184,10 @@ pub fn uncertainty(session: &Session, pair: [usize; 2]) -> Result<Uncertainty> {
             &Classification::of(&estimate.P, tolerance),
         ));
     }
-    let truth = session.truth();
+    let truth = match at {
+        Some(k) => done[k - 1].truth.as_ref(),
+        None => session.truth(),
+    };
     Ok(Uncertainty {
         pair,
         stages,

@@ -145,6 +145,17 @@ pub fn check_covariance(P: &Covariance) -> Result<()> {
     ))
 }
 
+/// The consistency of a run whose finished contacts are `contacts`: NEES of
+/// the last, NIS pooled over every sample they used; `None` for none.
+pub fn consistency_of(contacts: &[ContactReport]) -> Option<RunConsistency> {
+    let last = contacts.last()?;
+    let samples: usize = contacts.iter().map(ContactReport::used).sum();
+    let nis_sum: f64 = contacts.iter().map(|c| c.nis * c.used() as f64).sum();
+    let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
+    let nees = last.nees.map(|v| Check::single(v, N));
+    Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
+}
+
 /// What one finished contact taught the filter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactReport {
@@ -490,12 +501,7 @@ impl Session {
     /// The consistency of the run so far: NEES of the last contact, NIS
     /// pooled over every sample filtered.
     pub fn consistency(&self) -> Option<RunConsistency> {
-        let last = self.contacts.last()?;
-        let samples: usize = self.contacts.iter().map(ContactReport::used).sum();
-        let nis_sum: f64 = self.contacts.iter().map(|c| c.nis * c.used() as f64).sum();
-        let nis = Check::mean_of(nis_sum / samples.max(1) as f64, INFORMATIVE.len(), samples);
-        let nees = last.nees.map(|v| Check::single(v, N));
-        Some(RunConsistency { nees, nis, consistent: nis.within && nees.is_none_or(|c| c.within) })
+        consistency_of(&self.contacts)
     }
 
     /// Let the strategy choose the next contact and make it. `Ok(false)` when

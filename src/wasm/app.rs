@@ -4,7 +4,7 @@
 
 use super::convert::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js, to_ts};
 use crate::app::controller::Link;
-use crate::app::snapshot::Snapshot;
+use crate::app::snapshot::{ContactView, Snapshot};
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
 use crate::model::moves::ContactChange;
@@ -18,6 +18,15 @@ const MAX_NAME: usize = 1000;
 /// The app's controller as the page holds it: settings, moves, undo, links, the race and what the page shows.
 #[wasm_bindgen]
 pub struct App(crate::app::controller::App);
+
+/// A contact number (1-based) that may be `null` or left out.
+fn optional_contact(value: &JsValue) -> Result<Option<usize>, JsValue> {
+    if value.is_null() || value.is_undefined() {
+        Ok(None)
+    } else {
+        count_arg(value, "contact").map(Some)
+    }
+}
 
 fn drawing(what: &str) -> impl Fn(String) -> JsValue + '_ {
     move |e| js_error(Error::new(Kind::State, "", format!("drawing the {what}: {e}")))
@@ -134,6 +143,17 @@ impl App {
         to_ts(&self.0.snapshot())
     }
 
+    /// What the page shows of the run right after its finished contact `k`
+    /// (1-based): the scene, states, consistency and descriptions, as
+    /// `state()` gave them then.
+    #[wasm_bindgen(js_name = contactView)]
+    pub fn contact_view(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number")] k: JsValue,
+    ) -> Result<Ts<ContactView>, JsValue> {
+        to_ts(&self.0.contact_view(count_arg(&k, "contact")?).map_err(js_error)?)
+    }
+
     /// The scenario as `runScenario` would take it, without its truth.
     #[wasm_bindgen(js_name = scenarioConfig)]
     pub fn scenario_config(&self) -> Result<Ts<crate::run::config::ScenarioConfig>, JsValue> {
@@ -205,14 +225,16 @@ impl App {
     }
 
     /// The 2σ ellipses of states `a` and `b` (0-based, state order) and the
-    /// α, β, γ ellipsoids, for the prior and after every contact so far.
+    /// α, β, γ ellipsoids, for the prior and after every contact so far; with
+    /// `contact` (1-based, finished), as they stood right after it.
     pub fn uncertainty(
         &self,
         #[wasm_bindgen(unchecked_param_type = "number")] a: JsValue,
         #[wasm_bindgen(unchecked_param_type = "number")] b: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "number | null")] contact: JsValue,
     ) -> Result<Ts<crate::report::uncertainty::Uncertainty>, JsValue> {
         let pair = [count_arg(&a, "a")?, count_arg(&b, "b")?];
-        to_ts(&self.0.uncertainty(pair).map_err(js_error)?)
+        to_ts(&self.0.uncertainty(pair, optional_contact(&contact)?).map_err(js_error)?)
     }
 
     /// One sample through eqs. (1)–(5), as `explainSample` gives it:
@@ -249,22 +271,23 @@ impl App {
         #[wasm_bindgen(unchecked_optional_param_type = "number | null")] contact: JsValue,
     ) -> Result<(), JsValue> {
         let look = look_arg(&look)?;
-        let contact =
-            if contact.is_null() || contact.is_undefined() { None } else { Some(count_arg(&contact, "contact")?) };
-        let figures = self.0.figures(contact).map_err(js_error)?;
+        let figures = self.0.figures(optional_contact(&contact)?).map_err(js_error)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
         self.0
             .with_race(|race| draw::traces::draw(&area, self.0.session(), race, &look, &figures))
             .map_err(|e| drawing("traces")(e.to_string()))
     }
 
-    /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as for `draw_traces`.
+    /// Draw the P heatmap: `view` is one of `catalogue().views`, `look` as
+    /// for `draw_traces`; `contact` (1-based, finished) draws P right after
+    /// it, `null` or nothing P now.
     #[wasm_bindgen(js_name = drawHeatmap)]
     pub fn draw_heatmap(
         &self,
         #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
         #[wasm_bindgen(unchecked_param_type = "\"raw\" | \"correlation\" | \"relative\"")] view: JsValue,
         #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "number | null")] contact: JsValue,
     ) -> Result<(), JsValue> {
         let name = text_arg(&view, "view", MAX_NAME)?;
         let view = View::parse(&name).ok_or_else(|| {
@@ -275,9 +298,9 @@ impl App {
             ))
         })?;
         let look = look_arg(&look)?;
+        let p = self.0.covariance(optional_contact(&contact)?).map_err(js_error)?;
         let area = canvas_arg(canvas, "canvas")?.into_drawing_area();
-        let session = self.0.session();
-        draw::heatmap::draw(&area, &session.filter().P, session.prior_sigma(), view, &look)
+        draw::heatmap::draw(&area, &p, self.0.session().prior_sigma(), view, &look)
             .map_err(|e| drawing("heatmap")(e.to_string()))
     }
 }
