@@ -118,7 +118,13 @@ fn the_nis_of_one_sample_counts_six_channels_and_the_runs_the_three_informative_
     let (mut all, mut informative) = (0.0, 0.0);
     for j in 1..=samples {
         let e = app.explain(Some((1, j))).unwrap();
-        // S is R on the channels H does not inform: they add ν²/R, their noise alone.
+        // S is R on the channels H does not inform, apart from the others:
+        // they add ν²/R, their noise alone, to the six channels' NIS.
+        for z in (0..M).filter(|c| !INFORMATIVE.contains(c)) {
+            assert_eq!(e.H[z], [0.0; N], "sample {j}");
+            assert!((0..M).all(|c| c == z || e.S[z][c] == 0.0), "sample {j}: {:?}", e.S[z]);
+            assert_eq!(e.S[z][z], e.R[z][z], "sample {j}");
+        }
         let zero: f64 = (0..M).filter(|c| !INFORMATIVE.contains(c)).map(|c| e.innovation[c].powi(2) / e.R[c][c]).sum();
         assert!((e.nis - (e.nis_informative + zero)).abs() <= 1e-9 * e.nis, "sample {j}: {} vs {} + {zero}", e.nis, e.nis_informative);
         all += e.nis;

@@ -5,7 +5,7 @@ import { $ } from './dom.js';
 import { fitCanvases } from './draw.js';
 import { attempt, showError } from './errors.js';
 import { saveFigurePng } from './panels/exports.js';
-import { moveFigure, togglePerContact, updateFigures } from './panels/figures.js';
+import { moveFigure, togglePerContact } from './panels/figures.js';
 import { drawnHere, nextView, setView } from './panels/heat.js';
 import { toggleInside } from './panels/inside.js';
 import { drawHistogram } from './panels/montecarlo.js';
@@ -32,13 +32,6 @@ export function redisplay(s) {
 export function showGhost(s) {
   s.view.ghost = $('ghost').checked;
   s.dirty.scene = true;
-}
-
-/** The traces redrawn for the contact shown, with its name and description. */
-function retrace(s) {
-  updateFigures(s);
-  updateDescriptions(s);
-  s.dirty.traces = true;
 }
 
 /** Back to the page as it opens: settings, strategy, seed, view, speed. */
@@ -98,10 +91,10 @@ export function actions(s) {
     smaller: () => { textSize(s, -1); redisplay(s); },
     fullscreen,
     inside: () => { toggleInside(s); fitCanvases(s); },
-    perContact: () => { togglePerContact(s); retrace(s); },
+    perContact: () => { togglePerContact(s); refresh(s); },
     race: () => { toggleRace(s); refresh(s); },
-    figurePrev: () => moveFigure(s, -1) && retrace(s),
-    figureNext: () => moveFigure(s, 1) && retrace(s),
+    figurePrev: () => moveFigure(s, -1) && refresh(s),
+    figureNext: () => moveFigure(s, 1) && refresh(s),
     figurePng: () => saveFigurePng(s),
   };
 }

@@ -23,8 +23,8 @@ function pose(s, values) {
     l: s.snap.l,
   };
 }
-export const truthPose = (s) => pose(s, s.snap.truth ?? s.snap.estimate);
-export const ghostPose = (s) => pose(s, s.snap.estimate);
+export const truthPose = (s) => pose(s, s.shown.truth ?? s.shown.estimate);
+export const ghostPose = (s) => pose(s, s.shown.estimate);
 
 /** The last 1,000 to 2,000 of `list`, with `value`. */
 function note(list, value) {
@@ -44,13 +44,13 @@ export const drawTraces = (s, canvas, lk) => attempt(s, () => s.app.drawTraces(c
 
 /** Draw what is dirty; whether anything was. */
 export function draw(s, now) {
-  const { canvases, dirty, player, snap } = s;
+  const { canvases, dirty, player, shown } = s;
   const lk = look(s);
   let drew = false;
   if (dirty.scene) {
     let truth = truthPose(s);
     let ghost = ghostPose(s);
-    let caption = snap.caption;
+    let caption = shown.caption;
     if (player.anim) {
       const t = Math.min(1, (now - player.anim.start) / player.anim.duration);
       const eased = t < 0.5 ? 2 * t * t : 1 - Math.pow(-2 * t + 2, 2) / 2;
@@ -60,7 +60,7 @@ export function draw(s, now) {
       if (t >= 1) player.anim = null;
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
-    timed(s, 'scene', () => drawScene(canvases.scene.getContext('2d'), sceneLook(s, lk), truth, s.view.ghost && snap.truth ? ghost : null));
+    timed(s, 'scene', () => drawScene(canvases.scene.getContext('2d'), sceneLook(s, lk), truth, s.view.ghost && shown.truth ? ghost : null));
     dirty.scene = Boolean(player.anim);
     drew = true;
   }

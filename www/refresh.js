@@ -1,5 +1,5 @@
 // Every panel brought up to date with the app's state.
-import { updateFigures } from './panels/figures.js';
+import { shownView, updateFigures } from './panels/figures.js';
 import { updateInside } from './panels/inside.js';
 import { updateLog } from './panels/log.js';
 import { updateRace } from './panels/race.js';
@@ -8,6 +8,7 @@ import { updateControls, updateDescriptions, updateStates, updateStatus } from '
 /** Read the app's state, show it, and mark every canvas for redrawing. */
 export function refresh(s) {
   s.snap = s.app.state();
+  s.shown = shownView(s);
   if (s.snap.contacts_done !== s.shownContacts) updateLog(s);
   updateStatus(s);
   updateStates(s);

@@ -8,9 +8,12 @@ export function createState() {
   return {
     /** The names, units, moves, settings and limits, from Rust (catalogue()). */
     names: null,
-    /** The WebAssembly App, and its last snapshot (App.state()). */
+    /** The WebAssembly App, its last snapshot (App.state()), and the view
+     *  the scene, states, P and consistency show: the snapshot, or the run
+     *  right after the contact Per contact browses (App.contactView()). */
     app: null,
     snap: null,
+    shown: null,
     /** How many contacts the log shows. */
     shownContacts: -1,
     /** The module trapped or panicked: nothing more can be done but reload. */

@@ -59,11 +59,11 @@ pub struct SampleExplanation {
     pub update: &'static str,
 }
 
-/// `νᵀ S⁻¹ ν` over the [`INFORMATIVE`] channels alone.
-fn informative_nis(innovation: &SVector<f64, M>, S: &SMatrix<f64, M, M>) -> f64 {
-    let n = SVector::<f64, 3>::from_fn(|i, _| innovation[INFORMATIVE[i]]);
-    let block = SMatrix::<f64, 3, 3>::from_fn(|i, j| S[(INFORMATIVE[i], INFORMATIVE[j])]);
-    block.cholesky().map_or(f64::NAN, |c| n.dot(&c.solve(&n)))
+/// `νᵀ S⁻¹ ν` over the [`INFORMATIVE`] channels alone, from the sample's
+/// `nis` over all six: S is R on the others (their rows of H are zero), so
+/// they add `ν² / R` each.
+fn informative_nis(nis: f64, innovation: &SVector<f64, M>, R: &SMatrix<f64, M, M>) -> f64 {
+    nis - (0..M).filter(|c| !INFORMATIVE.contains(c)).map(|c| innovation[c] * innovation[c] / R[(c, c)]).sum::<f64>()
 }
 
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> [[f64; C]; R] {
@@ -101,7 +101,7 @@ impl Session {
                 x_post: items(&x),
                 P_post: rows(&P),
                 nis,
-                nis_informative: informative_nis(&innovation, &S),
+                nis_informative: informative_nis(nis, &innovation, &R),
                 update: match prior.form {
                     CovarianceUpdate::Standard => "P⁺ = (I − K H) P⁻ (the paper’s eq. 5)",
                     CovarianceUpdate::Joseph => "P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ (Joseph form)",

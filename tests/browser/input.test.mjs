@@ -124,3 +124,85 @@ test('a Monte Carlo batch announces its start, each quarter and its end, not eve
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('across paper sequence 1 the live region says which contact and what it changed', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await listen(page, 'announce');
+  await page.locator('#speed').fill('100');
+  await button(page, 'Paper sequence 1').click();
+  await contactsDone(page, 4);
+  // From the sequence's first contact on (the page's own first one may come before).
+  const all = await page.evaluate(() => window.heard.announce);
+  const from = all.findLastIndex((t) => t.startsWith('Contact 1 done') && t.endsWith('The next move of the sequence follows.'));
+  const heard = [...new Set(all.slice(from))];
+  assert.equal(heard.length, 4, JSON.stringify(heard));
+  assert.match(heard[1], /^Contact 2 done\. .*The Turn 180° determined β, y, z\./);
+  assert.match(heard[2], /^Contact 3 done\. .*The Tilt \+26° determined nothing new\./);
+  assert.match(heard[3], /^Identified: .*The Reverse sliding determined α, γ\./);
+  assert.equal(await page.locator('#scene-caption').textContent(), 'Contact 4 · after Reverse sliding · peg turned 180°');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+/** What the screen shows of the run: the scene's caption and description,
+ *  the states strip, the consistency line, the heatmap's pixels and words. */
+const screen = (page) => page.evaluate(() => ({
+  caption: document.getElementById('scene-caption').textContent,
+  scene: document.getElementById('scene').getAttribute('aria-label'),
+  states: document.getElementById('states').textContent,
+  consistency: document.getElementById('consistency').textContent,
+  heatmap: document.getElementById('heatmap').toDataURL('image/png'),
+  heatWords: document.getElementById('heatmap').getAttribute('aria-label'),
+}));
+
+test('Per contact moves the whole screen to the contact browsed, and back to the run', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  await page.locator('#speed').fill('100');
+  await button(page, 'Paper sequence 1').click();
+  await contactsDone(page, 4);
+  // The run as it stood when contact 2 was done, live: Undo twice.
+  await button(page, 'Undo contact').click();
+  await contactsDone(page, 3);
+  await button(page, 'Undo contact').click();
+  await contactsDone(page, 2);
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 2'));
+  const two = await screen(page);
+  assert.equal(two.caption, 'Contact 2 · after Turn 180° · peg turned 180°');
+  // Contact 3 made and filtered: the screen is contact 3's.
+  await button(page, 'Next contact').click();
+  await contactsDone(page, 3);
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 3'));
+  const three = await screen(page);
+  for (const key of ['caption', 'states', 'heatmap', 'heatWords']) assert.notEqual(three[key], two[key], key);
+  // Per contact, one back: contact 2 everywhere, P beside its figure.
+  await page.evaluate(() => document.activeElement?.blur());
+  await page.keyboard.press('w');
+  await page.keyboard.press(',');
+  await page.waitForFunction(() => document.getElementById('figure-which').textContent.endsWith('2 of 3'));
+  await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, two.heatmap);
+  assert.deepEqual(await screen(page), two);
+  // In another view of P, that view of contact 2.
+  await page.keyboard.press('v');
+  await page.waitForFunction(() => document.getElementById('heatmap').getAttribute('aria-label').startsWith('The correlations ρ of P'));
+  assert.match(await page.locator('#heatmap').getAttribute('aria-label'), /at contact 2, sample 200 of 200/);
+  await page.keyboard.press('v');
+  await page.waitForFunction(() => document.getElementById('heatmap').getAttribute('aria-label').startsWith('P relative to the prior'));
+  assert.match(await page.locator('#heatmap').getAttribute('aria-label'), /at contact 2, sample 200 of 200/);
+  await page.keyboard.press('v');
+  await page.keyboard.press('v');
+  await page.keyboard.press('v');
+  await page.waitForFunction(() => document.getElementById('heatmap').getAttribute('aria-label').startsWith('The error covariance P'));
+  // Following the current contact again, or leaving Per contact: the live run.
+  await page.keyboard.press('.');
+  await page.waitForFunction(() => document.getElementById('figure-which').textContent.endsWith('3 of 3'));
+  await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, three.heatmap);
+  assert.deepEqual(await screen(page), three);
+  await page.keyboard.press(',');
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 2'));
+  await page.keyboard.press('w');
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 3'));
+  await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, three.heatmap);
+  assert.deepEqual(await screen(page), three);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

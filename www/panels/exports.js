@@ -34,7 +34,7 @@ function savePng(s, file, scale, draw) {
 
 /** The scene, the traces and the heat panel's view, each as a PNG. */
 export function savePngs(s) {
-  const ghost = s.view.ghost && s.snap.truth ? ghostPose(s) : null;
+  const ghost = s.view.ghost && s.shown.truth ? ghostPose(s) : null;
   savePng(s, 'contact-ekf-scene.png', 2.2, (c, lk) => attempt(s, () => drawScene(c.getContext('2d'), sceneLook(s, lk), truthPose(s), ghost)).ok);
   savePng(s, 'contact-ekf-traces.png', 2.2, (c, lk) => drawTraces(s, c, lk).ok);
   savePng(s, 'contact-ekf-heatmap.png', 2.6, (c, lk) => drawHeat(s, c, lk).ok);

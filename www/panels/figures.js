@@ -1,11 +1,28 @@
 // The traces as the whole run or per contact, as the paper's figures show
 // them: which contact is shown, and its name.
 import { $ } from '../dom.js';
+import { attempt } from '../errors.js';
 
 /** The contact the per-contact view shows: the chosen one, else the current. */
 export function shownFigure(s) {
   const n = s.snap ? Math.max(1, s.snap.contact) : 1;
   return Math.min(s.figure.contact ?? n, n);
+}
+
+/** The contact whose aftermath the whole screen shows while Per contact
+ *  browses an earlier one; null: the run as it stands. */
+export function browsed(s) {
+  const k = shownFigure(s);
+  return s.figure.per && s.snap && k < s.snap.contact ? k : null;
+}
+
+/** What the scene, the states strip, P and the consistency line show: the
+ *  run as it stands, or right after the contact browsed (App.contactView). */
+export function shownView(s) {
+  const k = browsed(s);
+  if (k === null) return s.snap;
+  const r = attempt(s, () => s.app.contactView(k));
+  return r.ok ? r.result : s.snap;
 }
 
 /** "Fig. 7" while a preset plays the paper's sequence, else "Contact 3". */

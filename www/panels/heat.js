@@ -4,6 +4,7 @@
 import { sceneLook } from '../display.js';
 import { $, el } from '../dom.js';
 import { attempt } from '../errors.js';
+import { browsed } from './figures.js';
 import { ORBIT_HOME, describeEllipses, describeEllipsoid, drawEllipses, drawEllipsoid } from '../uncertainty.js';
 
 /** The views drawn here from App.uncertainty(), not by Rust. */
@@ -18,8 +19,9 @@ export const drawnHere = (name) => Boolean(SHAPES[name]);
 /** The heat panel's view drawn on `canvas` with the look `lk`. */
 export function drawHeat(s, canvas, lk) {
   const shape = SHAPES[s.view.heat];
-  if (!shape) return attempt(s, () => s.app.drawHeatmap(canvas, s.view.heat, lk));
-  const r = attempt(s, () => s.app.uncertainty(s.view.pair[0], s.view.pair[1]));
+  const at = browsed(s);
+  if (!shape) return attempt(s, () => s.app.drawHeatmap(canvas, s.view.heat, lk, at));
+  const r = attempt(s, () => s.app.uncertainty(s.view.pair[0], s.view.pair[1], at));
   if (!r.ok) return r;
   shape(canvas.getContext('2d'), lk, r.result, s);
   if (canvas === s.canvases.heatmap) {

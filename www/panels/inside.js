@@ -63,7 +63,9 @@ export function updateInside(s) {
       el('td', { class: 'moved', dataset: { big: String(sd0 > 0 && Math.abs(moved) >= 0.01 * sd0) } }, `${moved > 0 ? '+' : ''}${num(moved * f[i])}`),
       el('td', {}, `${num(e.x_post[i] * f[i])} ± ${num(sd1 * f[i])}`));
   }));
-  $('inside-nis').textContent = `NIS = νᵀ S⁻¹ ν = ${num(e.nis)} (its mean is 6, one per channel)`;
+  // The run's NIS (the consistency line) is the informative channels' part alone.
+  $('inside-nis').textContent = `NIS = νᵀ S⁻¹ ν = ${num(e.nis)} over all 6 channels, mean 6: the 3 zero rows of H add noise only; `
+    + `${num(e.nis_informative)} of it on the 3 informative channels, mean 3, as the run's NIS counts.`;
   if ($('inside-matrices').parentElement.open) {
     $('inside-matrices').replaceChildren(...insideMatrices(s, e, f, si).flatMap(([name, units, rows, columns, value]) => [
       el('p', { class: 'matrix-name' }, `${name} (${units})`),

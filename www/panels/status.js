@@ -12,21 +12,22 @@ export function updateStatus(s) {
   $('status').dataset.identified = String(snap.identified);
   // Screen readers hear what a contact taught, once it is done, not every
   // sample's count while it is filtered.
-  const news = snap.filtering ? null : `${snap.status.main}. ${snap.status.detail}`;
+  const news = snap.announcement;
   if (news !== null && $('announce').textContent !== news) $('announce').textContent = news;
 }
 
-/** What P says about each state, the candidates, and the run's NIS and NEES. */
+/** What P says about each state and the NIS and NEES, of the run or of the
+ *  contact browsed; the candidates of the run. */
 export function updateStates(s) {
-  const { snap } = s;
+  const { snap, shown } = s;
   // A narrow strip breaks a value before its "±", never inside it.
-  $('states').replaceChildren(...snap.states.map((row) =>
+  $('states').replaceChildren(...shown.states.map((row) =>
     el('li', { dataset: { status: row.standing } },
       el('span', { class: 'sym' }, row.symbol), ' ',
       el('span', { class: 'value' }, el('span', {}, row.estimate), ' ', el('span', {}, `± ${row.sigma} ${row.unit}`)), ' ',
       el('span', { class: 'status' }, row.label))));
   $('candidates').textContent = snap.candidates;
-  const c = snap.consistency;
+  const c = shown.consistency;
   $('consistency').textContent = c ? c.text : '';
   $('consistency').title = c ? c.detail : '';
   $('consistency').dataset.consistent = String(c ? c.consistent : true);
@@ -67,9 +68,9 @@ export function updateControls(s) {
 
 /** Each canvas's description, kept current for screen readers. */
 export function updateDescriptions(s) {
-  const { descriptions } = s.snap;
+  const { descriptions } = s.shown;
   // The ellipse views describe themselves as they draw.
-  const heat = drawnHere(s.view.heat) ? [] : [['heatmap', descriptions.heatmap]];
+  const heat = drawnHere(s.view.heat) ? [] : [['heatmap', descriptions.heatmap[s.view.heat]]];
   const traces = s.figure.per ? `${figureName(s, shownFigure(s))}, on its own axes. ${descriptions.traces}` : descriptions.traces;
   for (const [id, text] of [['scene', descriptions.scene], ['traces', traces], ...heat]) {
     if (s.canvases[id].getAttribute('aria-label') !== text) s.canvases[id].setAttribute('aria-label', text);
