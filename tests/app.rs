@@ -229,7 +229,7 @@ fn every_move_and_every_combined_move_makes_its_change() {
         assert_eq!((s.contact, s.filtering), (2, true));
         assert_eq!(s.change, Some(ContactChange(change.clone())));
         let turns = change.iter().filter(|m| **m == Move::Turn).count();
-        assert_eq!(s.at.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
+        assert_eq!(s.turn_sign, if turns % 2 == 1 { -1 } else { 1 }, "{key}");
         assert!(s.doing.is_some());
     }
     // Gains are shown once a contact is done, and name the unit.
@@ -317,8 +317,8 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     assert_eq!(settings["samples"], None);
     assert_eq!(app.set_setting("samples", "100").unwrap_err().kind, Kind::State);
     let s = finished(&mut app);
-    assert!(s.at.truth.is_none());
-    assert!(s.at.caption.ends_with("recorded data: the pose shown is the estimate"));
+    assert!(s.truth.is_none());
+    assert!(s.caption.ends_with("recorded data: the pose shown is the estimate"));
     // The recording decides the moves: none by hand.
     assert!(s.moves.iter().all(|m| m.change.is_none()) && s.combined.iter().all(|c| c.change.is_none()));
     assert_eq!(app.apply_move(ContactChange::single(Move::Turn)).unwrap_err().kind, Kind::State);
@@ -329,7 +329,7 @@ fn recorded_data_plays_the_moves_it_was_made_with() {
     assert_eq!(s.contacts_done, 4);
     assert!(s.identified);
     assert!(app.link_state().recorded);
-    assert!(s.at.consistency.unwrap().text.starts_with("NIS "));
+    assert!(s.consistency.unwrap().text.starts_with("NIS "));
     // A link made from recorded data replays as recorded data when the data come with it.
     let config =
         ScenarioConfig { measurements: Some(recorded(include_str!("data/paper-seq1.csv"))), ..app.link_state().config };
@@ -452,7 +452,7 @@ fn after_each_contact(preset: &str) -> (App, Vec<Snapshot>) {
 #[test]
 fn the_canvases_are_described_in_words_that_follow_the_run() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let d = &snaps[0].at.descriptions;
+    let d = &snaps[0].descriptions;
     assert!(
         d.scene.starts_with("Contact 1. The peg touches the surface at a contact angle α of 38.00°"),
         "{}",
@@ -464,7 +464,7 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
     // One contact links the three angles: ρ = −0.50 between each pair.
     assert!(d.heatmap.raw.contains("α–β −0.50"), "{}", d.heatmap.raw);
     assert!(d.heatmap.raw.contains("only the sum α + β + γ"), "{}", d.heatmap.raw);
-    let d = &snaps[1].at.descriptions;
+    let d = &snaps[1].descriptions;
     assert!(d.scene.starts_with("Contact 2, after Turn 180°, peg turned 180°."), "{}", d.scene);
     assert!(d.traces.contains("β ") && d.traces.contains("σ down from"), "{}", d.traces);
     assert!(!d.heatmap.raw.contains("α–β"), "the Turn separates β: {}", d.heatmap.raw);
@@ -473,7 +473,7 @@ fn the_canvases_are_described_in_words_that_follow_the_run() {
 #[test]
 fn the_scene_names_the_sliding_direction_and_a_reverse_swaps_it() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let scene = |k: usize| snaps[k - 1].at.descriptions.scene.clone();
+    let scene = |k: usize| snaps[k - 1].descriptions.scene.clone();
     for k in 1..=3 {
         assert!(scene(k).contains("It slides to the left along the surface, against the force’s lean."), "{}", scene(k));
     }
@@ -489,7 +489,7 @@ fn the_scene_names_the_sliding_direction_and_a_reverse_swaps_it() {
 #[test]
 fn each_view_of_p_is_described_as_it_shows_p() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let h = &snaps[0].at.descriptions.heatmap;
+    let h = &snaps[0].descriptions.heatmap;
     assert!(h.raw.starts_with("The error covariance P at contact 1"), "{}", h.raw);
     // Correlation: ρ, the strong pairs with their values, and what ±1 means.
     assert!(h.correlation.starts_with("The correlations ρ of P, each from −1 to +1, at contact 1"), "{}", h.correlation);
@@ -498,7 +498,7 @@ fn each_view_of_p_is_described_as_it_shows_p() {
     // Relative: each σ over its prior σ; F's shrinks most (0.009 N of 1 N).
     assert!(h.relative.starts_with("P relative to the prior: each σ as a share of its prior σ, 1 where nothing is learnt, at contact 1"), "{}", h.relative);
     assert!(h.relative.contains("F 0.009"), "{}", h.relative);
-    let last = &snaps[3].at.descriptions.heatmap;
+    let last = &snaps[3].descriptions.heatmap;
     assert!(last.correlation.contains("the states are apart") || last.correlation.contains("|ρ| of 0.3"), "{}", last.correlation);
     assert_ne!(last.raw, last.relative);
 }
@@ -506,7 +506,7 @@ fn each_view_of_p_is_described_as_it_shows_p() {
 #[test]
 fn after_the_tilt_the_traces_describe_the_jump_at_the_contact_change_apart_from_the_trend() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let traces = &snaps[2].at.descriptions.traces;
+    let traces = &snaps[2].descriptions.traces;
     let alpha = traces.split("; ").find(|row| row.starts_with("α ")).expect(traces);
     // The Tilt turns α by +26° as contact 3 starts; the data then hardly move it.
     assert!(alpha.contains("up 26.00° at the contact change, then steady"), "{alpha}");
@@ -518,7 +518,7 @@ fn after_the_tilt_the_traces_describe_the_jump_at_the_contact_change_apart_from_
 #[test]
 fn the_caption_and_the_announcement_name_the_move_that_led_to_each_contact() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let captions: Vec<&str> = snaps.iter().map(|s| s.at.caption.as_str()).collect();
+    let captions: Vec<&str> = snaps.iter().map(|s| s.caption.as_str()).collect();
     assert_eq!(
         captions,
         [
@@ -530,8 +530,8 @@ fn the_caption_and_the_announcement_name_the_move_that_led_to_each_contact() {
     );
     // The scene's description repeats it.
     for s in &snaps {
-        let said = s.at.caption.replace(" · ", ", ");
-        assert!(s.at.descriptions.scene.starts_with(&format!("{said}. ")), "{}", s.at.descriptions.scene);
+        let said = s.caption.replace(" · ", ", ");
+        assert!(s.descriptions.scene.starts_with(&format!("{said}. ")), "{}", s.descriptions.scene);
     }
     let heard: Vec<String> = snaps.iter().map(|s| s.announcement.clone().unwrap()).collect();
     assert_eq!(
@@ -561,7 +561,7 @@ fn per_contact_shows_the_run_as_it_stood_right_after_that_contact() {
     loop {
         app.finish_contact().unwrap();
         let pairs = [[Y, Z], [ALPHA, BETA]].map(|pair| app.uncertainty(pair, None).unwrap());
-        live.push((app.snapshot().at, app.covariance(None).unwrap(), pairs));
+        live.push((app.snapshot().view(), app.covariance(None).unwrap(), pairs));
         if !app.next_contact().unwrap() {
             break;
         }
@@ -569,7 +569,7 @@ fn per_contact_shows_the_run_as_it_stood_right_after_that_contact() {
     assert_eq!(live.len(), 4);
     for (i, (view, p, pairs)) in live.iter().enumerate() {
         let k = i + 1;
-        assert_eq!(&app.contact_view(k).unwrap(), view, "contact {k}");
+        assert_eq!(&app.snapshot_after(k).unwrap().view(), view, "contact {k}");
         assert_eq!(&app.covariance(Some(k)).unwrap(), p, "contact {k}");
         let at = [[Y, Z], [ALPHA, BETA]].map(|pair| app.uncertainty(pair, Some(k)).unwrap());
         assert_eq!(&at, pairs, "contact {k}");
@@ -579,10 +579,10 @@ fn per_contact_shows_the_run_as_it_stood_right_after_that_contact() {
     app.finish_contact().unwrap();
     app.next_contact().unwrap();
     app.step(50).unwrap();
-    assert_eq!(app.contact_view(1).unwrap(), live[0].0);
-    assert_ne!(app.snapshot().at, live[0].0);
+    assert_eq!(app.snapshot_after(1).unwrap().view(), live[0].0);
+    assert_ne!(app.snapshot().view(), live[0].0);
     for k in [0, 2, 5] {
-        assert_eq!(app.contact_view(k).unwrap_err().kind, Kind::Range, "contact {k}");
+        assert_eq!(app.snapshot_after(k).unwrap_err().kind, Kind::Range, "contact {k}");
         assert_eq!(app.covariance(Some(k)).unwrap_err().kind, Kind::Range, "contact {k}");
         assert_eq!(app.uncertainty([Y, Z], Some(k)).unwrap_err().kind, Kind::Range, "contact {k}");
     }
@@ -591,7 +591,7 @@ fn per_contact_shows_the_run_as_it_stood_right_after_that_contact() {
 #[test]
 fn the_consistency_line_says_its_nis_is_over_the_three_informative_channels() {
     let (_, snaps) = after_each_contact("paper-seq1");
-    let line = snaps[3].at.consistency.as_ref().unwrap();
+    let line = snaps[3].consistency.as_ref().unwrap();
     assert!(line.text.contains("NIS over the 3 informative channels, mean 3"), "{}", line.text);
 }
 

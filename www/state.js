@@ -10,7 +10,7 @@ export function createState() {
     names: null,
     /** The WebAssembly App, its last snapshot (App.state()), and the view
      *  the scene, states, P and consistency show: the snapshot, or the run
-     *  right after the contact Per contact browses (App.contactView()). */
+     *  right after the contact Per contact browses (App.state(k)). */
     app: null,
     snap: null,
     shown: null,

@@ -11,7 +11,7 @@ use crate::app::log::{log, LogEntry};
 use crate::app::race::{Race, RaceRow};
 use crate::app::replay::{position, replayed, session_for};
 use crate::app::settings::{setting, table};
-use crate::app::snapshot::{contact_view, snapshot, ContactView, Mode, Snapshot};
+use crate::app::snapshot::{contact_view, snapshot, Mode, Snapshot};
 use crate::draw::traces::Figures;
 use crate::error::{Error, Kind, Result};
 use crate::filter::estimator::FilterKind;
@@ -363,10 +363,11 @@ impl App {
         })
     }
 
-    /// What the page shows of the run right after its finished contact `k`
-    /// (1-based), for *Per contact*: the snapshot's view as it was then.
-    pub fn contact_view(&self, k: usize) -> Result<ContactView> {
-        Ok(contact_view(&self.session, &self.after(k)?))
+    /// What the page shows now, its scene, states, consistency line and
+    /// descriptions as they stood right after the finished contact `k`
+    /// (1-based), for *Per contact*.
+    pub fn snapshot_after(&self, k: usize) -> Result<Snapshot> {
+        Ok(self.snapshot().showing(contact_view(&self.session, &self.after(k)?)))
     }
 
     /// P right after the finished contact `k` (1-based), or now (`None`).
@@ -475,7 +476,7 @@ mod tests {
         let s = app.snapshot();
         assert!(s.filtering);
         assert_eq!((s.contact, s.sample, s.samples), (1, 0, 200));
-        assert_eq!(s.at.states[F].symbol, "F");
+        assert_eq!(s.states[F].symbol, "F");
         assert!(s.status.main.starts_with("Contact 1: first contact — filtering sample 0 of 200"));
     }
 }

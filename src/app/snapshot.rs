@@ -74,10 +74,20 @@ pub struct Snapshot {
     /// the move that led to it, what it determined, and what comes next;
     /// `None` while a contact is being filtered.
     pub announcement: Option<String>,
-    /// The scene, the states strip, the consistency line and the canvases'
-    /// descriptions of the run as it stands.
-    #[serde(flatten)]
-    pub at: ContactView,
+    /// The caption over the scene: the contact, the move that led to it, the pose.
+    pub caption: String,
+    /// +1 before any Turn, −1 after an odd number.
+    pub turn_sign: i32,
+    /// User units (degrees, metres), for drawing the scene.
+    pub truth: Option<PerState<f64>>,
+    /// The estimate (N, °, m).
+    pub estimate: PerState<f64>,
+    /// Each state's row of the states strip.
+    pub states: Vec<StateRow>,
+    /// NEES and NIS in words; `None` before a contact is finished.
+    pub consistency: Option<ConsistencyLine>,
+    /// The canvases in words, for screen readers.
+    pub descriptions: Descriptions,
     /// The marked moves and what the numbers on the buttons mean.
     pub candidates: String,
     /// The move buttons.
@@ -115,25 +125,40 @@ pub struct Snapshot {
 }
 
 /// What the page shows of the run at one point, as it stands or right after
-/// a finished contact (*Per contact*): the scene, the states strip, P's
-/// consistency line and the canvases' descriptions.
-#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// a finished contact (*Per contact*): the [`Snapshot`]'s fields of the same
+/// names.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(missing_docs)] // the snapshot's fields, documented there
 pub struct ContactView {
-    /// The caption over the scene: the contact, the move that led to it, the pose.
     pub caption: String,
-    /// +1 before any Turn, −1 after an odd number.
     pub turn_sign: i32,
-    /// User units (degrees, metres), for drawing the scene.
     pub truth: Option<PerState<f64>>,
-    /// The estimate (N, °, m).
     pub estimate: PerState<f64>,
-    /// Each state's row of the states strip.
     pub states: Vec<StateRow>,
-    /// NEES and NIS in words; `None` before a contact is finished.
     pub consistency: Option<ConsistencyLine>,
-    /// The canvases in words, for screen readers.
     pub descriptions: Descriptions,
+}
+
+impl Snapshot {
+    /// The snapshot with the scene, the states, the consistency line and
+    /// the descriptions of `view`.
+    pub fn showing(self, view: ContactView) -> Snapshot {
+        let ContactView { caption, turn_sign, truth, estimate, states, consistency, descriptions } = view;
+        Snapshot { caption, turn_sign, truth, estimate, states, consistency, descriptions, ..self }
+    }
+
+    /// Its scene, states, consistency line and descriptions.
+    pub fn view(&self) -> ContactView {
+        ContactView {
+            caption: self.caption.clone(),
+            turn_sign: self.turn_sign,
+            truth: self.truth.clone(),
+            estimate: self.estimate.clone(),
+            states: self.states.clone(),
+            consistency: self.consistency.clone(),
+            descriptions: self.descriptions.clone(),
+        }
+    }
 }
 
 /// The page's view of `session` at `at`.
@@ -338,6 +363,7 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         &Position { filtering, contact, sample, samples, change: change.as_ref(), reason: &reason },
         &at.classification,
     );
+    let ContactView { caption, turn_sign, truth, estimate, states, consistency, descriptions } = contact_view(s, &at);
     Snapshot {
         mode: mode.name(),
         scenario: scenario_words(s, mode),
@@ -350,7 +376,13 @@ pub fn snapshot(s: &Session, mode: Mode, figures: Figures, race: Vec<RaceRow>) -
         change: change.clone(),
         announcement: (!filtering && contact > 0).then(|| announcement(s, &status)),
         status,
-        at: contact_view(s, &at),
+        caption,
+        turn_sign,
+        truth,
+        estimate,
+        states,
+        consistency,
+        descriptions,
         candidates: candidates_text,
         moves,
         combined,

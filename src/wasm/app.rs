@@ -4,7 +4,7 @@
 
 use super::convert::{canvas_arg, count_arg, js_error, look_arg, read_config, read_value, text_arg, to_js, to_ts};
 use crate::app::controller::Link;
-use crate::app::snapshot::{ContactView, Snapshot};
+use crate::app::snapshot::Snapshot;
 use crate::draw::{self, heatmap::View};
 use crate::error::{Error, Kind};
 use crate::model::moves::ContactChange;
@@ -138,20 +138,17 @@ impl App {
         self.0.apply_move(change).map_err(js_error)
     }
 
-    /// A snapshot of what the page shows.
-    pub fn state(&self) -> Result<Ts<Snapshot>, JsValue> {
-        to_ts(&self.0.snapshot())
-    }
-
-    /// What the page shows of the run right after its finished contact `k`
-    /// (1-based): the scene, states, consistency and descriptions, as
-    /// `state()` gave them then.
-    #[wasm_bindgen(js_name = contactView)]
-    pub fn contact_view(
+    /// A snapshot of what the page shows; with `contact` (1-based, a
+    /// finished one), its scene, states, consistency line and descriptions
+    /// as they stood right after that contact.
+    pub fn state(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "number")] k: JsValue,
-    ) -> Result<Ts<ContactView>, JsValue> {
-        to_ts(&self.0.contact_view(count_arg(&k, "contact")?).map_err(js_error)?)
+        #[wasm_bindgen(unchecked_optional_param_type = "number | null")] contact: JsValue,
+    ) -> Result<Ts<Snapshot>, JsValue> {
+        match optional_contact(&contact)? {
+            None => to_ts(&self.0.snapshot()),
+            Some(k) => to_ts(&self.0.snapshot_after(k).map_err(js_error)?),
+        }
     }
 
     /// The scenario as `runScenario` would take it, without its truth.

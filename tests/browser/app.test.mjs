@@ -109,7 +109,7 @@ test('the traces and the heatmap change between contacts', async () => {
   await button(page, 'Turn 180°').click();
   await contactsDone(page, 2);
   // The Turn's animation has ended when the caption names the turned peg.
-  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · peg turned 180°');
+  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · after Turn 180° · peg turned 180°');
   assert.notEqual(await pixels(page, 'traces'), before.traces, 'traces did not change');
   assert.notEqual(await pixels(page, 'heatmap'), before.heatmap, 'heatmap did not change');
   assert.notEqual(await pixels(page, 'scene'), before.scene, 'scene did not change');
@@ -243,7 +243,7 @@ test('with reduced motion asked for, a move jumps to its new pose instead of swi
       .observe(document.getElementById('scene-caption'), { childList: true, characterData: true, subtree: true });
   });
   await button(page, 'Turn 180°').click();
-  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · peg turned 180°');
+  await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · after Turn 180° · peg turned 180°');
   const captions = await page.evaluate(() => window.captions);
   assert.ok(captions.length > 0 && captions.every((c) => !c.includes('…')), `captions: ${captions}`);
   assert.deepEqual(problems, []);
@@ -389,7 +389,7 @@ test('a combined move, the greedy strategy and the consistency check', async () 
 
   await button(page, 'Experiment').click();
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
-  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit$/);
+  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit \(NIS over the 3 informative channels, mean 3\)$/);
   assert.equal(await page.locator('#consistency').getAttribute('data-consistent'), 'false');
   assert.deepEqual(problems, []);
   await page.close();

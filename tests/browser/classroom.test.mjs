@@ -382,7 +382,7 @@ test('a screen reader hears each contact once and the canvases describe what the
   assert.ok(heard.length <= 5, `${heard.length} announcements: ${heard.join(' | ')}`);
   assert.match(heard.at(-1), /^Identified: all six uncertainties determined after 4 contacts/);
   const label = (id) => page.locator(`#${id}`).getAttribute('aria-label');
-  assert.match(await label('scene'), /^Contact 4, the peg turned 180°\. The peg touches the surface at a contact angle α of/);
+  assert.match(await label('scene'), /^Contact 4, after Reverse sliding, peg turned 180°\. The peg touches the surface at a contact angle α of/);
   assert.match(await label('traces'), /^Estimates ± σ at contact 4, sample 200 of 200/);
   assert.match(await label('heatmap'), /^The error covariance P at contact 4.*What P says: known F, α, β, γ, y, z/);
   assert.deepEqual(problems, []);

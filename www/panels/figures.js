@@ -17,11 +17,11 @@ export function browsed(s) {
 }
 
 /** What the scene, the states strip, P and the consistency line show: the
- *  run as it stands, or right after the contact browsed (App.contactView). */
+ *  run as it stands, or right after the contact browsed (App.state(k)). */
 export function shownView(s) {
   const k = browsed(s);
   if (k === null) return s.snap;
-  const r = attempt(s, () => s.app.contactView(k));
+  const r = attempt(s, () => s.app.state(k));
   return r.ok ? r.result : s.snap;
 }
 
