@@ -475,7 +475,11 @@ fn the_scene_names_the_sliding_direction_and_a_reverse_swaps_it() {
     let (_, snaps) = after_each_contact("paper-seq1");
     let scene = |k: usize| snaps[k - 1].descriptions.scene.clone();
     for k in 1..=3 {
-        assert!(scene(k).contains("It slides to the left along the surface, against the force’s lean."), "{}", scene(k));
+        assert!(
+            scene(k).contains("It slides to the left along the surface, against the force’s lean."),
+            "{}",
+            scene(k)
+        );
     }
     // Contact 4 follows the Reverse: γ changes sign, and the sliding its side.
     assert!(scene(4).contains("leans γ −"), "{}", scene(4));
@@ -492,14 +496,28 @@ fn each_view_of_p_is_described_as_it_shows_p() {
     let h = &snaps[0].descriptions.heatmap;
     assert!(h.raw.starts_with("The error covariance P at contact 1"), "{}", h.raw);
     // Correlation: ρ, the strong pairs with their values, and what ±1 means.
-    assert!(h.correlation.starts_with("The correlations ρ of P, each from −1 to +1, at contact 1"), "{}", h.correlation);
+    assert!(
+        h.correlation.starts_with("The correlations ρ of P, each from −1 to +1, at contact 1"),
+        "{}",
+        h.correlation
+    );
     assert!(h.correlation.contains("α–β −0.50, α–γ −0.50, β–γ −0.50"), "{}", h.correlation);
     assert!(!h.correlation.contains("Standard deviations"), "{}", h.correlation);
     // Relative: each σ over its prior σ; F's shrinks most (0.009 N of 1 N).
-    assert!(h.relative.starts_with("P relative to the prior: each σ as a share of its prior σ, 1 where nothing is learnt, at contact 1"), "{}", h.relative);
+    assert!(
+        h.relative.starts_with(
+            "P relative to the prior: each σ as a share of its prior σ, 1 where nothing is learnt, at contact 1"
+        ),
+        "{}",
+        h.relative
+    );
     assert!(h.relative.contains("F 0.009"), "{}", h.relative);
     let last = &snaps[3].descriptions.heatmap;
-    assert!(last.correlation.contains("the states are apart") || last.correlation.contains("|ρ| of 0.3"), "{}", last.correlation);
+    assert!(
+        last.correlation.contains("the states are apart") || last.correlation.contains("|ρ| of 0.3"),
+        "{}",
+        last.correlation
+    );
     assert_ne!(last.raw, last.relative);
 }
 
@@ -543,7 +561,11 @@ fn the_caption_and_the_announcement_name_the_move_that_led_to_each_contact() {
         "Contact 3 done. Known: F, β, y, z; only α + γ. The Tilt +26° determined nothing new. The next move of the sequence follows."
     );
     assert!(heard[0].contains("The first contact determined F."), "{}", heard[0]);
-    assert!(heard[3].starts_with("Identified") && heard[3].contains("The Reverse sliding determined α, γ."), "{}", heard[3]);
+    assert!(
+        heard[3].starts_with("Identified") && heard[3].contains("The Reverse sliding determined α, γ."),
+        "{}",
+        heard[3]
+    );
     assert_eq!(heard.iter().collect::<std::collections::BTreeSet<_>>().len(), heard.len(), "{heard:?}");
     // Nothing is announced while a contact is being filtered.
     let mut app = App::new().unwrap();

@@ -126,7 +126,12 @@ fn the_nis_of_one_sample_counts_six_channels_and_the_runs_the_three_informative_
             assert_eq!(e.S[z][z], e.R[z][z], "sample {j}");
         }
         let zero: f64 = (0..M).filter(|c| !INFORMATIVE.contains(c)).map(|c| e.innovation[c].powi(2) / e.R[c][c]).sum();
-        assert!((e.nis - (e.nis_informative + zero)).abs() <= 1e-9 * e.nis, "sample {j}: {} vs {} + {zero}", e.nis, e.nis_informative);
+        assert!(
+            (e.nis - (e.nis_informative + zero)).abs() <= 1e-9 * e.nis,
+            "sample {j}: {} vs {} + {zero}",
+            e.nis,
+            e.nis_informative
+        );
         all += e.nis;
         informative += e.nis_informative;
     }

@@ -221,7 +221,8 @@ pub fn describe(at: &Point, tolerance: &State, prior_sigma: &State) -> Descripti
     };
     let known = format!("What P says: known {}.", at.classification.describe());
     let sigmas: Vec<String> = (0..N).map(|i| format!("{} {}", SYMBOLS[i], with_unit(i, sd[i]))).collect();
-    let raw = format!("The error covariance P at {where_}. Standard deviations: {}. {linked} {known}", sigmas.join(", "));
+    let raw =
+        format!("The error covariance P at {where_}. Standard deviations: {}. {linked} {known}", sigmas.join(", "));
     let correlation = format!(
         "The correlations ρ of P, each from −1 to +1, at {where_}. {} {known}",
         if links.is_empty() {
@@ -230,8 +231,7 @@ pub fn describe(at: &Point, tolerance: &State, prior_sigma: &State) -> Descripti
             format!("|ρ| of 0.3 or more: {}; a ρ near ±1 leaves only a sum or a difference known.", named.join(", "))
         }
     );
-    let ratios: Vec<String> =
-        (0..N).map(|i| format!("{} {}", SYMBOLS[i], ratio(sd[i] / prior_sigma[i]))).collect();
+    let ratios: Vec<String> = (0..N).map(|i| format!("{} {}", SYMBOLS[i], ratio(sd[i] / prior_sigma[i]))).collect();
     let relative = format!(
         "P relative to the prior: each σ as a share of its prior σ, 1 where nothing is learnt, at {where_}. {}. {known}",
         ratios.join(", ")

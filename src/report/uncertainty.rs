@@ -137,7 +137,12 @@ pub fn uncertainty(session: &Session, pair: [usize; 2], at: Option<usize>) -> Re
     }
     let done = session.contacts();
     if let Some(k) = at.filter(|k| !(1..=done.len()).contains(k)) {
-        return Err(Error::range(Kind::Range, "contact", format!("lie in 1..={} (the contacts finished)", done.len()), k));
+        return Err(Error::range(
+            Kind::Range,
+            "contact",
+            format!("lie in 1..={} (the contacts finished)", done.len()),
+            k,
+        ));
     }
     // changes[k]: the change that led to contact k + 1 (1-based contacts).
     let mut changes: Vec<Option<&ContactChange>> = session.changes().map(|(change, _)| change).collect();
