@@ -152,8 +152,8 @@ impl Snapshot {
         ContactView {
             caption: self.caption.clone(),
             turn_sign: self.turn_sign,
-            truth: self.truth.clone(),
-            estimate: self.estimate.clone(),
+            truth: self.truth,
+            estimate: self.estimate,
             states: self.states.clone(),
             consistency: self.consistency.clone(),
             descriptions: self.descriptions.clone(),
