@@ -8,9 +8,12 @@ export function createState() {
   return {
     /** The names, units, moves, settings and limits, from Rust (catalogue()). */
     names: null,
-    /** The WebAssembly App, and its last snapshot (App.state()). */
+    /** The WebAssembly App, its last snapshot (App.state()), and the view
+     *  the scene, states, P and consistency show: the snapshot, or the run
+     *  right after the contact Per contact browses (App.state(k)). */
     app: null,
     snap: null,
+    shown: null,
     /** How many contacts the log shows. */
     shownContacts: -1,
     /** The module trapped or panicked: nothing more can be done but reload. */
@@ -35,8 +38,8 @@ export function createState() {
     race: { on: false },
     /** The inside-one-sample panel, and the (contact, sample) it shows; null follows the run. */
     inside: { open: false, at: null },
-    /** The Monte Carlo batch running or last done. */
-    mc: { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, started: 0, config: null, csv: '', result: null },
+    /** The Monte Carlo batch running or last done; the quarter of it last announced. */
+    mc: { workers: [], batch: null, pending: new Map(), handed: 0, chunk: 0, quarter: -1, started: 0, config: null, csv: '', result: null },
     /** The files chosen last, the recorded contacts imported from them
      *  ({ rows, file } each), how each file was read, the headers whose
      *  kept column maps it used, and the sample period of the first file
@@ -49,7 +52,7 @@ export function createState() {
     lessonTimer: 0,
     /** The Challenge: its seed, the round, each round's counts, whether this one is over. */
     challenge: null,
-    /** Whether the focus came with Tab, not with a pointer. */
+    /** Whether the last input was a key, not a pointer. */
     keyboardFocus: false,
     /** Read by `make bench` and the tests (window.contactEkf): the time each
      *  drawn frame took and each canvas's share of it, in milliseconds, and

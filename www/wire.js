@@ -96,18 +96,18 @@ export function wire(s) {
   $('challenge-link').addEventListener('focus', () => $('challenge-link').select());
 
   document.addEventListener('keydown', (event) => {
-    if (event.key === 'Tab') s.keyboardFocus = true;
+    s.keyboardFocus = true;
     if (lessonKey(s, event)) {
       event.preventDefault();
       return;
     }
-    const action = shortcutFor(s, event);
+    const action = shortcutFor(event);
     if (!action || !screenAllows(action)) return;
     event.preventDefault();
     act(action);
   });
   // A list changed with the mouse lets the focus go, so that arrow keys do not
-  // change it again by accident.
+  // change it again by accident; one changed with keys keeps it, for more.
   document.addEventListener('change', (event) => {
     if (event.target.tagName === 'SELECT' && !s.keyboardFocus) event.target.blur();
   });

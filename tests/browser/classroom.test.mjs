@@ -223,7 +223,7 @@ test('under forced colours the selected view, the ±2σ swatch and each state\'s
   await context.close();
 });
 
-test('the keyboard: Space is Pause / Play after any control, shortcuts after the slider and the lists, and they can be turned off', async () => {
+test('the keyboard: Space presses the focused control and is Pause / Play on the page, shortcuts after the slider and the lists, and they can be turned off', async () => {
   const { page, context, problems } = await open({ width: 1280, height: 720 });
   await contactsDone(page, 1);
   const playing = async () => (await page.locator('#play').textContent()) === 'Pause';
@@ -233,25 +233,35 @@ test('the keyboard: Space is Pause / Play after any control, shortcuts after the
     await page.waitForFunction((was) => (document.getElementById('play').textContent === 'Pause') !== was, was);
     assert.notEqual(await playing(), was, `Space after ${what}`);
   };
-  // A button: Space does not press it again.
+  // A button: Space presses it again, as the platform does.
   await button(page, 'Turn 180°').click();
-  await spaceToggles('a move button');
-  assert.equal(await page.locator('#log > li').count(), 1, 'Space made a second Turn');
-  await button(page, 'Paper sequence 1').click();
-  await spaceToggles('a preset button');
-  assert.match(await statusMain(page), /^Contact 1: first contact/);
+  await page.keyboard.press(' ');
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Contact 3'));
+  // A click on the page lets the focus go: Space is Pause / Play.
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await spaceToggles('a click on the page');
   await page.locator('#views button').nth(1).click();
-  await spaceToggles('a view button');
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await spaceToggles('a view button and a click on the page');
+  // The estimate checkbox: Space ticks it, the run plays on as it was.
   await page.locator('#ghost').click();
-  await spaceToggles('the estimate checkbox');
-  await page.locator('#speed').click();
-  await spaceToggles('the speed slider');
-  await page.getByRole('combobox', { name: 'Combined move' }).selectOption('tilt+reverse');
+  const before = await playing();
+  await page.keyboard.press(' ');
+  assert.equal(await page.locator('#ghost').isChecked(), true, 'Space did not tick the box');
+  assert.equal(await playing(), before);
+  // A list chosen with the mouse (a pointer down on it, the focus, then the choice) lets the focus go.
+  const combined = page.getByRole('combobox', { name: 'Combined move' });
+  await combined.dispatchEvent('pointerdown');
+  await combined.focus();
+  await combined.selectOption('tilt+reverse');
+  assert.equal(await page.evaluate(() => document.activeElement === document.body), true);
   await spaceToggles('the combined-move list');
   // After the slider and a list, the letter keys still act.
   await page.locator('#speed').click();
   await page.keyboard.press('v');
   assert.equal(await page.locator('#views button[aria-pressed="true"]').textContent(), 'Relative');
+  await page.getByRole('combobox', { name: 'Strategy' }).dispatchEvent('pointerdown');
+  await page.getByRole('combobox', { name: 'Strategy' }).focus();
   await page.getByRole('combobox', { name: 'Strategy' }).selectOption('greedy');
   await contactsDone(page, 1);
   await page.keyboard.press('n');
@@ -374,7 +384,7 @@ test('a screen reader hears each contact once and the canvases describe what the
   assert.ok(heard.length <= 5, `${heard.length} announcements: ${heard.join(' | ')}`);
   assert.match(heard.at(-1), /^Identified: all six uncertainties determined after 4 contacts/);
   const label = (id) => page.locator(`#${id}`).getAttribute('aria-label');
-  assert.match(await label('scene'), /^Contact 4, the peg turned 180°\. The peg touches the surface at a contact angle α of/);
+  assert.match(await label('scene'), /^Contact 4, after Reverse sliding, peg turned 180°\. The peg touches the surface at a contact angle α of/);
   assert.match(await label('traces'), /^Estimates ± σ at contact 4, sample 200 of 200/);
   assert.match(await label('heatmap'), /^The error covariance P at contact 4.*What P says: known F, α, β, γ, y, z/);
   assert.deepEqual(problems, []);
