@@ -357,8 +357,11 @@ fn a_cell_that_prints_zero_is_white() {
         cell.map(|r| r.4.clone()).unwrap()
     };
     let texts = drawn(&out);
-    let zeros: Vec<&Drawn> = texts.iter().filter(|t| t.text == "0.0000" || t.text == "\u{2212}0.0000").collect();
-    assert!(!zeros.is_empty(), "{texts:?}");
+    // A value that rounds to zero prints 0, with no sign.
+    assert!(!texts.iter().any(|t| t.text.contains("0.0000") || t.text.starts_with("\u{2212}0.00")), "{texts:?}");
+    // The cells' zeros (the colour scale's own 0 is in the small 13 px type).
+    let zeros: Vec<&Drawn> = texts.iter().filter(|t| t.text == "0" && t.size > 13.5).collect();
+    assert!(zeros.len() > 10, "{texts:?}");
     let white = Palette::STANDARD.heat(0.0);
     assert_eq!(white, RGBColor(0xF7, 0xF7, 0xF7));
     for t in zeros {
@@ -380,12 +383,72 @@ fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
     // The paper's four decimals, in smaller type in a smaller cell.
     assert!(draw(600, 640, Look::at(1.0)).iter().any(|s| s == "0.0203"));
     assert!(draw(400, 430, Look::at(1.0)).iter().any(|s| s == "0.0203"));
-    // A projector keeps its 18 px and prints fewer digits instead, then none.
-    let shorter = draw(500, 540, projector);
-    assert!(shorter.iter().any(|s| s == "0.020") && !shorter.iter().any(|s| s == "0.0203"), "{shorter:?}");
-    let tiny = draw(300, 330, projector);
-    assert!(!tiny.iter().any(|s| s.starts_with("0.0")), "{tiny:?}");
-    assert!(!draw(200, 220, Look::at(1.0)).iter().any(|s| s.starts_with("0.0")));
+    // A projector keeps its 18 px and prints σ (8.16° for each angle) and ρ
+    // (−0.50 between them, −0.98 between y and z) instead, then none.
+    let compact = draw(500, 540, projector);
+    assert_eq!(compact[0], "σ (N, °, mm) and ρ", "{compact:?}");
+    assert_eq!(compact.iter().filter(|s| *s == "8.17").count(), 3, "{compact:?}");
+    assert_eq!(compact.iter().filter(|s| *s == "\u{2212}.50").count(), 6, "{compact:?}");
+    assert!(!compact.iter().any(|s| s == "0.0203"), "{compact:?}");
+    let tiny = draw(200, 220, projector);
+    assert!(!tiny.iter().any(|s| s.contains('.')), "{tiny:?}");
+    assert!(!draw(120, 130, Look::at(1.0)).iter().any(|s| s.contains('.')));
+}
+
+#[test]
+fn a_projector_heatmap_prints_sigma_and_rho_at_18_px_and_shows_the_y_z_link() {
+    // A 1280×590 projector window's heat canvas (367 × 320 CSS px), one
+    // contact in: every value printed, at 18 px or more, and none overlapping.
+    let session = first_contact();
+    let look = Look { text: 1.4, contrast: true, ..Look::at(1.0) };
+    // Natively plotters measures text at 0.7 em per UTF-8 byte, wider than a
+    // browser's glyphs: the same cells need a larger canvas here.
+    let out = svg(720, 560, |root| {
+        heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Raw, &look).unwrap()
+    });
+    let texts = drawn(&out);
+    let values: Vec<&Drawn> =
+        texts.iter().filter(|t| t.text.chars().any(|c| c.is_ascii_digit()) && t.size < 30.0).collect();
+    assert!(values.len() >= 36, "{texts:?}");
+    for t in &texts {
+        assert!(t.size >= 18.0, "{t:?}");
+    }
+    for (k, a) in texts.iter().enumerate() {
+        for b in &texts[k + 1..] {
+            assert!(!a.overlaps(b), "{a:?} overlaps {b:?}");
+        }
+    }
+    // σ of the angles 8.17°, of y and z in mm (not blank, as m² are), and
+    // ρ of y and z −1 (and the colour scale's −1): one combination of them is known.
+    let t: Vec<&str> = texts.iter().map(|t| t.text.as_str()).collect();
+    assert_eq!(t.iter().filter(|s| **s == "8.17").count(), 3, "{t:?}");
+    assert!(t.contains(&"5.11") && t.contains(&"5.65"), "{t:?}");
+    assert_eq!(t.iter().filter(|s| **s == "\u{2212}1").count(), 3, "{t:?}");
+    // The colour scale's 0 stands at its middle, under or beside the grid.
+    assert!(t.contains(&"0") && t.contains(&"+1") && t.contains(&"\u{2212}1"), "{t:?}");
+}
+
+#[test]
+fn the_colour_scale_centres_its_0_and_keeps_the_note_apart() {
+    let session = first_contact();
+    for (w, h) in [(600, 640), (900, 500)] {
+        let out = svg(w, h, |root| {
+            heatmap::draw(root, &session.filter().P, session.prior_sigma(), heatmap::View::Raw, &Look::at(1.0)).unwrap()
+        });
+        let texts = drawn(&out);
+        let find = |s: &str| texts.iter().find(|t| t.text == s).unwrap_or_else(|| panic!("no {s} in {texts:?}"));
+        let zero = texts.iter().rev().find(|t| t.text == "0").unwrap();
+        let (low, high) = (find("\u{2212}max"), find("+max"));
+        let note = texts.iter().find(|t| t.text.contains("signed log")).unwrap_or_else(|| panic!("{texts:?}"));
+        let (mid_x, mid_y) = ((low.x0 + high.x1) / 2.0, (high.y0 + low.y1) / 2.0);
+        let centre = ((zero.x0 + zero.x1) / 2.0, (zero.y0 + zero.y1) / 2.0);
+        if (low.y0 - high.y0).abs() < 1.0 {
+            assert!((centre.0 - mid_x).abs() <= 2.0, "{w}×{h}: 0 at {centre:?}, the scale's middle at {mid_x}");
+        } else {
+            assert!((centre.1 - mid_y).abs() <= 2.0, "{w}×{h}: 0 at {centre:?}, the scale's middle at {mid_y}");
+        }
+        assert!(!note.overlaps(zero) && !note.overlaps(low) && !note.overlaps(high), "{note:?}");
+    }
 }
 
 #[test]
@@ -533,5 +596,56 @@ fn a_histogram_of_strategies_by_filters_names_each_once_and_keeps_its_labels_apa
                 assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
             }
         }
+    }
+}
+
+#[test]
+fn whole_run_labels_stand_on_one_line_of_their_own_and_the_last_tick_is_whole() {
+    // Paper sequence 1 after its four contacts, in a 1280×590 projector
+    // window's traces (573 × 241), and on a 4K wall at projector scale 2.
+    let mut app = contact_ekf::app::controller::App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    for _ in 0..3 {
+        app.finish_contact().unwrap();
+        app.next_contact().unwrap();
+    }
+    app.finish_contact().unwrap();
+    let projector = Look { text: 1.4, line: 1.8, contrast: true, ..Look::default() };
+    let wall = Look { scale: 2.0, ..projector };
+    let titles = ["F (N)", "α (°)", "β (°)", "γ (°)", "y (mm)", "z (mm)"];
+    for (width, height, look, figure) in [
+        (573, 241, projector, None),
+        (573, 241, projector, Some(4)),
+        (2 * 2300, 2 * 1500, wall, None),
+        (2 * 2300, 2 * 1500, wall, Some(4)),
+    ] {
+        let figures = app.figures(figure).unwrap();
+        let out = svg(width, height, |root| traces::draw(root, app.session(), &[], &look, &figures).unwrap());
+        let texts = drawn(&out);
+        let case = format!("{width}×{height}, figure {figure:?}");
+        for t in &texts {
+            assert!(
+                t.x0 >= 0.0 && t.x1 <= width as f64 && t.y0 >= 0.0 && t.y1 <= height as f64,
+                "{case}: {t:?} is clipped"
+            );
+        }
+        if figure.is_some() {
+            continue;
+        }
+        let title_top =
+            texts.iter().filter(|t| titles.contains(&t.text.as_str())).map(|t| t.y0).fold(f64::INFINITY, f64::min);
+        let figs: Vec<&Drawn> = texts
+            .iter()
+            .filter(|t| t.text.starts_with("Fig. ") || (t.text.len() == 1 && "5678".contains(t.text.as_str())))
+            .filter(|t| t.y0 < title_top)
+            .collect();
+        // Every contact labelled, Fig. 8 too, on one line over the titles.
+        for n in ["5", "6", "7", "8"] {
+            assert!(
+                figs.iter().any(|t| t.text.ends_with(n) || t.text.starts_with(&format!("Fig. {n}"))),
+                "{case}: no Fig. {n}: {figs:?}"
+            );
+        }
+        assert!(figs.iter().all(|t| (t.y0 - figs[0].y0).abs() < 1.0 && t.y1 <= title_top), "{case}: {figs:?}");
     }
 }

@@ -4,11 +4,17 @@ import { $, store, stored } from './dom.js';
 
 const TEXT_STEPS = [0.85, 1, 1.15, 1.3, 1.5, 1.75, 2];
 
+/** How much larger than on a 1920×1080 screen the page's text is (style.css's
+ *  --base): 1 up to that size, 2 on a 4K wall. */
+export const screenScale = () => Math.max(1, Math.min(innerWidth / 1920, innerHeight / 1080));
+
 /** How the charts are drawn: device pixels, text and line sizes, colours.
- *  Projector text is 1.4× the normal, so the 13 px of a tick label becomes 18 px. */
-export function look(s, scale = window.devicePixelRatio || 1) {
+ *  Projector text is 1.4× the normal, so the 13 px of a tick label becomes
+ *  18 px; both grow by `big`, with the screen past 1920×1080 as the page's
+ *  text does. */
+export function look(s, scale = window.devicePixelRatio || 1, big = screenScale()) {
   const p = s.display.projector;
-  return { scale, text: s.display.text * (p ? 1.4 : 1), line: p ? 1.8 : 1, contrast: p };
+  return { scale, text: s.display.text * (p ? 1.4 : 1) * big, line: (p ? 1.8 : 1) * big, contrast: p };
 }
 
 /** `lk` with the scene's colours, from Rust's palette, for what the page draws itself. */

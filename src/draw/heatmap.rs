@@ -7,7 +7,7 @@
 #![allow(non_snake_case)]
 
 use super::{minus, power_of_ten, text_width, wrap, Look, FONT};
-use crate::model::state::{Covariance, State, N, SYMBOLS};
+use crate::model::state::{Covariance, State, N, SYMBOLS, TO_DISPLAY};
 use crate::report::print::paper_rows;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -67,6 +67,15 @@ impl View {
             View::Relative => "P relative to the prior, Pᵢⱼ/(σ₀ᵢσ₀ⱼ)",
         }
     }
+
+    /// The title over the compact values: σ on the diagonal, ρ off it.
+    fn compact_title(self) -> &'static str {
+        match self {
+            View::Raw => "σ (N, °, mm) and ρ",
+            View::Correlation => "Correlation ρ",
+            View::Relative => "σ/σ₀ and ρ",
+        }
+    }
 }
 
 /// Decades of magnitude the signed-log colour scale spans.
@@ -98,25 +107,63 @@ fn values(P: &Covariance, prior_sigma: &State, view: View) -> (Covariance, Covar
 
 type Rows = Vec<Vec<String>>;
 
-/// The cells' texts: as the paper prints them (correlations to two
-/// decimals), and shorter for small cells (two significant digits of the
-/// largest entry, at most three decimals; correlations to one), both over
-/// the factor 10^k.
-fn texts(m: &Covariance, view: View) -> (i32, Rows, Rows) {
-    let print = |decimals: usize, f: f64| -> Rows {
-        (0..N).map(|i| (0..N).map(|j| format!("{:.decimals$}", m[(i, j)] * f)).collect()).collect()
-    };
-    if view == View::Correlation {
-        return (0, print(2, 1.0), print(1, 1.0));
+/// `text` as printed: a value that rounds to zero ("-0.0000") is "0", without a sign.
+fn unsigned_zero(text: String) -> String {
+    if reads_zero(&text) {
+        "0".to_string()
+    } else {
+        text
     }
-    let (k, paper) = paper_rows(m);
-    let f = 10f64.powi(-k);
-    let top = m.iter().fold(0.0f64, |a, v| a.max((v * f).abs()));
-    let decimals = if top > 0.0 { (1 - top.log10().floor() as i32).clamp(0, 3) as usize } else { 3 };
-    (k, paper, print(decimals, f))
 }
 
-/// Whether a cell's text reads as zero ("0.0000", "-0.00").
+/// A σ in at most four characters, three significant digits where they fit:
+/// "14.1", "8.17", ".801", ".009"; under 0.0005, "4e-4".
+fn compact_sigma(v: f64) -> String {
+    let text = match v {
+        v if v >= 99.95 => format!("{v:.0}"),
+        v if v >= 9.995 => format!("{v:.1}"),
+        v if v >= 0.9995 => format!("{v:.2}"),
+        v if v >= 0.0005 => format!("{v:.3}").replacen("0.", ".", 1),
+        v => format!("{v:.0e}"),
+    };
+    unsigned_zero(text)
+}
+
+/// A correlation in at most four characters: ".50", "-.99", "0"; one that
+/// rounds to ±1.00, "1" or "-1".
+fn compact_rho(v: f64) -> String {
+    unsigned_zero(format!("{v:.2}").replacen("0.", ".", 1).replace("1.00", "1"))
+}
+
+/// The cells' texts. As the paper prints them (correlations to two
+/// decimals), over the factor 10^k; and compact, for small cells: each
+/// state's σ on the diagonal (in its display unit, N, ° and mm, in the raw
+/// view; σ/σ₀ in the relative one) and the correlations ρ off it, four
+/// characters at most. A value that rounds to zero prints 0, with no sign.
+fn texts(P: &Covariance, m: &Covariance, prior_sigma: &State, view: View) -> (i32, Rows, Rows) {
+    let sd = |i: usize| P[(i, i)].max(0.0).sqrt();
+    let compact = (0..N)
+        .map(|i| {
+            (0..N)
+                .map(|j| match (i == j, view) {
+                    (true, View::Raw) => compact_sigma(sd(i) * TO_DISPLAY[i]),
+                    (true, View::Relative) => compact_sigma(sd(i) / prior_sigma[i]),
+                    (true, View::Correlation) => compact_rho(m[(i, i)]),
+                    (false, _) if sd(i) > 0.0 && sd(j) > 0.0 => compact_rho(P[(i, j)] / (sd(i) * sd(j))),
+                    (false, _) => "0".to_string(),
+                })
+                .collect()
+        })
+        .collect();
+    let (k, paper) = match view {
+        View::Correlation => (0, (0..N).map(|i| (0..N).map(|j| format!("{:.2}", m[(i, j)])).collect()).collect()),
+        _ => paper_rows(m),
+    };
+    let paper = paper.into_iter().map(|row: Vec<String>| row.into_iter().map(unsigned_zero).collect()).collect();
+    (k, paper, compact)
+}
+
+/// Whether a cell's text reads as zero ("0.0000", "-0.00", "0").
 fn reads_zero(text: &str) -> bool {
     text.parse::<f64>() == Ok(0.0)
 }
@@ -135,56 +182,87 @@ pub fn draw<DB: DrawingBackend>(
     let (w, h) = (w as i32, h as i32);
     let px = |v: f64| look.px(v);
     let (m, t) = values(P, prior_sigma, view);
-    let (k, paper, short) = texts(&m, view);
-
+    let (k, paper, compact) = texts(P, &m, prior_sigma, view);
     let title_font = look.bold(17.0, palette.ink);
     let small = look.font(13.0, palette.muted);
-    let factor = if k != 0 { format!("  ×\u{a0}{}", power_of_ten(k)) } else { String::new() };
-    let title = wrap(root, &format!("{}{factor}", view.title()), &title_font, w - px(16.0))?;
+    let text_w = |s: &str| text_width(root, s, &small);
+    let legend_line = look.tx(13.0) + px(2.0);
     let title_line = look.tx(17.0) + px(3.0);
+    let left = look.tx(18.0) + px(8.0);
+    let symbols_row = px(3.0) + look.tx(18.0);
+
+    // The values at a size that suits the cell: the paper's four decimals,
+    // which may shrink to 10 px in the normal look (a projector keeps its
+    // 13 × text), else the compact σ and ρ, else none. A layout: the title,
+    // and the colour scale under the grid or beside it, whichever gives the
+    // larger cells; its 0 at the scale's middle, the note on the signed log
+    // on a line of its own.
+    struct Layout {
+        title: Vec<String>,
+        top: i32,
+        cell: i32,
+        beside: bool,
+        note: Vec<String>,
+    }
+    let value_px = |cell: i32| (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(24.0));
+    // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
+    let size_for = |rows: &Rows, cell: i32, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
+        let widest = rows.iter().flatten().max_by_key(|s| s.chars().count()).map_or("", |s| s.as_str());
+        let top = value_px(cell);
+        let width = text_width(root, &minus(widest), &TextStyle::from((FONT, top).into_font()))?.max(1);
+        let size = top.min(top * (cell - px(6.0)) as f64 / width as f64);
+        Ok((size >= floor && size as i32 <= cell - px(4.0)).then_some(size))
+    };
+    let layout = |compact: bool, beside: bool| -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
+        let factor = if k != 0 && !compact { format!("  ×\u{a0}{}", power_of_ten(k)) } else { String::new() };
+        let name = if compact { view.compact_title() } else { view.title() };
+        let title = wrap(root, &format!("{name}{factor}"), &title_font, w - px(16.0))?;
+        let top = px(14.0) + title.len() as i32 * title_line;
+        let (low, mid, high) = scale_labels(view, compact);
+        let side = px(8.0) + px(9.0) + px(4.0) + text_w(&low)?.max(text_w(&mid)?).max(text_w(&high)?) + px(4.0);
+        let note = note(view, compact);
+        let (cell, note) = if beside {
+            let cell = (w - left - side).min(h - top - symbols_row - px(4.0)).max(60) / N as i32;
+            // The note beside the scale, between its top and its middle.
+            let lines = if note.is_empty() { vec![] } else { wrap(root, &note, &small, side - px(21.0))? };
+            let room = N as i32 * cell / 2 - legend_line * 3 / 2;
+            if lines.len() as i32 * legend_line > room
+                || lines.iter().any(|l| text_w(l).unwrap_or(i32::MAX) > side - px(21.0))
+            {
+                return Ok(Layout { title, top, cell: 0, beside, note: lines });
+            }
+            (cell, lines)
+        } else {
+            let lines = if note.is_empty() { vec![] } else { wrap(root, &note, &small, w - px(8.0))? };
+            let under = symbols_row + px(5.0) + px(11.0) + (1 + lines.len() as i32) * legend_line + px(2.0);
+            ((w - left - px(6.0)).min(h - top - under).max(60) / N as i32, lines)
+        };
+        Ok(Layout { title, top, cell, beside, note })
+    };
+    let floor_px =
+        |cell: i32| if look.contrast { value_px(cell) } else { value_px(cell).min(10.0 * look.text * look.scale) };
+    let mut chosen = None;
+    for (rows, compact) in [(&paper, false), (&compact, true)] {
+        let (a, b) = (layout(compact, false)?, layout(compact, true)?);
+        let best = if b.cell > a.cell { b } else { a };
+        let floor = if compact { value_px(best.cell) } else { floor_px(best.cell) };
+        if let Some(size) = size_for(rows, best.cell, floor)? {
+            chosen = Some((rows, compact, size, best));
+            break;
+        }
+    }
+    let (shown, compact, size, layout) = match chosen {
+        Some((rows, compact, size, layout)) => (Some(rows), compact, size, layout),
+        None => {
+            let (a, b) = (layout(false, false)?, layout(false, true)?);
+            (None, false, 0.0, if b.cell > a.cell { b } else { a })
+        }
+    };
+    let Layout { title, top, cell, beside, note } = layout;
     for (n, line) in title.iter().enumerate() {
         root.draw(&Text::new(line.clone(), (px(8.0), px(6.0) + n as i32 * title_line), title_font.clone()))?;
     }
-
-    // The colour scale's labels: its ends, and its middle between them if
-    // there is room, else on lines of their own below.
-    let (low, mid, high) = match view {
-        View::Correlation => (minus("-1"), "0".to_string(), "+1".to_string()),
-        _ => (minus("-max"), format!("0   (signed log, {} decades)", DECADES as i32), "+max".to_string()),
-    };
-    let text_w = |s: &str| text_width(root, s, &small);
-    let (low_w, mid_w, high_w) = (text_w(&low)?, text_w(&mid)?, text_w(&high)?);
-    let legend_line = look.tx(13.0) + px(2.0);
-    let top = px(14.0) + title.len() as i32 * title_line;
-    let left = look.tx(18.0) + px(8.0);
-    // The side of a cell, with `lines` lines of labels under the colour scale.
-    let cell_for = |lines: i32| {
-        let under = px(8.0) + look.tx(18.0) + px(11.0) + lines * legend_line + px(2.0);
-        (w - left - px(6.0)).min(h - top - under).max(60) / N as i32
-    };
-    let mid_apart = mid_w + 2 * (low_w.max(high_w) + px(6.0)) > N as i32 * cell_for(1);
-    let mid_lines = if mid_apart { wrap(root, &mid, &small, w - px(8.0))? } else { vec![mid] };
-    let cell = cell_for(mid_apart as i32 + mid_lines.len() as i32);
-
-    // The values at a size that suits the cell. The paper's four decimals may
-    // shrink to 10 px in the normal look (a projector keeps 13 × text); then
-    // shorter values; else none.
-    let value_px = (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(24.0));
-    let floor_px = if look.contrast { value_px } else { value_px.min(10.0 * look.text * look.scale) };
-    // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
-    let size_for = |rows: &Rows, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
-        let widest = rows.iter().flatten().max_by_key(|s| s.len()).map_or("", |s| s.as_str());
-        let width = text_width(root, &minus(widest), &TextStyle::from((FONT, value_px).into_font()))?.max(1);
-        let size = value_px.min(value_px * (cell - px(6.0)) as f64 / width as f64);
-        Ok((size >= floor && size as i32 <= cell - px(4.0)).then_some(size))
-    };
-    let shown = match (size_for(&paper, floor_px)?, size_for(&short, value_px)?) {
-        (Some(size), _) => Some((&paper, size)),
-        (None, Some(size)) => Some((&short, size)),
-        (None, None) => None,
-    };
-    let value_font = TextStyle::from((FONT, shown.map_or(value_px, |(_, size)| size)).into_font());
-    let shown = shown.map(|(rows, _)| rows);
+    let value_font = TextStyle::from((FONT, size).into_font());
 
     // The state symbols, smaller over narrow columns.
     let head_px = (cell as f64 / 1.5).clamp(look.text_px(13.0), look.text_px(18.0));
@@ -202,10 +280,25 @@ pub fn draw<DB: DrawingBackend>(
         ))?;
         for j in 0..N {
             let (x0, y0) = (left + j as i32 * cell, y);
-            // The colour follows the printed value: one that reads 0 is white.
-            let text = shown.unwrap_or(&short)[i][j].as_str();
-            let fill = palette.heat(if reads_zero(text) { 0.0 } else { t[(i, j)] });
+            // The colour follows the printed value: one that reads 0 is
+            // white. Compact, the colour is ρ's; a σ on the diagonal is
+            // outlined on white.
+            let text = shown.unwrap_or(&paper)[i][j].as_str();
+            let level = match (compact, i == j) {
+                (true, true) if view != View::Correlation => 0.0,
+                (true, _) => text.parse::<f64>().unwrap_or(0.0),
+                _ if reads_zero(text) => 0.0,
+                _ => t[(i, j)],
+            };
+            let fill = palette.heat(level);
             root.draw(&Rectangle::new([(x0, y0), (x0 + cell - 1, y0 + cell - 1)], fill.filled()))?;
+            if compact && i == j && view != View::Correlation {
+                let edge = look.stroke(palette.axis, 1.0);
+                root.draw(&Rectangle::new(
+                    [(x0 + px(1.0), y0 + px(1.0)), (x0 + cell - px(2.0), y0 + cell - px(2.0))],
+                    edge,
+                ))?;
+            }
             if shown.is_some() {
                 let ink = palette.text_on(fill);
                 let font = value_font.clone().color(&ink).pos(centre);
@@ -214,32 +307,71 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
 
-    // The colour scale, under the grid.
-    let width = N as i32 * cell;
-    let (lx, ly) = (left, grid_bottom + px(8.0) + look.tx(18.0));
+    // The colour scale, under the grid or beside it.
+    let (low, mid, high) = scale_labels(view, compact);
+    let span = N as i32 * cell;
     let bar = px(9.0);
     let steps = 60;
-    for s in 0..steps {
-        let v = -1.0 + 2.0 * (s as f64 + 0.5) / steps as f64;
-        let x0 = lx + width * s / steps;
-        let x1 = lx + width * (s + 1) / steps;
-        root.draw(&Rectangle::new([(x0, ly), (x1, ly + bar)], palette.heat(v).filled()))?;
-    }
-    let below = ly + bar + px(2.0);
-    let at = |h: HPos| small.clone().pos(Pos::new(h, VPos::Top));
-    root.draw(&Text::new(low, (lx, below), at(HPos::Left)))?;
-    root.draw(&Text::new(high, (lx + width, below), at(HPos::Right)))?;
-    for (n, line) in mid_lines.iter().enumerate() {
-        // Centred under the scale, as far as the canvas allows.
-        let half = text_w(line)? / 2;
-        let x = (lx + width / 2).min(w - px(4.0) - half).max(px(4.0) + half);
-        root.draw(&Text::new(
-            line.clone(),
-            (x, below + (mid_apart as usize + n) as i32 * legend_line),
-            at(HPos::Center),
-        ))?;
+    let at = |h: HPos, v: VPos| small.clone().pos(Pos::new(h, v));
+    if beside {
+        let (lx, ly) = (left + span + px(8.0), top);
+        for s in 0..steps {
+            let v = 1.0 - 2.0 * (s as f64 + 0.5) / steps as f64;
+            let (y0, y1) = (ly + span * s / steps, ly + span * (s + 1) / steps);
+            root.draw(&Rectangle::new([(lx, y0), (lx + bar, y1)], palette.heat(v).filled()))?;
+        }
+        let x = lx + bar + px(4.0);
+        root.draw(&Text::new(high, (x, ly), at(HPos::Left, VPos::Top)))?;
+        root.draw(&Text::new(mid, (x, ly + span / 2), at(HPos::Left, VPos::Center)))?;
+        root.draw(&Text::new(low, (x, ly + span), at(HPos::Left, VPos::Bottom)))?;
+        for (n, line) in note.iter().enumerate() {
+            root.draw(&Text::new(
+                line.clone(),
+                (x, ly + (n as i32 + 1) * legend_line + px(4.0)),
+                at(HPos::Left, VPos::Top),
+            ))?;
+        }
+    } else {
+        let (lx, ly) = (left, grid_bottom + symbols_row + px(5.0));
+        for s in 0..steps {
+            let v = -1.0 + 2.0 * (s as f64 + 0.5) / steps as f64;
+            let (x0, x1) = (lx + span * s / steps, lx + span * (s + 1) / steps);
+            root.draw(&Rectangle::new([(x0, ly), (x1, ly + bar)], palette.heat(v).filled()))?;
+        }
+        let below = ly + bar + px(2.0);
+        root.draw(&Text::new(low, (lx, below), at(HPos::Left, VPos::Top)))?;
+        root.draw(&Text::new(mid, (lx + span / 2, below), at(HPos::Center, VPos::Top)))?;
+        root.draw(&Text::new(high, (lx + span, below), at(HPos::Right, VPos::Top)))?;
+        for (n, line) in note.iter().enumerate() {
+            // Centred under the scale, as far as the canvas allows.
+            let half = text_w(line)? / 2;
+            let x = (lx + span / 2).min(w - px(4.0) - half).max(px(4.0) + half);
+            root.draw(&Text::new(
+                line.clone(),
+                (x, below + (n as i32 + 1) * legend_line),
+                at(HPos::Center, VPos::Top),
+            ))?;
+        }
     }
     root.present()
+}
+
+/// The colour scale's labels: its low end, its middle and its high end.
+fn scale_labels(view: View, compact: bool) -> (String, String, String) {
+    if compact || view == View::Correlation {
+        (minus("-1"), "0".to_string(), "+1".to_string())
+    } else {
+        (minus("-max"), "0".to_string(), "+max".to_string())
+    }
+}
+
+/// What the colour scale's note says: its signed log, where it has one.
+fn note(view: View, compact: bool) -> String {
+    if compact || view == View::Correlation {
+        String::new()
+    } else {
+        format!("signed log, {DECADES} decades")
+    }
 }
 
 #[cfg(test)]
@@ -262,19 +394,39 @@ mod tests {
     }
 
     #[test]
-    fn shorter_texts_keep_the_factor() {
+    fn compact_texts_are_sigma_and_rho_in_four_characters() {
         let mut P = Covariance::zeros();
         P[(1, 1)] = 0.0203;
+        P[(2, 2)] = 0.0203;
         P[(1, 2)] = -0.0102;
-        P[(0, 0)] = 0.00004;
-        let (k, paper, short) = texts(&P, View::Raw);
+        P[(2, 1)] = -0.0102;
+        P[(0, 0)] = 1e-4;
+        P[(4, 4)] = 6.4e-5;
+        P[(5, 5)] = 6.4e-5;
+        P[(4, 5)] = -6.3e-5;
+        P[(0, 4)] = -1e-13;
+        let prior = State::from_fn(|i, _| [1.0, 0.1425, 0.1425, 0.1425, 0.008, 0.008][i]);
+        let (k, paper, compact) = texts(&P, &P, &prior, View::Raw);
         assert_eq!(k, 0);
-        assert_eq!((paper[1][1].as_str(), paper[1][2].as_str(), paper[0][0].as_str()), ("0.0203", "-0.0102", "0.0000"));
-        assert_eq!((short[1][1].as_str(), short[1][2].as_str()), ("0.020", "-0.010"));
-        assert!(reads_zero(&paper[0][0]) && reads_zero("-0.00") && !reads_zero("0.0001"));
-        P[(1, 1)] = 0.1389e-4;
-        P[(1, 2)] = 0.0;
-        let (k, paper, short) = texts(&P, View::Raw);
-        assert_eq!((k, paper[1][1].as_str(), short[1][1].as_str()), (-4, "0.1389", "0.14"));
+        assert_eq!((paper[1][1].as_str(), paper[1][2].as_str(), paper[0][0].as_str()), ("0.0203", "-0.0102", "0.0001"));
+        // Rounding to zero prints 0, without a sign.
+        assert_eq!((paper[0][4].as_str(), paper[4][0].as_str(), paper[3][3].as_str()), ("0", "0", "0"));
+        // σ in N, ° and mm; ρ between the angles −½, between y and z −0.98.
+        assert_eq!(compact[0][0], ".010");
+        assert_eq!(compact[1][1], "8.16");
+        assert_eq!((compact[1][2].as_str(), compact[4][5].as_str(), compact[4][4].as_str()), ("-.50", "-.98", "8.00"));
+        assert_eq!((compact[0][4].as_str(), compact[3][3].as_str(), compact[3][1].as_str()), ("0", "0", "0"));
+        assert!(compact.iter().flatten().all(|s| s.chars().count() <= 4), "{compact:?}");
+        let (_, _, relative) = texts(&P, &P, &prior, View::Relative);
+        assert_eq!((relative[4][4].as_str(), relative[0][0].as_str()), ("1.00", ".010"));
+        assert_eq!(
+            (compact_rho(-0.9996), compact_rho(0.999), compact_rho(-0.004)),
+            ("-1".into(), "1".into(), "0".into())
+        );
+        assert_eq!(
+            (compact_sigma(123.4), compact_sigma(14.14), compact_sigma(0.0094), compact_sigma(0.0004)),
+            ("123".into(), "14.1".into(), ".009".into(), "4e-4".into())
+        );
+        assert!(reads_zero("0.0000") && reads_zero("-0.00") && !reads_zero("0.0001"));
     }
 }

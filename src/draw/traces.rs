@@ -67,11 +67,16 @@ struct Stretch<'a> {
 
 /// A contact's move labels, longest first: "Turn 180° + Reverse sliding",
 /// "Turn+Rev.", "#5"; with its figure number first, "Fig. 6: Turn 180°",
-/// "Fig. 6", when it has one.
+/// "Fig. 6", "6", when it has one.
 fn labels(number: usize, change: Option<&ContactChange>, figure: Option<usize>) -> Vec<String> {
     let moved = change.map_or_else(Vec::new, |c| vec![minus(c.label()), minus(c.short())]);
     match figure {
-        Some(n) => moved.first().map(|m| format!("Fig. {n}: {m}")).into_iter().chain([format!("Fig. {n}")]).collect(),
+        Some(n) => moved
+            .first()
+            .map(|m| format!("Fig. {n}: {m}"))
+            .into_iter()
+            .chain([format!("Fig. {n}"), n.to_string()])
+            .collect(),
         None if moved.is_empty() => moved,
         None => moved.into_iter().chain([format!("#{number}")]).collect(),
     }
@@ -143,18 +148,20 @@ fn grid(width: u32, height: u32) -> (usize, usize) {
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A panel's chart: samples `0..x_max` across, values `lo..hi` up, room
-/// above for a line of text (the title and the move labels), and below for
-/// the sample axis when `axis` (the bottom row's panels: all share it).
+/// above for a line of text (the title), below for the sample axis when
+/// `axis` (the bottom row's panels: all share it), and `right` device px on
+/// the right (for half the last sample's label).
 fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     look: &Look,
     x_max: f64,
     (lo, hi): (f64, f64),
     axis: bool,
+    right: i32,
 ) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     ChartBuilder::on(area)
         .margin_top(look.px(5.0) + look.tx(17.0))
-        .margin_right(look.px(10.0))
+        .margin_right(right)
         .margin_left(look.px(4.0))
         .margin_bottom(look.px(if axis { 2.0 } else { 4.0 }))
         .x_label_area_size(if axis { axis_height(look) } else { 0 })
@@ -186,43 +193,37 @@ struct Label {
     text: String,
     /// Left edge, in device px.
     x0: i32,
-    /// 0 beside the panel title, 1 on the line above.
-    row: usize,
 }
 
-/// The move labels of one top-row panel, left to right. Each is the
-/// longest of its texts that fits its stretch (else the contact number),
-/// centred over it; one that would touch its left neighbour (or the title)
-/// goes on the line above, and if it touches a label there too it is left
-/// out. `x` maps a sample to device px; row 0 starts at `start[0]` (right
-/// of the title) and row 1 at `start[1]`; no label passes `right`.
+/// The move labels of one top-row panel, left to right, on a line of their
+/// own over the panel's title. Each is the longest of its texts that fits
+/// its stretch and clears its left neighbour, centred over the stretch;
+/// the shortest (the figure's or the contact's number) where none fits the
+/// stretch; left out if even that would touch its neighbour. `x` maps a
+/// sample to device px; labels lie within `start..right`.
 fn place_labels<E>(
     stretches: &[Stretch],
     x: impl Fn(f64) -> i32,
-    start: [i32; 2],
+    start: i32,
     right: i32,
     gap: i32,
     mut width: impl FnMut(&str) -> Result<i32, E>,
 ) -> Result<Vec<Label>, E> {
-    let mut ends = start.map(|s| s - gap);
+    let mut end = start - gap;
     let mut out = Vec::new();
     for s in stretches.iter().filter(|s| !s.labels.is_empty()) {
         let (a, b) = (x(s.start as f64), x((s.start + s.len) as f64));
         let room = b - a - gap;
-        let mut chosen = None;
-        for text in &s.labels {
+        let last = s.labels.len() - 1;
+        for (k, text) in s.labels.iter().enumerate() {
             let w = width(text)?;
-            chosen = Some((text, w));
-            if w <= room {
+            let x1 = ((a + b + w) / 2).min(right).max(start + w);
+            let x0 = x1 - w;
+            if (w <= room || k == last) && x0 >= end + gap {
+                end = x1;
+                out.push(Label { text: text.clone(), x0 });
                 break;
             }
-        }
-        let Some((text, w)) = chosen else { continue };
-        let x1 = ((a + b + w) / 2).min(right);
-        let x0 = x1 - w;
-        if let Some(row) = (0..2).find(|&r| x0 >= ends[r] + gap) {
-            ends[row] = x1;
-            out.push(Label { text: text.clone(), x0, row });
         }
     }
     Ok(out)
@@ -347,19 +348,21 @@ pub fn draw<DB: DrawingBackend>(
         widths.push((key, w));
         Ok(w)
     };
+    // The last sample's label is centred on the axis's end: room for its half.
+    let right = px(10.0).max(width(&format!("{x_max:.0}"), &label_font)? / 2 + px(3.0));
     let mut labels = Vec::new();
-    for (i, area) in panels(root, (rows, cols), look).iter().enumerate().take(cols) {
-        let chart = chart(area, look, x_max, (0.0, 1.0), rows == 1)?;
-        let title_end = title_x(area) + width(&titles[i], &title_font)?;
-        let right = area.get_base_pixel().0 + area.dim_in_pixel().0 as i32 - px(4.0);
+    for area in panels(root, (rows, cols), look).iter().take(cols) {
+        let chart = chart(area, look, x_max, (0.0, 1.0), rows == 1, right)?;
+        let edge = area.get_base_pixel().0 + area.dim_in_pixel().0 as i32 - px(4.0);
         let x = |v: f64| chart.backend_coord(&(v, 0.0)).0;
-        let start = [title_end + px(6.0), area.get_base_pixel().0 + px(4.0)];
-        labels.push(place_labels(&stretches, x, start, right, px(6.0), |t| width(t, &move_font))?);
+        labels.push(place_labels(&stretches, x, area.get_base_pixel().0 + px(4.0), edge, px(6.0), |t| {
+            width(t, &move_font)
+        })?);
     }
-    // Label bottoms above the plot: row 0 beside the title, row 1 over it.
-    let raise = [px(3.0), px(6.0) + look.tx(17.0)];
-    let above = if labels.iter().flatten().any(|l| l.row == 1) { look.tx(13.0) + px(2.0) } else { 0 };
-    let above = if caption.is_some() { look.tx(19.0) + px(4.0) } else { above };
+    // The labels' line over the titles, kept whether or not a contact has
+    // a label yet, so that the panels do not move when the first one does.
+    let raise = px(6.0) + look.tx(17.0);
+    let above = if caption.is_some() { look.tx(19.0) + px(4.0) } else { look.tx(13.0) + px(2.0) };
     if let Some(text) = &caption {
         root.draw(&Text::new(text.clone(), (px(12.0), px(3.0)), look.bold(17.0, palette.ink)))?;
     }
@@ -370,7 +373,7 @@ pub fn draw<DB: DrawingBackend>(
         let every: Vec<&[Stretch]> = std::iter::once(&stretches).chain(&racers).map(Vec::as_slice).collect();
         let (lo, hi) = value_range(&every, i, session.tolerance()[i]);
         let clamp = |v: f64| v.clamp(lo, hi);
-        let mut chart = chart(area, look, x_max, (lo, hi), i / cols == rows - 1)?;
+        let mut chart = chart(area, look, x_max, (lo, hi), i / cols == rows - 1, right)?;
         // As many ticks as fit the panel without their labels touching (a
         // short panel, a projector window's, has room for one value only).
         let (plot_w, plot_h) =
@@ -449,7 +452,7 @@ pub fn draw<DB: DrawingBackend>(
         let bottom = Pos::new(HPos::Left, VPos::Bottom);
         root.draw(&Text::new(titles[i].clone(), (title_x(area), y - px(4.0)), title_font.clone().pos(bottom)))?;
         for l in labels.get(i).into_iter().flatten() {
-            let at = (l.x0, y - raise[l.row]);
+            let at = (l.x0, y - raise);
             root.draw(&Text::new(l.text.clone(), at, move_font.clone().pos(bottom)))?;
         }
     }

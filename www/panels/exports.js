@@ -24,12 +24,12 @@ export function exportFile(s, name, type, make) {
 }
 
 /** `file`: a canvas redrawn at 1920×1080 by `draw(canvas, look)` with its
- *  text scaled by `scale`; `draw` says whether it drew. */
+ *  text scaled by `scale` (whatever the screen's size); `draw` says whether it drew. */
 function savePng(s, file, scale, draw) {
   const c = document.createElement('canvas');
   c.width = 1920;
   c.height = 1080;
-  if (draw(c, look(s, scale))) c.toBlob((blob) => blob && download(file, blob));
+  if (draw(c, look(s, scale, 1))) c.toBlob((blob) => blob && download(file, blob));
 }
 
 /** The scene, the traces and the heat panel's view, each as a PNG. */
