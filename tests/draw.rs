@@ -372,7 +372,7 @@ fn a_cell_that_prints_zero_is_white() {
 }
 
 #[test]
-fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
+fn small_heatmap_cells_print_sigma_and_rho_then_none() {
     let session = first_contact();
     let draw = |w, h, look: Look| {
         texts(&svg(w, h, |root| {
@@ -380,9 +380,10 @@ fn small_heatmap_cells_print_smaller_then_shorter_values_or_none() {
         }))
     };
     let projector = Look { text: 1.4, contrast: true, ..Look::at(1.0) };
-    // The paper's four decimals, in smaller type in a smaller cell.
+    // The paper's four decimals where they fit at 13 px; else σ and ρ.
     assert!(draw(600, 640, Look::at(1.0)).iter().any(|s| s == "0.0203"));
-    assert!(draw(400, 430, Look::at(1.0)).iter().any(|s| s == "0.0203"));
+    let laptop = draw(400, 430, Look::at(1.0));
+    assert!(laptop.iter().any(|s| s == "8.17") && !laptop.iter().any(|s| s == "0.0203"), "{laptop:?}");
     // A projector keeps its 18 px and prints σ (8.16° for each angle) and ρ
     // (−0.50 between them, −0.98 between y and z) instead, then none.
     let compact = draw(500, 540, projector);

@@ -18,7 +18,7 @@
 // and label on it; arrows, angle marks and text are sized by a pixel unit
 // that grows with the canvas. Each label takes the first place near its mark
 // that is clear of the other labels, the arrows, the surface and the edge,
-// preferring places off the robot; a label set away from its mark gets a
+// and off the robot; a label set away from its mark gets a
 // leader line.
 
 export const LEGEND = 'dashed = estimate';
@@ -299,15 +299,18 @@ export function layout(s, size, reserve) {
   const { shapes, bars, bodies, labels } = sketch(s, lo, [(w - b[0] - b[2]) / 2, (h - reserve - b[1] - b[3]) / 2]);
 
   // First among the places near the mark and a ring around it, off the robot
-  // and on the mark's side of the surface; failing that, anywhere clear.
+  // and on the mark's side of the surface; failing that, off the robot on
+  // either side; failing that, anywhere clear, and the plan is not clear (a
+  // label on the peg or the gripper hides it).
   const placed = [];
   const within = (box, area) => box[0] >= area[0] && box[1] >= area[1] && box[2] <= area[2] && box[3] <= area[3];
   const canvas = [margin / 2, margin / 2, w - margin / 2, h - margin / 2];
-  const free = (box, l, best) =>
+  const free = (box, l, side, off) =>
     within(box, canvas)
     && !placed.some((p) => overlap(p.box, box))
     && !bars.some((bar) => segmentHits(bar.a, bar.b, bar.pad, box))
-    && !(best && (!within(box, l.side) || bodies.some((body) => polygonHits(body, box))));
+    && !(side && !within(box, l.side))
+    && !(off && bodies.some((body) => polygonHits(body, box)));
   let clear = true;
   for (const l of labels) {
     const sz = size(l);
@@ -319,11 +322,11 @@ export function layout(s, size, reserve) {
       }
       return out;
     };
-    let spot = [...near, ...ring(60 * u)].find((c) => free(c.box, l, true))
-      ?? [...near, ...ring(Math.hypot(w, h))].find((c) => free(c.box, l, false));
+    const far = [...near, ...ring(Math.hypot(w, h))];
+    let spot = [...near, ...ring(60 * u)].find((c) => free(c.box, l, true, true)) ?? far.find((c) => free(c.box, l, false, true));
     if (!spot) {
       clear = false;
-      spot = near[0];
+      spot = far.find((c) => free(c.box, l, false, false)) ?? near[0];
     }
     placed.push({ ...l, ...spot });
   }

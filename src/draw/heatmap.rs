@@ -191,9 +191,9 @@ pub fn draw<DB: DrawingBackend>(
     let left = look.tx(18.0) + px(8.0);
     let symbols_row = px(3.0) + look.tx(18.0);
 
-    // The values at a size that suits the cell: the paper's four decimals,
-    // which may shrink to 10 px in the normal look (a projector keeps its
-    // 13 × text), else the compact σ and ρ, else none. A layout: the title,
+    // The values at a size that suits the cell, never under 13 px × text
+    // (18 px on a projector, 13 px on a phone): the paper's four decimals,
+    // else the compact σ and ρ, else none. A layout: the title,
     // and the colour scale under the grid or beside it, whichever gives the
     // larger cells; its 0 at the scale's middle, the note on the signed log
     // on a line of its own.
@@ -205,13 +205,13 @@ pub fn draw<DB: DrawingBackend>(
         note: Vec<String>,
     }
     let value_px = |cell: i32| (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(24.0));
-    // The largest size from `value_px` down to `floor` at which `rows` fit a cell.
-    let size_for = |rows: &Rows, cell: i32, floor: f64| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
+    // The largest size from `value_px` down to 13 px × text at which `rows` fit a cell.
+    let size_for = |rows: &Rows, cell: i32| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
         let widest = rows.iter().flatten().max_by_key(|s| s.chars().count()).map_or("", |s| s.as_str());
         let top = value_px(cell);
         let width = text_width(root, &minus(widest), &TextStyle::from((FONT, top).into_font()))?.max(1);
         let size = top.min(top * (cell - px(6.0)) as f64 / width as f64);
-        Ok((size >= floor && size as i32 <= cell - px(4.0)).then_some(size))
+        Ok((size >= look.text_px(13.0) && size as i32 <= cell - px(4.0)).then_some(size))
     };
     let layout = |compact: bool, beside: bool| -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
         let factor = if k != 0 && !compact { format!("  ×\u{a0}{}", power_of_ten(k)) } else { String::new() };
@@ -239,14 +239,11 @@ pub fn draw<DB: DrawingBackend>(
         };
         Ok(Layout { title, top, cell, beside, note })
     };
-    let floor_px =
-        |cell: i32| if look.contrast { value_px(cell) } else { value_px(cell).min(10.0 * look.text * look.scale) };
     let mut chosen = None;
     for (rows, compact) in [(&paper, false), (&compact, true)] {
         let (a, b) = (layout(compact, false)?, layout(compact, true)?);
         let best = if b.cell > a.cell { b } else { a };
-        let floor = if compact { value_px(best.cell) } else { floor_px(best.cell) };
-        if let Some(size) = size_for(rows, best.cell, floor)? {
+        if let Some(size) = size_for(rows, best.cell)? {
             chosen = Some((rows, compact, size, best));
             break;
         }
