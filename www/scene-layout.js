@@ -322,11 +322,14 @@ export function layout(s, size, reserve) {
       }
       return out;
     };
-    const far = [...near, ...ring(Math.hypot(w, h))];
-    let spot = [...near, ...ring(60 * u)].find((c) => free(c.box, l, true, true)) ?? far.find((c) => free(c.box, l, false, true));
+    let spot = [...near, ...ring(60 * u)].find((c) => free(c.box, l, true, true));
     if (!spot) {
-      clear = false;
-      spot = far.find((c) => free(c.box, l, false, false)) ?? near[0];
+      const far = [...near, ...ring(Math.hypot(w, h))];
+      spot = far.find((c) => free(c.box, l, false, true));
+      if (!spot) {
+        clear = false;
+        spot = far.find((c) => free(c.box, l, false, false)) ?? near[0];
+      }
     }
     placed.push({ ...l, ...spot });
   }

@@ -5,8 +5,11 @@
 // Laid out by scene-layout.js; the colours are palette.js's.
 import { LEGEND, clamp, extent, geometry, grow, layout } from './scene-layout.js';
 
-/** The text size the last drawing settled on, and for what. */
-const settled = { key: '', shrink: 1 };
+/** The scene's plans, in order of preference. */
+const PLANS = [{}, { strip: true }, { noLegend: true }, { noLegend: true, bare: true }];
+
+/** The text size and plan the last drawing settled on, and for what. */
+const settled = { key: '', shrink: 1, plan: 0 };
 
 /**
  * Draw the scene.
@@ -54,10 +57,6 @@ export function drawScene(ctx, look, truth, ghost) {
   // text too large for the canvas shrinks until every label has a place and
   // the peg is at least 0.3 of the canvas's short side.
   const good = (p) => p.clear && p.k * 0.1 >= 0.3 * Math.min(w, h);
-  // While the same pose plays on the same canvas, start from the text size
-  // the last frame settled on, so a frame lays out once or twice, not a dozen times.
-  const key = [w, h, scale, text, line, contrast, truth.alpha, truth.beta, truth.gamma, Boolean(ghost)].join('|');
-  if (settled.key !== key) Object.assign(settled, { key, shrink: 1 });
   // On a canvas with room for ten lines of text, text never shrinks below
   // 13 CSS px × look.text (18 px in projector mode): where the labels do not
   // fit at that size, the legend goes (the page's estimate box says what
@@ -66,20 +65,31 @@ export function drawScene(ctx, look, truth, ghost) {
   const roomy = 130 * text <= Math.min(w, h) / scale;
   const least = roomy ? (text * scale) / t : 0.3;
   const fonts = (shrink) => ({ symbol: `600 ${17 * t * shrink}px system-ui, sans-serif`, small: `${contrast ? '600 ' : ''}${13 * t * shrink}px system-ui, sans-serif` });
-  let plan;
+  // The plans, in order: everything, the legend in a strip, no legend, no words on the arrows.
+  const planAt = (shrink, i) => {
+    const s = { ...base, ...fonts(shrink), ...PLANS[i] };
+    return layout(s, size, PLANS[i].strip ? size({ text: LEGEND, font: s.small })[1] : 0);
+  };
+  // While the same pose plays on the same canvas, the plan and text size the
+  // last frame settled on, while they stay good: a frame lays out once, not
+  // a dozen times.
+  const key = [w, h, scale, text, line, contrast, truth.alpha, truth.beta, truth.gamma, Boolean(ghost)].join('|');
+  let plan = settled.key === key ? planAt(settled.shrink, settled.plan) : null;
+  if (settled.key !== key) Object.assign(settled, { key, shrink: 1, plan: 0 });
+  if (plan && !good(plan)) plan = null;
   for (let shrink = settled.shrink; !(plan && good(plan)) && shrink >= least * 0.999; shrink = Math.max(least, shrink * 0.9)) {
     settled.shrink = shrink;
-    const s = { ...base, ...fonts(shrink) };
-    plan = layout(s, size, 0);
-    if (!good(plan) && s.e) {
-      const strip = layout(s, size, size({ text: LEGEND, font: s.small })[1]);
-      if (good(strip)) plan = strip;
+    plan = planAt(shrink, 0);
+    settled.plan = 0;
+    if (!good(plan) && ghost) {
+      const strip = planAt(shrink, 1);
+      if (good(strip)) [plan, settled.plan] = [strip, 1];
     }
     if (shrink === least) break;
   }
-  for (const fewer of [{ noLegend: true }, { noLegend: true, bare: true }]) {
+  for (const i of [2, 3]) {
     if (!roomy || good(plan)) break;
-    plan = layout({ ...base, ...fonts(settled.shrink), ...fewer }, size, 0);
+    [plan, settled.plan] = [planAt(settled.shrink, i), i];
   }
 
   ctx.save();

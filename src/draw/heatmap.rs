@@ -207,9 +207,11 @@ pub fn draw<DB: DrawingBackend>(
     let value_px = |cell: i32| (cell as f64 / 4.3).clamp(look.text_px(13.0), look.text_px(24.0));
     // The largest size from `value_px` down to 13 px × text at which `rows` fit a cell.
     let size_for = |rows: &Rows, cell: i32| -> Result<Option<f64>, DrawingAreaErrorKind<DB::ErrorType>> {
+        // Digits as 0s (digits are of one width): the same text from frame to frame, measured once.
         let widest = rows.iter().flatten().max_by_key(|s| s.chars().count()).map_or("", |s| s.as_str());
+        let widest: String = widest.chars().map(|c| if c.is_ascii_digit() { '0' } else { c }).collect();
         let top = value_px(cell);
-        let width = text_width(root, &minus(widest), &TextStyle::from((FONT, top).into_font()))?.max(1);
+        let width = text_width(root, &minus(&widest), &TextStyle::from((FONT, top).into_font()))?.max(1);
         let size = top.min(top * (cell - px(6.0)) as f64 / width as f64);
         Ok((size >= look.text_px(13.0) && size as i32 <= cell - px(4.0)).then_some(size))
     };

@@ -303,6 +303,13 @@ pub fn contrast(a: RGBColor, b: RGBColor) -> f64 {
     (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
 }
 
+thread_local! {
+    /// The widths measured so far, by font and text: plotters measures text
+    /// in the browser by adding it to the page and laying the page out, so
+    /// the charts measure each text once, not at every frame.
+    static WIDTHS: std::cell::RefCell<Vec<(String, u32)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The width of `text` in `style`, in device px. The browser measures bold
 /// text at the regular weight, so bold gets 10% more.
 pub fn text_width<DB: DrawingBackend>(
@@ -310,7 +317,21 @@ pub fn text_width<DB: DrawingBackend>(
     text: &str,
     style: &TextStyle,
 ) -> std::result::Result<i32, DrawingAreaErrorKind<DB::ErrorType>> {
-    let w = root.estimate_text_size(text, style)?.0;
+    let key = format!("{} {} {} {text}", style.font.get_name(), style.font.get_style().as_str(), style.font.get_size());
+    let known = WIDTHS.with_borrow(|all| all.iter().find(|(k, _)| *k == key).map(|&(_, w)| w));
+    let w = match known {
+        Some(w) => w,
+        None => {
+            let w = root.estimate_text_size(text, style)?.0;
+            WIDTHS.with_borrow_mut(|all| {
+                if all.len() >= 512 {
+                    all.clear();
+                }
+                all.push((key, w));
+            });
+            w
+        }
+    };
     Ok((if matches!(style.font.get_style(), FontStyle::Bold) { w + w.div_ceil(10) } else { w }) as i32)
 }
 
