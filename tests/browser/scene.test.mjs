@@ -89,8 +89,13 @@ for (const c of canvases) {
           // The robot is drawn large: on a wide canvas, where the height
           // limits it, it spans most of the height.
           if (c.w >= 1.7 * c.h) assert.ok(bounds[3] - bounds[1] >= 0.85 * c.h, `${at}: bounds ${show(bounds)} span too little of the height`);
-          const expected = ['α', 'β', 'γ', 'F', 'normal', 'sliding', ...(ghost ? ['dashed = estimate'] : [])];
-          assert.deepEqual(labels.map((l) => l.text).sort(), expected.sort(), at);
+          // Where the legend finds no place off the robot on a canvas with
+          // room for fewer than 15 lines of its text, it may go (the page's
+          // estimate box says what the dashed outline is); no other label does.
+          const tight = 200 * look.text > Math.min(c.w, c.h) / c.scale;
+          const texts = labels.map((l) => l.text).filter((t) => !(tight && t === 'dashed = estimate'));
+          const expected = ['α', 'β', 'γ', 'F', 'normal', 'sliding', ...(ghost && !tight ? ['dashed = estimate'] : [])];
+          assert.deepEqual(texts.sort(), expected.sort(), at);
           for (const [i, a] of labels.entries()) {
             assert.ok(inside(a.box, c.w, c.h), `${at}: ${a.text} ${show(a.box)} leaves the canvas`);
             if (roomy) assert.ok(a.box[2] - a.box[0] >= least[a.text], `${at}: ${a.text} is set smaller than 13 CSS px × ${look.text}`);
