@@ -175,3 +175,28 @@ test('on a 4K wall at scale 1 the text grows with the screen', async () => {
   await page.screenshot({ path: join(output, 'wall-3840x2160.png') });
   await context.close();
 });
+
+/** Each table box in `selector` as scrolled width / shown width, where it hides columns. */
+const hidden = (page, selector) => page.evaluate((selector) => [...document.querySelectorAll(selector)]
+  .filter((b) => b.scrollWidth > b.clientWidth + 1).map((b) => `${b.getAttribute('aria-label')}: ${b.scrollWidth}/${b.clientWidth} px`), selector);
+
+test('Inside one sample shows every column at 1024×768 and in projector mode at 1280×590; the Monte Carlo table every column at 1024×768', async () => {
+  for (const [w, h, q] of [[1024, 768, ''], [1280, 590, '?projector']]) {
+    const { page, context, problems } = await open(w, h, q);
+    await button(page, 'Paper sequence 1').click();
+    await toContact(page, 2);
+    await button(page, 'Inside one sample').click();
+    await page.locator('#inside-states tbody tr').first().waitFor();
+    assert.deepEqual(await hidden(page, '#inside .table-box'), [], `${w}×${h}${q}: Inside one sample hides columns`);
+    await page.screenshot({ path: join(output, `inside-${w}x${h}${q ? '-projector' : ''}.png`) });
+    if (!q) {
+      await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('100');
+      await button(page, 'Run Monte Carlo').click();
+      await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+      assert.deepEqual(await hidden(page, '.mc-results .table-box'), [], `${w}×${h}: the Monte Carlo table hides columns`);
+      await page.locator('.mc-results').screenshot({ path: join(output, `monte-carlo-${w}x${h}.png`) });
+    }
+    assert.deepEqual(problems, []);
+    await context.close();
+  }
+});

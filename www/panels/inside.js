@@ -59,9 +59,9 @@ export function updateInside(s) {
   $('inside-states').tBodies[0].replaceChildren(...names.states.map((k, i) => {
     const [sd0, sd1] = [Math.sqrt(Math.max(0, e.P_prior[i][i])), Math.sqrt(Math.max(0, e.P_post[i][i]))];
     const moved = e.x_post[i] - e.x_prior[i];
-    return el('tr', {}, el('th', { scope: 'row' }, `${k.symbol} (${unit[i]})`), el('td', {}, `${num(e.x_prior[i] * f[i])} ± ${num(sd0 * f[i])}`),
+    return el('tr', {}, el('th', { scope: 'row' }, `${k.symbol} (${unit[i]})`), el('td', {}, `${num(e.x_prior[i] * f[i])} ±\u00a0${num(sd0 * f[i])}`),
       el('td', { class: 'moved', dataset: { big: String(sd0 > 0 && Math.abs(moved) >= 0.01 * sd0) } }, `${moved > 0 ? '+' : ''}${num(moved * f[i])}`),
-      el('td', {}, `${num(e.x_post[i] * f[i])} ± ${num(sd1 * f[i])}`));
+      el('td', {}, `${num(e.x_post[i] * f[i])} ±\u00a0${num(sd1 * f[i])}`));
   }));
   $('inside-nis').textContent = `NIS = νᵀ S⁻¹ ν = ${num(e.nis)} (its mean is 6, one per channel)`;
   if ($('inside-matrices').parentElement.open) {
