@@ -46,10 +46,62 @@ function heading(ctx, s, titles, hints) {
 function ticks(lo, hi, count) {
   const raw = (hi - lo) / Math.max(1, count);
   const p = 10 ** Math.floor(Math.log10(raw));
-  const step = [1, 2, 5, 10].map((k) => k * p).find((s) => s >= raw) || raw;
-  const out = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  let step = [1, 2, 5, 10].map((k) => k * p).find((s) => s >= raw) || raw;
+  const at = (step) => {
+    const out = [];
+    for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+    return out;
+  };
+  // Two ticks at least, so that an axis has a scale: the next smaller round
+  // step (5 → 2 → 1 → 0.5) where one alone falls in the range.
+  let out = at(step);
+  for (let i = 0; out.length < 2 && i < 6; i++) {
+    step *= Math.round(step / 10 ** Math.floor(Math.log10(step) + 1e-9)) === 5 ? 0.4 : 0.5;
+    out = at(step);
+  }
   return { values: out, digits: Math.max(0, -Math.floor(Math.log10(step) + 1e-9)) };
+}
+
+/** A text's box, [x0, y0, x1, y1], where `ctx` would draw it at (x, y). */
+function textBox(ctx, text, x, y) {
+  const m = ctx.measureText(text);
+  return [x - m.actualBoundingBoxLeft, y - m.actualBoundingBoxAscent, x + m.actualBoundingBoxRight, y + m.actualBoundingBoxDescent];
+}
+
+const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+
+/**
+ * The labels drawn last, so that nothing is drawn over them, each on a halo
+ * of the paper's colour where a line runs under it: moved into `area`
+ * ([x0, y0, x1, y1]) and, where it would cover a label already placed, a
+ * line up or down; one that finds no place is left out where `optional`.
+ * Each label: { text, x, y, font, colour, align, baseline, alpha, optional }.
+ */
+function drawLabels(ctx, s, labels, area) {
+  const placed = [];
+  ctx.lineJoin = 'round';
+  for (const l of labels) {
+    ctx.font = l.font;
+    ctx.textAlign = l.align;
+    ctx.textBaseline = l.baseline;
+    let box = textBox(ctx, l.text, l.x, l.y);
+    const dx = Math.max(area[0] - box[0], Math.min(0, area[2] - box[2]));
+    const dy = Math.max(area[1] - box[1], Math.min(0, area[3] - box[3]));
+    const line = (box[3] - box[1]) * 1.2;
+    const spot = [0, 1, -1, 2, -2].map((k) => [l.x + dx, l.y + dy + k * line])
+      .find(([x, y]) => { const b = textBox(ctx, l.text, x, y); return b[1] >= area[1] && b[3] <= area[3] && !placed.some((p) => overlaps(p, b)); });
+    if (!spot && l.optional) continue;
+    const [x, y] = spot ?? [l.x + dx, l.y + dy];
+    box = textBox(ctx, l.text, x, y);
+    placed.push(box);
+    ctx.globalAlpha = l.alpha ?? 1;
+    ctx.strokeStyle = s.pal.paper;
+    ctx.lineWidth = s.px * 0.3;
+    ctx.strokeText(l.text, x, y);
+    ctx.fillStyle = l.colour;
+    ctx.fillText(l.text, x, y);
+  }
+  ctx.globalAlpha = 1;
 }
 
 /** Points of the curve c + cos t·a + sin t·b. */
@@ -179,24 +231,15 @@ export function drawEllipses(ctx, look, u, names) {
     ctx.lineWidth = 2 * lw;
     cross(ctx, x, y, 5 * lw);
   }
-  // Each earlier ellipse's number at its top, where it is clear of the others.
-  ctx.font = s.font(s.small, '600');
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'bottom';
-  const placed = [];
-  earlier.forEach((st, k) => {
-    const top = curve(st.center, st.axes[0], st.axes[1], 36).map(map).reduce((m, p) => (p[1] < m[1] ? p : m));
-    const tag = st.contact === 0 ? 'prior' : String(st.contact);
-    const tw = ctx.measureText(tag).width;
-    const clash = placed.some(([x, y]) => Math.abs(x - top[0]) < tw + px * 0.4 && Math.abs(y - top[1]) < px * 1.1);
-    if (clash) return;
-    placed.push(top);
-    ctx.globalAlpha = Math.min(1, fade(k, earlier.length) + 0.3);
-    ctx.fillStyle = pal.muted;
-    ctx.fillText(tag, top[0], top[1] - px * 0.15);
-  });
-  ctx.globalAlpha = 1;
   ctx.restore();
+  // Each earlier ellipse's number at its top, inside the frame, where it is clear of the others.
+  drawLabels(ctx, s, earlier.map((st, k) => {
+    const top = curve(st.center, st.axes[0], st.axes[1], 36).map(map).reduce((m, p) => (p[1] < m[1] ? p : m));
+    return {
+      text: st.contact === 0 ? 'prior' : String(st.contact), x: top[0], y: top[1] - px * 0.15, font: s.font(s.small, '600'),
+      colour: pal.muted, align: 'center', baseline: 'bottom', alpha: Math.min(1, fade(k, earlier.length) + 0.3), optional: true,
+    };
+  }), [box.x0 + lw, box.y0 + lw, box.x1 - lw, box.y1 - lw]);
 
   const title = `2σ ellipse of ${a.symbol} and ${b.symbol}`;
   heading(ctx, s, [`${title} · ${now.label}`, title, `${a.symbol}–${b.symbol}`],
@@ -272,6 +315,8 @@ export function drawEllipsoid(ctx, look, u, orbit) {
   const flat = ([x, y]) => [ox + x * k, oy - y * k];
   const L = reach * 1.25;
 
+  // The labels, drawn last.
+  const labels = [];
   // The plane of the remaining dependency (Fig. 4), under everything.
   if (now.plane) {
     const [p, q] = now.plane.spans;
@@ -284,17 +329,10 @@ export function drawEllipsoid(ctx, look, u, orbit) {
     ctx.lineWidth = lw;
     ctx.stroke();
     const [lx, ly] = screen(corners.reduce((m, c) => (screen(c)[1] > screen(m)[1] ? c : m)));
-    ctx.fillStyle = pal.green;
-    ctx.font = s.font(1, '600');
-    ctx.textAlign = lx < ox ? 'left' : 'right';
-    ctx.textBaseline = 'bottom';
-    ctx.fillText(`plane ${now.plane.relation}`, Math.min(w - px * 0.5, Math.max(px * 0.5, lx)), Math.min(h - px * 0.2, ly));
+    labels.push({ text: `plane ${now.plane.relation}`, x: lx, y: ly, font: s.font(1, '600'), colour: pal.green, align: lx < ox ? 'left' : 'right', baseline: 'bottom' });
   }
 
   // The axes α, β, γ from the centre.
-  ctx.font = s.font(1.1, '600');
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'middle';
   ['α', 'β', 'γ'].forEach((name, i) => {
     const tip = c0.map((c, j) => c + (j === i ? L : 0));
     const [x0, y0] = screen(c0);
@@ -304,8 +342,7 @@ export function drawEllipsoid(ctx, look, u, orbit) {
     ctx.beginPath(); ctx.moveTo(x0, y0); ctx.lineTo(x1, y1); ctx.stroke();
     const [dx, dy] = [x1 - x0, y1 - y0];
     const n = Math.hypot(dx, dy) || 1;
-    ctx.fillStyle = pal.ink;
-    ctx.fillText(name, x1 + (dx / n) * px * 0.8, y1 + (dy / n) * px * 0.8);
+    labels.push({ text: name, x: x1 + (dx / n) * px * 0.8, y: y1 + (dy / n) * px * 0.8, font: s.font(1.1, '600'), colour: pal.ink, align: 'center', baseline: 'middle' });
   });
 
   // Earlier stages: their outlines, faint.
@@ -346,11 +383,7 @@ export function drawEllipsoid(ctx, look, u, orbit) {
   ctx.setLineDash([6 * lw, 4 * lw]);
   ctx.beginPath(); ctx.moveTo(sx0, sy0); ctx.lineTo(sx1, sy1); ctx.stroke();
   ctx.setLineDash([]);
-  ctx.fillStyle = pal.vermillion;
-  ctx.font = s.font(1, '600');
-  ctx.textAlign = sx1 > ox ? 'right' : 'left';
-  ctx.textBaseline = sy1 < oy ? 'bottom' : 'top';
-  ctx.fillText('(1, 1, 1): α + β + γ', sx1, sy1);
+  labels.push({ text: '(1, 1, 1): α + β + γ', x: sx1, y: sy1, font: s.font(1, '600'), colour: pal.vermillion, align: sx1 > ox ? 'right' : 'left', baseline: sy1 < oy ? 'bottom' : 'top' });
 
   if (u.angle_truth) {
     const [x, y] = screen(u.angle_truth);
@@ -358,6 +391,8 @@ export function drawEllipsoid(ctx, look, u, orbit) {
     ctx.lineWidth = 2 * lw;
     cross(ctx, x, y, 5 * lw);
   }
+  // The (1, 1, 1) label first among them: the axes' names give way to it.
+  drawLabels(ctx, s, [labels.at(-1), ...labels.slice(0, -1)], [px * 0.5, px * 3, w - px * 0.5, h - px * 0.2]);
 
   heading(ctx, s, [`α, β, γ 2σ ellipsoid (Figs. 3–4) · ${now.label}`, 'α, β, γ 2σ ellipsoid (Figs. 3–4)', 'α β γ 2σ'],
     ['drag or arrow keys to turn · Home: back · dashed: earlier stages · × truth', 'drag or arrow keys to turn', 'drag to turn']);

@@ -24,8 +24,23 @@ async function open(width, height, query = '') {
     CanvasRenderingContext2D.prototype.fillText = function (text, ...rest) {
       const size = Number(/([\d.]+)px/.exec(this.font)?.[1]);
       if (this.canvas.id) window.drawnTexts.push({ canvas: this.canvas.id, text: String(text), size: size / devicePixelRatio });
+      if (this.canvas.id) window.drawnOps.push({ canvas: this.canvas.id, op: 'fillText', text: String(text), align: this.textAlign, font: this.font, box: box(this, text, ...rest) });
       return fill.call(this, text, ...rest);
     };
+    // And in order, what the heat panel's views draw: paths, and texts with their boxes and halos.
+    window.drawnOps = [];
+    const box = (ctx, text, x, y) => {
+      const m = ctx.measureText(text);
+      return [x - m.actualBoundingBoxLeft, y - m.actualBoundingBoxAscent, x + m.actualBoundingBoxRight, y + m.actualBoundingBoxDescent];
+    };
+    const P = CanvasRenderingContext2D.prototype;
+    for (const op of ['stroke', 'fill', 'strokeText']) {
+      const f = P[op];
+      P[op] = function (...a) {
+        if (this.canvas.id) window.drawnOps.push({ canvas: this.canvas.id, op, text: op === 'strokeText' ? String(a[0]) : undefined });
+        return f.apply(this, a);
+      };
+    }
   });
   await page.goto(env.server.url + query);
   await page.waitForSelector('body[data-ready="true"]');
@@ -199,4 +214,42 @@ test('Inside one sample shows every column at 1024×768 and in projector mode at
     assert.deepEqual(problems, []);
     await context.close();
   }
+});
+
+test('the ellipse and 3-D views draw their labels last, on halos, clear of one another, and give each ellipse axis two ticks or more', async () => {
+  const { page, context, problems } = await open(1280, 590, '?projector');
+  await button(page, 'Paper sequence 1').click();
+  await toContact(page, 2);
+  for (const [view, isLabel] of [
+    ['2σ ellipse', (t) => t.text === 'prior' || (/^\d+$/.test(t.text) && t.font.startsWith('600'))],
+    ['α β γ 3-D', (t) => ['α', 'β', 'γ', '(1, 1, 1): α + β + γ'].includes(t.text) || t.text.startsWith('plane ')],
+  ]) {
+    await button(page, view).click();
+    // The view drawn once more, alone: pressing its button again draws it.
+    await page.waitForTimeout(100);
+    await page.evaluate(() => { window.drawnOps.length = 0; });
+    await button(page, view).click();
+    await page.waitForFunction(() => window.drawnOps.some((o) => o.canvas === 'heatmap' && o.op === 'fillText'));
+    const drawn = await page.evaluate(() => window.drawnOps.filter((o) => o.canvas === 'heatmap'));
+    const labels = drawn.map((o, i) => ({ ...o, i })).filter((o) => o.op === 'fillText' && isLabel(o));
+    assert.ok(labels.length >= (view === '2σ ellipse' ? 2 : 5), `${view}: labels ${labels.map((l) => l.text).join(', ')}`);
+    const lastPath = drawn.findLastIndex((o) => o.op === 'stroke' || o.op === 'fill');
+    for (const l of labels) {
+      assert.ok(l.i > lastPath, `${view}: a path drawn over "${l.text}"`);
+      assert.ok(drawn[l.i - 1].op === 'strokeText' && drawn[l.i - 1].text === l.text, `${view}: "${l.text}" has no halo`);
+    }
+    for (const [k, a] of labels.entries()) {
+      for (const b of labels.slice(k + 1)) assert.ok(!(a.box[0] < b.box[2] && b.box[0] < a.box[2] && a.box[1] < b.box[3] && b.box[1] < a.box[3]), `${view}: "${a.text}" overlaps "${b.text}"`);
+    }
+    if (view === '2σ ellipse') {
+      const numeric = drawn.filter((o) => o.op === 'fillText' && /^[−-]?\d+(\.\d+)?$/.test(o.text) && !isLabel(o));
+      for (const align of ['center', 'right']) {
+        const ticks = numeric.filter((o) => o.align === align).map((o) => o.text);
+        assert.ok(ticks.length >= 2, `${view}: the ${align === 'center' ? 'horizontal' : 'vertical'} axis has the ticks ${ticks.join(', ')}`);
+      }
+    }
+    await page.locator('#heatmap').screenshot({ path: join(output, `labels-${view === '2σ ellipse' ? 'ellipse' : 'ellipsoid'}-projector.png`) });
+  }
+  assert.deepEqual(problems, []);
+  await context.close();
 });
