@@ -322,7 +322,12 @@ pub fn text_width<DB: DrawingBackend>(
     let w = match known {
         Some(w) => w,
         None => {
-            let w = root.estimate_text_size(text, style)?.0;
+            // The browser measures a text in a box as wide as its window,
+            // where it would break at its spaces (a phone's canvas is wider
+            // in device px than its window in CSS px): with no-break spaces
+            // it stays on one line.
+            let nowrap = if cfg!(target_arch = "wasm32") { text.replace(' ', "\u{a0}") } else { text.to_string() };
+            let w = root.estimate_text_size(&nowrap, style)?.0;
             WIDTHS.with_borrow_mut(|all| {
                 if all.len() >= 512 {
                     all.clear();

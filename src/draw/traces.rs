@@ -8,7 +8,7 @@
 //! as the canvas is shaped, and each series is thinned to the panel's pixel
 //! columns, so a long run draws as fast as a short one.
 
-use super::{minus, text_width, Look};
+use super::{minus, text_width, wrap, Look};
 use crate::filter::estimate::standard_deviations;
 use crate::model::moves::ContactChange;
 use crate::model::state::{State, N, SYMBOLS};
@@ -362,9 +362,15 @@ pub fn draw<DB: DrawingBackend>(
     // The labels' line over the titles, kept whether or not a contact has
     // a label yet, so that the panels do not move when the first one does.
     let raise = px(6.0) + look.tx(17.0);
-    let above = if caption.is_some() { look.tx(19.0) + px(4.0) } else { look.tx(13.0) + px(2.0) };
-    if let Some(text) = &caption {
-        root.draw(&Text::new(text.clone(), (px(12.0), px(3.0)), look.bold(17.0, palette.ink)))?;
+    // The caption on as many lines as the width needs.
+    let caption_line = look.tx(19.0) + px(4.0);
+    let caption_lines = match &caption {
+        Some(text) => wrap(root, text, &title_font, w as i32 - px(20.0))?,
+        None => Vec::new(),
+    };
+    let above = if caption.is_some() { caption_lines.len() as i32 * caption_line } else { look.tx(13.0) + px(2.0) };
+    for (n, line) in caption_lines.into_iter().enumerate() {
+        root.draw(&Text::new(line, (px(12.0), px(3.0) + n as i32 * caption_line), title_font.clone()))?;
     }
 
     let panels = panels(&root.split_vertically(above).1, (rows, cols), look);

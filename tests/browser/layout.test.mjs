@@ -253,3 +253,28 @@ test('the ellipse and 3-D views draw their labels last, on halos, clear of one a
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test('on a phone, the charts keep their titles inside the canvas: each contact\'s caption and the Monte Carlo histogram\'s', async () => {
+  const { page, context, problems } = await open(390, 844);
+  await button(page, 'Paper sequence 1').click();
+  await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 120000 });
+  await page.evaluate(() => { window.drawnOps.length = 0; });
+  await button(page, 'Per contact').click();
+  for (let k = 1; k < 4; k++) await page.getByRole('button', { name: 'Previous contact' }).click();
+  await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('100');
+  await button(page, 'Run Monte Carlo').click();
+  await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
+  const { captions, out } = await page.evaluate(() => {
+    const texts = window.drawnOps.filter((o) => o.op === 'fillText' && ['traces', 'mc-histogram'].includes(o.canvas));
+    const width = (id) => document.getElementById(id).width;
+    return {
+      captions: [...new Set(texts.filter((o) => o.text.startsWith('Fig.')).map((o) => o.text))],
+      out: [...new Set(texts.filter((o) => o.box[0] < -0.5 || o.box[2] > width(o.canvas) + 0.5).map((o) => `${o.canvas}: "${o.text}" ${o.box[0].toFixed(0)}–${o.box[2].toFixed(0)} of ${width(o.canvas)} px`))],
+    };
+  });
+  assert.ok(captions.length >= 4, `the figures' captions: ${captions.join(' | ')}`);
+  assert.deepEqual(out, [], 'text beyond the canvas');
+  await page.locator('.mc-results').screenshot({ path: join(output, 'monte-carlo-390x844.png') });
+  assert.deepEqual(problems, []);
+  await context.close();
+});
