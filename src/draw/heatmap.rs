@@ -241,20 +241,20 @@ pub fn draw<DB: DrawingBackend>(
         };
         Ok(Layout { title, top, cell, beside, note })
     };
-    let mut chosen = None;
-    for (rows, compact) in [(&paper, false), (&compact, true)] {
+    // Of the scale under the grid and beside it, the layout with the larger cells.
+    let best = |compact: bool| -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
         let (a, b) = (layout(compact, false)?, layout(compact, true)?);
-        let best = if b.cell > a.cell { b } else { a };
-        if let Some(size) = size_for(rows, best.cell)? {
-            chosen = Some((rows, compact, size, best));
-            break;
-        }
-    }
-    let (shown, compact, size, layout) = match chosen {
-        Some((rows, compact, size, layout)) => (Some(rows), compact, size, layout),
+        Ok(if b.cell > a.cell { b } else { a })
+    };
+    let as_paper = best(false)?;
+    let (shown, compact, size, layout) = match size_for(&paper, as_paper.cell)? {
+        Some(size) => (Some(&paper), false, size, as_paper),
         None => {
-            let (a, b) = (layout(false, false)?, layout(false, true)?);
-            (None, false, 0.0, if b.cell > a.cell { b } else { a })
+            let small = best(true)?;
+            match size_for(&compact, small.cell)? {
+                Some(size) => (Some(&compact), true, size, small),
+                None => (None, false, 0.0, as_paper),
+            }
         }
     };
     let Layout { title, top, cell, beside, note } = layout;
