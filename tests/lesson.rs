@@ -69,7 +69,14 @@ fn prints_as(printed: f64, text: &str, value: f64) -> bool {
 
 /// Every "σ(s) a → b" and "ρ(a, b) u → v" in `text`, checked against P
 /// before and after contact `c`.
-fn check_quoted(text: &str, c: &ContactReport, before: &contact_ekf::model::state::Covariance, what: &str) -> usize {
+/// (A link's ρ before is quoted as the contact before printed it, `previous`.)
+fn check_quoted(
+    text: &str,
+    c: &ContactReport,
+    before: &contact_ekf::model::state::Covariance,
+    previous: &contact_ekf::model::state::Covariance,
+    what: &str,
+) -> usize {
     let mut checked = 0;
     for (at, _) in text.match_indices("σ(") {
         let rest = &text[at + "σ(".len()..];
@@ -107,7 +114,7 @@ fn check_quoted(text: &str, c: &ContactReport, before: &contact_ekf::model::stat
         let after = after.strip_prefix('=').unwrap_or(after).trim_start();
         if let Some((u, v)) = after.split_once('→').filter(|(u, _)| !u.contains(';')) {
             let (u_value, _) = number(u);
-            assert!(prints_as(u_value, u.trim(), rho(before)), "{what}: ρ({p}, {q}) before is {}", rho(before));
+            assert!(prints_as(u_value, u.trim(), rho(previous)), "{what}: ρ({p}, {q}) before is {}", rho(previous));
             let (v_value, _) = number(v);
             assert!(prints_as(v_value, v.trim_start(), rho(&c.P)), "{what}: ρ({p}, {q}) after is {}", rho(&c.P));
         } else {
@@ -201,7 +208,8 @@ fn every_narration_is_true_of_its_run() {
                     let k = step.contacts - 1;
                     let c = &reports[k];
                     let before = if k == 0 { P0 } else { c.prior_P };
-                    quoted += check_quoted(&step.text, c, &before, &what);
+                    let previous = if k == 0 { P0 } else { reports[k - 1].P };
+                    quoted += check_quoted(&step.text, c, &before, &previous, &what);
                     // The states it calls determined are P's.
                     let determined: Vec<&str> =
                         (0..N).filter(|&i| c.classification.determined[i]).map(|i| SYMBOLS[i]).collect();
@@ -236,7 +244,7 @@ fn every_narration_is_true_of_its_run() {
                     for p in &step.predict {
                         let i = symbol_index(p.symbol);
                         assert_eq!(p.determined, reports[k].classification.determined[i], "{what}: {}", p.symbol);
-                        quoted += check_quoted(&p.reason, &reports[k], &reports[k].prior_P, &what);
+                        quoted += check_quoted(&p.reason, &reports[k], &reports[k].prior_P, &reports[k - 1].P, &what);
                     }
                 }
                 StepKind::Identified => assert!(session.identified(), "{what}"),

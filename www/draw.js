@@ -57,7 +57,11 @@ export function draw(s, now) {
       truth = blend(player.anim.from.truth, truth, eased);
       ghost = blend(player.anim.from.ghost, ghost, eased);
       caption = player.anim.label;
-      if (t >= 1) player.anim = null;
+      // The move done, the caption says where it led.
+      if (t >= 1) {
+        player.anim = null;
+        caption = shown.caption;
+      }
     }
     if ($('scene-caption').textContent !== caption) $('scene-caption').textContent = caption;
     timed(s, 'scene', () => drawScene(canvases.scene.getContext('2d'), sceneLook(s, lk), truth, s.view.ghost && shown.truth ? ghost : null));

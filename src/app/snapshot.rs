@@ -272,14 +272,15 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
     let parts = parts.join(" · ");
     // The NIS counts the channels H informs; Inside one sample's counts all six.
     let n = INFORMATIVE.len();
-    let nis = format!("NIS over the {n} informative channels, mean {n}");
+    let nis = format!("NIS on {n} channels, mean {n}");
     let text = if c.consistent {
         format!("{parts} (95% bounds; {nis})")
     } else {
         format!("{parts}: the model does not fit ({nis})")
     };
     let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
-    ConsistencyLine { text, detail: detail.join(", "), consistent: c.consistent }
+    let detail = format!("{}; the NIS counts the {n} informative channels Fy, Fz, Mx, so its mean is {n}", detail.join(", "));
+    ConsistencyLine { text, detail, consistent: c.consistent }
 }
 
 fn plural(n: usize, word: &str) -> String {

@@ -97,8 +97,9 @@ pub struct LessonStep {
     /// Before a contact: the states still undetermined, each with whether
     /// the contact determines it and why.
     pub predict: Vec<PredictChoice>,
-    /// P at this step as a room reads it: σ on the diagonal (display units),
-    /// ρ off it, by row.
+    /// P at this step as a room reads it: σ on the diagonal (in N, °, mm,
+    /// the states' display units, which the numbers leave out), ρ off it,
+    /// by row.
     pub matrix: Vec<Vec<String>>,
 }
 
@@ -545,7 +546,10 @@ fn states(f: impl Fn(usize) -> bool) -> Vec<usize> {
 #[inline(never)]
 fn push(steps: &mut Vec<LessonStep>, mut step: LessonStep, P: &Covariance) {
     step.number = steps.len() + 1;
-    step.matrix = (0..N).map(|i| (0..N).map(|j| text(|o| value(o, P, i, j))).collect()).collect();
+    // The units stand in the table's headings (N, °, mm), not in each cell.
+    step.matrix = (0..N)
+        .map(|i| (0..N).map(|j| text(|o| if i == j { sig3(o, sigma(P, i)) } else { value(o, P, i, j) })).collect())
+        .collect();
     steps.push(step);
 }
 
@@ -859,6 +863,7 @@ fn analyse(
     // directions in the y–z plane.
     let direction = |s: &Seen| libm::atan2(s.yz[0], s.yz[1]).to_degrees();
     let spread = seen[..k].iter().map(|s| apart(direction(s), direction(this))).fold(0.0, f64::max);
+    let mirrored = c.change.as_ref().is_some_and(|ch| ch.0.contains(&Move::Turn));
     for i in [Y, Z] {
         let s = &mut reasons[i];
         put(s, "Mx weighs y by sin θ and z by cos θ");
@@ -871,7 +876,10 @@ fn analyse(
             fixed(s, spread, 0);
             put(
                 s,
-                if now.determined[i] {
+                if now.determined[i] && mirrored {
+                    "° from an earlier one's (the Turn mirrors y → −y, which turns the weighting far more than θ \
+                     moved), so y and z separate: "
+                } else if now.determined[i] {
                     "° from an earlier one's, so y and z separate: "
                 } else {
                     "° from the earlier ones': "
@@ -897,7 +905,7 @@ fn analyse(
         fixed(&mut s, this.theta_deg, 1);
         put(&mut s, "° but not how θ splits into α, β and γ");
     } else if new_combination {
-        let _ = write!(s, "With the angles as held at contact 1, this contact's wrench sees {combo} where contact");
+        let _ = write!(s, "In the angles of contact 1 (before any move flipped them), this contact's wrench sees {combo} where contact");
         put(&mut s, if earlier.len() == 1 { " " } else { "s " });
         list(&mut s, earlier.len(), " and ", &mut |o, n| {
             let _ = write!(o, "{}", earlier[n].contact);
@@ -1005,7 +1013,8 @@ fn analyse(
             }
             label(&mut s, d.a, d.b);
             s.push(' ');
-            rho_text(&mut s, rho(before, d.a, d.b));
+            // As the contact before printed it (not as the move carried it).
+            rho_text(&mut s, d.rho);
             put(&mut s, " → ");
             rho_text(&mut s, rho(P, d.a, d.b));
         }

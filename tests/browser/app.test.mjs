@@ -389,7 +389,7 @@ test('a combined move, the greedy strategy and the consistency check', async () 
 
   await button(page, 'Experiment').click();
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
-  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit \(NIS over the 3 informative channels, mean 3\)$/);
+  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit \(NIS on 3 channels, mean 3\)$/);
   assert.equal(await page.locator('#consistency').getAttribute('data-consistent'), 'false');
   assert.deepEqual(problems, []);
   await page.close();
@@ -594,6 +594,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
 
 test('dist/contact-ekf.html works from file:// with every network request blocked', async () => {
   const context = await env.browser.newContext({ viewport: { width: 1280, height: 720 }, offline: true });
+  await context.addInitScript(() => localStorage.setItem('contact-ekf-screen', 'lab'));
   const page = await context.newPage();
   const blocked = [];
   await page.route('**/*', (route) => {

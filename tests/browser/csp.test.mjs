@@ -21,6 +21,7 @@ const button = (page, name) => page.getByRole('button', { name, exact: true });
 
 async function open(path) {
   const page = await env.browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await page.addInitScript(() => localStorage.setItem('contact-ekf-screen', 'lab'));
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));

@@ -105,6 +105,7 @@ test('the α β γ ellipsoid turns by drag and arrow keys, shows the plane of th
 
 test('per contact, each contact is a figure with the paper\'s number while a preset plays, browsed with , and . and saved as a PNG', async () => {
   const context = await env.browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+  await context.addInitScript(() => localStorage.setItem('contact-ekf-screen', 'lab'));
   const page = await context.newPage();
   await page.goto(env.server.url);
   await page.waitForSelector('body[data-ready="true"]');

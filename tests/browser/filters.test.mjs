@@ -87,7 +87,10 @@ test('the race runs the four filters on the same contacts, each line in its own 
   assert.ok(seen.every((n) => n > 50), `racer pixels in projector mode: ${seen}`);
   // A projector window and a laptop's: the header on one row, the status on
   // one line, two filters or more to a legend line, and the charts keep their room.
-  for (const [width, height, least, lines] of [[1280, 590, 190, 3], [1024, 768, 300, 2]]) {
+  // (At 1280×590 the matrix's cells, printed at 18 px, take the status line's
+  // row, and the traces keep 176 px.)
+  // At 1024×768 the header takes two rows (the screens, the glossary and the notes).
+  for (const [width, height, least, lines] of [[1280, 590, 175, 3], [1024, 768, 275, 2]]) {
     await page.setViewportSize({ width, height });
     await drawn(page);
     const traces = await page.locator('#traces').boundingBox();
@@ -136,7 +139,8 @@ test('the Monte Carlo panel compares the filters chosen on the same runs, with A
   await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('40');
   await button(page, 'Run Monte Carlo').click();
   await page.waitForFunction(() => document.getElementById('mc-status').textContent.startsWith('Done'), null, { timeout: 60000 });
-  const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+    // The cells as they read (a mark's tooltip, hidden, apart).
+  const rows = await page.locator('#mc-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((td) => td.innerText.trim().replace(/\s+/g, ' '))));
   assert.deepEqual(rows.map((r) => r[0]), ['random · EKF', 'random · Iterated EKF', 'random · Batch MAP']);
   for (const r of rows) {
     assert.match(r[5], /^\d+\.\d\d [✓✗] \(\d+\.\d\d–\d+\.\d\d\)$/, 'ANEES');

@@ -11,6 +11,7 @@ const env = useBrowser();
 async function open(size = { width: 1280, height: 590 }, query = '') {
   const mobile = size.width < 500;
   const context = await env.browser.newContext({ viewport: size, deviceScaleFactor: 1, isMobile: mobile, hasTouch: mobile });
+  await context.addInitScript(() => localStorage.setItem('contact-ekf-screen', 'lab'));
   const page = await context.newPage();
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });

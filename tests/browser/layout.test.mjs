@@ -13,6 +13,7 @@ const env = useBrowser();
 async function open(width, height, query = '') {
   const mobile = width < 600;
   const context = await env.browser.newContext({ viewport: { width, height }, deviceScaleFactor: mobile ? 3 : 1, isMobile: mobile, hasTouch: mobile });
+  await context.addInitScript(() => localStorage.setItem('contact-ekf-screen', 'lab'));
   const page = await context.newPage();
   const problems = [];
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
@@ -52,6 +53,8 @@ const button = (page, name) => page.getByRole('button', { name, exact: true });
 /** Paper sequence 1 played to contact `n` done, then paused. */
 async function toContact(page, n) {
   await page.waitForFunction((n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'), n, { timeout: 60000, polling: 10 });
+  // Space pauses on the page itself, not on the button last clicked.
+  await page.evaluate(() => document.activeElement?.blur());
   await page.keyboard.press(' ');
   await page.waitForFunction(() => document.getElementById('play').textContent === 'Play');
 }

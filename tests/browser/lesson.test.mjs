@@ -95,7 +95,7 @@ test('the step names its P entries, marked and printed at 18 px or more in proje
   await page.locator('#lesson-next').click();
   assert.equal(await step(page), 2);
   const named = await page.locator('#lesson-matrix td.named').allTextContents();
-  assert.ok(named.includes('−0.50') && named.includes('8.17°'), named.join(' '));
+  assert.ok(named.includes('−0.50') && named.includes('8.17'), named.join(' '));
   assert.match(await page.locator('#lesson-cite').textContent(), /Fig\. 5 · eqs\. 14, 15/);
   const sizes = await page.evaluate(() => [...document.querySelectorAll('#lesson-live p, #lesson-live h3, #lesson-matrix td, #lesson-matrix th, #lesson-cite, .lesson-head button')]
     .map((e) => parseFloat(getComputedStyle(e).fontSize)));
@@ -105,6 +105,10 @@ test('the step names its P entries, marked and printed at 18 px or more in proje
   // The whole matrix fits its box: no column cut.
   const fits = await page.evaluate(() => { const b = document.querySelector('.lesson-matrix-box'); return b.scrollWidth <= b.clientWidth + 1; });
   assert.ok(fits, 'P fits its box at 1280×590');
+  // The README's first screenshot: the step after the Turn.
+  await page.locator('#lesson-next').click();
+  await page.locator('#lesson-next').click();
+  assert.equal(await step(page), 4);
   await page.screenshot({ path: join(output, 'lesson-1280x590-projector.png') });
   assert.deepEqual(problems, []);
   await page.close();

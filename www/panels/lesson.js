@@ -97,10 +97,11 @@ function show(s) {
  *  narration names marked. */
 function showMatrix(s, step) {
   const symbols = s.names.states.map((st) => st.symbol);
+  const units = s.names.states.map((st) => st.display_unit);
   const named = new Set(step.cells.flatMap((c) => [`${c.row},${c.col}`, `${c.col},${c.row}`]));
   $('lesson-matrix').replaceChildren(
-    el('caption', {}, 'P: σ on the diagonal, ρ off it; the entries the step names are marked'),
-    el('thead', {}, el('tr', {}, el('td', {}), ...symbols.map((sym) => el('th', { scope: 'col' }, sym)))),
+    el('caption', {}, 'P: σ on the diagonal, in the unit of its column; ρ off it. The entries the step names are marked.'),
+    el('thead', {}, el('tr', {}, el('td', {}), ...symbols.map((sym, i) => el('th', { scope: 'col' }, `${sym} (${units[i]})`)))),
     el('tbody', {}, ...step.matrix.map((row, i) => el('tr', {}, el('th', { scope: 'row' }, symbols[i]),
       ...row.map((v, j) => el('td', { class: named.has(`${i},${j}`) ? 'named' : (i === j ? 'diagonal' : null) }, v))))));
 }
@@ -142,7 +143,10 @@ export const autoChanged = (s) => schedule(s);
 export function lessonKey(s, event) {
   if (document.documentElement.dataset.screen !== 'lesson' || !s.lesson) return false;
   if (event.ctrlKey || event.metaKey || event.altKey || document.querySelector('dialog[open]')) return false;
-  if (!onPage(event.target)) return false;
+  // A clicker's PageDown and PageUp also work on a button just clicked
+  // (buttons have no use for them); the other keys only on the page itself.
+  const clicker = (event.key === 'PageDown' || event.key === 'PageUp') && ['BUTTON', 'SUMMARY', 'A'].includes(event.target.tagName);
+  if (!onPage(event.target) && !clicker) return false;
   const go = {
     ArrowRight: () => next(s), PageDown: () => next(s), ' ': () => next(s),
     ArrowLeft: () => back(s), PageUp: () => back(s),
