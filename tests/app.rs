@@ -615,7 +615,11 @@ fn the_consistency_line_says_its_nis_is_over_the_three_informative_channels() {
     let (_, snaps) = after_each_contact("paper-seq1");
     let line = snaps[3].consistency.as_ref().unwrap();
     assert!(line.text.contains("NIS on 3 channels, mean 3"), "{}", line.text);
-    assert!(line.detail.contains("the NIS counts the 3 informative channels Fy, Fz, Mx, so its mean is 3"), "{}", line.detail);
+    assert!(
+        line.detail.contains("the NIS counts the 3 informative channels Fy, Fz, Mx, so its mean is 3"),
+        "{}",
+        line.detail
+    );
 }
 
 #[test]

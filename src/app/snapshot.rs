@@ -279,7 +279,8 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
         format!("{parts}: the model does not fit ({nis})")
     };
     let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
-    let detail = format!("{}; the NIS counts the {n} informative channels Fy, Fz, Mx, so its mean is {n}", detail.join(", "));
+    let detail =
+        format!("{}; the NIS counts the {n} informative channels Fy, Fz, Mx, so its mean is {n}", detail.join(", "));
     ConsistencyLine { text, detail, consistent: c.consistent }
 }
 
