@@ -195,8 +195,13 @@ test('Per contact moves the whole screen to the contact browsed, and back to the
   // Following the current contact again, or leaving Per contact: the live run.
   await page.keyboard.press('.');
   await page.waitForFunction(() => document.getElementById('figure-which').textContent.endsWith('3 of 3'));
-  await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, three.heatmap);
-  assert.deepEqual(await screen(page), three);
+  // (Per contact's figure keeps its own layout, so the heatmap's canvas may
+  // differ in size here: its words say what it shows; its pixels are
+  // compared below, once Per contact is left.)
+  await page.waitForFunction((words) => document.getElementById('heatmap').getAttribute('aria-label') === words, three.heatWords);
+  const { heatmap: _, ...followed } = await screen(page);
+  const { heatmap: __, ...live } = three;
+  assert.deepEqual(followed, live);
   await page.keyboard.press(',');
   await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 2'));
   await page.keyboard.press('w');
