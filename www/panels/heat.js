@@ -23,7 +23,11 @@ export function drawHeat(s, canvas, lk) {
   if (!shape) return attempt(s, () => s.app.drawHeatmap(canvas, s.view.heat, lk, at));
   const r = attempt(s, () => s.app.uncertainty(s.view.pair[0], s.view.pair[1], at));
   if (!r.ok) return r;
-  shape(canvas.getContext('2d'), lk, r.result, s);
+  // The shapes' line joins, fonts and transform stay theirs: the heatmap
+  // drawn next on this canvas starts from the context's defaults.
+  const ctx = canvas.getContext('2d');
+  ctx.save();
+  try { shape(ctx, lk, r.result, s); } finally { ctx.restore(); }
   if (canvas === s.canvases.heatmap) {
     const text = s.view.heat === 'ellipse' ? describeEllipses(r.result, s.names.states) : describeEllipsoid(r.result);
     if (canvas.getAttribute('aria-label') !== text) canvas.setAttribute('aria-label', text);
