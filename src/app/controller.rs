@@ -461,8 +461,12 @@ impl App {
     pub fn lesson(&mut self) -> Result<Lesson> {
         let finished = played_out(&self.config, self.changes())?;
         let moves = changes_of(&finished);
+        // The paper's figures and printed P belong to its own moves: a
+        // preset whose script was given other moves cites none of them.
         let (preset, scripted) = match self.mode {
-            Mode::Preset(p) => (Some(p), moves.iter().take_while(|(_, by_hand)| !by_hand).count()),
+            Mode::Preset(p) if self.config.moves.as_ref().is_none_or(|m| *m == p.values().moves) => {
+                (Some(p), moves.iter().take_while(|(_, by_hand)| !by_hand).count())
+            }
             _ => (None, 0),
         };
         self.lesson = Some(moves);

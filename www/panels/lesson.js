@@ -15,13 +15,21 @@ import { refresh } from '../refresh.js';
 /** How long a step stays before the lesson goes on by itself, in milliseconds. */
 const AUTO_MS = 9000;
 
+/** Sequences the Lesson tells besides the paper's: a preset's truth with
+ *  moves of their own. "each-move": one move for each thing to learn, the
+ *  Tilt first, so that it separates y from z before the Turn's mirror can. */
+const SEQUENCES = {
+  'each-move': { preset: 'paper-seq1', strategy: 'scripted', moves: [{ tilt_deg: 26 }, 'turn', 'reverse'] },
+};
+
 /** Tell the lesson of `source` ("paper-seq1", "paper-seq2", "experiment",
- *  or "run": the app's own run, its moves so far and then its strategy's)
- *  from its first step. */
+ *  one of SEQUENCES, or "run": the app's own run, its moves so far and then
+ *  its strategy's) from its first step. */
 export function startLesson(s, source = $('lesson-source').value) {
   $('lesson-source').value = source;
   const made = attempt(s, () => {
-    if (source !== 'run') s.app.loadPreset(source);
+    if (SEQUENCES[source]) s.app.replay(SEQUENCES[source], []);
+    else if (source !== 'run') s.app.loadPreset(source);
     return s.app.lesson();
   });
   if (!made.ok) return false;
