@@ -623,6 +623,30 @@ fn the_consistency_line_says_its_nis_is_over_the_three_informative_channels() {
 }
 
 #[test]
+fn a_mark_outside_its_band_says_what_it_means() {
+    // The experiment's unmodelled effects: its NEES is over its bound.
+    let (_, snaps) = after_each_contact("experiment");
+    let line = snaps.last().unwrap().consistency.as_ref().unwrap();
+    assert!(!line.consistent);
+    assert!(
+        line.text.contains(": over-confident, the estimate is further from the truth than P claims (NIS on 3"),
+        "{}",
+        line.text
+    );
+    assert!(!line.text.contains("does not fit"), "{}", line.text);
+    assert!(
+        line.detail.ends_with("in one run of 20 by chance; run after run, the model or R does not fit"),
+        "{}",
+        line.detail
+    );
+    // A consistent run says only its bounds.
+    let (_, snaps) = after_each_contact("paper-seq1");
+    let line = snaps[3].consistency.as_ref().unwrap();
+    assert!(line.consistent && line.text.ends_with("(95% bounds; NIS on 3 channels, mean 3)"), "{}", line.text);
+    assert!(!line.detail.contains("by chance"), "{}", line.detail);
+}
+
+#[test]
 fn each_contact_says_what_it_taught_and_when_each_state_came_within_tolerance() {
     let mut app = App::new().unwrap();
     app.load_preset("paper-seq1").unwrap();

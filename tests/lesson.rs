@@ -7,9 +7,13 @@
 
 use contact_ekf::app::controller::App;
 use contact_ekf::model::measurement::measure;
+use contact_ekf::model::moves::{ContactChange, Move};
+use contact_ekf::model::presets::Preset;
 use contact_ekf::model::state::{State, ALPHA, BETA, GAMMA, N, SYMBOLS, TO_DISPLAY};
 use contact_ekf::report::lesson::{Lesson, StepKind};
+use contact_ekf::run::config::ScenarioConfig;
 use contact_ekf::run::session::{ContactReport, Session};
+use contact_ekf::run::strategy::StrategyKind;
 
 /// The app at each preset and at 20 drawn truths, with its lesson.
 fn lessons() -> Vec<(String, App, Lesson)> {
@@ -20,6 +24,10 @@ fn lessons() -> Vec<(String, App, Lesson)> {
         let lesson = app.lesson().unwrap();
         out.push((name.to_string(), app, lesson));
     }
+    let mut app = App::new().unwrap();
+    app.replay(one_move_at_a_time(), vec![], &[]).unwrap();
+    let lesson = app.lesson().unwrap();
+    out.push(("one move at a time".to_string(), app, lesson));
     let mut app = App::new().unwrap();
     for i in 0..20 {
         app.randomise_truth().unwrap();
@@ -281,6 +289,46 @@ fn the_turn_is_told_as_the_paper_tells_it() {
         reverse.text
     );
     assert_eq!(lesson.steps.last().unwrap().kind, StepKind::Identified);
+}
+
+/// The Lesson's third sequence: paper sequence 1's truth, the Tilt first.
+fn one_move_at_a_time() -> ScenarioConfig {
+    ScenarioConfig {
+        preset: Some(Preset::PaperSeq1),
+        strategy: Some(StrategyKind::Scripted),
+        moves: Some(vec![
+            ContactChange(vec![Move::Tilt { delta_deg: 26.0 }]),
+            ContactChange(vec![Move::Turn]),
+            ContactChange(vec![Move::Reverse]),
+        ]),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_tilt_first_separates_y_from_z_and_cites_none_of_the_papers_figures() {
+    let mut app = App::new().unwrap();
+    app.replay(one_move_at_a_time(), vec![], &[]).unwrap();
+    let lesson = app.lesson().unwrap();
+    let tilt = lesson.steps.iter().find(|s| s.title == "Contact 2 · after the Tilt +26°").unwrap();
+    assert!(tilt.text.contains("adds no angle information"), "{}", tilt.text);
+    assert!(tilt.text.contains("so y and z separate"), "{}", tilt.text);
+    assert_eq!(keys_determined(&lesson, 3), ["y", "z"], "the Tilt's question");
+    assert_eq!(keys_determined(&lesson, 5), ["beta_deg"], "the Turn's question");
+    assert_eq!(lesson.steps.last().unwrap().kind, StepKind::Identified);
+    // The paper's figures and printed P are of its own order of moves.
+    for step in &lesson.steps {
+        assert!(!step.cite.contains("Fig.") && !step.cite.contains("17"), "step {}: {}", step.number, step.cite);
+    }
+    assert_eq!(app.snapshot().figures_numbered, 0, "the traces number no contact as the paper's figure");
+    app.load_preset("paper-seq1").unwrap();
+    assert_eq!(app.lesson().unwrap().steps[3].cite, "Fig. 6 · eqs. 16, 17");
+    assert_eq!(app.snapshot().figures_numbered, 1);
+}
+
+/// The states that step `n`'s question (1-based) finds its contact determined.
+fn keys_determined(lesson: &Lesson, n: usize) -> Vec<&'static str> {
+    lesson.steps[n - 1].predict.iter().filter(|p| p.determined).map(|p| p.key).collect()
 }
 
 #[test]

@@ -214,11 +214,20 @@ impl App {
             return Err(Error::range(Kind::Range, "contact", format!("lie in 1..={made} (the contacts made)"), k));
         }
         // A contact made by hand leaves the paper's script, and so do the ones after it.
-        let (first, numbered) = match self.mode {
-            Mode::Preset(p) => (p.first_figure(), self.session.changes().take_while(|&(_, by_hand)| !by_hand).count()),
-            _ => (0, 0),
+        let (first, numbered) = match self.paper_sequence() {
+            Some(p) => (p.first_figure(), self.session.changes().take_while(|&(_, by_hand)| !by_hand).count()),
+            None => (0, 0),
         };
         Ok(Figures { contact, first, numbered })
+    }
+
+    /// The preset whose sequence the run follows, for the paper's figures
+    /// and printed P: none where its script was given other moves.
+    fn paper_sequence(&self) -> Option<Preset> {
+        match self.mode {
+            Mode::Preset(p) if self.config.moves.as_ref().is_none_or(|m| *m == p.values().moves) => Some(p),
+            _ => None,
+        }
     }
 
     /// The 2σ ellipses of the states `pair` and the α, β, γ ellipsoids, for
@@ -461,14 +470,8 @@ impl App {
     pub fn lesson(&mut self) -> Result<Lesson> {
         let finished = played_out(&self.config, self.changes())?;
         let moves = changes_of(&finished);
-        // The paper's figures and printed P belong to its own moves: a
-        // preset whose script was given other moves cites none of them.
-        let (preset, scripted) = match self.mode {
-            Mode::Preset(p) if self.config.moves.as_ref().is_none_or(|m| *m == p.values().moves) => {
-                (Some(p), moves.iter().take_while(|(_, by_hand)| !by_hand).count())
-            }
-            _ => (None, 0),
-        };
+        let preset = self.paper_sequence();
+        let scripted = if preset.is_some() { moves.iter().take_while(|(_, by_hand)| !by_hand).count() } else { 0 };
         self.lesson = Some(moves);
         Ok(lesson(&finished, preset, scripted))
     }

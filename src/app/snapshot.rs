@@ -273,14 +273,38 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
     // The NIS counts the channels H informs; Inside one sample's counts all six.
     let n = INFORMATIVE.len();
     let nis = format!("NIS on {n} channels, mean {n}");
+    // What a mark outside its band says, in words a newcomer reads.
+    let nees = c.nees.iter().find(|k| !k.within).map(|k| {
+        if k.value > k.high {
+            "over-confident, the estimate is further from the truth than P claims"
+        } else {
+            "cautious, the estimate is closer to the truth than P claims"
+        }
+    });
+    let readings = (!c.nis.within).then(|| {
+        if c.nis.value > c.nis.high {
+            "the readings scatter more than the model and R predict"
+        } else {
+            "the readings scatter less than R says"
+        }
+    });
+    let why: Vec<&str> = nees.into_iter().chain(readings).collect();
     let text = if c.consistent {
         format!("{parts} (95% bounds; {nis})")
     } else {
-        format!("{parts}: the model does not fit ({nis})")
+        format!("{parts}: {} ({nis})", why.join("; "))
     };
     let detail: Vec<String> = c.nees.iter().map(|k| check_text("NEES", k)).chain([check_text("NIS", &c.nis)]).collect();
-    let detail =
-        format!("{}; the NIS counts the {n} informative channels Fy, Fz, Mx, so its mean is {n}", detail.join(", "));
+    let detail = format!(
+        "{}; the NIS counts the {n} informative channels Fy, Fz, Mx, so its mean is {n}{}",
+        detail.join(", "),
+        if c.consistent {
+            ""
+        } else {
+            ". A consistent filter falls outside a 95% band in one run of 20 by chance; run after run, \
+             the model or R does not fit"
+        }
+    );
     ConsistencyLine { text, detail, consistent: c.consistent }
 }
 

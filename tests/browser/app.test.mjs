@@ -389,7 +389,7 @@ test('a combined move, the greedy strategy and the consistency check', async () 
 
   await button(page, 'Experiment').click();
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });
-  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*the model does not fit \(NIS on 3 channels, mean 3\)$/);
+  assert.match(await page.locator('#consistency').textContent(), /NEES \d+\.\d ✗.*: over-confident, the estimate is further from the truth than P claims \(NIS on 3 channels, mean 3\)$/);
   assert.equal(await page.locator('#consistency').getAttribute('data-consistent'), 'false');
   assert.deepEqual(problems, []);
   await page.close();

@@ -109,7 +109,35 @@ test('the step names its P entries, marked and printed at 18 px or more in proje
   await page.locator('#lesson-next').click();
   await page.locator('#lesson-next').click();
   assert.equal(await step(page), 4);
+  // In a projector's short window the scene and the traces keep the height
+  // below the narration (they were 136 and 156 px tall beside P and over
+  // the states), and P and the states fit their boxes.
+  const boxes = await page.evaluate(() => {
+    const size = (id) => document.getElementById(id).getBoundingClientRect();
+    const fit = (sel) => [...document.querySelectorAll(sel)].every((b) => b.scrollHeight <= b.clientHeight + 1 && b.scrollWidth <= b.clientWidth + 1);
+    return { scene: size('scene').height, traces: size('traces').height, fit: fit('.lesson-matrix-box, #states li'), bottom: size('main').bottom };
+  });
+  assert.ok(boxes.scene >= 200 && boxes.traces >= 200, JSON.stringify(boxes));
+  assert.ok(boxes.fit, 'P and each state fit their boxes');
+  assert.ok(boxes.bottom <= 590, `the screen's panels reach down to ${boxes.bottom} px`);
   await page.screenshot({ path: join(output, 'lesson-1280x590-projector.png') });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('one move at a time: the Tilt first separates y from z, and no step claims one of the paper\'s figures', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson`);
+  await page.selectOption('#lesson-source', 'each-move');
+  await page.waitForFunction(() => document.getElementById('lesson-count').textContent === 'Step 1 of 9');
+  await blur(page);
+  for (let n = 2; n <= 4; n++) await page.keyboard.press('PageDown');
+  await page.waitForFunction(() => document.querySelector('[data-lesson-step]').dataset.lessonStep === '4');
+  assert.equal(await page.locator('#lesson-live h3').textContent(), 'Contact 2 · after the Tilt +26°');
+  assert.match(await page.locator('#lesson-live p').textContent(), /adds no angle information.*so y and z separate/);
+  assert.equal(await page.locator('#lesson-cite').textContent(), 'The paper: eq. 14');
+  assert.deepEqual(await page.locator('#states li.named').evaluateAll((l) => l.map((e) => e.dataset.key)), ['y', 'z']);
+  // Once the move's animation is over, the scene says where it led.
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 2 · after Tilt +26°'));
   assert.deepEqual(problems, []);
   await page.close();
 });

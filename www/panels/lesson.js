@@ -108,7 +108,7 @@ function showMatrix(s, step) {
   const units = s.names.states.map((st) => st.display_unit);
   const named = new Set(step.cells.flatMap((c) => [`${c.row},${c.col}`, `${c.col},${c.row}`]));
   $('lesson-matrix').replaceChildren(
-    el('caption', {}, 'P: σ on the diagonal, in the unit of its column; ρ off it. The entries the step names are marked.'),
+    el('caption', {}, 'P: σ on the diagonal, ρ off it'),
     el('thead', {}, el('tr', {}, el('td', {}), ...symbols.map((sym, i) => el('th', { scope: 'col' }, `${sym} (${units[i]})`)))),
     el('tbody', {}, ...step.matrix.map((row, i) => el('tr', {}, el('th', { scope: 'row' }, symbols[i]),
       ...row.map((v, j) => el('td', { class: named.has(`${i},${j}`) ? 'named' : (i === j ? 'diagonal' : null) }, v))))));
