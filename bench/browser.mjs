@@ -38,6 +38,25 @@ async function sequenceFrames(query, samples, press = []) {
   await page.close();
   return { frames, parts, problems };
 }
+/** Frame times while the Lesson is walked from its first step to its last
+ *  in a projector's 1280×590 window: each move animated, each step drawn. */
+async function lessonFrames() {
+  const { page, problems } = await openApp(browser, `${server.url}?lesson&projector`, { viewport: { width: 1280, height: 590 } });
+  await page.evaluate(() => {
+    window.contactEkf.frameTimes.length = 0;
+    for (const list of Object.values(window.contactEkf.partTimes)) list.length = 0;
+  });
+  const last = await page.evaluate(() => Number(document.getElementById('lesson-count').textContent.split(' of ')[1]));
+  for (let n = 2; n <= last; n++) {
+    await page.locator('#lesson-next').click();
+    await page.waitForFunction((n) => document.querySelector('[data-lesson-step]').dataset.lessonStep === String(n), n);
+    // The move's animation and the step's drawing.
+    await page.waitForTimeout(1500);
+  }
+  const { frames, parts } = await page.evaluate(() => ({ frames: window.contactEkf.frameTimes.slice(), parts: window.contactEkf.partTimes }));
+  await page.close();
+  return { frames, parts, problems };
+}
 const runs = {
   normal: await sequenceFrames('', 200),
   projector: await sequenceFrames('?projector', 200),
@@ -46,6 +65,7 @@ const runs = {
   ellipse: await sequenceFrames('', 200, ['2σ ellipse']),
   ellipsoid: await sequenceFrames('', 200, ['α β γ 3-D']),
   figure: await sequenceFrames('', 200, ['Per contact']),
+  lesson: await lessonFrames(),
 };
 const frames = runs.normal.frames;
 const { page, problems } = await openApp(browser, server.url);
@@ -99,6 +119,7 @@ const cases = [
   ['ellipse', '2σ ellipse view'],
   ['ellipsoid', 'α β γ 3-D view'],
   ['figure', 'per contact'],
+  ['lesson', 'the Lesson, 1280×590 projector, walked'],
 ];
 for (const [name, what] of cases) {
   const f = runs[name].frames;
@@ -111,7 +132,7 @@ for (const [name, run] of Object.entries(runs)) {
 }
 console.log(`  interactive after      ${ready[2].toFixed(0)} ms from navigation, median of 5 loads (budget 300 ms)`);
 const gzipped = gzipSync(await readFile(join(root, 'pkg', 'contact_ekf_bg.wasm')), { level: 9 }).length;
-console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB, ${wasm.toLocaleString('en')} bytes; ${(gzipped / 1024).toFixed(0)} KiB gzipped (budget 650 KB)`);
+console.log(`  contact_ekf_bg.wasm    ${(wasm / 1024).toFixed(0)} KiB, ${wasm.toLocaleString('en')} bytes; ${(gzipped / 1024).toFixed(0)} KiB gzipped (budget 750 KB, 320 KB gzipped)`);
 console.log(`  Monte Carlo worker     10,000 random-strategy runs in ${mcSeconds.toFixed(2)} s (budget 2 s), click to table`);
 console.log(`  meanwhile              ${during.length} frames drawn, median ${quantile(during, 0.5).toFixed(2)} ms`);
 console.log(`  Monte Carlo, 20,000 runs shared over workers (${cores} logical cores; the page's default is ${Math.max(1, cores - 1)}), median of 3:`);

@@ -278,7 +278,7 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
         if k.value > k.high {
             "over-confident, the estimate is further from the truth than P claims"
         } else {
-            "cautious, the estimate is closer to the truth than P claims"
+            "under-confident, the estimate is closer to the truth than P claims"
         }
     });
     let readings = (!c.nis.within).then(|| {

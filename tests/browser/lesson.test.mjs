@@ -120,6 +120,7 @@ test('the step names its P entries, marked and printed at 18 px or more in proje
   assert.ok(boxes.scene >= 200 && boxes.traces >= 200, JSON.stringify(boxes));
   assert.ok(boxes.fit, 'P and each state fit their boxes');
   assert.ok(boxes.bottom <= 590, `the screen's panels reach down to ${boxes.bottom} px`);
+  await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 2'));
   await page.screenshot({ path: join(output, 'lesson-1280x590-projector.png') });
   assert.deepEqual(problems, []);
   await page.close();
