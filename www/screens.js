@@ -7,7 +7,9 @@ import { $, store, stored } from './dom.js';
 import { fitCanvases } from './draw.js';
 import { askedSeed, newChallenge, nextRound, showChallenge } from './panels/challenge.js';
 import { goTo, startLesson } from './panels/lesson.js';
+import { fillSettings } from './panels/settings.js';
 import { startScenario } from './player.js';
+import { refresh } from './refresh.js';
 
 export const SCREENS = ['lesson', 'challenge', 'lab'];
 
@@ -22,12 +24,14 @@ export function firstScreen() {
 
 /** Show the screen `name`; the Lesson and the Challenge start when first shown. */
 export function showScreen(s, name) {
+  const from = document.documentElement.dataset.screen;
+  if (from !== name) switchRun(s, from, name);
   document.documentElement.dataset.screen = name;
   for (const n of SCREENS) $(`screen-${n}`).setAttribute('aria-pressed', String(n === name));
   $('lesson').hidden = name !== 'lesson';
   $('challenge').hidden = name !== 'challenge';
   store('screen', name);
-  // The Lab may have changed the run: the lesson is told again, at its step.
+  // The Lab may have changed its run: the lesson is told again, at its step.
   if (name === 'lesson') {
     const at = s.lesson?.at ?? 1;
     if (startLesson(s) && at > 1) goTo(s, Math.min(at, s.lesson.steps.length));
@@ -38,6 +42,23 @@ export function showScreen(s, name) {
   }
   if (name !== 'lesson') clearTimeout(s.lessonTimer);
   fitCanvases(s);
+}
+
+/** Each screen its own run, so that none loses another's: the Lab's run is
+ *  kept while the Lesson or the Challenge is shown; the Lesson tells a copy
+ *  of the Lab's (its preset, or the Lab's run itself); the Challenge keeps
+ *  its round from one visit to the next. */
+function switchRun(s, from, name) {
+  s.runs.lab ??= s.app;
+  const leaving = s.app;
+  s.app = name === 'lab' ? s.runs.lab : name === 'lesson' ? s.runs.lab.copy() : (s.runs.challenge ??= s.runs.lab.copy());
+  if (s.app === leaving) return;
+  // The Lesson's copy is told again from the Lab's at the next visit.
+  if (from === 'lesson') leaving.free();
+  Object.assign(s.player, { playing: false, anim: null, carry: 0, waitUntil: 0 });
+  s.shownContacts = -1;
+  fillSettings(s);
+  refresh(s);
 }
 
 /** A challenge's round made: it plays its samples, and waits for the moves. */

@@ -16,6 +16,8 @@ export function createState() {
     shown: null,
     /** How many contacts the log shows. */
     shownContacts: -1,
+    // Each screen's run (screens.js): the Lab's and the Challenge's apps.
+    runs: {},
     /** The module trapped or panicked: nothing more can be done but reload. */
     broken: false,
     canvases: { scene: $('scene'), traces: $('traces'), heatmap: $('heatmap') },

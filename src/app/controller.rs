@@ -30,6 +30,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The app's controller: the session, its settings, moves, undo, links and the race; every decision the page shows.
+#[derive(Clone)]
 pub struct App {
     config: ScenarioConfig,
     mode: Mode,

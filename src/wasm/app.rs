@@ -40,6 +40,12 @@ impl App {
         crate::app::controller::App::new().map(App).map_err(js_error)
     }
 
+    /// An independent copy of the app, its run and settings: the page keeps
+    /// the Lab's run while the Lesson tells a copy of it.
+    pub fn copy(&self) -> App {
+        App(self.0.clone())
+    }
+
     /// Start one of the paper's presets: "paper-seq1", "paper-seq2", "experiment".
     #[wasm_bindgen(js_name = loadPreset)]
     pub fn load_preset(

@@ -210,6 +210,54 @@ test('a challenge round is scored against greedy, and the link gives the class t
   await page.close();
 });
 
+/** What the screen shows of its run: the contacts logged, the states strip. */
+const runShown = (page) => page.evaluate(() => ({
+  contacts: document.querySelectorAll('#log > li').length,
+  states: document.getElementById('states').textContent,
+}));
+
+test('each screen keeps its own run: the Lesson and the Challenge lose nothing of the Lab\'s, nor the Lesson of the Challenge\'s', async () => {
+  const { page, problems } = await openApp(env.browser, env.server.url);
+  const idle = () => page.waitForFunction(() => !document.querySelector('#status-main').textContent.includes('filtering'), null, { timeout: 30000 });
+  await page.locator('#speed').fill('100');
+  // The Lab: a drawn truth, a Turn by hand.
+  await page.getByRole('button', { name: 'Randomise truth', exact: true }).click();
+  await idle();
+  await page.locator('#move-turn').click();
+  await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
+  await idle();
+  const lab = await runShown(page);
+  // The Lesson tells paper sequence 1 in a copy; the Lab's run is as it was.
+  await page.locator('#screen-lesson').click();
+  await page.locator('#lesson-next').click();
+  assert.equal(await step(page), 2);
+  assert.notEqual((await runShown(page)).states, lab.states);
+  await page.locator('#screen-lab').click();
+  assert.deepEqual(await runShown(page), lab);
+  // The Lesson of the Lab's own run tells its Turn.
+  await page.locator('#screen-lesson').click();
+  await page.selectOption('#lesson-source', 'run');
+  assert.equal(await page.locator('[data-lesson-step="1"]').count(), 1);
+  await blur(page);
+  await page.keyboard.press('PageDown');
+  await page.keyboard.press('PageDown');
+  assert.equal(await page.locator('#lesson-live h3').textContent(), 'Before contact 2: Turn 180°');
+  // The Challenge's round, a move into it, survives a visit to the Lesson.
+  await page.locator('#screen-challenge').click();
+  await idle();
+  await page.locator('#move-reverse').click();
+  await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
+  await idle();
+  const round = await runShown(page);
+  await page.locator('#screen-lesson').click();
+  await page.locator('#screen-challenge').click();
+  assert.deepEqual(await runShown(page), round);
+  await page.locator('#screen-lab').click();
+  assert.deepEqual(await runShown(page), lab);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('axe-core finds no serious or critical violation on the Lesson and the Challenge at a projector window and a phone', async () => {
   for (const [width, height] of [[1280, 590], [390, 844]]) {
     for (const query of ['?lesson', '?lesson&projector', '?challenge=7', '?challenge=7&projector']) {
