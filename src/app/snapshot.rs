@@ -281,12 +281,10 @@ fn consistency_line(c: &RunConsistency) -> ConsistencyLine {
             "under-confident, the estimate is closer to the truth than P claims"
         }
     });
-    let readings = (!c.nis.within).then(|| {
-        if c.nis.value > c.nis.high {
-            "the readings scatter more than the model and R predict"
-        } else {
-            "the readings scatter less than R says"
-        }
+    let readings = (!c.nis.within).then_some(if c.nis.value > c.nis.high {
+        "the readings scatter more than the model and R predict"
+    } else {
+        "the readings scatter less than R says"
     });
     let why: Vec<&str> = nees.into_iter().chain(readings).collect();
     let text = if c.consistent {
