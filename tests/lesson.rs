@@ -289,6 +289,21 @@ fn the_turn_is_told_as_the_paper_tells_it() {
         reverse.text
     );
     assert_eq!(lesson.steps.last().unwrap().kind, StepKind::Identified);
+    // Every tolerance is named, F's too, and what "linked" means.
+    assert!(lesson.steps[0].text.contains("(F 0.0500 N, α, β, γ 0.500°, y, z 0.500 mm)"), "{}", lesson.steps[0].text);
+    assert!(lesson.steps[0].text.contains("linked while the data has fixed a combination of them but not each"));
+    assert!(reverse.text.contains("no longer linked: ρ(α, γ)"), "{}", reverse.text);
+    // The end names its σ as σ, and the signs the moves flipped since contact 1.
+    let end = &lesson.steps.last().unwrap().text;
+    assert!(end.contains("every σ is within its tolerance (σ F 0.0048"), "{end}");
+    assert!(end.ends_with("β, γ and y read with the opposite sign to contact 1's (the moves' map, eq. 9)."), "{end}");
+    // A question about one state asks about it by name.
+    app.load_preset("experiment").unwrap();
+    let lesson = app.lesson().unwrap();
+    assert!(lesson.steps[6].text.ends_with("Will contact 4 determine z?"), "{}", lesson.steps[6].text);
+    // A state not determined by a contact that separated y and z says so.
+    let z = lesson.steps[2].predict.iter().find(|p| p.key == "z").unwrap();
+    assert!(!z.determined && z.reason.ends_with(", still above its tolerance"), "{}", z.reason);
 }
 
 /// The Lesson's third sequence: paper sequence 1's truth, the Tilt first.

@@ -598,8 +598,11 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
         ": P is diagonal, so no state is determined and none is linked. A state counts as determined once its σ is \
          within its tolerance (",
     );
-    grouped(&mut s, &Covariance::from_diagonal(&tolerance.component_mul(tolerance)), false);
-    put(&mut s, ").");
+    grouped(&mut s, &Covariance::from_diagonal(&tolerance.component_mul(tolerance)), true);
+    put(
+        &mut s,
+        "); two states not yet determined are linked while the data has fixed a combination of them but not each.",
+    );
     push(
         &mut steps,
         LessonStep {
@@ -644,6 +647,8 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
             put(&mut s, &analysis.preview);
             if open.is_empty() {
                 put(&mut s, " Every state is already determined: the script makes this move anyway.");
+            } else if let [one] = open[..] {
+                let _ = write!(s, " Will contact {} determine {}?", k + 1, SYMBOLS[one]);
             } else {
                 put(&mut s, " Which of ");
                 symbols(&mut s, &open);
@@ -712,14 +717,14 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
         let _ = write!(s, "After {n} contact{}, ", if n == 1 { "" } else { "s" });
         let open = states(|i| !last.classification.determined[i]);
         if identified {
-            put(&mut s, "every σ is within its tolerance (");
+            put(&mut s, "every σ is within its tolerance (σ ");
         } else {
             symbols(&mut s, &open);
-            put(&mut s, if open.len() == 1 { " is still undetermined (" } else { " are still undetermined (" });
+            put(&mut s, if open.len() == 1 { " is still undetermined (σ " } else { " are still undetermined (σ " });
         }
         list(&mut s, N, ", ", &mut |s, i| {
             put(s, SYMBOLS[i]);
-            put(s, " ±");
+            s.push(' ');
             sigma_text(s, P, i);
         });
         put(
@@ -730,6 +735,16 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
                 "): the run ended before P could say everything."
             },
         );
+        // The states strip reads the last contact's frame: the moves' map
+        // (eq. 9) has flipped some signs since contact 1.
+        let A = since.map(turn, session.geometry()).T;
+        let flipped = states(|i| A[(i, i)] < 0.0);
+        if !flipped.is_empty() {
+            put(&mut s, " The estimates are the last contact's: ");
+            symbols(&mut s, &flipped);
+            put(&mut s, if flipped.len() == 1 { " reads" } else { " read" });
+            put(&mut s, " with the opposite sign to contact 1's (the moves' map, eq. 9).");
+        }
         push(
             &mut steps,
             LessonStep {
@@ -872,14 +887,17 @@ fn analyse(
         } else {
             put(s, ", and this contact's weighting (θ = ");
             fixed(s, this.theta_deg, 1);
-            put(s, if now.determined[i] { "°) lies " } else { "°) lies at most " });
+            // y and z separate once either is determined; the other may
+            // still be above its tolerance.
+            let separate = now.determined[Y] || now.determined[Z];
+            put(s, if separate { "°) lies " } else { "°) lies at most " });
             fixed(s, spread, 0);
             put(
                 s,
-                if now.determined[i] && mirrored {
+                if separate && mirrored {
                     "° from an earlier one's (the Turn mirrors y → −y, which turns the weighting far more than θ \
                      moved), so y and z separate: "
-                } else if now.determined[i] {
+                } else if separate {
                     "° from an earlier one's, so y and z separate: "
                 } else {
                     "° from the earlier ones': "
@@ -887,6 +905,9 @@ fn analyse(
             );
         }
         from_to(s, before, P, i);
+        if k > 0 && !now.determined[i] {
+            put(s, ", still above its tolerance");
+        }
     }
     if turn == TurnMap::Geometry && c.change.as_ref().is_some_and(|ch| ch.0.contains(&Move::Turn)) {
         put(&mut reasons[Z], " (the Turn also moves z by 2rβ, r = ");
@@ -1003,8 +1024,7 @@ fn analyse(
         let mut gone = was.dependencies.iter().filter(|d| rho(P, d.a, d.b).abs() < UNLINKED).peekable();
         if gone.peek().is_some() {
             part(&mut s);
-            let plural = was.dependencies.iter().filter(|d| rho(P, d.a, d.b).abs() < UNLINKED).count() > 1;
-            put(&mut s, if plural { "links gone: " } else { "link gone: " });
+            put(&mut s, "no longer linked: ");
         }
         for (n, d) in gone.enumerate() {
             add(&mut cells, P, d.a, d.b);

@@ -68,6 +68,17 @@ test('a clicker walks the lesson with PageDown and PageUp; it waits, and keys pr
   await page.locator('#lesson-prev').focus();
   await page.keyboard.press(' ');
   assert.equal(await step(page), 6);
+  // A prediction ticked with the mouse keeps the focus on its box; the
+  // clicker's PageDown still goes on (step 5 asks before contact 3).
+  await page.keyboard.press('PageUp');
+  assert.equal(await step(page), 5);
+  await page.locator('#lesson-choices input').first().click();
+  assert.equal(await page.evaluate(() => document.activeElement.type), 'checkbox');
+  await page.keyboard.press('PageDown');
+  assert.equal(await step(page), 6);
+  await page.keyboard.press('PageUp');
+  assert.equal(await step(page), 5);
+  await page.keyboard.press('PageDown');
   // An arrow in the run's drop-down is the drop-down's: it chooses the next
   // run, which the lesson tells from its first step.
   await page.locator('#lesson-source').focus();
@@ -220,10 +231,10 @@ test('each screen keeps its own run: the Lesson and the Challenge lose nothing o
   const { page, problems } = await openApp(env.browser, env.server.url);
   const idle = () => page.waitForFunction(() => !document.querySelector('#status-main').textContent.includes('filtering'), null, { timeout: 30000 });
   await page.locator('#speed').fill('100');
-  // The Lab: a drawn truth, a Turn by hand.
+  // The Lab: a drawn truth, a Reverse by hand (paper sequence 1 turns first).
   await page.getByRole('button', { name: 'Randomise truth', exact: true }).click();
   await idle();
-  await page.locator('#move-turn').click();
+  await page.locator('#move-reverse').click();
   await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
   await idle();
   const lab = await runShown(page);
@@ -234,18 +245,19 @@ test('each screen keeps its own run: the Lesson and the Challenge lose nothing o
   assert.notEqual((await runShown(page)).states, lab.states);
   await page.locator('#screen-lab').click();
   assert.deepEqual(await runShown(page), lab);
-  // The Lesson of the Lab's own run tells its Turn.
+  // The Lesson of the Lab's own run, chosen after paper sequence 1 was
+  // told, tells the Lab's Reverse.
   await page.locator('#screen-lesson').click();
   await page.selectOption('#lesson-source', 'run');
   assert.equal(await page.locator('[data-lesson-step="1"]').count(), 1);
   await blur(page);
   await page.keyboard.press('PageDown');
   await page.keyboard.press('PageDown');
-  assert.equal(await page.locator('#lesson-live h3').textContent(), 'Before contact 2: Turn 180°');
+  assert.equal(await page.locator('#lesson-live h3').textContent(), 'Before contact 2: Reverse sliding');
   // The Challenge's round, a move into it, survives a visit to the Lesson.
   await page.locator('#screen-challenge').click();
   await idle();
-  await page.locator('#move-reverse').click();
+  await page.locator('#move-turn').click();
   await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
   await idle();
   const round = await runShown(page);

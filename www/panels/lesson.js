@@ -27,6 +27,11 @@ const SEQUENCES = {
  *  its strategy's) from its first step. */
 export function startLesson(s, source = $('lesson-source').value) {
   $('lesson-source').value = source;
+  // "run" tells the Lab's run as it stands: a fresh copy of it.
+  if (source === 'run' && s.runs.lab && s.app !== s.runs.lab) {
+    s.app.free();
+    s.app = s.runs.lab.copy();
+  }
   const made = attempt(s, () => {
     if (SEQUENCES[source]) s.app.replay(SEQUENCES[source], []);
     else if (source !== 'run') s.app.loadPreset(source);
@@ -151,9 +156,10 @@ export const autoChanged = (s) => schedule(s);
 export function lessonKey(s, event) {
   if (document.documentElement.dataset.screen !== 'lesson' || !s.lesson) return false;
   if (event.ctrlKey || event.metaKey || event.altKey || document.querySelector('dialog[open]')) return false;
-  // A clicker's PageDown and PageUp also work on a button just clicked
-  // (buttons have no use for them); the other keys only on the page itself.
-  const clicker = (event.key === 'PageDown' || event.key === 'PageUp') && ['BUTTON', 'SUMMARY', 'A'].includes(event.target.tagName);
+  // A clicker's PageDown and PageUp also work on a button or a box just
+  // clicked (they have no use for them); the other keys only on the page itself.
+  const clicker = (event.key === 'PageDown' || event.key === 'PageUp')
+    && (['BUTTON', 'SUMMARY', 'A'].includes(event.target.tagName) || event.target.type === 'checkbox');
   if (!onPage(event.target) && !clicker) return false;
   const go = {
     ArrowRight: () => next(s), PageDown: () => next(s), ' ': () => next(s),
