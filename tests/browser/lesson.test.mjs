@@ -213,9 +213,12 @@ test('a challenge round is scored against greedy, and the link gives the class t
   const result = await page.locator('#challenge-result').textContent();
   assert.match(result, /Round 1: you identified it in \d+ contacts; the greedy strategy needs \d+\. (You beat it|You matched it|It needs \d+ fewer)\./);
   assert.match(await page.locator('#challenge-score caption').textContent(), /Score: \d of 1 rounds matched or beaten/);
+  // A round scored takes no more moves, nor an undo; the next round does.
+  for (const id of ['move-turn', 'move-tilt', 'move-reverse', 'undo']) assert.equal(await page.locator(`#${id}`).isDisabled(), true, id);
   await page.locator('#challenge-next').click();
   assert.match(await page.locator('#challenge-round').textContent(), /round 2/);
   assert.equal(await page.locator('#challenge-next').isDisabled(), true);
+  await page.waitForFunction(() => !document.getElementById('move-turn').disabled);
   await page.screenshot({ path: join(output, 'challenge-1280x720.png') });
   assert.deepEqual(problems, []);
   await page.close();

@@ -5,6 +5,7 @@
 // rounds.
 import { $, el } from '../dom.js';
 import { attempt } from '../errors.js';
+import { updateControls } from './status.js';
 
 /** A challenge's seed from the address, or null. */
 export function askedSeed() {
@@ -51,6 +52,7 @@ export function updateChallenge(s) {
   if (!greedy.ok) return;
   c.done = true;
   c.rounds.push({ round: c.round + 1, yours: s.snap.identified ? yours : null, greedy: greedy.result });
+  updateControls(s);
   showChallenge(s);
 }
 

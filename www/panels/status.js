@@ -49,10 +49,12 @@ export function buildMoves(s) {
 export function updateControls(s) {
   const { snap } = s;
   $('next').disabled = !snap.can_next;
+  // A Challenge round scored takes no more moves: the next round does.
+  const over = document.documentElement.dataset.screen === 'challenge' && Boolean(s.challenge?.done);
   for (const m of snap.moves) {
     const b = $(`move-${m.key}`);
     b.dataset.excites = String(m.excites);
-    b.disabled = m.change === null;
+    b.disabled = m.change === null || over;
     b.querySelector('.gain').textContent = m.gain;
     const why = snap.moves_note ? ` (${snap.moves_note})` : '';
     b.setAttribute('aria-description', m.description + why);
@@ -67,7 +69,7 @@ export function updateControls(s) {
   $('moves-note').textContent = snap.moves_note ?? '';
   $('step').disabled = !snap.can_step;
   $('back').disabled = !snap.can_step_back;
-  $('undo').disabled = !snap.can_undo;
+  $('undo').disabled = !snap.can_undo || over;
   $('play').textContent = s.player.playing ? 'Pause' : 'Play';
 }
 
