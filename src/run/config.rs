@@ -521,6 +521,34 @@ pub fn thousands(n: u64) -> String {
 }
 
 impl ScenarioConfig {
+    /// The fields in their declared order, as serde's derive names them.
+    pub const FIELDS: &'static [&'static str] = &[
+        "preset",
+        "truth",
+        "initial",
+        "prior_sigma",
+        "tolerance",
+        "noise_sigma",
+        "measurement_sigma",
+        "samples_per_contact",
+        "sample_period_s",
+        "geometry",
+        "seed",
+        "covariance_update",
+        "filter",
+        "ukf",
+        "turn_map",
+        "strategy",
+        "moves",
+        "max_contacts",
+        "tilt_deg",
+        "mismatch",
+        "measurements",
+        "record_trace",
+        "tare",
+        "gate",
+    ];
+
     /// Read a config from a plain value, as `runScenario` does. Recorded
     /// measurements that come as packed numbers (a `Float64Array` per
     /// contact, or rows of six numbers) are taken in bulk; everything else,
@@ -538,7 +566,37 @@ impl ScenarioConfig {
             entries.remove(i);
             m
         });
-        let mut config: ScenarioConfig = Plain::Object(entries).read()?;
+        let mut config = ScenarioConfig::default();
+        Plain::Object(entries).read_fields(Self::FIELDS, &mut |i, v| {
+            let c = &mut config;
+            match i {
+                0 => c.preset = v.optional()?,
+                1 => c.truth = v.optional()?,
+                2 => c.initial = v.optional()?,
+                3 => c.prior_sigma = v.optional()?,
+                4 => c.tolerance = v.optional()?,
+                5 => c.noise_sigma = v.optional()?,
+                6 => c.measurement_sigma = v.optional()?,
+                7 => c.samples_per_contact = v.optional()?,
+                8 => c.sample_period_s = v.optional()?,
+                9 => c.geometry = v.optional()?,
+                10 => c.seed = v.optional()?,
+                11 => c.covariance_update = v.optional()?,
+                12 => c.filter = v.optional()?,
+                13 => c.ukf = v.optional()?,
+                14 => c.turn_map = v.optional()?,
+                15 => c.strategy = v.optional()?,
+                16 => c.moves = v.optional()?,
+                17 => c.max_contacts = v.optional()?,
+                18 => c.tilt_deg = v.optional()?,
+                19 => c.mismatch = v.optional()?,
+                20 => c.measurements = v.optional()?,
+                21 => c.record_trace = v.optional()?,
+                22 => c.tare = v.optional()?,
+                _ => c.gate = v.optional()?,
+            }
+            Ok(())
+        })?;
         if measurements.is_some() {
             config.measurements = measurements;
         }
@@ -838,6 +896,50 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `from_plain`'s own walk reads every config as the derived
+    /// `Deserialize` does: the same config, or the same error (kind, path,
+    /// message).
+    #[test]
+    fn from_plain_reads_as_the_derive_does() {
+        let table: Vec<serde_json::Value> =
+            serde_json::from_str(include_str!("../../tests/data/bad-configs.json")).unwrap();
+        let mut configs: Vec<serde_json::Value> = table.iter().map(|case| case["config"].clone()).collect();
+        configs.extend(
+            [
+                r#"{}"#,
+                r#"{"preset": "experiment", "seed": 3, "truth": null, "moves": ["turn", {"tilt_deg": 26}]}"#,
+                r#"{"bogus": 1, "seed": "x"}"#,
+                r#"{"seed": "x", "bogus": 1}"#,
+                r#"{"geometry": {"r": 0.01, "l": 0.1, "q": 1}}"#,
+                r#"{"geometry": [0.01, 0.1]}"#,
+                r#"{"ukf": {"alpha": "a"}}"#,
+                r#"{"tare": {"samples": 10, "readings": 3}}"#,
+                r#"{"mismatch": {"sensor_bias": [1, 2]}}"#,
+                r#"{"record_trace": 1, "gate": true}"#,
+                r#"{"measurements": [[[1, 2, 3, 4, 5, 6]], [1, 2, 3, 4, 5, 6]], "moves": ["turn"]}"#,
+                r#"{"measurements": [[[1, 2, 3, 4, 5, "x"]]]}"#,
+                r#"{"filter": "kalman"}"#,
+                r#"{"covariance_update": 5, "turn_map": "eq17"}"#,
+                r#"{"strategy": "greedy", "max_contacts": 1.5, "tilt_deg": null}"#,
+            ]
+            .map(|json| serde_json::from_str(json).unwrap()),
+        );
+        for json in configs {
+            let plain: Plain = serde_json::from_value(json.clone()).unwrap();
+            let derived = plain.clone().read::<ScenarioConfig>();
+            assert_eq!(ScenarioConfig::from_plain(plain), derived, "{json}");
+        }
+        // A key given twice (JSON allows it) is refused as the derive refuses it.
+        let twice = || Plain::Object(vec![("seed".into(), Plain::Number(1.0)), ("seed".into(), Plain::Number(2.0))]);
+        let e = ScenarioConfig::from_plain(twice()).unwrap_err();
+        assert_eq!(Err(e.clone()), twice().read::<ScenarioConfig>());
+        assert_eq!(e.to_string(), "duplicate field `seed`");
+        let e = ScenarioConfig::from_plain(Plain::Object(vec![("bogus".into(), Plain::Null)])).unwrap_err();
+        assert_eq!(e.path, "bogus");
+        assert!(e.to_string().starts_with("bogus: unknown field `bogus`, expected one of `preset`, `truth`"), "{e}");
+        assert!(e.to_string().ends_with("`tare`, `gate`"), "{e}");
+    }
 
     #[test]
     fn junk_after_the_items_and_states_by_position_are_refused() {

@@ -267,6 +267,47 @@ impl Plain {
         T::deserialize(self)
     }
 
+    /// This value read as `Option<T>`: `null` is `None`, anything else is
+    /// read as `T`, as serde reads an `Option` field.
+    pub fn optional<T: for<'a> Deserialize<'a>>(self) -> Result<Option<T>, Error> {
+        match self {
+            Plain::Null => Ok(None),
+            value => T::deserialize(value).map(Some),
+        }
+    }
+
+    /// Read an object as a struct whose fields are `names` (in their
+    /// declared order), as serde's derive with `deny_unknown_fields` reads
+    /// one through [`Plain::read`], with the same errors in the same order
+    /// (`invalid type: …, expected an object`; `unknown field `x`,
+    /// expected one of …` at the key; `duplicate field `x``; a field's own
+    /// error under its key), but in one walk that is compiled once: `set`
+    /// stores the value of field `names[i]`. Fields left out keep what the
+    /// caller gave them.
+    #[inline(never)]
+    pub fn read_fields(
+        self,
+        names: &'static [&'static str],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        let entries = match self {
+            Plain::Object(entries) => entries,
+            other => return Err(de::Error::invalid_type(other.unexpected(), &"an object")),
+        };
+        let mut seen = vec![false; names.len()];
+        for (key, value) in entries {
+            let Some(i) = names.iter().position(|name| *name == key) else {
+                return Err(<Error as de::Error>::unknown_field(&key, names).within(&key));
+            };
+            if seen[i] {
+                return Err(de::Error::duplicate_field(names[i]));
+            }
+            seen[i] = true;
+            set(i, value).map_err(|e| e.within(&key))?;
+        }
+        Ok(())
+    }
+
     /// What kind of value this is, for messages.
     pub fn kind(&self) -> &'static str {
         match self {
