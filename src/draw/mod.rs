@@ -55,7 +55,20 @@ impl Look {
     pub fn from_plain(value: Plain) -> Result<Look> {
         let look: Look = match value {
             Plain::Number(scale) => Look::at(scale),
-            Plain::Object(_) => value.read()?,
+            Plain::Object(_) => {
+                // As the derived `Deserialize` reads it (the same errors), in one walk compiled once.
+                let mut look = Look::default();
+                value.read_fields(&["scale", "text", "line", "contrast"], &mut |i, v| {
+                    match i {
+                        0 => look.scale = v.read()?,
+                        1 => look.text = v.read()?,
+                        2 => look.line = v.read()?,
+                        _ => look.contrast = v.read()?,
+                    }
+                    Ok(())
+                })?;
+                look
+            }
             other => {
                 return Err(Error::range(
                     Kind::Type,
@@ -428,6 +441,18 @@ mod tests {
         assert_eq!((e.kind, e.path.as_str()), (Kind::Type, "size"), "{e}");
         let e = object(&[("contrast", Plain::Number(1.0))]).unwrap_err();
         assert_eq!((e.kind, e.path.as_str()), (Kind::Type, "contrast"), "{e}");
+        // An object reads as the derived `Deserialize` reads it.
+        for entries in [
+            vec![],
+            vec![("scale", Plain::Number(2.0)), ("line", Plain::Number(3.0)), ("contrast", Plain::Bool(false))],
+            vec![("scale", Plain::Null)],
+            vec![("text", Plain::Text("big".into())), ("size", Plain::Number(1.0))],
+            vec![("size", Plain::Number(1.0)), ("text", Plain::Text("big".into()))],
+            vec![("line", Plain::Number(2.0)), ("line", Plain::Number(3.0))],
+        ] {
+            let plain = Plain::Object(entries.iter().map(|(k, v)| (k.to_string(), v.clone())).collect());
+            assert_eq!(Look::from_plain(plain.clone()), plain.read::<Look>(), "{entries:?}");
+        }
         let e = Look::from_plain(Plain::Text("2".into())).unwrap_err();
         assert_eq!(
             e.to_string(),

@@ -11,6 +11,7 @@
 use crate::error::{Error, Kind, Num, Result};
 use crate::model::state::{CHANNELS, KEYS, M, N, SI_UNITS, TO_USER};
 use crate::run::config::MAX_CONTACTS;
+use crate::run::plain::Plain;
 use crate::run::session::Session;
 use serde::{Deserialize, Serialize};
 
@@ -196,7 +197,55 @@ pub struct ColumnMap {
     pub contact: Option<String>,
 }
 
+impl ImportOptions {
+    /// The fields in their declared order, as serde's derive names them.
+    const FIELDS: &'static [&'static str] =
+        &["columns", "force_unit", "torque_unit", "counts_per_force", "counts_per_torque"];
+
+    /// Read from a plain value as the derived `Deserialize` reads it (the
+    /// same options, or the same error), in one walk compiled once.
+    pub fn from_plain(value: Plain) -> Result<Self> {
+        let mut options = ImportOptions::default();
+        value.read_fields(Self::FIELDS, &mut |i, v| {
+            let o = &mut options;
+            match i {
+                0 => o.columns = if v == Plain::Null { None } else { Some(ColumnMap::from_plain(v)?) },
+                1 => o.force_unit = v.optional()?,
+                2 => o.torque_unit = v.optional()?,
+                3 => o.counts_per_force = v.optional()?,
+                _ => o.counts_per_torque = v.optional()?,
+            }
+            Ok(())
+        })?;
+        Ok(options)
+    }
+}
+
 impl ColumnMap {
+    /// The fields in their declared order, as serde's derive names them.
+    const FIELDS: &'static [&'static str] = &["Fx", "Fy", "Fz", "Mx", "My", "Mz", "t", "contact"];
+
+    /// Read from a plain value as the derived `Deserialize` reads it.
+    pub fn from_plain(value: Plain) -> Result<Self> {
+        let mut map = ColumnMap::default();
+        value.read_fields(Self::FIELDS, &mut |i, v| {
+            let m = &mut map;
+            let column = match i {
+                0 => &mut m.Fx,
+                1 => &mut m.Fy,
+                2 => &mut m.Fz,
+                3 => &mut m.Mx,
+                4 => &mut m.My,
+                5 => &mut m.Mz,
+                6 => &mut m.t,
+                _ => &mut m.contact,
+            };
+            *column = v.optional()?;
+            Ok(())
+        })?;
+        Ok(map)
+    }
+
     /// Each column mapped, with the header name that holds it.
     fn mapped(&self) -> impl Iterator<Item = (&'static str, Column, &str)> {
         let channels = [&self.Fx, &self.Fy, &self.Fz, &self.Mx, &self.My, &self.Mz];
@@ -816,6 +865,36 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `ImportOptions::from_plain` reads every value as the derived
+    /// `Deserialize` does: the same options, or the same error.
+    #[test]
+    fn options_from_plain_read_as_the_derive_does() {
+        for json in [
+            r#"{}"#,
+            r#"{"force_unit": "kN", "torque_unit": null, "counts_per_force": 1000000, "counts_per_torque": 2.5}"#,
+            r#"{"columns": {"Fx": "force_1", "t": "time", "contact": null}}"#,
+            r#"{"columns": {"Fx": "force_1", "Fq": "x"}}"#,
+            r#"{"columns": {"Fx": 3}}"#,
+            r#"{"columns": ["Fx"]}"#,
+            r#"{"columns": "Fx"}"#,
+            r#"{"force_unit": 3, "bogus": 1}"#,
+            r#"{"bogus": 1, "force_unit": 3}"#,
+            r#"{"counts_per_force": "many"}"#,
+            r#"[]"#,
+            r#"7"#,
+        ] {
+            let plain: Plain = serde_json::from_str(json).unwrap();
+            assert_eq!(ImportOptions::from_plain(plain.clone()), plain.read::<ImportOptions>(), "{json}");
+        }
+        let twice = || {
+            let map = Plain::Object(vec![("Fx".into(), Plain::Text("a".into())), ("Fx".into(), Plain::Null)]);
+            Plain::Object(vec![("columns".into(), map)])
+        };
+        let e = ImportOptions::from_plain(twice()).unwrap_err();
+        assert_eq!(Err(e.clone()), twice().read::<ImportOptions>());
+        assert_eq!(e.to_string(), "columns: duplicate field `Fx`");
+    }
 
     #[test]
     fn reads_any_column_order_units_and_delimiters() {

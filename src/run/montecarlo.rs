@@ -57,16 +57,6 @@ pub struct MonteCarloConfig {
 
 const BATCH_KEYS: [&str; 4] = ["runs", "strategies", "filters", "truth_ranges"];
 
-/// The Monte Carlo keys of a config.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BatchFields {
-    runs: Option<usize>,
-    strategies: Option<Vec<StrategyKind>>,
-    filters: Option<Vec<FilterKind>>,
-    truth_ranges: Option<TruthRanges>,
-}
-
 impl MonteCarloConfig {
     /// Read from a plain object: the four Monte Carlo keys apart from the
     /// rest, which is a scenario; an error names its path either way.
@@ -76,14 +66,18 @@ impl MonteCarloConfig {
         };
         let (batch, rest): (Vec<_>, Vec<_>) = entries.into_iter().partition(|(k, _)| BATCH_KEYS.contains(&k.as_str()));
         let scenario = ScenarioConfig::from_plain(Plain::Object(rest))?;
-        let batch: BatchFields = Plain::Object(batch).read()?;
-        Ok(MonteCarloConfig {
-            scenario,
-            runs: batch.runs,
-            strategies: batch.strategies,
-            filters: batch.filters,
-            truth_ranges: batch.truth_ranges,
-        })
+        let mut config = MonteCarloConfig { scenario, ..Default::default() };
+        Plain::Object(batch).read_fields(&BATCH_KEYS, &mut |i, v| {
+            let c = &mut config;
+            match i {
+                0 => c.runs = v.optional()?,
+                1 => c.strategies = v.optional()?,
+                2 => c.filters = v.optional()?,
+                _ => c.truth_ranges = v.optional()?,
+            }
+            Ok(())
+        })?;
+        Ok(config)
     }
 }
 

@@ -58,8 +58,8 @@ pub(crate) fn read_config(value: &JsValue, what: &str) -> Result<ScenarioConfig,
     read_with(value, what, ScenarioConfig::from_plain)
 }
 
-/// A value that must be an object.
-pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsValue> {
+/// A value that must be an object, read whole.
+pub(crate) fn object_arg(value: &JsValue, what: &str) -> Result<Plain, JsValue> {
     let plain = read::plain(value, what).map_err(js_error)?;
     if !matches!(plain, Plain::Object(_)) {
         return Err(js_error(Error::new(
@@ -68,7 +68,12 @@ pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> R
             format!("invalid type: expected an object, got {}", plain.kind()),
         )));
     }
-    plain.read().map_err(js_error)
+    Ok(plain)
+}
+
+/// A value that must be an object, read as `T`.
+pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsValue> {
+    object_arg(value, what)?.read().map_err(js_error)
 }
 
 pub(crate) fn type_error(name: &str, expected: &str, got: &JsValue) -> JsValue {

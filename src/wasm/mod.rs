@@ -23,8 +23,8 @@ pub use app::App;
 pub use montecarlo::{run_monte_carlo_js, MonteCarloBatch};
 
 use convert::{
-    canvas_arg, count_arg, js_error, look_arg, number_arg, read_config, read_object, read_value, text_arg, to_js,
-    to_ts, type_error,
+    canvas_arg, count_arg, js_error, look_arg, number_arg, object_arg, read_config, read_object, read_value, text_arg,
+    to_js, to_ts, type_error,
 };
 
 use crate::error::{Error, Kind, Num};
@@ -240,7 +240,7 @@ fn import_options(value: &JsValue) -> Result<crate::run::csv::ImportOptions, JsV
     if value.is_undefined() || value.is_null() {
         return Ok(Default::default());
     }
-    read_object(value, "options")
+    crate::run::csv::ImportOptions::from_plain(object_arg(value, "options")?).map_err(js_error)
 }
 
 /// Read a wrench CSV file: `parseWrenchCsv(text) → measurements`, one array
