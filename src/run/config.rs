@@ -520,6 +520,74 @@ pub fn thousands(n: u64) -> String {
     out
 }
 
+// The config's objects read as their derived `Deserialize` reads them (the
+// same values, the same errors), through `Plain::read_fields`: the fields
+// in their declared order, the container's defaults as the start.
+
+fn partial_state(value: Plain) -> Result<PartialState> {
+    let mut state = PartialState::default();
+    value.read_fields(&KEYS, &mut |i, v| {
+        let s = &mut state;
+        let key = match i {
+            0 => &mut s.force,
+            1 => &mut s.alpha_deg,
+            2 => &mut s.beta_deg,
+            3 => &mut s.gamma_deg,
+            4 => &mut s.y,
+            _ => &mut s.z,
+        };
+        *key = v.optional()?;
+        Ok(())
+    })?;
+    Ok(state)
+}
+
+fn geometry(value: Plain) -> Result<Geometry> {
+    let mut g = Geometry::default();
+    value.read_fields(&["r", "l"], &mut |i, v| {
+        *(if i == 0 { &mut g.r } else { &mut g.l }) = v.read()?;
+        Ok(())
+    })?;
+    Ok(g)
+}
+
+fn ukf_params(value: Plain) -> Result<UkfParams> {
+    let mut p = UkfParams::default();
+    value.read_fields(&["alpha", "beta", "kappa"], &mut |i, v| {
+        match i {
+            0 => p.alpha = v.read()?,
+            1 => p.beta = v.read()?,
+            _ => p.kappa = v.read()?,
+        }
+        Ok(())
+    })?;
+    Ok(p)
+}
+
+fn mismatch(value: Plain) -> Result<Mismatch> {
+    let mut m = Mismatch::default();
+    value.read_fields(&["compliance_deg_per_newton", "sensor_bias"], &mut |i, v| {
+        match i {
+            0 => m.compliance_deg_per_newton = v.read()?,
+            _ => m.sensor_bias = v.read()?,
+        }
+        Ok(())
+    })?;
+    Ok(m)
+}
+
+fn tare(value: Plain) -> Result<Tare> {
+    let mut t = Tare::default();
+    value.read_fields(&["samples", "readings"], &mut |i, v| {
+        match i {
+            0 => t.samples = v.optional()?,
+            _ => t.readings = v.optional()?,
+        }
+        Ok(())
+    })?;
+    Ok(t)
+}
+
 impl ScenarioConfig {
     /// The fields in their declared order, as serde's derive names them.
     pub const FIELDS: &'static [&'static str] = &[
@@ -571,28 +639,28 @@ impl ScenarioConfig {
             let c = &mut config;
             match i {
                 0 => c.preset = v.optional()?,
-                1 => c.truth = v.optional()?,
-                2 => c.initial = v.optional()?,
-                3 => c.prior_sigma = v.optional()?,
-                4 => c.tolerance = v.optional()?,
+                1 => c.truth = v.optional_with(partial_state)?,
+                2 => c.initial = v.optional_with(partial_state)?,
+                3 => c.prior_sigma = v.optional_with(partial_state)?,
+                4 => c.tolerance = v.optional_with(partial_state)?,
                 5 => c.noise_sigma = v.optional()?,
                 6 => c.measurement_sigma = v.optional()?,
                 7 => c.samples_per_contact = v.optional()?,
                 8 => c.sample_period_s = v.optional()?,
-                9 => c.geometry = v.optional()?,
+                9 => c.geometry = v.optional_with(geometry)?,
                 10 => c.seed = v.optional()?,
                 11 => c.covariance_update = v.optional()?,
                 12 => c.filter = v.optional()?,
-                13 => c.ukf = v.optional()?,
+                13 => c.ukf = v.optional_with(ukf_params)?,
                 14 => c.turn_map = v.optional()?,
                 15 => c.strategy = v.optional()?,
                 16 => c.moves = v.optional()?,
                 17 => c.max_contacts = v.optional()?,
                 18 => c.tilt_deg = v.optional()?,
-                19 => c.mismatch = v.optional()?,
+                19 => c.mismatch = v.optional_with(mismatch)?,
                 20 => c.measurements = v.optional()?,
                 21 => c.record_trace = v.optional()?,
-                22 => c.tare = v.optional()?,
+                22 => c.tare = v.optional_with(tare)?,
                 _ => c.gate = v.optional()?,
             }
             Ok(())
@@ -922,6 +990,17 @@ mod tests {
                 r#"{"filter": "kalman"}"#,
                 r#"{"covariance_update": 5, "turn_map": "eq17"}"#,
                 r#"{"strategy": "greedy", "max_contacts": 1.5, "tilt_deg": null}"#,
+                r#"{"truth": {"force": 5, "y": null}, "initial": {"z": "x"}, "tolerance": null}"#,
+                r#"{"prior_sigma": {"alpha": 3}}"#,
+                r#"{"geometry": {"r": null}}"#,
+                r#"{"geometry": {"l": 0.2}, "ukf": {"kappa": 1, "beta": 3}}"#,
+                r#"{"ukf": {"gamma": 1}}"#,
+                r#"{"mismatch": {"compliance_deg_per_newton": 0.1}}"#,
+                r#"{"mismatch": {"bias": 1}}"#,
+                r#"{"mismatch": {"sensor_bias": null}}"#,
+                r#"{"tare": {"samples": null, "readings": [[1, 2, 3, 4, 5, 6], [1, 2, 3, 4, 5, 7]]}}"#,
+                r#"{"tare": {"rows": 2}}"#,
+                r#"{"tare": []}"#,
             ]
             .map(|json| serde_json::from_str(json).unwrap()),
         );
@@ -935,6 +1014,13 @@ mod tests {
         let e = ScenarioConfig::from_plain(twice()).unwrap_err();
         assert_eq!(Err(e.clone()), twice().read::<ScenarioConfig>());
         assert_eq!(e.to_string(), "duplicate field `seed`");
+        let nested = Plain::Object(vec![(
+            "truth".into(),
+            Plain::Object(vec![("y".into(), Plain::Number(0.0)), ("y".into(), Plain::Number(0.0))]),
+        )]);
+        let e = ScenarioConfig::from_plain(nested.clone()).unwrap_err();
+        assert_eq!(Err(e.clone()), nested.read::<ScenarioConfig>());
+        assert_eq!(e.to_string(), "truth: duplicate field `y`");
         let e = ScenarioConfig::from_plain(Plain::Object(vec![("bogus".into(), Plain::Null)])).unwrap_err();
         assert_eq!(e.path, "bogus");
         assert!(e.to_string().starts_with("bogus: unknown field `bogus`, expected one of `preset`, `truth`"), "{e}");

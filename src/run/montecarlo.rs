@@ -57,6 +57,29 @@ pub struct MonteCarloConfig {
 
 const BATCH_KEYS: [&str; 4] = ["runs", "strategies", "filters", "truth_ranges"];
 
+/// Truth ranges read as their `Deserialize` reads them (keys left out keep
+/// their defaults; the same errors), through `Plain::read_fields`.
+fn truth_ranges(value: Plain) -> Result<TruthRanges> {
+    let mut ranges = TruthRanges::default();
+    value.read_fields(&crate::model::state::KEYS, &mut |i, v| {
+        let r = &mut ranges.0;
+        let key = match i {
+            0 => &mut r.force,
+            1 => &mut r.alpha_deg,
+            2 => &mut r.beta_deg,
+            3 => &mut r.gamma_deg,
+            4 => &mut r.y,
+            _ => &mut r.z,
+        };
+        // `null` keeps the default, as the derive's `Option` field does.
+        if let Some(range) = v.optional()? {
+            *key = range;
+        }
+        Ok(())
+    })?;
+    Ok(ranges)
+}
+
 impl MonteCarloConfig {
     /// Read from a plain object: the four Monte Carlo keys apart from the
     /// rest, which is a scenario; an error names its path either way.
@@ -73,7 +96,7 @@ impl MonteCarloConfig {
                 0 => c.runs = v.optional()?,
                 1 => c.strategies = v.optional()?,
                 2 => c.filters = v.optional()?,
-                _ => c.truth_ranges = v.optional()?,
+                _ => c.truth_ranges = v.optional_with(truth_ranges)?,
             }
             Ok(())
         })?;
@@ -652,5 +675,33 @@ impl MonteCarloResult {
             ));
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `truth_ranges` reads every value as `TruthRanges`' `Deserialize`
+    /// does: the same ranges, or the same error.
+    #[test]
+    fn truth_ranges_read_as_their_deserialize_does() {
+        for json in [
+            r#"{}"#,
+            r#"{"force": [4, 6], "z": null, "alpha_deg": [30, 50]}"#,
+            r#"{"force": [4, 6, 8]}"#,
+            r#"{"force": "wide"}"#,
+            r#"{"forces": [4, 6]}"#,
+            r#"{"y": [0, "x"], "bogus": 1}"#,
+            r#"[[4, 6]]"#,
+        ] {
+            let plain: Plain = serde_json::from_str(json).unwrap();
+            assert_eq!(truth_ranges(plain.clone()), plain.read::<TruthRanges>(), "{json}");
+        }
+        let twice = Plain::Object(vec![("y".into(), Plain::Null), ("y".into(), Plain::Null)]);
+        assert_eq!(truth_ranges(twice.clone()).unwrap_err().to_string(), "duplicate field `y`");
+        assert_eq!(truth_ranges(twice.clone()), twice.read::<TruthRanges>());
     }
 }

@@ -276,6 +276,15 @@ impl Plain {
         }
     }
 
+    /// This value read as `Option<T>` by `read` (a hand-written reader),
+    /// `null` as `None`.
+    pub fn optional_with<T>(self, read: fn(Plain) -> Result<T, Error>) -> Result<Option<T>, Error> {
+        match self {
+            Plain::Null => Ok(None),
+            value => read(value).map(Some),
+        }
+    }
+
     /// Read an object as a struct whose fields are `names` (in their
     /// declared order), as serde's derive with `deny_unknown_fields` reads
     /// one through [`Plain::read`], with the same errors in the same order
