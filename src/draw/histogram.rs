@@ -3,8 +3,10 @@
 //! identified within the contact limit.
 
 use super::{text_width, wrap, Look, Palette};
+use crate::error::Error;
 use crate::filter::estimator::FilterKind;
 use crate::run::montecarlo::MonteCarloResult;
+use crate::run::plain::Plain;
 use crate::run::strategy::StrategyKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -61,6 +63,47 @@ pub struct BarRow {
     pub identified: usize,
     /// Runs identified after k contacts, at index k − 1.
     pub histogram: Vec<usize>,
+}
+
+impl Bars {
+    /// Read from a plain value as the derived `Deserialize` reads it (the
+    /// same bars, or the same error), in walks compiled once.
+    pub fn from_plain(value: Plain) -> Result<Bars, Error> {
+        let (mut max_contacts, mut strategies) = (0, Vec::new());
+        value.read_known_fields(&["max_contacts", "strategies"], &[0, 1], &mut |i, v| {
+            match i {
+                0 => max_contacts = v.read()?,
+                _ => strategies = v.list_with(BarRow::from_plain)?,
+            }
+            Ok(())
+        })?;
+        Ok(Bars { max_contacts, strategies })
+    }
+}
+
+impl BarRow {
+    fn from_plain(value: Plain) -> Result<BarRow, Error> {
+        let mut row = BarRow {
+            strategy: StrategyKind::Random,
+            filter: FilterKind::default(),
+            runs: 0,
+            identified: 0,
+            histogram: Vec::new(),
+        };
+        let names = &["strategy", "filter", "runs", "identified", "histogram"];
+        value.read_known_fields(names, &[0, 2, 3, 4], &mut |i, v| {
+            let r = &mut row;
+            match i {
+                0 => r.strategy = v.read()?,
+                1 => r.filter = v.read()?,
+                2 => r.runs = v.read()?,
+                3 => r.identified = v.read()?,
+                _ => r.histogram = v.read()?,
+            }
+            Ok(())
+        })?;
+        Ok(row)
+    }
 }
 
 impl From<&MonteCarloResult> for Bars {
@@ -210,4 +253,42 @@ pub fn draw<DB: DrawingBackend>(
         }))?;
     }
     root.present()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `Bars::from_plain` reads every value as the derived `Deserialize`
+    /// does: the same bars, or the same error.
+    #[test]
+    fn bars_from_plain_read_as_the_derive_does() {
+        let row = r#"{"strategy": "greedy", "runs": 10, "identified": 9, "histogram": [0, 4, 5], "errors": 0}"#;
+        for json in [
+            format!(r#"{{"max_contacts": 10, "strategies": [{row}], "runs": 10, "fingerprint": "x"}}"#),
+            format!(r#"{{"strategies": [{row}], "max_contacts": 3}}"#),
+            r#"{"max_contacts": 10, "strategies": []}"#.to_string(),
+            r#"{"max_contacts": 10}"#.to_string(),
+            r#"{"strategies": []}"#.to_string(),
+            r#"{"max_contacts": -1, "strategies": []}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": {}}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": 3}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": [1, 2]}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": [{"strategy": "greedy"}]}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": [{"runs": 1, "identified": 1, "histogram": []}]}"#.to_string(),
+            format!(r#"{{"max_contacts": 10, "strategies": [{row}, {{"strategy": "x"}}]}}"#),
+            r#"{"max_contacts": 10, "strategies": [{"strategy": "random", "filter": null}]}"#.to_string(),
+            r#"{"max_contacts": 10, "strategies": [{"strategy": "random", "filter": "ukf", "runs": 1,
+                "identified": 0, "histogram": [1, "a"]}]}"#
+                .to_string(),
+            r#"[]"#.to_string(),
+        ] {
+            let plain: Plain = serde_json::from_str(&json).unwrap();
+            assert_eq!(Bars::from_plain(plain.clone()), plain.read::<Bars>(), "{json}");
+        }
+        let twice = Plain::Object(vec![("max_contacts".into(), Plain::Null), ("max_contacts".into(), Plain::Null)]);
+        assert_eq!(Bars::from_plain(twice.clone()), twice.read::<Bars>());
+    }
 }

@@ -293,10 +293,34 @@ impl Plain {
     /// error under its key), but in one walk that is compiled once: `set`
     /// stores the value of field `names[i]`. Fields left out keep what the
     /// caller gave them.
-    #[inline(never)]
     pub fn read_fields(
         self,
         names: &'static [&'static str],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        self.walk_fields(names, true, &[], set)
+    }
+
+    /// [`Plain::read_fields`] for a struct without `deny_unknown_fields`,
+    /// whose fields `required` (indices into `names`, in their declared
+    /// order) have no default: other keys are passed over, and the first
+    /// required field left out is refused as the derive refuses it
+    /// (`missing field `x``).
+    pub fn read_known_fields(
+        self,
+        names: &'static [&'static str],
+        required: &[usize],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        self.walk_fields(names, false, required, set)
+    }
+
+    #[inline(never)]
+    fn walk_fields(
+        self,
+        names: &'static [&'static str],
+        deny_unknown: bool,
+        required: &[usize],
         set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
     ) -> Result<(), Error> {
         let entries = match self {
@@ -306,7 +330,10 @@ impl Plain {
         let mut seen = vec![false; names.len()];
         for (key, value) in entries {
             let Some(i) = names.iter().position(|name| *name == key) else {
-                return Err(<Error as de::Error>::unknown_field(&key, names).within(&key));
+                if deny_unknown {
+                    return Err(<Error as de::Error>::unknown_field(&key, names).within(&key));
+                }
+                continue;
             };
             if seen[i] {
                 return Err(de::Error::duplicate_field(names[i]));
@@ -314,7 +341,27 @@ impl Plain {
             seen[i] = true;
             set(i, value).map_err(|e| e.within(&key))?;
         }
-        Ok(())
+        match required.iter().find(|&&i| !seen[i]) {
+            Some(&i) => Err(de::Error::missing_field(names[i])),
+            None => Ok(()),
+        }
+    }
+
+    /// An array read item by item by `read` (a hand-written reader), each
+    /// error marked with its index, as serde reads a `Vec`; anything but an
+    /// array is refused as serde refuses it.
+    pub fn list_with<T>(self, read: fn(Plain) -> Result<T, Error>) -> Result<Vec<T>, Error> {
+        let items: Vec<Plain> = match self {
+            Plain::List(items) => items,
+            Plain::Numbers(numbers) => numbers.into_iter().map(Plain::Number).collect(),
+            other => {
+                return match Vec::<de::IgnoredAny>::deserialize(other) {
+                    Err(e) => Err(e),
+                    Ok(_) => Ok(Vec::new()),
+                }
+            }
+        };
+        items.into_iter().enumerate().map(|(i, item)| read(item).map_err(|e| e.at_index(i))).collect()
     }
 
     /// What kind of value this is, for messages.

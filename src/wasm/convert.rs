@@ -71,11 +71,6 @@ pub(crate) fn object_arg(value: &JsValue, what: &str) -> Result<Plain, JsValue> 
     Ok(plain)
 }
 
-/// A value that must be an object, read as `T`.
-pub(crate) fn read_object<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsValue> {
-    object_arg(value, what)?.read().map_err(js_error)
-}
-
 pub(crate) fn type_error(name: &str, expected: &str, got: &JsValue) -> JsValue {
     let kind = if got.is_null() { "null".to_string() } else { got.js_typeof().as_string().unwrap_or_default() };
     let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };

@@ -23,8 +23,8 @@ pub use app::App;
 pub use montecarlo::{run_monte_carlo_js, MonteCarloBatch};
 
 use convert::{
-    canvas_arg, count_arg, js_error, look_arg, number_arg, object_arg, read_config, read_object, read_value, text_arg,
-    to_js, to_ts, type_error,
+    canvas_arg, count_arg, js_error, look_arg, number_arg, object_arg, read_config, read_value, text_arg, to_js, to_ts,
+    type_error,
 };
 
 use crate::error::{Error, Kind, Num};
@@ -201,7 +201,7 @@ pub fn draw_monte_carlo(
     #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
 ) -> Result<(), JsValue> {
     use plotters::prelude::IntoDrawingArea;
-    let result: crate::draw::histogram::Bars = read_object(&result, "result")?;
+    let result = crate::draw::histogram::Bars::from_plain(object_arg(&result, "result")?).map_err(js_error)?;
     let look = look_arg(&look)?;
     let backend = canvas_arg(canvas, "canvas")?;
     crate::draw::histogram::draw(&backend.into_drawing_area(), &result, &look)

@@ -2,10 +2,11 @@
 //! once, or a few runs at a time, and the flat form in which a worker hands
 //! its runs' outcomes to the page.
 
-use super::convert::{count_arg, js_error, read_object, read_with, to_js, to_ts};
+use super::convert::{count_arg, js_error, object_arg, read_with, to_js, to_ts};
 use crate::error::{Error, Kind, Result};
 use crate::model::state::N;
 use crate::run::montecarlo::{MonteCarlo, MonteCarloConfig, MonteCarloResult, Outcome};
+use crate::run::plain::Plain;
 use js_sys::Reflect;
 use serde::Deserialize;
 use tsify::Ts;
@@ -38,6 +39,24 @@ pub struct Outcomes {
     #[tsify(type = "Float64Array")]
     numbers: Vec<f64>,
     errors: Vec<String>,
+}
+
+impl Outcomes {
+    /// Read from a plain value as the derived `Deserialize` reads it (the
+    /// same chunk, or the same error), in one walk compiled once.
+    fn from_plain(value: Plain) -> Result<Outcomes> {
+        let mut chunk = Outcomes { start: 0, numbers: Vec::new(), errors: Vec::new() };
+        value.read_fields(&["start", "numbers", "errors"], &mut |i, v| {
+            let c = &mut chunk;
+            match i {
+                0 => c.start = v.read()?,
+                1 => c.numbers = v.read()?,
+                _ => c.errors = v.read()?,
+            }
+            Ok(())
+        })?;
+        Ok(chunk)
+    }
 }
 
 /// Runs' outcomes in the flat form of [`Outcomes`]: the numbers and the messages.
@@ -179,7 +198,7 @@ impl MonteCarloBatch {
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Outcomes")] outcomes: JsValue,
     ) -> Result<f64, JsValue> {
-        let chunk: Outcomes = read_object(&outcomes, "outcomes")?;
+        let chunk = Outcomes::from_plain(object_arg(&outcomes, "outcomes")?).map_err(js_error)?;
         let runs = decode(&chunk).map_err(|e| js_error(e.within("outcomes")))?;
         Ok(self.0.record_runs(chunk.start, runs).map_err(|e| js_error(e.within("outcomes")))? as f64)
     }
