@@ -267,6 +267,103 @@ impl Plain {
         T::deserialize(self)
     }
 
+    /// This value read as `Option<T>`: `null` is `None`, anything else is
+    /// read as `T`, as serde reads an `Option` field.
+    pub fn optional<T: for<'a> Deserialize<'a>>(self) -> Result<Option<T>, Error> {
+        match self {
+            Plain::Null => Ok(None),
+            value => T::deserialize(value).map(Some),
+        }
+    }
+
+    /// This value read as `Option<T>` by `read` (a hand-written reader),
+    /// `null` as `None`.
+    pub fn optional_with<T>(self, read: fn(Plain) -> Result<T, Error>) -> Result<Option<T>, Error> {
+        match self {
+            Plain::Null => Ok(None),
+            value => read(value).map(Some),
+        }
+    }
+
+    /// Read an object as a struct whose fields are `names` (in their
+    /// declared order), as serde's derive with `deny_unknown_fields` reads
+    /// one through [`Plain::read`], with the same errors in the same order
+    /// (`invalid type: …, expected an object`; `unknown field `x`,
+    /// expected one of …` at the key; `duplicate field `x``; a field's own
+    /// error under its key), but in one walk that is compiled once: `set`
+    /// stores the value of field `names[i]`. Fields left out keep what the
+    /// caller gave them.
+    pub fn read_fields(
+        self,
+        names: &'static [&'static str],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        self.walk_fields(names, true, &[], set)
+    }
+
+    /// [`Plain::read_fields`] for a struct without `deny_unknown_fields`,
+    /// whose fields `required` (indices into `names`, in their declared
+    /// order) have no default: other keys are passed over, and the first
+    /// required field left out is refused as the derive refuses it
+    /// (`missing field `x``).
+    pub fn read_known_fields(
+        self,
+        names: &'static [&'static str],
+        required: &[usize],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        self.walk_fields(names, false, required, set)
+    }
+
+    #[inline(never)]
+    fn walk_fields(
+        self,
+        names: &'static [&'static str],
+        deny_unknown: bool,
+        required: &[usize],
+        set: &mut dyn FnMut(usize, Plain) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        let entries = match self {
+            Plain::Object(entries) => entries,
+            other => return Err(de::Error::invalid_type(other.unexpected(), &"an object")),
+        };
+        let mut seen = vec![false; names.len()];
+        for (key, value) in entries {
+            let Some(i) = names.iter().position(|name| *name == key) else {
+                if deny_unknown {
+                    return Err(<Error as de::Error>::unknown_field(&key, names).within(&key));
+                }
+                continue;
+            };
+            if seen[i] {
+                return Err(de::Error::duplicate_field(names[i]));
+            }
+            seen[i] = true;
+            set(i, value).map_err(|e| e.within(&key))?;
+        }
+        match required.iter().find(|&&i| !seen[i]) {
+            Some(&i) => Err(de::Error::missing_field(names[i])),
+            None => Ok(()),
+        }
+    }
+
+    /// An array read item by item by `read` (a hand-written reader), each
+    /// error marked with its index, as serde reads a `Vec`; anything but an
+    /// array is refused as serde refuses it.
+    pub fn list_with<T>(self, read: fn(Plain) -> Result<T, Error>) -> Result<Vec<T>, Error> {
+        let items: Vec<Plain> = match self {
+            Plain::List(items) => items,
+            Plain::Numbers(numbers) => numbers.into_iter().map(Plain::Number).collect(),
+            other => {
+                return match Vec::<de::IgnoredAny>::deserialize(other) {
+                    Err(e) => Err(e),
+                    Ok(_) => Ok(Vec::new()),
+                }
+            }
+        };
+        items.into_iter().enumerate().map(|(i, item)| read(item).map_err(|e| e.at_index(i))).collect()
+    }
+
     /// What kind of value this is, for messages.
     pub fn kind(&self) -> &'static str {
         match self {
