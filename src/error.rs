@@ -68,18 +68,24 @@ pub struct Error {
 impl Error {
     /// `{path} must {expected}, got {actual}`.
     pub fn range(kind: Kind, path: impl Into<String>, expected: impl Into<String>, actual: impl fmt::Display) -> Self {
-        Error {
-            kind,
-            path: path.into(),
-            range: Some(Box::new((expected.into(), actual.to_string()))),
-            message: String::new(),
-            label: None,
-        }
+        Self::ranged(kind, path.into(), expected.into(), actual.to_string())
+    }
+
+    // The generic constructors' one body, compiled once for their many
+    // callers.
+    #[inline(never)]
+    fn ranged(kind: Kind, path: String, expected: String, actual: String) -> Self {
+        Error { kind, path, range: Some(Box::new((expected, actual))), message: String::new(), label: None }
     }
 
     /// `{path}: {message}`, or the bare message when the path is empty.
     pub fn new(kind: Kind, path: impl Into<String>, message: impl Into<String>) -> Self {
-        Error { kind, path: path.into(), range: None, message: message.into(), label: None }
+        Self::plain(kind, path.into(), message.into())
+    }
+
+    #[inline(never)]
+    fn plain(kind: Kind, path: String, message: String) -> Self {
+        Error { kind, path, range: None, message, label: None }
     }
 
     /// The same error, for a value that sits under `key` of an object.
