@@ -180,6 +180,7 @@ test('Per contact moves the whole screen to the contact browsed, and back to the
   await page.keyboard.press(',');
   await page.waitForFunction(() => document.getElementById('figure-which').textContent.endsWith('2 of 3'));
   await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, two.heatmap);
+  await page.waitForFunction((caption) => document.getElementById('scene-caption').textContent === caption, two.caption);
   assert.deepEqual(await screen(page), two);
   // In another view of P, that view of contact 2.
   await page.keyboard.press('v');
@@ -199,6 +200,8 @@ test('Per contact moves the whole screen to the contact browsed, and back to the
   // differ in size here: its words say what it shows; its pixels are
   // compared below, once Per contact is left.)
   await page.waitForFunction((words) => document.getElementById('heatmap').getAttribute('aria-label') === words, three.heatWords);
+  // The scene's caption follows on its next frame.
+  await page.waitForFunction((caption) => document.getElementById('scene-caption').textContent === caption, three.caption);
   const { heatmap: _, ...followed } = await screen(page);
   const { heatmap: __, ...live } = three;
   assert.deepEqual(followed, live);
@@ -207,6 +210,7 @@ test('Per contact moves the whole screen to the contact browsed, and back to the
   await page.keyboard.press('w');
   await page.waitForFunction(() => document.getElementById('scene-caption').textContent.startsWith('Contact 3'));
   await page.waitForFunction((url) => document.getElementById('heatmap').toDataURL('image/png') === url, three.heatmap);
+  await page.waitForFunction((caption) => document.getElementById('scene-caption').textContent === caption, three.caption);
   assert.deepEqual(await screen(page), three);
   assert.deepEqual(problems, []);
   await page.close();
