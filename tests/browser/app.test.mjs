@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { openApp, output, root, useBrowser } from './harness.mjs';
+import { contactsDone, openApp, output, root, useBrowser } from './harness.mjs';
 
 const env = useBrowser();
 
@@ -15,14 +15,6 @@ async function fastest(page) {
   await page.locator('#speed').fill('100');
 }
 
-/** Wait until `n` contacts are in the log and none is being filtered. */
-async function contactsDone(page, n) {
-  await page.waitForFunction(
-    (n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'),
-    n,
-    { timeout: 20000 },
-  );
-}
 
 const pixels = (page, id) => page.evaluate((id) => document.getElementById(id).toDataURL('image/png'), id);
 
@@ -38,7 +30,7 @@ async function notBlank(page, id) {
 
 test('the page loads with no console error or failed request, and draws', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   for (const id of ['scene', 'traces', 'heatmap']) {
     assert.ok((await notBlank(page, id)) > 0.01, `${id} canvas is blank`);
   }
@@ -53,12 +45,12 @@ test('the page loads with no console error or failed request, and draws', async 
 test('pressing Next contact until the page says identified determines all six states', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   let contacts = 1;
   while (!(await statusMain(page)).startsWith('Identified') && contacts < 10) {
     await button(page, 'Next contact').click();
     contacts += 1;
-    await contactsDone(page, contacts);
+    await contactsDone(page, contacts, 20000);
   }
   assert.match(await statusMain(page), /^Identified: all six uncertainties determined after \d+ contacts$/);
   const statuses = await page.locator('#states .status').allTextContents();
@@ -104,10 +96,10 @@ for (const [name, moves, shot] of [
 test('the traces and the heatmap change between contacts', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   const before = { traces: await pixels(page, 'traces'), heatmap: await pixels(page, 'heatmap'), scene: await pixels(page, 'scene') };
   await button(page, 'Turn 180°').click();
-  await contactsDone(page, 2);
+  await contactsDone(page, 2, 20000);
   // The Turn's animation has ended when the caption names the turned peg.
   await page.waitForFunction(() => document.querySelector('#scene-caption').textContent === 'Contact 2 · after Turn 180° · peg turned 180°');
   assert.notEqual(await pixels(page, 'traces'), before.traces, 'traces did not change');
@@ -122,9 +114,9 @@ test('the traces and the heatmap change between contacts', async () => {
 test('a bad value in an input shows an error beside it and the session keeps its state', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await button(page, 'Reverse sliding').click();
-  await contactsDone(page, 2);
+  await contactsDone(page, 2, 20000);
   const before = { status: await statusMain(page), log: await page.locator('#log').innerHTML(), traces: await pixels(page, 'traces') };
   const force = page.getByLabel('Force σ (N)');
   const error = force.locator('xpath=following-sibling::span[1]');
@@ -162,14 +154,14 @@ test('a bad value in an input shows an error beside it and the session keeps its
   await force.fill('0.3');
   await force.press('Tab');
   assert.equal(await error.textContent(), '');
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   assert.deepEqual(problems, []);
   await page.close();
 });
 
 test('pause, step and the keyboard', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await button(page, 'Pause').click();
   await button(page, 'Play').waitFor();
   await button(page, 'Next contact').click();
@@ -199,7 +191,7 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
     new MutationObserver(() => window.announced.push(document.getElementById('announce').textContent))
       .observe(document.getElementById('announce'), { childList: true, characterData: true, subtree: true });
   });
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   const heard = await page.evaluate(() => window.announced);
   assert.deepEqual(heard, [await page.locator('#announce').textContent()], 'one announcement for the first contact');
   assert.match(heard[0], /^Contact 1 done\. Known: F; only the sum α \+ β \+ γ/);
@@ -219,7 +211,7 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
   // "Determined" is dark enough to read: 5.9:1 on white.
   await fastest(page);
   await button(page, 'Play').click();
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   const colour = await page.locator('#states li[data-status="determined"] .status').first().evaluate((td) => getComputedStyle(td).color);
   assert.equal(colour, 'rgb(0, 115, 79)');
   // From the keyboard, Enter presses the button that has the focus.
@@ -236,7 +228,7 @@ test('shortcuts work after a click on a button, the slider or a checkbox; a scre
 test('with reduced motion asked for, a move jumps to its new pose instead of swinging over', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await page.emulateMedia({ reducedMotion: 'reduce' });
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await page.evaluate(() => {
     window.captions = [];
     new MutationObserver(() => window.captions.push(document.getElementById('scene-caption').textContent))
@@ -255,7 +247,7 @@ test('axe-core finds no accessibility violation, before and after a run is ident
   await page.addScriptTag({ path: join(root, 'node_modules', 'axe-core', 'axe.min.js') });
   const violations = () => page.evaluate(async () =>
     (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   assert.deepEqual(await violations(), []);
   await fastest(page);
   await button(page, 'Paper sequence 1').click();
@@ -324,7 +316,7 @@ test('a Monte Carlo batch shared over any number of workers is the one-worker ba
 
 test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, and compares strategies', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await page.getByRole('textbox', { name: 'Runs', exact: true }).fill('30000');
   await page.getByRole('textbox', { name: 'Workers', exact: true }).fill('2');
   await button(page, 'Run Monte Carlo').click();
@@ -368,20 +360,20 @@ test('a Monte Carlo batch runs in a worker, reports progress, can be cancelled, 
 test('a combined move, the greedy strategy and the consistency check', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   // The predicted gains show beside the moves.
   assert.match(await button(page, 'Turn 180°').textContent(), /^Turn 180°\+\d+\.\d$/);
   await page.getByRole('combobox', { name: 'Combined move' }).selectOption('turn+reverse');
   await button(page, 'Combine').click();
-  await contactsDone(page, 2);
+  await contactsDone(page, 2, 20000);
   assert.equal(await page.locator('#log h3').nth(1).textContent(), 'Contact 2 — Turn 180° + Reverse sliding');
   assert.equal(await page.locator('#states li').nth(1).getAttribute('data-status'), 'determined');
 
   await page.getByRole('combobox', { name: 'Strategy' }).selectOption('greedy');
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   for (let n = 2; n <= 3; n++) {
     await button(page, 'Next contact').click();
-    await contactsDone(page, n);
+    await contactsDone(page, n, 20000);
   }
   assert.equal(await statusMain(page), 'Identified: all six uncertainties determined after 3 contacts');
   assert.match(await page.locator('#log .reason').nth(1).textContent(), /^largest predicted information gain/);
@@ -412,7 +404,7 @@ async function importAndRun(page, files, moves) {
 test('recorded wrench files run like simulated ones, and bad files are refused without loss', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   const before = { status: await statusMain(page), log: await page.locator('#log').innerHTML() };
   for (const [file, message] of [
     ['bad/not-a-number.csv', 'not-a-number.csv: line 4, column 4 (Mx): "abc" is not a number'],
@@ -441,7 +433,7 @@ test('recorded wrench files run like simulated ones, and bad files are refused w
 test('a log with its own column names is mapped by hand once, and a logger\'s counts, bias and spikes are read right', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   const { readFile } = await import('node:fs/promises');
   const text = (await readFile(dataFile('paper-seq1.csv'), 'utf8'))
     .replace('contact,t,Fx,Fy,Fz,Mx,My,Mz', 'contact,time_s,force_1,force_2,force_3,moment_1,moment_2,moment_3');
@@ -556,23 +548,23 @@ test('simulate, export the samples, import them: the same estimates', async () =
 test('a shared link replays the run step for step; a bad link opens the default and says why', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);
   await fastest(page);
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await page.getByRole('textbox', { name: 'Seed', exact: true }).fill('17');
   await page.getByRole('textbox', { name: 'Seed', exact: true }).press('Tab');
-  await contactsDone(page, 1);
+  await contactsDone(page, 1, 20000);
   await button(page, 'Next contact').click();
-  await contactsDone(page, 2);
+  await contactsDone(page, 2, 20000);
   await button(page, 'Turn 180°').click();
-  await contactsDone(page, 3);
+  await contactsDone(page, 3, 20000);
   await button(page, 'Next contact').click();
-  await contactsDone(page, 4);
+  await contactsDone(page, 4, 20000);
   await button(page, 'Copy link').click();
   const link = await page.getByRole('textbox', { name: 'Link to this run' }).inputValue();
   assert.match(link, /#run=1&config=/);
   const log = await page.locator('#log').innerHTML();
 
   const other = await openApp(env.browser, link);
-  await contactsDone(other.page, 4);
+  await contactsDone(other.page, 4, 20000);
   assert.equal(await other.page.locator('#log').innerHTML(), log);
   assert.equal(await other.page.locator('#status-error').textContent(), '');
   await other.page.close();
@@ -585,7 +577,7 @@ test('a shared link replays the run step for step; a bad link opens the default 
   ]) {
     const bad = await openApp(env.browser, env.server.url + hash);
     await bad.page.waitForFunction((w) => document.getElementById('status-error').textContent.startsWith(w), why);
-    await contactsDone(bad.page, 1);
+    await contactsDone(bad.page, 1, 20000);
     await bad.page.close();
   }
   assert.deepEqual(problems, []);

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
-import { output, root, useBrowser } from './harness.mjs';
+import { contactsDone, output, root, useBrowser } from './harness.mjs';
 
 const env = useBrowser();
 
@@ -44,13 +44,6 @@ async function fastest(page) {
   await page.locator('#speed').fill('100');
 }
 
-async function contactsDone(page, n) {
-  await page.waitForFunction(
-    (n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'),
-    n,
-    { timeout: 30000 },
-  );
-}
 
 async function identified(page) {
   await page.waitForFunction(() => document.querySelector('#status-main').textContent.startsWith('Identified'), null, { timeout: 30000 });

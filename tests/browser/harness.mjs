@@ -59,3 +59,12 @@ export function useBrowser() {
   });
   return env;
 }
+
+/** Wait until `n` contacts are in the log and none is being filtered. */
+export async function contactsDone(page, n, timeout = 30000) {
+  await page.waitForFunction(
+    (n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'),
+    n,
+    { timeout },
+  );
+}

@@ -2,21 +2,13 @@
 // or with a screen reader meets them, in headless Chromium.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, useBrowser } from './harness.mjs';
+import { contactsDone, openApp, useBrowser } from './harness.mjs';
 
 const env = useBrowser();
 
 const button = (page, name) => page.getByRole('button', { name, exact: true });
 const statusMain = (page) => page.locator('#status-main').textContent();
 
-/** Wait until `n` contacts are in the log and none is being filtered. */
-async function contactsDone(page, n) {
-  await page.waitForFunction(
-    (n) => document.querySelectorAll('#log > li').length === n && !document.querySelector('#status-main').textContent.includes('filtering'),
-    n,
-    { timeout: 30000 },
-  );
-}
 
 /** Every text the element `id` shows from now on, in `window.heard[id]`. */
 async function listen(page, id) {

@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { openApp, output, root, useBrowser } from './harness.mjs';
+import { contactsDone, openApp, output, root, useBrowser } from './harness.mjs';
 
 const env = useBrowser();
 
@@ -238,8 +238,7 @@ test('each screen keeps its own run: the Lesson and the Challenge lose nothing o
   await page.getByRole('button', { name: 'Randomise truth', exact: true }).click();
   await idle();
   await page.locator('#move-reverse').click();
-  await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
-  await idle();
+  await contactsDone(page, 2);
   const lab = await runShown(page);
   // The Lesson tells paper sequence 1 in a copy; the Lab's run is as it was.
   await page.locator('#screen-lesson').click();
@@ -261,8 +260,7 @@ test('each screen keeps its own run: the Lesson and the Challenge lose nothing o
   await page.locator('#screen-challenge').click();
   await idle();
   await page.locator('#move-turn').click();
-  await page.waitForFunction(() => document.querySelectorAll('#log > li').length === 2, null, { timeout: 30000 });
-  await idle();
+  await contactsDone(page, 2);
   const round = await runShown(page);
   await page.locator('#screen-lesson').click();
   await page.locator('#screen-challenge').click();
