@@ -9,6 +9,7 @@
 //! the input at fault. A page shows it with a screen label in place of the
 //! path ([`Error::labelled`]); the API keeps the path.
 
+use serde::de;
 use serde::Serialize;
 use std::fmt;
 
@@ -156,6 +157,76 @@ impl serde::de::Error for Error {
     fn custom<T: fmt::Display>(msg: T) -> Self {
         Error::new(Kind::Type, "", msg.to_string())
     }
+
+    // serde's own wording, with the value described by `unexpected`: serde
+    // quotes a string with `{:?}`, whose Unicode tables cost the .wasm 10 KB.
+    fn invalid_type(unexp: de::Unexpected, exp: &dyn de::Expected) -> Self {
+        Error::new(Kind::Type, "", format!("invalid type: {}, expected {exp}", unexpected(unexp)))
+    }
+
+    fn invalid_value(unexp: de::Unexpected, exp: &dyn de::Expected) -> Self {
+        Error::new(Kind::Type, "", format!("invalid value: {}, expected {exp}", unexpected(unexp)))
+    }
+}
+
+/// A value as serde's `Unexpected` describes it ("string \"abc\"", "integer
+/// `3`", "floating point `2.0`", "map"), word for word. A string is quoted
+/// as Rust's `{:?}` quotes it, `\"`, `\\`, `\t`, `\r`, `\n`, `\0` and the
+/// other control characters as `\u{..}`, and so are the invisible format
+/// characters a CSV exported on Windows or a pasted config can carry (a
+/// byte-order mark, a zero-width space, a direction mark). Unlike `{:?}`, a
+/// combining mark or an unassigned code point is printed as it is.
+fn unexpected(u: de::Unexpected) -> String {
+    use de::Unexpected::*;
+    match u {
+        Bool(b) => format!("boolean `{b}`"),
+        Unsigned(i) => format!("integer `{i}`"),
+        Signed(i) => format!("integer `{i}`"),
+        Float(f) => {
+            let mut s = format!("floating point `{f}");
+            if f.is_finite() && !s.contains('.') {
+                s.push_str(".0");
+            }
+            s + "`"
+        }
+        Char(c) => format!("character `{c}`"),
+        Str(s) => {
+            let mut q = String::from("string \"");
+            for c in s.chars() {
+                match c {
+                    '"' => q.push_str("\\\""),
+                    '\\' => q.push_str("\\\\"),
+                    '\t' => q.push_str("\\t"),
+                    '\r' => q.push_str("\\r"),
+                    '\n' => q.push_str("\\n"),
+                    '\0' => q.push_str("\\0"),
+                    c if c.is_control() || invisible(c) => q.push_str(&format!("\\u{{{:x}}}", c as u32)),
+                    c => q.push(c),
+                }
+            }
+            q.push('"');
+            q
+        }
+        Bytes(_) => "byte array".into(),
+        Unit => "unit value".into(),
+        Option => "Option value".into(),
+        NewtypeStruct => "newtype struct".into(),
+        Seq => "sequence".into(),
+        Map => "map".into(),
+        Enum => "enum".into(),
+        UnitVariant => "unit variant".into(),
+        NewtypeVariant => "newtype variant".into(),
+        TupleVariant => "tuple variant".into(),
+        StructVariant => "struct variant".into(),
+        Other(other) => other.into(),
+    }
+}
+
+/// The format characters `{:?}` escapes that a text file or a paste brings:
+/// the soft hyphen, the zero-width and direction marks, the line and
+/// paragraph separators, the word joiner and the byte-order mark.
+fn invisible(c: char) -> bool {
+    matches!(c, '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}' | '\u{feff}')
 }
 
 /// A result with this crate's [`Error`].
@@ -201,5 +272,62 @@ mod tests {
         assert_eq!(Num(95.0).to_string(), "95");
         assert_eq!(Num(f64::NAN).to_string(), "NaN");
         assert_eq!(Num(f64::INFINITY).to_string(), "inf");
+    }
+
+    #[test]
+    fn values_are_described_as_serde_describes_them() {
+        use de::Unexpected::*;
+        let texts = [
+            "",
+            "abc",
+            "say \"hi\"",
+            "C:\\logs\\run.csv",
+            "tab\there",
+            "a\r\nb",
+            "nul\0",
+            "\u{7}bell",
+            "\u{7f}\u{85}\u{9f}",
+            "Fx [N·mm]",
+            "α + β + γ",
+            "\u{feff}Fx",
+            "zero\u{200b}width",
+            "\u{200e}\u{202e}",
+            "\u{2028}\u{2029}",
+            "soft\u{ad}hyphen",
+            "\u{2060}",
+            "naïve 日本 🙂",
+            "'single'",
+        ];
+        for t in texts {
+            assert_eq!(unexpected(Str(t)), Str(t).to_string(), "{t:?}");
+        }
+        let others = [
+            Bool(true),
+            Unsigned(7),
+            Signed(-3),
+            Float(2.0),
+            Float(-0.5),
+            Float(1e300),
+            Float(f64::NAN),
+            Float(f64::INFINITY),
+            Char('x'),
+            Bytes(b"ab"),
+            Unit,
+            Option,
+            NewtypeStruct,
+            Seq,
+            Map,
+            Enum,
+            UnitVariant,
+            NewtypeVariant,
+            TupleVariant,
+            StructVariant,
+            Other("a thing"),
+        ];
+        for u in others {
+            assert_eq!(unexpected(u), u.to_string());
+        }
+        let e = <Error as de::Error>::invalid_type(Str("\u{feff}3"), &"a number");
+        assert_eq!(e.to_string(), "invalid type: string \"\\u{feff}3\", expected a number");
     }
 }

@@ -24,8 +24,8 @@
 //!    read from;
 //! 5. [`report`]: P printed as the paper prints it, descriptions, one
 //!    sample's literal equations, the 2σ ellipses, the reproduction notes;
-//! 6. [`draw`]: the traces, the P heatmap and the Monte Carlo histogram, with
-//!    plotters on any backend (an HTML canvas in the app, SVG in the tests);
+//! 6. [`draw`]: the traces and the P heatmap, with plotters on any backend
+//!    (an HTML canvas in the app, SVG in the tests);
 //! 7. [`app`]: the app's controller, which decides everything the page
 //!    shows, and the catalogue the page lists;
 //! 8. `wasm` (WebAssembly only): the thin layer that speaks to JavaScript.

@@ -1,29 +1,19 @@
 //! The charts, drawn natively to SVG with the code the app draws them with
-//! on a canvas: the heatmap prints P as the paper does, the traces and the
-//! Monte Carlo histogram carry their labels.
+//! on a canvas: the heatmap prints P as the paper does, the traces carry
+//! their labels. (The page draws the Monte Carlo histogram itself:
+//! tests/browser/histogram.test.mjs.)
 
 // In WebAssembly (`wasm-pack test --node`) each `#[test]` is a wasm-bindgen test.
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use contact_ekf::draw::traces::Figures;
-use contact_ekf::draw::{heatmap, histogram, traces, Look, Palette};
+use contact_ekf::draw::{heatmap, traces, Look, Palette};
 use contact_ekf::model::moves::{ContactChange, Move};
 use contact_ekf::model::presets::Preset;
 use contact_ekf::run::config::ScenarioConfig;
-use contact_ekf::run::montecarlo::{run_monte_carlo, MonteCarloConfig, MonteCarloResult};
 use contact_ekf::run::session::Session;
-use contact_ekf::run::strategy::StrategyKind;
 use plotters::prelude::*;
-
-#[cfg(not(target_arch = "wasm32"))]
-use contact_ekf::run::montecarlo::system_clock;
-
-/// Monte Carlo's clock in WebAssembly, which has no `std::time::Instant`.
-#[cfg(target_arch = "wasm32")]
-fn system_clock() -> f64 {
-    js_sys::Date::now() / 1000.0
-}
 
 /// In WebAssembly plotters measures text in the browser's DOM (its
 /// `style/font/web.rs`: a `<span>`'s `offsetWidth` and `offsetHeight`), and
@@ -120,24 +110,6 @@ fn the_traces_label_each_panel_and_each_move() {
     assert!(t.iter().any(|s| s == "400"), "the sample axis runs over both contacts: {t:?}");
 }
 
-#[test]
-fn the_histogram_has_a_labelled_x_axis() {
-    let config = MonteCarloConfig {
-        runs: Some(60),
-        strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy]),
-        ..Default::default()
-    };
-    let result = run_monte_carlo(&config, system_clock).unwrap();
-    let out = svg(800, 300, |root| histogram::draw(root, &(&result).into(), &Look::at(1.0)).unwrap());
-    let t = texts(&out);
-    assert!(t.iter().any(|s| s.starts_with("Contacts until every state was determined")), "{t:?}");
-    for label in ["1", "2", "3", "10", "none"] {
-        assert!(t.iter().any(|s| s == label), "no x label {label}: {t:?}");
-    }
-    assert!(t.iter().any(|s| s.ends_with('%')), "the y axis is in % of runs: {t:?}");
-    assert!(t.iter().any(|s| s == "random") && t.iter().any(|s| s == "greedy"), "a legend per strategy: {t:?}");
-}
-
 /// A `<text>` element as drawn: its text, size in px (the SVG backend writes
 /// `font-size` as the size / 1.24; a canvas gets the size itself), and its
 /// box as plotters measures it.
@@ -222,23 +194,11 @@ fn session_with(contacts: usize, samples: usize) -> Session {
     session
 }
 
-fn monte_carlo(max_contacts: usize) -> MonteCarloResult {
-    let scenario = ScenarioConfig { max_contacts: Some(max_contacts), ..Default::default() };
-    let config = MonteCarloConfig {
-        scenario,
-        runs: Some(20),
-        strategies: Some(vec![StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen]),
-        ..Default::default()
-    };
-    run_monte_carlo(&config, system_clock).unwrap()
-}
-
 #[test]
 fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
     let look = Look { text: 1.4, contrast: true, ..Look::default() };
     let session = session_with(8, 200);
     let (p, sigma) = (session.filter().P, *session.prior_sigma());
-    let mc = monte_carlo(10);
     let charts: Vec<(&str, u32, u32, String)> = vec![
         (
             "traces",
@@ -264,8 +224,6 @@ fn large_projector_text_is_never_smaller_than_18_px_nor_clipped() {
             340,
             svg(300, 340, |root| heatmap::draw(root, &p, &sigma, heatmap::View::Relative, &look).unwrap()),
         ),
-        ("histogram", 800, 300, svg(800, 300, |root| histogram::draw(root, &(&mc).into(), &look).unwrap())),
-        ("narrow histogram", 360, 300, svg(360, 300, |root| histogram::draw(root, &(&mc).into(), &look).unwrap())),
     ];
     for (name, width, height, out) in &charts {
         let (width, height) = (*width as f64, *height as f64);
@@ -473,31 +431,6 @@ fn long_traces_draw_a_bounded_number_of_points() {
 }
 
 #[test]
-fn histogram_labels_fit_however_many_groups() {
-    for max_contacts in [10, 200, 1000] {
-        let result = monte_carlo(max_contacts);
-        for (width, look) in [(800, Look::at(1.0)), (360, Look { text: 1.4, ..Look::default() })] {
-            let out = svg(width, 300, |root| histogram::draw(root, &(&result).into(), &look).unwrap());
-            let texts = drawn(&out);
-            let case = format!("{max_contacts} contacts on {width} px");
-            let labels: Vec<&Drawn> =
-                texts.iter().filter(|t| t.text == "none" || t.text.parse::<usize>().is_ok()).collect();
-            assert!(labels.iter().any(|t| t.text == "none"), "{case}: {labels:?}");
-            assert!(labels.len() >= 4, "{case}: {labels:?}");
-            if max_contacts == 10 && width == 800 {
-                assert_eq!(labels.len(), 11, "{case}: every bar labelled: {labels:?}");
-            }
-            for (k, a) in labels.iter().enumerate() {
-                assert!(a.x0 >= 0.0 && a.x1 <= width as f64, "{case}: {a:?} is clipped");
-                for b in &labels[k + 1..] {
-                    assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
-                }
-            }
-        }
-    }
-}
-
-#[test]
 fn a_figure_shows_one_contact_on_its_own_axes_under_the_papers_number() {
     let mut app = contact_ekf::app::controller::App::new().unwrap();
     app.load_preset("paper-seq1").unwrap();
@@ -566,37 +499,6 @@ fn short_traces_keep_every_label_apart_and_label_the_sample_axis_once() {
         assert!(axis[0].y1 > height as f64 - 30.0, "{case}: the sample axis is not at the bottom: {axis:?}");
         let values = texts.iter().filter(|t| t.text.contains('.') || t.text == "0").count();
         assert!(values >= 6, "{case}: {values} values on the y axes");
-    }
-}
-
-#[test]
-fn a_histogram_of_strategies_by_filters_names_each_once_and_keeps_its_labels_apart() {
-    use contact_ekf::draw::histogram::{BarRow, Bars};
-    use contact_ekf::filter::estimator::FilterKind;
-    let mut strategies = Vec::new();
-    for (s, strategy) in [StrategyKind::Random, StrategyKind::Greedy, StrategyKind::Eigen].into_iter().enumerate() {
-        for filter in FilterKind::ALL {
-            let mut histogram = vec![0; 11];
-            histogram[3 + s] = 150;
-            histogram[4 + s] = 40;
-            strategies.push(BarRow { strategy, filter, runs: 200, identified: 190, histogram });
-        }
-    }
-    let bars = Bars { max_contacts: 10, strategies };
-    let projector = Look { text: 1.385, line: 1.8, contrast: true, ..Look::default() };
-    for (width, height, look) in [(800, 300, &Look::at(1.0)), (560, 300, &projector), (360, 300, &projector)] {
-        let out = svg(width, height, |root| histogram::draw(root, &bars, look).unwrap());
-        let texts = drawn(&out);
-        let case = format!("{width}×{height}");
-        for name in ["random", "greedy", "eigen", "EKF", "Iterated EKF", "UKF", "Batch MAP"] {
-            assert_eq!(texts.iter().filter(|t| t.text == name).count(), 1, "{case}: {name} in the legend: {texts:?}");
-        }
-        for (k, a) in texts.iter().enumerate() {
-            assert!(a.x0 >= 0.0 && a.x1 <= width as f64, "{case}: {a:?} is clipped");
-            for b in &texts[k + 1..] {
-                assert!(!a.overlaps(b), "{case}: {a:?} overlaps {b:?}");
-            }
-        }
     }
 }
 

@@ -237,6 +237,19 @@ fn every_narration_is_true_of_its_run() {
                             sees_only(&session, k, coefficients(combo), &what);
                         }
                     }
+                    // "What knowing only their sum leaves" (eq. 15): the angles' σ
+                    // are those of the prior given α + β + γ exactly.
+                    if step.text.contains("what knowing only their sum leaves") {
+                        let a = [ALPHA, BETA, GAMMA];
+                        let column = a.map(|i| a.iter().map(|&j| before[(i, j)]).sum::<f64>());
+                        let total: f64 = column.iter().sum();
+                        for (n, &i) in a.iter().enumerate() {
+                            let left = (before[(i, i)] - column[n] * column[n] / total).sqrt();
+                            let ratio = left / c.P[(i, i)].sqrt();
+                            assert!((ratio - 1.0).abs() < 0.03, "{what}: σ({}) is {ratio} of eq. 15's", SYMBOLS[i]);
+                        }
+                        quoted += 1;
+                    }
                     for cell in &step.cells {
                         let v = c.P[(cell.row, cell.col)];
                         let (printed, _) = number(&cell.si);
@@ -279,6 +292,11 @@ fn the_turn_is_told_as_the_paper_tells_it() {
     assert!(first.text.contains("only through θ = α + β + γ"), "{}", first.text);
     assert!(first.cells.iter().any(|c| c.si == "0.0203") && first.cells.iter().any(|c| c.si == "−0.0102"));
     assert_eq!(first.cite, "Fig. 5 · eqs. 14, 15");
+    assert!(
+        first.text.contains("what knowing only their sum leaves (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and ρ = −½"),
+        "{}",
+        first.text
+    );
     // The Tilt adds no angle information; the Reverse separates α and γ.
     let tilt = &lesson.steps[5];
     assert!(tilt.text.contains("adds no angle information"), "{}", tilt.text);

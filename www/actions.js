@@ -9,7 +9,7 @@ import { saveFigurePng } from './panels/exports.js';
 import { moveFigure, togglePerContact } from './panels/figures.js';
 import { drawnHere, nextView, setView } from './panels/heat.js';
 import { toggleInside } from './panels/inside.js';
-import { drawHistogram } from './panels/montecarlo.js';
+import { showHistogram } from './panels/montecarlo.js';
 import { toggleRace, updateRace } from './panels/race.js';
 import { updateDescriptions } from './panels/status.js';
 import { makeContact, setSpeed, setSpeedStep, startScenario, step, takeBack, togglePlay } from './player.js';
@@ -25,7 +25,7 @@ export function showView(s, name) {
 export function redisplay(s) {
   applyDisplay(s);
   fitCanvases(s);
-  drawHistogram(s);
+  showHistogram(s);
   if (s.snap) updateRace(s);
 }
 

@@ -1,7 +1,7 @@
 // The page: its state, the WebAssembly App, the panels built from the
-// catalogue, and the listeners wired. The estimates and the traces, the
-// heatmap and the Monte Carlo histogram are drawn in Rust; the scene and the
-// uncertainty views by scene.js and uncertainty.js.
+// catalogue, and the listeners wired. The estimates and the traces and the
+// heatmap are drawn in Rust; the scene, the uncertainty views and the Monte
+// Carlo histogram by scene.js, uncertainty.js and histogram.js.
 import init, { App, catalogue } from '../pkg/contact_ekf.js';
 import { redisplay } from './actions.js';
 import { readDisplay } from './display.js';

@@ -43,7 +43,7 @@ function heading(ctx, s, titles, hints) {
 }
 
 /** Round tick steps: 1, 2 or 5 times a power of ten, about `count` of them over [lo, hi]. */
-function ticks(lo, hi, count) {
+export function ticks(lo, hi, count) {
   const raw = (hi - lo) / Math.max(1, count);
   const p = 10 ** Math.floor(Math.log10(raw));
   let step = [1, 2, 5, 10].map((k) => k * p).find((s) => s >= raw) || raw;

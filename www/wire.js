@@ -11,7 +11,7 @@ import { FILES, exportFile, savePngs } from './panels/exports.js';
 import { choosePair, dragEnd, dragMove, dragStart, orbitKey } from './panels/heat.js';
 import { importFiles, remapColumns, runImported } from './panels/import.js';
 import { follow, scrubTo, updateInside } from './panels/inside.js';
-import { cancelMonteCarlo, drawHistogram, exportMonteCarlo, runMonteCarlo } from './panels/montecarlo.js';
+import { cancelMonteCarlo, exportMonteCarlo, runMonteCarlo, showHistogram } from './panels/montecarlo.js';
 import { applySetting, isSetting } from './panels/settings.js';
 import { openLink, share } from './panels/share.js';
 import { setSpeed, startScenario } from './player.js';
@@ -118,7 +118,7 @@ export function wire(s) {
   }
   $('mc-cancel').addEventListener('click', () => cancelMonteCarlo(s));
   $('mc-export').addEventListener('click', () => exportMonteCarlo(s));
-  new ResizeObserver(() => drawHistogram(s)).observe($('mc-histogram').parentElement);
+  new ResizeObserver(() => showHistogram(s)).observe($('mc-histogram').parentElement);
 
   $('csv-files').addEventListener('change', (event) => {
     importFiles(s, [...event.target.files]);

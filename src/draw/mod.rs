@@ -1,11 +1,9 @@
-//! Drawing: the estimate traces, the P heatmap and the Monte Carlo
-//! histogram, with plotters, on any plotters backend (the app hands it an
-//! HTML canvas). A [`Look`] says how: the device-pixel ratio (so text and
+//! Drawing: the estimate traces and the P heatmap, with plotters, on any
+//! plotters backend (the app hands it an HTML canvas). A [`Look`] says how: the device-pixel ratio (so text and
 //! lines keep their size on HiDPI screens), larger text, heavier lines, and
 //! a projector palette.
 
 pub mod heatmap;
-pub mod histogram;
 pub mod traces;
 
 pub use crate::report::print::{minus, power_of_ten};
@@ -145,15 +143,15 @@ pub struct Palette {
     pub axis: RGBColor,
     /// Grid lines.
     pub grid: RGBColor,
-    /// The estimate and its ±2σ band, and the greedy strategy.
+    /// The estimate and its ±2σ band.
     pub estimate: RGBColor,
-    /// The truth, and the random strategy.
+    /// The truth.
     pub truth: RGBColor,
     /// Opacity of the ±2σ band.
     pub band: f64,
-    /// The eigen strategy's colour.
+    /// The race's third series (Okabe–Ito's bluish green).
     pub eigen: RGBColor,
-    /// The scripted strategy's colour.
+    /// The race's fourth series (Okabe–Ito's reddish purple).
     pub scripted: RGBColor,
     /// The heatmap's diverging scale from −1 through 0 to +1.
     pub heat: [(f64, RGBColor); 7],
@@ -195,6 +193,11 @@ pub struct SceneColours {
     pub blue_fill: &'static str,
     /// The fill of the plane of the remaining dependency: the green, fainter.
     pub green_fill: &'static str,
+    /// The eigen strategy's bars in the Monte Carlo histogram (the random
+    /// strategy's are the vermillion, the greedy one's the blue).
+    pub eigen: &'static str,
+    /// The scripted strategy's bars.
+    pub scripted: &'static str,
 }
 
 /// ColorBrewer RdBu, from −1 (blue) through 0 (white) to +1 (red): safe for
@@ -240,6 +243,8 @@ impl Palette {
             grid: "#e6e6e6",
             blue_fill: "rgba(0, 114, 178, 0.18)",
             green_fill: "rgba(0, 115, 79, 0.10)",
+            eigen: "#009e73",
+            scripted: "#cc79a7",
         },
     };
 
@@ -275,6 +280,8 @@ impl Palette {
             grid: "#c8c8c8",
             blue_fill: "rgba(0, 90, 140, 0.22)",
             green_fill: "rgba(0, 102, 74, 0.14)",
+            eigen: "#006e50",
+            scripted: "#a03c78",
         },
     };
 

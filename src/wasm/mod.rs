@@ -23,8 +23,7 @@ pub use app::App;
 pub use montecarlo::{run_monte_carlo_js, MonteCarloBatch};
 
 use convert::{
-    canvas_arg, count_arg, js_error, look_arg, number_arg, object_arg, read_config, read_value, text_arg, to_js, to_ts,
-    type_error,
+    count_arg, js_error, number_arg, object_arg, read_config, read_value, text_arg, to_js, to_ts, type_error,
 };
 
 use crate::error::{Error, Kind, Num};
@@ -191,21 +190,6 @@ pub fn filter_contact_js(
         return Err(js_error(Error::new(Kind::Numerical, "", "the result is not finite: the data are too extreme")));
     }
     Ok(flat)
-}
-
-/// Draw a Monte Carlo result as a histogram of contacts needed, per strategy.
-#[wasm_bindgen(js_name = drawMonteCarlo)]
-pub fn draw_monte_carlo(
-    #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "Bars")] result: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "number | Look")] look: JsValue,
-) -> Result<(), JsValue> {
-    use plotters::prelude::IntoDrawingArea;
-    let result = crate::draw::histogram::Bars::from_plain(object_arg(&result, "result")?).map_err(js_error)?;
-    let look = look_arg(&look)?;
-    let backend = canvas_arg(canvas, "canvas")?;
-    crate::draw::histogram::draw(&backend.into_drawing_area(), &result, &look)
-        .map_err(|e| js_error(Error::new(Kind::State, "", format!("drawing the histogram: {e}"))))
 }
 
 /// Read a sensor's log: `importWrenchCsv(text, options?) → { measurements,

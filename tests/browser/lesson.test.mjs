@@ -178,6 +178,24 @@ test('predict, then reveal: each guess is marked with its reason', async () => {
   await page.close();
 });
 
+test('going on by itself, the lesson goes on from a contact and stops at each question until Reveal', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson`);
+  await page.locator('#lesson-next').click();
+  assert.equal(await step(page), 2);
+  await page.getByLabel('Go on by itself').check();
+  assert.equal(await page.locator('#lesson-waits').isVisible(), false, 'no question at a contact');
+  // From contact 1 it goes on by itself to the question before the Turn, and says that it waits there.
+  await page.waitForFunction(() => document.querySelector('[data-lesson-step]').dataset.lessonStep === '3', null, { timeout: 30000 });
+  assert.ok(await page.locator('#lesson-predict').isVisible());
+  assert.ok(await page.locator('#lesson-waits').isVisible(), 'the wait for Reveal is shown');
+  await page.getByRole('button', { name: 'Reveal' }).click();
+  assert.equal(await step(page), 4);
+  assert.equal(await page.locator('#lesson-waits').isVisible(), false);
+  await page.getByLabel('Go on by itself').uncheck();
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 /** Make moves by hand, as a student who read the states would, until the
  *  round is over: a Turn while β is open, a Reverse while γ is, else a Tilt. */
 async function play(page) {

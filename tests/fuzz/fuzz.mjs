@@ -1329,12 +1329,11 @@ function genMonteCarloClass(r, heavy) {
   const steps = [{ label: 'new MonteCarlo', kind: 'new', name: 'MonteCarlo', args: [cfg], check: 'any' }];
   const n = heavy ? 2 : r.int(1, 8);
   for (let i = 0; i < n; i++) {
-    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [1, 'table'], [0.3, 'free'], [0.3, 'draw'], [2, 'outcomes'], [2, 'record']]);
+    const m = heavy ? 'step' : r.weighted([[2, 'total'], [5, 'step'], [3, 'result'], [2, 'csv'], [1, 'table'], [0.3, 'free'], [2, 'outcomes'], [2, 'record']]);
     if (m === 'step') steps.push({ label: 'step', kind: 'method', name: 'step', args: [heavy ? 2 ** 32 - 1 : r.pick([0, 1, 2, 5, 10, 100, -1, NaN, 2 ** 32 + 3, 1e308, '3', undefined, -0, 0.5])], check: 'any' });
     else if (m === 'outcomes') steps.push({ label: 'outcomes', kind: 'method', name: 'outcomes', args: [r.pick([0, 0, 1, 5, -1, NaN, '2', 1e308, undefined]), r.pick([0, 1, 3, 10, -1, NaN, 2 ** 32, undefined])], check: 'any' });
     // A chunk as a worker sends it, tampered with or not, or anything at all.
     else if (m === 'record') steps.push({ label: 'record', kind: 'method', name: 'record', args: [r.chance(0.8) ? `<outcomes:${r.pick(OUTCOME_TAMPERING)}>` : weirdValue(r)], check: 'any' });
-    else if (m === 'draw') steps.push({ label: 'drawMonteCarlo', kind: 'special', name: 'drawMonteCarlo', args: [fakeCanvas(r), r.chance(0.5) ? '<this.result()>' : weirdValue(r), r.pick([1, 2, 0, NaN])], check: 'any' });
     else steps.push({ label: m, kind: 'method', name: m, args: [], check: 'any' });
   }
   return { mode, expectValid: false, steps };
@@ -1560,7 +1559,6 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
     let obj = null;
     let objName = null;
     let freed = false;
-    let lastResult;
     let lastOutcomes;
     let stop = false;
     let restart = false;
@@ -1612,10 +1610,6 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
       } else if (s.name === 'replay_own_link') {
         if (!obj || typeof obj.replay !== 'function' || typeof obj.linkState !== 'function') { rec.cls = 'skipped'; calls.push(rec); continue; }
         fn = () => { const ls = obj.linkState(); return obj.replay(ls.config, ls.moves, ...(ls.by_hand !== undefined ? [ls.by_hand] : [])); };
-      } else if (s.name === 'drawMonteCarlo') {
-        if (!has('drawMonteCarlo')) { rec.cls = 'skipped'; calls.push(rec); continue; }
-        args = args.map((a) => (a === '<this.result()>' ? lastResult : a));
-        fn = () => pkg.drawMonteCarlo(...args);
       }
       const t0 = performance.now();
       let out;
@@ -1624,7 +1618,6 @@ function makeRunner(pkg, { probe = true, memBytes = () => null } = {}) {
         out = { cls: 'result' };
         if (s.kind === 'new') { obj = value; objName = s.name; }
         else if (s.name === 'free' && s.kind === 'method') freed = true;
-        else if (s.name === 'result') lastResult = value;
         else if (s.name === 'outcomes') lastOutcomes = value;
         const why = s.kind === 'new' ? null : CHECKS[s.check ?? 'any'](value, s);
         if (why) out = { cls: 'bad', message: why };

@@ -100,10 +100,8 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
   const band: boolean = table[0].nis.within;
   const filterShown: string | null = table[0].filter;
   console.log(numbers.length, done, band, filterShown, table[0].mean_contacts, page.csv());
-  const look: Look = { scale: 2, contrast: true };
-  const { drawMonteCarlo } = await import('../../pkg/contact_ekf.js');
-  drawMonteCarlo(canvas, page.result(), look);
-  drawMonteCarlo(canvas, stats, 1.5);
+  const shown: MonteCarloResult = page.result();
+  console.log(shown.max_contacts, shown.strategies[0].histogram[3]);
   worker.free();
   page.free();
 
@@ -129,7 +127,8 @@ export async function main(canvas: HTMLCanvasElement): Promise<void> {
   app.replay(back, []);
   const ellipses: Uncertainty = app.uncertainty(1, 2);
   console.log(ellipses.stages[0].axes, app.explain(null, null).x_post, app.log()[0]?.result.index);
-  app.drawTraces(canvas, { text: 1.25 }, 2);
+  const look: Look = { scale: 2, text: 1.25, contrast: true };
+  app.drawTraces(canvas, look, 2);
   app.drawTraces(canvas, 1);
   app.drawHeatmap(canvas, 'correlation', 1);
   console.log(app.samplesMade(), app.readingsCsv(), app.result().contacts_used);

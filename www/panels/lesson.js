@@ -142,10 +142,14 @@ export function back(s) {
   if (s.lesson) goTo(s, s.lesson.at - 1);
 }
 
-/** The next step after a while, while the presenter has asked for it. */
+/** The next step after a while, while the presenter has asked for it; a
+ *  question waits for Reveal, so that the class has its time to answer. */
 function schedule(s) {
   clearTimeout(s.lessonTimer);
-  if (!$('lesson-auto').checked || !s.lesson || s.lesson.at >= s.lesson.steps.length) return;
+  const on = $('lesson-auto').checked && s.lesson && s.lesson.at < s.lesson.steps.length;
+  const asking = on && !$('lesson-predict').hidden;
+  $('lesson-waits').hidden = !asking;
+  if (!on || asking) return;
   s.lessonTimer = setTimeout(() => { if (document.documentElement.dataset.screen === 'lesson') next(s); }, AUTO_MS);
 }
 

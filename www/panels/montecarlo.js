@@ -1,12 +1,13 @@
 // Monte Carlo: many runs of each strategy and filter, made by Web Workers
 // (montecarlo.js) and recorded in run order by the page's own batch, then
-// shown as a histogram (drawn in Rust) and a table.
-import { drawMonteCarlo, MonteCarlo } from '../../pkg/contact_ekf.js';
-import { look } from '../display.js';
+// shown as a histogram (drawn by www/histogram.js) and a table.
+import { MonteCarlo } from '../../pkg/contact_ekf.js';
+import { look, sceneLook } from '../display.js';
 import { $, download, el } from '../dom.js';
 import { attempt, checkBroken } from '../errors.js';
 import { count, fixed } from '../format.js';
 import { tipFor } from '../glossary.js';
+import { drawHistogram } from '../histogram.js';
 import { filterChoices } from './race.js';
 
 /** One worker a core, the page's thread left to the page. */
@@ -102,14 +103,15 @@ function mcTable(s, rows) {
 }
 
 /** The last batch's histogram, sized to its box. */
-export function drawHistogram(s) {
+export function showHistogram(s) {
   if (!s.mc.result) return;
   const c = $('mc-histogram');
   const dpr = window.devicePixelRatio || 1;
   const box = c.parentElement.getBoundingClientRect();
   c.width = Math.max(1, Math.round(box.width * dpr));
   c.height = Math.max(1, Math.round(box.height * dpr));
-  attempt(s, () => drawMonteCarlo(c, s.mc.result, look(s, dpr)));
+  const label = (name) => filterChoices(s).find((f) => f.name === name)?.label ?? name;
+  attempt(s, () => drawHistogram(c, s.mc.result, sceneLook(s, look(s, dpr)), label));
 }
 
 /** Stop every worker and forget the batch; `message` (unless null) goes in
@@ -182,7 +184,7 @@ function recordChunks(s) {
   s.measured.monteCarlo = { seconds, workers, fingerprint: mc.result.fingerprint, config: mc.config };
   $('mc-results').hidden = false;
   mcTable(s, table);
-  drawHistogram(s);
+  showHistogram(s);
 }
 
 function onWorker(s, worker, data) {
