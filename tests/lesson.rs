@@ -408,8 +408,10 @@ fn a_challenge_is_the_same_for_everyone_and_scored_against_greedy() {
     assert_eq!(a.snapshot(), b.snapshot());
     a.start_challenge(1234, 3).unwrap();
     assert_ne!(a.snapshot().truth, b.snapshot().truth, "another round, another truth");
-    let greedy = b.greedy_contacts().unwrap().expect("greedy identifies the drawn truth");
+    let round = b.greedy_round().unwrap();
+    let greedy = round.contacts.expect("greedy identifies the drawn truth");
     assert!((2..=6).contains(&greedy), "greedy needs {greedy} contacts");
+    assert_eq!(round.moves.len(), greedy - 1, "a move before each contact after the first: {:?}", round.moves);
     // By hand: the same moves the greedy strategy would make reach the same count.
     let mut c = App::new().unwrap();
     c.start_challenge(1234, 2).unwrap();
@@ -418,4 +420,6 @@ fn a_challenge_is_the_same_for_everyone_and_scored_against_greedy() {
         c.finish_contact().unwrap();
     }
     assert_eq!(c.snapshot().contacts_done, greedy);
+    let made: Vec<String> = c.log().iter().skip(1).map(|e| e.move_label.clone().unwrap()).collect();
+    assert_eq!(made, round.moves, "the moves greedy makes are the ones it names");
 }

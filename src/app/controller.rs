@@ -44,6 +44,18 @@ pub struct App {
     lesson: Option<Vec<(ContactChange, bool)>>,
 }
 
+/// The greedy strategy's round on a challenge's truth and noise.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GreedyRound {
+    /// The contacts it needs to determine every state; `None` when it does
+    /// not within the contact limit.
+    pub contacts: Option<usize>,
+    /// Its moves after the first contact, in order, as the page labels
+    /// them ("Turn 180°", "Reverse sliding").
+    pub moves: Vec<String>,
+}
+
 /// What a shareable link holds.
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(missing_as_null))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -507,13 +519,14 @@ impl App {
         self.restart(config, Mode::RandomTruth)
     }
 
-    /// How many contacts the greedy strategy needs to determine every state
-    /// of the current scenario, on the same truth and noise; `None` when it
-    /// does not within the contact limit.
-    pub fn greedy_contacts(&self) -> Result<Option<usize>> {
+    /// What the greedy strategy does with the current scenario, on the same
+    /// truth and noise: the moves it makes and the contacts it needs to
+    /// determine every state.
+    pub fn greedy_round(&self) -> Result<GreedyRound> {
         let config = ScenarioConfig { strategy: Some(StrategyKind::Greedy), moves: None, ..self.config.clone() };
         let finished = played_out(&config, Vec::new())?;
-        Ok(finished.identified().then(|| finished.contacts().len()))
+        let moves = finished.contacts().iter().filter_map(|c| c.change.as_ref().map(ContactChange::label)).collect();
+        Ok(GreedyRound { contacts: finished.identified().then(|| finished.contacts().len()), moves })
     }
 
     /// Every finished contact, for the contact log.

@@ -184,11 +184,12 @@ impl App {
         self.0.start_challenge(seed, count_arg(&round, "round")?).map_err(js_error)
     }
 
-    /// The contacts the greedy strategy needs on the same truth and noise,
-    /// or `null` when it does not determine every state within the limit.
-    #[wasm_bindgen(js_name = greedyContacts)]
-    pub fn greedy_contacts(&self) -> Result<Option<usize>, JsValue> {
-        self.0.greedy_contacts().map_err(js_error)
+    /// The greedy strategy on the same truth and noise: `{ contacts, moves }`,
+    /// the contacts it needs (`null` when it does not determine every state
+    /// within the limit) and its moves, labelled.
+    #[wasm_bindgen(js_name = greedyRound)]
+    pub fn greedy_round(&self) -> Result<Ts<crate::app::controller::GreedyRound>, JsValue> {
+        to_ts(&self.0.greedy_round().map_err(js_error)?)
     }
 
     /// The scenario as `runScenario` would take it, without its truth.

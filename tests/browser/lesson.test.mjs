@@ -229,7 +229,13 @@ test('a challenge round is scored against greedy, and the link gives the class t
   await other.page.close();
   await play(page);
   const result = await page.locator('#challenge-result').textContent();
-  assert.match(result, /Round 1: you identified it in \d+ contacts; the greedy strategy needs \d+\. (You beat it|You matched it|It needs \d+ fewer)\./);
+  assert.match(result, /Round 1: you identified it in \d+ contacts; the greedy strategy needs \d+, moving .+\. (You beat it|You matched it|It needs \d+ fewer)\./);
+  // Greedy's changes, named: one before each contact after the first, each of one move or more.
+  const [, needs, changes] = /needs (\d+), moving (.+?)\. (You|It)/.exec(result);
+  const named = changes.split(', then ');
+  assert.equal(named.length, Number(needs) - 1, result);
+  const move = '(Turn 180°|Reverse sliding|Tilt [+−-]?\\d+(\\.\\d+)?°)';
+  for (const m of named) assert.match(m, new RegExp(`^${move}( \\+ ${move})*$`), result);
   assert.match(await page.locator('#challenge-score caption').textContent(), /Score: \d of 1 rounds matched or beaten/);
   // A round scored takes no more moves, nor an undo; the next round does.
   for (const id of ['move-turn', 'move-tilt', 'move-reverse', 'undo']) assert.equal(await page.locator(`#${id}`).isDisabled(), true, id);
@@ -247,6 +253,23 @@ const runShown = (page) => page.evaluate(() => ({
   contacts: document.querySelectorAll('#log > li').length,
   states: document.getElementById('states').textContent,
 }));
+
+test('a round scored at a projector\'s short window keeps the charts\' height: the result beside the score, the task out of the way', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?challenge=42&projector`, { viewport: { width: 1280, height: 590 } });
+  assert.ok(await page.locator('#challenge-task').isVisible(), 'the task, before the round is over');
+  await play(page);
+  assert.equal(await page.locator('#challenge-task').isVisible(), false);
+  const box = (sel) => page.locator(sel).boundingBox();
+  const [result, score, traces, scene] = await Promise.all(['#challenge-result', '#challenge-score', '#traces', '#scene'].map(box));
+  assert.ok(score.x >= result.x + result.width, `the score beside the result: ${JSON.stringify({ result, score })}`);
+  // Before: the result, the score's table and the task above the charts left the traces 94 px and the scene 80 px.
+  assert.ok(traces.height >= 170 && scene.height >= 160, `traces ${traces.height} px, scene ${scene.height} px tall`);
+  await page.screenshot({ path: join(output, 'challenge-1280x590-projector-scored.png') });
+  await page.locator('#challenge-next').click();
+  assert.ok(await page.locator('#challenge-task').isVisible(), 'the task again for the next round');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
 
 test('each screen keeps its own run: the Lesson and the Challenge lose nothing of the Lab\'s, nor the Lesson of the Challenge\'s', async () => {
   const { page, problems } = await openApp(env.browser, env.server.url);

@@ -1,6 +1,6 @@
 // The Challenge: identify a drawn truth in as few contacts as possible,
 // choosing the moves oneself; each round is compared with the greedy
-// strategy on the same truth and noise (App.greedyContacts()), and the
+// strategy on the same truth and noise (App.greedyRound()), and the
 // rounds add up to a score. `?challenge=SEED` gives a whole class the same
 // rounds.
 import { $, el } from '../dom.js';
@@ -48,10 +48,10 @@ export function updateChallenge(s) {
   const yours = s.snap.contacts_done;
   const over = s.snap.identified || !s.snap.moves.some((m) => m.change !== null);
   if (!over || yours === 0) return;
-  const greedy = attempt(s, () => s.app.greedyContacts());
+  const greedy = attempt(s, () => s.app.greedyRound());
   if (!greedy.ok) return;
   c.done = true;
-  c.rounds.push({ round: c.round + 1, yours: s.snap.identified ? yours : null, greedy: greedy.result });
+  c.rounds.push({ round: c.round + 1, yours: s.snap.identified ? yours : null, greedy: greedy.result.contacts, greedyMoves: greedy.result.moves });
   updateControls(s);
   showChallenge(s);
 }
@@ -66,7 +66,8 @@ export function showChallenge(s) {
   const last = c.done ? c.rounds[c.rounds.length - 1] : null;
   let result = '';
   if (last) {
-    const greedy = last.greedy === null ? 'the greedy strategy does not identify it within the contact limit' : `the greedy strategy needs ${last.greedy}`;
+    const moves = last.greedyMoves.length ? `, moving ${last.greedyMoves.join(', then ')}` : '';
+    const greedy = last.greedy === null ? `the greedy strategy does not identify it within the contact limit${moves}` : `the greedy strategy needs ${last.greedy}${moves}`;
     if (last.yours === null) result = `Round ${last.round}: the contacts ran out before every state was determined; ${greedy}.`;
     else {
       const verdict = last.greedy === null || last.yours < last.greedy ? 'You beat it.' : last.yours === last.greedy ? 'You matched it.' : `It needs ${last.yours - last.greedy} fewer.`;
@@ -74,6 +75,7 @@ export function showChallenge(s) {
     }
   }
   $('challenge-result').textContent = result;
+  $('challenge-task').hidden = Boolean(last);
   const scored = c.rounds.filter((r) => r.yours !== null && r.greedy !== null);
   const matched = c.rounds.filter((r) => r.yours !== null && (r.greedy === null || r.yours <= r.greedy)).length;
   $('challenge-score').hidden = c.rounds.length === 0;
