@@ -423,3 +423,29 @@ fn a_challenge_is_the_same_for_everyone_and_scored_against_greedy() {
     let made: Vec<String> = c.log().iter().skip(1).map(|e| e.move_label.clone().unwrap()).collect();
     assert_eq!(made, round.moves, "the moves greedy makes are the ones it names");
 }
+
+#[test]
+fn determined_is_not_true_where_the_model_leaves_something_out() {
+    // The experiment's data hold a compliance and a sensor bias the filter
+    // does not model: its end names the determined states more than 3σ off.
+    let mut app = App::new().unwrap();
+    app.load_preset("experiment").unwrap();
+    let lesson = app.lesson().unwrap();
+    let session = finished(&mut app, &lesson);
+    let last = session.contacts().last().unwrap();
+    let truth = last.truth.unwrap();
+    let far: Vec<&str> = (0..N)
+        .filter(|&i| last.classification.determined[i] && (last.x[i] - truth[i]).abs() > 3.0 * last.P[(i, i)].sqrt())
+        .map(|i| SYMBOLS[i])
+        .collect();
+    assert!(!far.is_empty(), "the experiment's mismatch biases some state past 3σ");
+    let end = &lesson.steps.last().unwrap().text;
+    let said = end.split(" Yet ").nth(1).expect(end).split(" lie").next().unwrap().trim_end_matches(" each");
+    let said: Vec<&str> = said.split([',', ' ']).filter(|w| !w.is_empty() && *w != "and").collect();
+    assert_eq!(said, far, "{end}");
+    assert!(end.contains("more than 3σ from the truth: P sees the noise, not what the model leaves out"), "{end}");
+    // Paper sequence 1 has no mismatch: its end says nothing of the kind.
+    let mut app = App::new().unwrap();
+    app.load_preset("paper-seq1").unwrap();
+    assert!(!app.lesson().unwrap().steps.last().unwrap().text.contains(" Yet "));
+}

@@ -745,6 +745,21 @@ pub fn lesson(session: &Session, preset: Option<Preset>, scripted: usize) -> Les
             put(&mut s, if flipped.len() == 1 { " reads" } else { " read" });
             put(&mut s, " with the opposite sign to contact 1's (the moves' map, eq. 9).");
         }
+        // Determined is not true: a state P has pinned can still sit far
+        // from the truth when the data hold what the model leaves out.
+        if let Some(truth) = &last.truth {
+            let far =
+                states(|i| last.classification.determined[i] && (last.x[i] - truth[i]).abs() > 3.0 * P[(i, i)].sqrt());
+            if !far.is_empty() {
+                put(&mut s, " Yet ");
+                symbols(&mut s, &far);
+                put(&mut s, if far.len() == 1 { " lies" } else { " each lie" });
+                put(
+                    &mut s,
+                    " more than 3σ from the truth: P sees the noise, not what the model leaves out (a mismatch).",
+                );
+            }
+        }
         push(
             &mut steps,
             LessonStep {
@@ -780,31 +795,16 @@ struct Analysis {
 
 /// `(a − b).rem_euclid(180)` folded to the angle between two lines, without
 /// `fmod`: |a − b| ≤ 360, and each subtraction of 180 is exact.
-/// Whether the angles' σ and ρ in `P` are those that knowing their sum
-/// exactly leaves of the prior `P0` (eq. 15: P₀ − P₀𝟙𝟙ᵀP₀ / 𝟙ᵀP₀𝟙),
-/// within 3% of each σ and 0.03 of each ρ; then whether the prior gave
-/// the three angles one σ and no correlation, when that is σ₀²(I − 𝟙𝟙ᵀ/3).
-fn sum_alone(P0: &Covariance, P: &Covariance) -> Option<bool> {
-    let column = ANGLES.map(|a| ANGLES.iter().map(|&b| P0[(a, b)]).sum::<f64>());
-    let total: f64 = column.iter().sum();
-    if total <= 0.0 {
-        return None;
-    }
-    let left = |i: usize, j: usize| P0[(ANGLES[i], ANGLES[j])] - column[i] * column[j] / total;
-    for (i, &a) in ANGLES.iter().enumerate() {
-        if (left(i, i).max(0.0).sqrt() / P[(a, a)].max(0.0).sqrt() - 1.0).abs() > 0.03 {
-            return None;
-        }
-        for (j, &b) in ANGLES.iter().enumerate().take(i) {
-            if (left(i, j) / (left(i, i) * left(j, j)).sqrt() - rho(P, a, b)).abs() > 0.03 {
-                return None;
-            }
-        }
-    }
-    let s0 = sigma(P0, ANGLES[0]);
-    let equal = ANGLES.iter().all(|&a| (sigma(P0, a) / s0 - 1.0).abs() < 1e-9)
-        && [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)].iter().all(|&(a, b)| P0[(a, b)] == 0.0);
-    Some(equal)
+/// Whether the prior `P0` gives the three angles one σ₀ and no correlation,
+/// and the angles' σ and ρ in `P` are what knowing their sum exactly leaves
+/// of it (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and ρ = −½), within 3% of
+/// each σ and 0.03 of each ρ.
+fn sum_alone(P0: &Covariance, P: &Covariance) -> bool {
+    const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
+    let s0 = sigma(P0, ALPHA);
+    ANGLES.iter().all(|&a| {
+        (sigma(P0, a) / s0 - 1.0).abs() < 1e-9 && (sigma(P, a) / (s0 * (2.0f64 / 3.0).sqrt()) - 1.0).abs() <= 0.03
+    }) && PAIRS.iter().all(|&(a, b)| P0[(a, b)] == 0.0 && (rho(P, a, b) + 0.5).abs() <= 0.03)
 }
 
 fn apart(a: f64, b: f64) -> f64 {
@@ -1018,17 +1018,12 @@ fn analyse(
             list(&mut s, 3, " and ", &mut |s, n| put(s, &rhos[n]));
             put(&mut s, " between them");
         }
-        match sum_alone(before, P) {
-            Some(true) => put(
+        if sum_alone(before, P) {
+            put(
                 &mut s,
                 ", what knowing only their sum leaves (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and ρ = −½, as the three \
                  must still add up to it)",
-            ),
-            Some(false) => put(
-                &mut s,
-                ", what knowing only their sum leaves (eq. 15: P₀ − P₀𝟙𝟙ᵀP₀ / 𝟙ᵀP₀𝟙, as the three must still add up to it)",
-            ),
-            None => {}
+            );
         }
         if !now.determined[Y] && !now.determined[Z] {
             put(

@@ -196,6 +196,42 @@ test('going on by itself, the lesson goes on from a contact and stops at each qu
   await page.close();
 });
 
+test('after Reveal at a projector\'s short window the verdicts scroll in the lesson\'s panel, and the scene and the traces keep their height', async () => {
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?lesson&projector`, { viewport: { width: 1280, height: 590 } });
+  await page.locator('#lesson-next').click();
+  await page.locator('#lesson-next').click();
+  await page.getByLabel('β', { exact: true }).check();
+  await page.getByRole('button', { name: 'Reveal' }).click();
+  assert.equal(await step(page), 4);
+  const sizes = await page.evaluate(() => {
+    const h = (id) => document.getElementById(id).getBoundingClientRect().height;
+    const panel = document.getElementById('lesson');
+    return { traces: h('traces'), scene: h('scene'), scrolls: panel.scrollHeight > panel.clientHeight };
+  });
+  // Before, the narration and the verdicts took the screen: traces 4 px, scene 0 px.
+  assert.ok(sizes.traces >= 150 && sizes.scene >= 150, JSON.stringify(sizes));
+  assert.ok(sizes.scrolls, 'the verdicts scroll inside the panel');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('on a phone the Challenge\'s states stand right under its moves, and the Lesson\'s Run list and P fit the screen in projector mode', async () => {
+  const phone = { viewport: { width: 390, height: 844 }, scale: 2 };
+  const { page, problems } = await openApp(env.browser, `${env.server.url}?challenge=42`, phone);
+  const { controls, states } = await page.evaluate(() => ({ controls: document.getElementById('controls').getBoundingClientRect().bottom, states: document.getElementById('states').getBoundingClientRect().top }));
+  assert.ok(states - controls >= 0 && states - controls < 40, `the states ${states - controls} px under the moves`);
+  await page.close();
+  const lesson = await openApp(env.browser, `${env.server.url}?lesson&projector`, phone);
+  const fit = await lesson.page.evaluate(() => {
+    const box = document.querySelector('.lesson-matrix-box');
+    return { select: document.getElementById('lesson-source').getBoundingClientRect().right, panel: document.getElementById('lesson').getBoundingClientRect().right,
+      matrix: box.scrollWidth <= box.clientWidth + 1, page: document.documentElement.scrollWidth };
+  });
+  assert.ok(fit.select <= fit.panel && fit.matrix && fit.page <= 390, JSON.stringify(fit));
+  assert.deepEqual([...problems, ...lesson.problems], []);
+  await lesson.page.close();
+});
+
 /** Make moves by hand, as a student who read the states would, until the
  *  round is over: a Turn while β is open, a Reverse while γ is, else a Tilt. */
 async function play(page) {
@@ -218,6 +254,10 @@ test('a challenge round is scored against greedy, and the link gives the class t
   // No hints: the gains and the ● are hidden, the strategy's Next is not offered.
   assert.equal(await page.locator('#next').isVisible(), false);
   assert.equal(await page.locator('#move-turn .gain').isVisible(), false);
+  // The combined moves greedy may make are offered too, without their gains.
+  assert.ok(await page.locator('#combined').isVisible());
+  const combined = await page.locator('#combined option').allTextContents();
+  assert.ok(combined.includes('Turn + Reverse') && combined.every((c) => !c.includes('(')), combined.join(' | '));
   // Two students' first contacts, filtered to their end, read the same.
   const other = await openApp(env.browser, `${env.server.url}?challenge=42`);
   const afterFirst = async (p) => {

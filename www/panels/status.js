@@ -60,12 +60,14 @@ export function updateControls(s) {
     b.setAttribute('aria-description', m.description + why);
     b.title = `${m.description}${why} — key ${s.names.moves.find((n) => n.key === m.key).shortcut}`;
   }
+  // The Challenge names a combined move without its predicted gain, as its buttons.
+  const hints = document.documentElement.dataset.screen !== 'challenge';
   for (const option of $('combined').options) {
     const o = snap.combined.find((c) => c.key === option.value);
-    option.textContent = o.label;
+    option.textContent = hints ? o.label : s.names.combined.find((c) => c.key === o.key).label;
     option.disabled = o.change === null;
   }
-  $('move-combined').disabled = snap.combined.every((c) => c.change === null);
+  $('move-combined').disabled = snap.combined.every((c) => c.change === null) || over;
   $('moves-note').textContent = snap.moves_note ?? '';
   $('step').disabled = !snap.can_step;
   $('back').disabled = !snap.can_step_back;
