@@ -44,6 +44,9 @@ test('a clicker walks the lesson with PageDown and PageUp; it waits, and keys pr
     seen.push(await page.locator('[data-lesson-step]').textContent());
     // One element carries the step, inside one live region.
     assert.equal(await page.locator('[data-lesson-step]').count(), 1);
+    // P shows whole beside every step's words (at contact 1 its z row was 18 px short).
+    const over = await page.evaluate(() => { const b = document.querySelector('.lesson-matrix-box'); return [b.scrollHeight - b.clientHeight, b.scrollWidth - b.clientWidth]; });
+    assert.ok(over[0] <= 1 && over[1] <= 1, `step ${n}: P overflows its box by ${over} px`);
   }
   assert.match(seen[2], /Contact 2 · after the Turn 180°.*sees α − β \+ γ where contact 1 saw α \+ β \+ γ.*β is half their difference/s);
   assert.match(seen.at(-1), /Identified.*every σ is within its tolerance/s);
