@@ -321,7 +321,11 @@ fn the_turn_is_told_as_the_paper_tells_it() {
     assert!(lesson.steps[6].text.ends_with("Will contact 4 determine z?"), "{}", lesson.steps[6].text);
     // A state not determined by a contact that separated y and z says so.
     let z = lesson.steps[2].predict.iter().find(|p| p.key == "z").unwrap();
-    assert!(!z.determined && z.reason.ends_with(", still above its tolerance"), "{}", z.reason);
+    assert!(
+        !z.determined && z.reason.ends_with(", still above its tolerance (no longer linked, not yet determined)"),
+        "{}",
+        z.reason
+    );
 }
 
 /// The Lesson's third sequence: paper sequence 1's truth, the Tilt first.

@@ -793,20 +793,20 @@ struct Analysis {
     cells: Vec<NamedCell>,
 }
 
-/// `(a − b).rem_euclid(180)` folded to the angle between two lines, without
-/// `fmod`: |a − b| ≤ 360, and each subtraction of 180 is exact.
-/// Whether the prior `P0` gives the three angles one σ₀ and no correlation,
-/// and the angles' σ and ρ in `P` are what knowing their sum exactly leaves
-/// of it (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and ρ = −½), within 3% of
-/// each σ and 0.03 of each ρ.
+/// Whether the prior `P0` (diagonal, from the prior σ) gives the three
+/// angles one σ₀, and the angles' σ and ρ in `P` are what knowing their sum
+/// exactly leaves of it (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and
+/// ρ = −½), within 3% of each σ and 0.03 of each ρ.
 fn sum_alone(P0: &Covariance, P: &Covariance) -> bool {
     const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
     let s0 = sigma(P0, ALPHA);
     ANGLES.iter().all(|&a| {
         (sigma(P0, a) / s0 - 1.0).abs() < 1e-9 && (sigma(P, a) / (s0 * (2.0f64 / 3.0).sqrt()) - 1.0).abs() <= 0.03
-    }) && PAIRS.iter().all(|&(a, b)| P0[(a, b)] == 0.0 && (rho(P, a, b) + 0.5).abs() <= 0.03)
+    }) && PAIRS.iter().all(|&(a, b)| (rho(P, a, b) + 0.5).abs() <= 0.03)
 }
 
+/// `(a − b).rem_euclid(180)` folded to the angle between two lines, without
+/// `fmod`: |a − b| ≤ 360, and each subtraction of 180 is exact.
 fn apart(a: f64, b: f64) -> f64 {
     let mut d = a - b;
     while d >= 180.0 {
@@ -933,7 +933,7 @@ fn analyse(
         }
         from_to(s, before, P, i);
         if k > 0 && !now.determined[i] {
-            put(s, ", still above its tolerance");
+            put(s, ", still above its tolerance (no longer linked, not yet determined)");
         }
     }
     if turn == TurnMap::Geometry && c.change.as_ref().is_some_and(|ch| ch.0.contains(&Move::Turn)) {
