@@ -23,6 +23,8 @@ use std::fmt::Write;
 
 /// The angles, in state order.
 const ANGLES: [usize; 3] = [ALPHA, BETA, GAMMA];
+/// The pairs of angles.
+const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
 /// |ρ| below this no longer links two states (the classification's own test
 /// is on the correlation matrix's eigen-directions; this one says "gone").
 const UNLINKED: f64 = 0.4;
@@ -798,7 +800,6 @@ struct Analysis {
 /// exactly leaves of it (eq. 15, σ₀²(I − 𝟙𝟙ᵀ/3): σ₀√(2/3) each and
 /// ρ = −½), within 3% of each σ and 0.03 of each ρ.
 fn sum_alone(P0: &Covariance, P: &Covariance) -> bool {
-    const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
     let s0 = sigma(P0, ALPHA);
     ANGLES.iter().all(|&a| {
         (sigma(P0, a) / s0 - 1.0).abs() < 1e-9 && (sigma(P, a) / (s0 * (2.0f64 / 3.0).sqrt()) - 1.0).abs() <= 0.03
@@ -983,7 +984,6 @@ fn analyse(
             sum += column;
         }
         let sum = sum.max(0.0).sqrt().to_degrees();
-        const PAIRS: [(usize, usize); 3] = [(ALPHA, BETA), (ALPHA, GAMMA), (BETA, GAMMA)];
         for (a, b) in PAIRS {
             add(&mut cells, P, a, b);
         }

@@ -67,7 +67,7 @@ export function showChallenge(s) {
   let result = '';
   if (last) {
     const moves = last.greedyMoves.length ? `, moving ${last.greedyMoves.join(', then ')}` : '';
-    const greedy = last.greedy === null ? `the greedy strategy does not identify it within the contact limit${moves}` : `the greedy strategy needs ${last.greedy}${moves}`;
+    const greedy = (last.greedy === null ? 'the greedy strategy does not identify it within the contact limit' : `the greedy strategy needs ${last.greedy}`) + moves;
     if (last.yours === null) result = `Round ${last.round}: the contacts ran out before every state was determined; ${greedy}.`;
     else {
       const verdict = last.greedy === null || last.yours < last.greedy ? 'You beat it.' : last.yours === last.greedy ? 'You matched it.' : `It needs ${last.yours - last.greedy} fewer.`;
